@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# Command 2 of the README: every check, exiting non-zero on any failure. `.ci/run` calls this.
+# Installs what it needs into .tools/ on first use (see scripts/setup.sh); later runs reuse it.
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
+source "$ROOT/scripts/figures.sh"
+cd "$ROOT"
+
+start_all=$(date +%s)
+failures=()
+timing=()
+# run_check NAME COMMAND...: runs one check, records its time, keeps going on failure.
+run_check() {
+  local name=$1; shift
+  local t0; t0=$(date +%s)
+  step "check: $name"
+  if "$@"; then
+    timing+=("ok    $(( $(date +%s) - t0 ))s  $name")
+  else
+    timing+=("FAIL  $(( $(date +%s) - t0 ))s  $name")
+    failures+=("$name")
+  fi
+}
+
+step "setting up the tools (first run only: a few minutes)"
+setup_book_tools
+setup_python
+setup_chromium
+
+# 1. The Rust tests: unit tests, the answer key (snapshots, never updated here), examples built
+#    and run, property tests, doctests. Records which snapshots the tests use.
+refs="$ROOT/target/snapshot-references.txt"
+rust_tests() {
+  mkdir -p "$ROOT/target"; rm -f "$refs"
+  env -u INSTA_FORCE_PASS CI=true INSTA_UPDATE=no INSTA_SNAPSHOT_REFERENCES_FILE="$refs" \
+    cargo test --all-targets --no-fail-fast && \
+  CI=true INSTA_UPDATE=no cargo test --doc
+}
+run_check "cargo test (snapshots, examples, properties)" rust_tests
+
+# 2. Every file in snapshots/ is used by a test: a stale answer is not left for the book to show.
+stale_snapshots() {
+  [ -f "$refs" ] || { echo "no snapshot references recorded (did the tests run?)"; return 1; }
+  local bad=0 f
+  for f in "$ROOT"/snapshots/*.snap; do
+    grep -qxF "$f" "$refs" || { echo "stale snapshot, used by no test: ${f#$ROOT/}"; bad=1; }
+  done
+  return $bad
+}
+run_check "no stale snapshots" stale_snapshots
+
+# 3. The independent CasADi cross-checks (a missing CasADi is an import error: a failure).
+casadi_checks() {
+  (cd "$ROOT/tests/casadi" && "$TOOLS/venv/bin/python" -m pytest -q -p no:cacheprovider)
+}
+run_check "CasADi cross-checks" casadi_checks
+
+# 4. Every example is named in the book, and every example the book names exists.
+examples_in_book() {
+  local bad=0 f n
+  for f in "$ROOT"/examples/*.rs; do
+    n=$(basename "$f" .rs)
+    grep -rqw -- "$n" "$ROOT/book/src" --include='*.md' || { echo "examples/$n.rs is not shown or named in any chapter"; bad=1; }
+  done
+  for n in $(grep -rhoE 'cargo run (--release )?--example [a-z0-9_]+' "$ROOT/book/src" --include='*.md' | awk '{print $NF}' | sort -u); do
+    [ -e "$ROOT/examples/$n.rs" ] || { echo "the book tells readers to run --example $n, which does not exist"; bad=1; }
+  done
+  return $bad
+}
+run_check "examples and book agree" examples_in_book
+
+# 5. The book builds clean: no ERROR or WARN line (but mdbook-katex's harmless version notice),
+#    no broken link (linkcheck2), no empty code block.
+book_build() {
+  render_figures || return 1
+  local log="$ROOT/target/mdbook-build.log"
+  rm -rf "$ROOT/book/book"
+  mdbook build "$ROOT/book" > "$log" 2>&1 || { cat "$log"; return 1; }
+  local bad
+  bad=$(grep -E 'ERROR|WARN' "$log" | grep -v 'was built against mdbook' || true)
+  if [ -n "$bad" ]; then echo "mdbook reported problems:"; echo "$bad"; return 1; fi
+  # An include with a misspelled anchor leaves an empty code block and no message.
+  local empty
+  empty=$(grep -lE '<code[^>]*>\s*</code>' -r "$ROOT/book/book/html" --include='*.html' || true)
+  if [ -n "$empty" ]; then echo "empty code blocks in: $empty"; return 1; fi
+}
+run_check "book builds without errors, warnings, broken links or empty code" book_build
+
+# 6. Every page in headless Chromium, from disk: math rendered with KaTeX's fonts, every image
+#    loaded, no request off the machine, no page error. Screenshots in book/book/screenshots/.
+browser_check() {
+  [ -f "$ROOT/book/book/html/index.html" ] || { echo "the book was not built"; return 1; }
+  node "$ROOT/tests/browser/check.mjs" "$ROOT/book/book/html" "$ROOT/book/book/screenshots"
+}
+run_check "every page in headless Chromium" browser_check
+
+echo
+echo "Summary ($(( $(date +%s) - start_all ))s in all):"
+printf '  %s\n' "${timing[@]}"
+passed=$(( ${#timing[@]} - ${#failures[@]} ))
+echo "checks: ${passed} passed, ${#failures[@]} failed"
+[ ${#failures[@]} -eq 0 ]

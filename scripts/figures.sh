@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Renders every figure of the book by running every example once, with its bundled data, into
+# book/src/figures/. Sourced by book.sh and check.sh after setup.sh. A figure the book shows is
+# only ever one that an example draws.
+render_figures() {
+  local dir="$ROOT/book/src/figures" exe name failed=0
+  mkdir -p "$dir"
+  step "building the examples"
+  (cd "$ROOT" && cargo build --quiet --examples)
+  step "rendering the figures into book/src/figures/"
+  for src in "$ROOT"/examples/*.rs; do
+    name=$(basename "$src" .rs)
+    exe="$ROOT/target/debug/examples/$name"
+    if ! "$exe" --figures "$dir" > /dev/null 2> "$ROOT/target/figure-$name.log"; then
+      echo "example $name failed while rendering figures:" >&2
+      cat "$ROOT/target/figure-$name.log" >&2
+      failed=1
+    fi
+  done
+  return $failed
+}

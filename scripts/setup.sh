@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Installs every tool the workbook needs into .tools/ (git-ignored), once.
+# Sourced by scripts/book.sh and scripts/check.sh; a second run finds everything and returns fast.
+# Versions are pinned here and nowhere else.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+TOOLS="$ROOT/.tools"
+MDBOOK_VERSION=0.5.4
+MDBOOK_KATEX_VERSION=0.10.0
+MDBOOK_LINKCHECK2_VERSION=0.13.0
+mkdir -p "$TOOLS"
+export PATH="$TOOLS/bin:$PATH"
+
+step() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
+
+# cargo install <crate> <version> <binary>: skipped when the pinned version is already there.
+install_crate() {
+  local crate=$1 version=$2 bin=$3
+  if [ -x "$TOOLS/bin/$bin" ] && [ "$(cat "$TOOLS/$crate.version" 2>/dev/null)" = "$version" ]; then
+    return
+  fi
+  step "installing $crate $version into .tools/ (a few minutes, once)"
+  cargo install --quiet --locked --root "$TOOLS" "$crate" --version "$version"
+  echo "$version" > "$TOOLS/$crate.version"
+}
+
+setup_book_tools() {
+  install_crate mdbook "$MDBOOK_VERSION" mdbook
+  install_crate mdbook-katex "$MDBOOK_KATEX_VERSION" mdbook-katex
+  install_crate mdbook-linkcheck2 "$MDBOOK_LINKCHECK2_VERSION" mdbook-linkcheck2
+  setup_node
+  # KaTeX CSS and fonts are served from the book itself, so the built book needs no network.
+  local katex_src="$ROOT/tests/browser/node_modules/katex/dist" katex_dst="$ROOT/book/src/katex"
+  if [ ! -f "$katex_dst/katex.min.css" ] || [ "$katex_src/katex.min.css" -nt "$katex_dst/katex.min.css" ]; then
+    rm -rf "$katex_dst"; mkdir -p "$katex_dst"
+    cp "$katex_src/katex.min.css" "$katex_dst/"
+    cp -r "$katex_src/fonts" "$katex_dst/"
+  fi
+}
+
+# Node packages (KaTeX assets, playwright-core for the browser check), pinned by package-lock.json.
+setup_node() {
+  local dir="$ROOT/tests/browser"
+  if [ ! -d "$dir/node_modules" ] || [ "$dir/package-lock.json" -nt "$dir/node_modules/.package-lock.json" ]; then
+    step "installing node packages (katex, playwright-core)"
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+}
+
+# Python venv with CasADi for the independent cross-checks, pinned by tests/casadi/requirements.txt.
+setup_python() {
+  local venv="$TOOLS/venv" req="$ROOT/tests/casadi/requirements.txt"
+  if [ ! -x "$venv/bin/python" ]; then
+    step "creating the Python environment .tools/venv"
+    python3 -m venv "$venv"
+  fi
+  if ! cmp -s "$req" "$venv/requirements.installed"; then
+    step "installing CasADi and pytest (pinned in tests/casadi/requirements.txt)"
+    "$venv/bin/pip" install --quiet --disable-pip-version-check -r "$req"
+    cp "$req" "$venv/requirements.installed"
+  fi
+}
+
+# Debian's Chromium for the headless browser check.
+setup_chromium() {
+  if [ ! -x /usr/bin/chromium ]; then
+    step "installing Debian's chromium (once)"
+    local sudo=""; [ "$(id -u)" = 0 ] || sudo=sudo
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq chromium >/dev/null
+  fi
+}

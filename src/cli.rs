@@ -1,0 +1,42 @@
+//! What every example program shares: where the bundled data and the figures live, and how a
+//! failure ends the program (one clear message on stderr, exit code 2, never a panic).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Exit code of an example given bad input (the same code clap uses for a bad argument).
+pub const EXIT_BAD_INPUT: u8 = 2;
+
+/// The crate's root folder, so `cargo run --example X` finds its data from any directory.
+pub fn project_root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A bundled exercise input: `examples/data/<name>`.
+pub fn bundled_data(name: &str) -> PathBuf {
+    project_root().join("examples").join("data").join(name)
+}
+
+/// Where figures go unless `--figures DIR` says otherwise: the book's figure folder, so that a
+/// re-run example shows up in `mdbook serve` at once.
+pub fn default_figure_dir() -> PathBuf {
+    project_root().join("book").join("src").join("figures")
+}
+
+/// Runs an example's body. An `Err` prints `error: …` and a hint, and exits with code 2.
+pub fn run<E: std::fmt::Display>(body: impl FnOnce() -> Result<(), E>) -> ExitCode {
+    match body() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            eprintln!("(fix the input, or run with --help to see what the program takes)");
+            ExitCode::from(EXIT_BAD_INPUT)
+        }
+    }
+}
+
+/// Prints where a figure was written, on stderr so stdout stays exactly the pinned answer.
+pub fn report_figure(path: &Path) {
+    let shown = path.strip_prefix(project_root()).unwrap_or(path);
+    eprintln!("figure written to {}", shown.display());
+}

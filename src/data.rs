@@ -1,0 +1,272 @@
+//! Reading exercise data (`examples/data/*.toml`) with errors a person can act on.
+//!
+//! Every failure names the file, the line, the field and what was expected, e.g.
+//!
+//! ```text
+//! examples/data/quintic.toml:3: field `duration`: expected a duration in seconds greater than 0, found -1
+//! ```
+//!
+//! Parsing (syntax, types, unknown or missing fields) is serde's job; checks of meaning (a
+//! negative duration, an unknown node) are the caller's, reported through [`DataFile::error`]
+//! so they carry the line of the offending field too.
+
+use std::fmt;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use serde::de::DeserializeOwned;
+use toml::de::{DeTable, DeValue};
+use toml::Spanned;
+
+/// A data file that could not be used. Display gives one line: `file:line: field: expected …`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DataError {
+    pub file: PathBuf,
+    /// 1-based line of the offending text, where there is one.
+    pub line: Option<usize>,
+    /// Dotted path of the field, e.g. `end.velocity` or `edge[3].cost`.
+    pub field: Option<String>,
+    /// What was wrong and what was expected.
+    pub message: String,
+}
+
+impl fmt::Display for DataError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file.display())?;
+        if let Some(line) = self.line {
+            write!(f, ":{line}")?;
+        }
+        write!(f, ": ")?;
+        if let Some(field) = &self.field {
+            write!(f, "field `{field}`: ")?;
+        }
+        write!(f, "{}", self.message)
+    }
+}
+
+impl std::error::Error for DataError {}
+
+/// The text of a data file, kept so that later checks can point at a line.
+#[derive(Debug, Clone)]
+pub struct DataFile {
+    path: PathBuf,
+    text: String,
+}
+
+impl DataFile {
+    /// Reads the file; a missing or unreadable file is a [`DataError`] without a line.
+    pub fn read(path: impl AsRef<Path>) -> Result<Self, DataError> {
+        let path = path.as_ref().to_path_buf();
+        match std::fs::read_to_string(&path) {
+            Ok(text) => Ok(Self { path, text }),
+            Err(e) => Err(DataError {
+                file: path,
+                line: None,
+                field: None,
+                message: format!("cannot read the file ({e}); expected a TOML data file, see examples/data/ for the bundled ones"),
+            }),
+        }
+    }
+
+    /// A data file from text already in memory (tests, or data embedded in a program).
+    pub fn from_text(path: impl Into<PathBuf>, text: impl Into<String>) -> Self {
+        Self { path: path.into(), text: text.into() }
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// Deserialises the whole file into `T`; syntax and type errors come back with their line.
+    pub fn parse<T: DeserializeOwned>(&self) -> Result<T, DataError> {
+        toml::from_str(&self.text).map_err(|e| {
+            let span = e.span();
+            DataError {
+                file: self.path.clone(),
+                line: span.as_ref().map(|s| self.line_at(s.start)),
+                field: span.and_then(|s| self.field_at(s.start)),
+                message: e.message().trim().to_string(),
+            }
+        })
+    }
+
+    /// An error about the field at `field_path` (dotted, with `[i]` for array items), pointing
+    /// at its line. `message` says what was expected, and what was found.
+    pub fn error(&self, field_path: &str, message: impl Into<String>) -> DataError {
+        DataError {
+            file: self.path.clone(),
+            line: self.line_of(field_path),
+            field: Some(field_path.to_string()),
+            message: message.into(),
+        }
+    }
+
+    /// 1-based line of the field at `field_path`, if the file has it.
+    pub fn line_of(&self, field_path: &str) -> Option<usize> {
+        let root = DeTable::parse(&self.text).ok()?;
+        let mut table: &DeTable = root.get_ref();
+        let mut span: Option<Range<usize>> = None;
+        let mut segments = field_path.split('.').peekable();
+        while let Some(segment) = segments.next() {
+            let (key, index) = split_index(segment)?;
+            let (found_key, value) = table.get_key_value(key)?;
+            span = Some(found_key.span());
+            let mut value: &Spanned<DeValue> = value;
+            if let Some(i) = index {
+                match value.get_ref() {
+                    DeValue::Array(items) => value = items.get(i)?,
+                    _ => return None,
+                }
+                span = Some(value.span());
+            }
+            if segments.peek().is_some() {
+                match value.get_ref() {
+                    DeValue::Table(t) => table = t,
+                    _ => return None,
+                }
+            }
+        }
+        span.map(|s| self.line_at(s.start))
+    }
+
+    /// Dotted path of the innermost field whose key or value covers byte `offset`.
+    fn field_at(&self, offset: usize) -> Option<String> {
+        let root = DeTable::parse(&self.text).ok()?;
+        let mut path = Vec::new();
+        walk(root.get_ref(), offset, &mut path).then(|| path.join("."))
+    }
+
+    fn line_at(&self, offset: usize) -> usize {
+        let end = offset.min(self.text.len());
+        self.text[..end].bytes().filter(|&b| b == b'\n').count() + 1
+    }
+}
+
+fn split_index(segment: &str) -> Option<(&str, Option<usize>)> {
+    match segment.split_once('[') {
+        None => Some((segment, None)),
+        Some((key, rest)) => Some((key, Some(rest.strip_suffix(']')?.parse().ok()?))),
+    }
+}
+
+fn covers(span: &Range<usize>, offset: usize) -> bool {
+    span.start <= offset && offset < span.end.max(span.start + 1)
+}
+
+/// Pushes onto `path` the keys leading to the field at `offset`; true when found. Tables from a
+/// `[header]` span only their header line, so their children are searched whatever the span.
+fn walk(table: &DeTable, offset: usize, path: &mut Vec<String>) -> bool {
+    for (key, value) in table {
+        path.push(key.get_ref().to_string());
+        if covers(&key.span(), offset) || walk_value(value, offset, path) || covers(&value.span(), offset) {
+            return true;
+        }
+        path.pop();
+    }
+    false
+}
+
+fn walk_value(value: &Spanned<DeValue>, offset: usize, path: &mut Vec<String>) -> bool {
+    match value.get_ref() {
+        DeValue::Table(t) => walk(t, offset, path),
+        DeValue::Array(items) => {
+            for (i, item) in items.iter().enumerate() {
+                let before = path.last().cloned();
+                if let Some(last) = path.last_mut() {
+                    last.push_str(&format!("[{i}]"));
+                }
+                if walk_value(item, offset, path) || covers(&item.span(), offset) {
+                    return true;
+                }
+                if let (Some(last), Some(b)) = (path.last_mut(), before) {
+                    *last = b;
+                }
+            }
+            false
+        }
+        _ => false,
+    }
+}
+
+/// Reads a finite number or reports where it is not one: the shared check for every float a
+/// data file holds (TOML allows `nan` and `inf`, which no exercise can use).
+pub fn require_finite(file: &DataFile, field_path: &str, value: f64) -> Result<f64, DataError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(file.error(field_path, format!("expected a finite number, found {value}")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(serde::Deserialize, Debug)]
+    #[serde(deny_unknown_fields)]
+    #[allow(dead_code)]
+    struct Demo {
+        duration: f64,
+        end: End,
+        edge: Vec<Edge>,
+    }
+    #[derive(serde::Deserialize, Debug)]
+    #[serde(deny_unknown_fields)]
+    #[allow(dead_code)]
+    struct End {
+        position: f64,
+    }
+    #[derive(serde::Deserialize, Debug)]
+    #[serde(deny_unknown_fields)]
+    #[allow(dead_code)]
+    struct Edge {
+        cost: f64,
+    }
+
+    const GOOD: &str = "duration = 1.0\n\n[end]\nposition = 2.0\n\n[[edge]]\ncost = 1\n\n[[edge]]\ncost = 5.0\n";
+
+    #[test]
+    fn lines_of_fields() {
+        let f = DataFile::from_text("demo.toml", GOOD);
+        assert_eq!(f.line_of("duration"), Some(1));
+        assert_eq!(f.line_of("end.position"), Some(4));
+        assert_eq!(f.line_of("edge[1].cost"), Some(10));
+        assert_eq!(f.line_of("nope"), None);
+        let e = f.error("end.position", "expected something else");
+        assert_eq!(e.to_string(), "demo.toml:4: field `end.position`: expected something else");
+    }
+
+    #[test]
+    fn type_error_has_line_and_field() {
+        let f = DataFile::from_text("demo.toml", GOOD.replace("position = 2.0", "position = \"two\""));
+        let e = f.parse::<Demo>().unwrap_err();
+        assert_eq!(e.line, Some(4));
+        assert_eq!(e.field.as_deref(), Some("end.position"));
+        assert!(e.message.contains("expected"), "{e}");
+    }
+
+    #[test]
+    fn unknown_field_is_named() {
+        let f = DataFile::from_text("demo.toml", GOOD.replace("duration", "durration"));
+        let e = f.parse::<Demo>().unwrap_err();
+        assert_eq!(e.line, Some(1));
+        assert!(e.message.contains("durration"), "{e}");
+    }
+
+    #[test]
+    fn syntax_error_has_line() {
+        let f = DataFile::from_text("demo.toml", GOOD.replace("cost = 5.0", "cost = = 5.0"));
+        let e = f.parse::<Demo>().unwrap_err();
+        assert_eq!(e.line, Some(10), "{e}");
+    }
+
+    #[test]
+    fn missing_file() {
+        let e = DataFile::read("/no/such/file.toml").unwrap_err();
+        assert!(e.to_string().starts_with("/no/such/file.toml: cannot read"), "{e}");
+    }
+}

@@ -1,0 +1,83 @@
+//! Fixed-decimal formatting, so that every pinned answer prints the same on every machine.
+//!
+//! Two traps this module exists for: `format!("{:.6}", -1e-12)` prints `-0.000000`, and a float
+//! printed with all its digits differs in the last place between platforms. Everything a
+//! snapshot shows goes through [`Fixed`] (text) or [`round_json`] (JSON).
+
+use std::fmt;
+
+/// A float shown with a fixed number of decimals; values that would print as zero print as
+/// `0.000…` without a sign. Non-finite values print as `NaN`, `inf`, `-inf` (never silently 0).
+#[derive(Debug, Clone, Copy)]
+pub struct Fixed {
+    pub value: f64,
+    pub decimals: usize,
+}
+
+/// Shorthand: `fixed(x, 6)` displays `x` with six decimals.
+pub fn fixed(value: f64, decimals: usize) -> Fixed {
+    Fixed { value, decimals }
+}
+
+/// `value` with anything that rounds to zero at `decimals` places replaced by +0.0.
+pub fn clamp_negative_zero(value: f64, decimals: usize) -> f64 {
+    let half_ulp = 0.5 * 10f64.powi(-(decimals as i32));
+    if value.abs() < half_ulp { 0.0 } else { value }
+}
+
+impl fmt::Display for Fixed {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = clamp_negative_zero(self.value, self.decimals);
+        let text = format!("{:.*}", self.decimals, v);
+        // Honour width and alignment flags: `{:>10}` right-aligns the whole number.
+        f.pad(&text)
+    }
+}
+
+/// Decimals kept in JSON snapshots: far below any tolerance a cross-check uses, far above the
+/// last-place noise of a different libm.
+pub const JSON_DECIMALS: i32 = 9;
+
+/// Rounds every float in a JSON tree to [`JSON_DECIMALS`] decimals and clears negative zeros.
+pub fn round_json(value: serde_json::Value) -> serde_json::Value {
+    use serde_json::Value;
+    match value {
+        Value::Number(n) if n.is_f64() => {
+            let x = n.as_f64().expect("checked is_f64");
+            let scale = 10f64.powi(JSON_DECIMALS);
+            let r = clamp_negative_zero((x * scale).round() / scale, JSON_DECIMALS as usize);
+            serde_json::Number::from_f64(r).map(Value::Number).unwrap_or(Value::Null)
+        }
+        Value::Array(items) => Value::Array(items.into_iter().map(round_json).collect()),
+        Value::Object(map) => Value::Object(map.into_iter().map(|(k, v)| (k, round_json(v))).collect()),
+        other => other,
+    }
+}
+
+/// A serialisable value as rounded JSON: what the JSON snapshots pin.
+pub fn to_rounded_json<T: serde::Serialize>(value: &T) -> serde_json::Value {
+    round_json(serde_json::to_value(value).expect("our result types always serialise"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tiny_negative_prints_without_sign() {
+        assert_eq!(fixed(-1e-12, 6).to_string(), "0.000000");
+        assert_eq!(fixed(-0.0, 3).to_string(), "0.000");
+        assert_eq!(fixed(-0.0006, 3).to_string(), "-0.001");
+    }
+
+    #[test]
+    fn width_is_honoured() {
+        assert_eq!(format!("{:>9}", fixed(-1.5, 3)), "   -1.500");
+    }
+
+    #[test]
+    fn json_rounding() {
+        let v = round_json(serde_json::json!({"a": [1.0000000000004, -1e-15], "b": "x"}));
+        assert_eq!(v, serde_json::json!({"a": [1.0, 0.0], "b": "x"}));
+    }
+}

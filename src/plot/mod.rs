@@ -1,0 +1,72 @@
+//! SVG figures for the book, drawn with plotters' SVG backend (no system fonts, byte-identical
+//! output run to run). Chapters own what they draw; this module holds the shared pieces:
+//! the palette, the error type and the common "quantities over time" figure.
+
+mod time_series;
+
+pub use time_series::{Panel, Series, TimeSeriesFigure};
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use plotters::style::RGBColor;
+
+/// Colour-blind-safe palette (Okabe–Ito), in the order series are given.
+pub const PALETTE: [RGBColor; 7] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
+];
+
+/// The `i`-th colour of the palette, wrapping around.
+pub fn colour(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+/// A figure could not be written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlotError {
+    pub path: PathBuf,
+    pub message: String,
+}
+
+impl fmt::Display for PlotError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "cannot write the figure {}: {}", self.path.display(), self.message)
+    }
+}
+
+impl std::error::Error for PlotError {}
+
+impl PlotError {
+    pub fn new(path: &Path, message: impl fmt::Display) -> Self {
+        Self { path: path.to_path_buf(), message: message.to_string() }
+    }
+}
+
+/// Creates the folder a figure goes into.
+pub fn ensure_parent(path: &Path) -> Result<(), PlotError> {
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => std::fs::create_dir_all(dir).map_err(|e| PlotError::new(path, e)),
+        _ => Ok(()),
+    }
+}
+
+/// Lower and upper bound of some values with a little margin, never an empty range.
+pub fn padded_range(values: impl IntoIterator<Item = f64>, margin: f64) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.into_iter().filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (-1.0, 1.0);
+    }
+    let span = hi - lo;
+    let pad = if span > 1e-12 { span * margin } else { lo.abs().max(1.0) * 0.1 };
+    (lo - pad, hi + pad)
+}

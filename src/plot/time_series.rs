@@ -1,0 +1,116 @@
+//! The figure most chapters need: one or more quantities over time, in panels stacked above a
+//! shared time axis, each panel with its own y label and unit.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use super::{colour, ensure_parent, padded_range, PlotError};
+
+/// One curve: a legend label and its (t, value) samples.
+#[derive(Debug, Clone)]
+pub struct Series {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+    /// Drawn dashed-looking (as dots) instead of a line: for reference curves and samples.
+    pub dotted: bool,
+}
+
+impl Series {
+    pub fn line(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self { label: label.into(), points, dotted: false }
+    }
+    pub fn dots(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self { label: label.into(), points, dotted: true }
+    }
+}
+
+/// One panel: a y-axis label with its unit, e.g. `"x [m]"`, and the curves drawn in it.
+#[derive(Debug, Clone)]
+pub struct Panel {
+    pub y_label: String,
+    pub series: Vec<Series>,
+}
+
+/// Panels stacked over one time axis.
+#[derive(Debug, Clone)]
+pub struct TimeSeriesFigure {
+    pub title: String,
+    pub x_label: String,
+    pub panels: Vec<Panel>,
+    pub width: u32,
+    /// Height of one panel in pixels.
+    pub panel_height: u32,
+}
+
+impl TimeSeriesFigure {
+    pub fn new(title: impl Into<String>, x_label: impl Into<String>) -> Self {
+        Self { title: title.into(), x_label: x_label.into(), panels: Vec::new(), width: 720, panel_height: 220 }
+    }
+
+    pub fn panel(mut self, y_label: impl Into<String>, series: Vec<Series>) -> Self {
+        self.panels.push(Panel { y_label: y_label.into(), series });
+        self
+    }
+
+    /// Writes the figure as SVG, creating the folder if needed.
+    pub fn write_svg(&self, path: &Path) -> Result<(), PlotError> {
+        ensure_parent(path)?;
+        let err = |e: &dyn std::fmt::Display| PlotError::new(path, e);
+        let title_height = 40;
+        let height = title_height + self.panel_height * self.panels.len().max(1) as u32;
+        let root = SVGBackend::new(path, (self.width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        let root = root.titled(&self.title, ("sans-serif", 20)).map_err(|e| err(&e))?;
+        let areas = root.split_evenly((self.panels.len().max(1), 1));
+
+        let (t0, t1) = padded_range(
+            self.panels.iter().flat_map(|p| p.series.iter()).flat_map(|s| s.points.iter().map(|p| p.0)),
+            0.0,
+        );
+        let mut index = 0;
+        for (panel, area) in self.panels.iter().zip(areas.iter()) {
+            let (y0, y1) = padded_range(panel.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)), 0.08);
+            let mut chart = ChartBuilder::on(area)
+                .margin(8)
+                .margin_right(20)
+                .x_label_area_size(36)
+                .y_label_area_size(64)
+                .build_cartesian_2d(t0..t1, y0..y1)
+                .map_err(|e| err(&e))?;
+            chart
+                .configure_mesh()
+                .x_desc(&self.x_label)
+                .y_desc(&panel.y_label)
+                .light_line_style(RGBColor(235, 235, 235))
+                .draw()
+                .map_err(|e| err(&e))?;
+            for series in &panel.series {
+                let c = colour(index);
+                index += 1;
+                if series.dotted {
+                    chart
+                        .draw_series(series.points.iter().map(|&p| Circle::new(p, 2, c.filled())))
+                        .map_err(|e| err(&e))?
+                        .label(&series.label)
+                        .legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
+                } else {
+                    chart
+                        .draw_series(LineSeries::new(series.points.iter().copied(), c.stroke_width(2)))
+                        .map_err(|e| err(&e))?
+                        .label(&series.label)
+                        .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], c.stroke_width(2)));
+                }
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(180, 180, 180))
+                .draw()
+                .map_err(|e| err(&e))?;
+        }
+        root.present().map_err(|e| err(&e))?;
+        Ok(())
+    }
+}

@@ -1,0 +1,420 @@
+//! Boundary-value polynomials: find x(t) = a0 + a1 t + … + an t^n with prescribed position,
+//! velocity, acceleration (and, if wanted, jerk) at t = 0 and t = T.
+//!
+//! With k conditions at each end there are 2k linear equations C a = b in 2k coefficients, so
+//! the degree is 2k − 1: k = 2 gives a cubic, k = 3 the quintic of report §5.1, k = 4 a septic.
+//! Row j of the top half of C is the j-th derivative of [1, t, …, t^n] at 0; the bottom half the
+//! same at T.
+
+use std::fmt;
+use std::path::Path;
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use crate::data::{require_finite, DataError, DataFile};
+use crate::fixed::fixed;
+
+/// Why a boundary-value problem has no polynomial answer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TrajectoryError {
+    #[error("the duration must be finite and greater than 0 s, got {0}")]
+    NonPositiveDuration(f64),
+    #[error("both ends need the same number of conditions, got {start} at the start and {end} at the end")]
+    MismatchedConditions { start: usize, end: usize },
+    #[error("at least one condition (the position) is needed at each end")]
+    NoConditions,
+    #[error("a boundary condition is not finite: {0}")]
+    NotFinite(f64),
+    #[error("the constraint matrix is singular for T = {0} s (the problem is too badly scaled to solve)")]
+    Singular(f64),
+}
+
+/// A polynomial in t with coefficients in ascending powers: `coefficients[i]` multiplies t^i.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Polynomial {
+    pub coefficients: Vec<f64>,
+}
+
+impl Polynomial {
+    pub fn degree(&self) -> usize {
+        self.coefficients.len().saturating_sub(1)
+    }
+
+    /// The value at `t` (Horner's rule).
+    pub fn eval(&self, t: f64) -> f64 {
+        self.coefficients.iter().rev().fold(0.0, |acc, &a| acc * t + a)
+    }
+
+    /// The `order`-th derivative as a polynomial of its own.
+    pub fn derivative(&self, order: usize) -> Polynomial {
+        let coefficients = self
+            .coefficients
+            .iter()
+            .enumerate()
+            .skip(order)
+            .map(|(i, &a)| a * falling_factorial(i, order))
+            .collect();
+        Polynomial { coefficients }
+    }
+
+    /// The largest |value| on [t0, t1] and where it is reached (the first place, on ties).
+    /// Candidates are the two ends and every root of the derivative inside the interval.
+    pub fn max_abs_on(&self, t0: f64, t1: f64) -> (f64, f64) {
+        let slope = self.derivative(1);
+        let mut candidates = vec![t0, t1];
+        candidates.extend(roots_on(&slope, t0, t1));
+        candidates.sort_by(f64::total_cmp);
+        let mut best = (t0, self.eval(t0));
+        for t in candidates {
+            let v = self.eval(t);
+            if v.abs() > best.1.abs() + 1e-12 {
+                best = (t, v);
+            }
+        }
+        best
+    }
+}
+
+/// i · (i−1) · … · (i−k+1): the factor d^k/dt^k t^i = i!/(i−k)! t^(i−k) brings down.
+fn falling_factorial(i: usize, k: usize) -> f64 {
+    (0..k).map(|j| (i - j) as f64).product()
+}
+
+/// Roots of `p` in [t0, t1]: sign changes on a fine grid, each refined by bisection to
+/// machine precision. Enough for the low-degree polynomials of this chapter.
+fn roots_on(p: &Polynomial, t0: f64, t1: f64) -> Vec<f64> {
+    const STEPS: usize = 4096;
+    let mut roots = Vec::new();
+    let at = |i: usize| t0 + (t1 - t0) * i as f64 / STEPS as f64;
+    for i in 0..STEPS {
+        let (mut a, mut b) = (at(i), at(i + 1));
+        let (fa, fb) = (p.eval(a), p.eval(b));
+        if fa == 0.0 {
+            roots.push(a);
+            continue;
+        }
+        if fa.signum() == fb.signum() {
+            continue;
+        }
+        let mut fa = fa;
+        for _ in 0..200 {
+            let m = 0.5 * (a + b);
+            if m <= a || m >= b {
+                break;
+            }
+            let fm = p.eval(m);
+            if fm == 0.0 {
+                a = m;
+                b = m;
+                break;
+            }
+            if fm.signum() == fa.signum() {
+                a = m;
+                fa = fm;
+            } else {
+                b = m;
+            }
+        }
+        roots.push(0.5 * (a + b));
+    }
+    roots
+}
+
+// ANCHOR: constraint_matrix
+/// The 2k × 2k matrix C of the linear system C a = b, for k conditions at each end of [0, T].
+pub fn constraint_matrix(conditions_per_end: usize, duration: f64) -> DMatrix<f64> {
+    let n = 2 * conditions_per_end;
+    DMatrix::from_fn(n, n, |row, col| {
+        let (order, t) = if row < conditions_per_end {
+            (row, 0.0)
+        } else {
+            (row - conditions_per_end, duration)
+        };
+        if col < order {
+            0.0
+        } else {
+            falling_factorial(col, order) * t.powi((col - order) as i32)
+        }
+    })
+}
+// ANCHOR_END: constraint_matrix
+
+/// The polynomial with `start[j]` and `end[j]` as its j-th derivative at t = 0 and t = T.
+/// `start` and `end` list position first, then velocity, acceleration, … .
+pub fn boundary_value_polynomial(start: &[f64], end: &[f64], duration: f64) -> Result<Polynomial, TrajectoryError> {
+    Ok(solve(start, end, duration)?.2)
+}
+
+fn solve(start: &[f64], end: &[f64], duration: f64) -> Result<(DMatrix<f64>, DVector<f64>, Polynomial), TrajectoryError> {
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(TrajectoryError::NonPositiveDuration(duration));
+    }
+    if start.len() != end.len() {
+        return Err(TrajectoryError::MismatchedConditions { start: start.len(), end: end.len() });
+    }
+    if start.is_empty() {
+        return Err(TrajectoryError::NoConditions);
+    }
+    if let Some(&bad) = start.iter().chain(end).find(|v| !v.is_finite()) {
+        return Err(TrajectoryError::NotFinite(bad));
+    }
+    let c = constraint_matrix(start.len(), duration);
+    let b = DVector::from_iterator(2 * start.len(), start.iter().chain(end).copied());
+    let a = c.clone().lu().solve(&b).ok_or(TrajectoryError::Singular(duration))?;
+    if a.iter().any(|v| !v.is_finite()) {
+        return Err(TrajectoryError::Singular(duration));
+    }
+    Ok((c, b, Polynomial { coefficients: a.iter().copied().collect() }))
+}
+
+/// Position and derivatives at one end of the interval, as an exercise file gives them.
+/// Omitted derivatives are not constrained; both ends must give the same ones.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct EndState {
+    pub position: f64,
+    pub velocity: Option<f64>,
+    pub acceleration: Option<f64>,
+    pub jerk: Option<f64>,
+}
+
+const DERIVATIVE_NAMES: [&str; 4] = ["position", "velocity", "acceleration", "jerk"];
+
+impl EndState {
+    /// The conditions in order [x, ẋ, ẍ, …], stopping at the first one not given.
+    fn conditions(&self) -> Vec<Option<f64>> {
+        vec![Some(self.position), self.velocity, self.acceleration, self.jerk]
+    }
+}
+
+/// A boundary-value problem as `examples/data/quintic.toml` states it.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolynomialProblem {
+    /// T in seconds.
+    pub duration: f64,
+    pub start: EndState,
+    pub end: EndState,
+}
+
+impl PolynomialProblem {
+    /// Reads and checks a problem file; every mistake is reported with its line.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
+        let file = DataFile::read(path)?;
+        let problem: PolynomialProblem = file.parse()?;
+        problem.check(&file)?;
+        Ok(problem)
+    }
+
+    fn check(&self, file: &DataFile) -> Result<(), DataError> {
+        if !(self.duration.is_finite() && self.duration > 0.0) {
+            return Err(file.error("duration", format!("expected a duration in seconds greater than 0, found {}", self.duration)));
+        }
+        for (end_name, end) in [("start", &self.start), ("end", &self.end)] {
+            let mut gap: Option<&str> = None;
+            for (name, value) in DERIVATIVE_NAMES.iter().zip(end.conditions()) {
+                match (value, gap) {
+                    (None, None) => gap = Some(name),
+                    (Some(_), Some(missing)) => {
+                        return Err(file.error(
+                            &format!("{end_name}.{name}"),
+                            format!("`{name}` is given but `{missing}` is not; give every derivative below the highest one"),
+                        ))
+                    }
+                    (Some(v), None) => {
+                        require_finite(file, &format!("{end_name}.{name}"), v)?;
+                    }
+                    (None, Some(_)) => {}
+                }
+            }
+        }
+        let (s, e) = (self.start_conditions().len(), self.end_conditions().len());
+        if s != e {
+            let name = DERIVATIVE_NAMES[s.min(e)];
+            let (longer, shorter) = if s > e { ("start", "end") } else { ("end", "start") };
+            return Err(file.error(
+                &format!("{longer}.{name}"),
+                format!("`{longer}` gives {name} but `{shorter}` does not; both ends need the same conditions"),
+            ));
+        }
+        Ok(())
+    }
+
+    pub fn start_conditions(&self) -> Vec<f64> {
+        self.start.conditions().into_iter().map_while(|v| v).collect()
+    }
+
+    pub fn end_conditions(&self) -> Vec<f64> {
+        self.end.conditions().into_iter().map_while(|v| v).collect()
+    }
+
+    /// Solves the problem and checks the answer against every condition.
+    pub fn solve(&self) -> Result<BoundaryValueSolution, TrajectoryError> {
+        let (start, end) = (self.start_conditions(), self.end_conditions());
+        let (c, b, polynomial) = solve(&start, &end, self.duration)?;
+        let k = start.len();
+        let boundary_check = (0..2 * k)
+            .map(|row| {
+                let (order, t) = if row < k { (row, 0.0) } else { (row - k, self.duration) };
+                let achieved = polynomial.derivative(order).eval(t);
+                BoundaryCheck { derivative: order, at_end: row >= k, wanted: b[row], achieved, error: achieved - b[row] }
+            })
+            .collect();
+        let peaks = (1..k.min(3) + 1)
+            .filter(|&order| order < polynomial.coefficients.len())
+            .map(|order| {
+                let (t, value) = polynomial.derivative(order).max_abs_on(0.0, self.duration);
+                Peak { derivative: order, t, value }
+            })
+            .collect();
+        Ok(BoundaryValueSolution {
+            duration: self.duration,
+            constraint_matrix: c.row_iter().map(|r| r.iter().copied().collect()).collect(),
+            rhs: b.iter().copied().collect(),
+            polynomial,
+            boundary_check,
+            peaks,
+        })
+    }
+}
+
+/// One condition of the problem, re-evaluated on the solved polynomial.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BoundaryCheck {
+    pub derivative: usize,
+    /// false: at t = 0; true: at t = T.
+    pub at_end: bool,
+    pub wanted: f64,
+    pub achieved: f64,
+    pub error: f64,
+}
+
+/// The largest |d^k x/dt^k| over [0, T] and where it occurs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Peak {
+    pub derivative: usize,
+    pub t: f64,
+    pub value: f64,
+}
+
+/// Everything the §5.1 page shows: the system C a = b, its solution and the checks.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BoundaryValueSolution {
+    pub duration: f64,
+    pub constraint_matrix: Vec<Vec<f64>>,
+    pub rhs: Vec<f64>,
+    pub polynomial: Polynomial,
+    pub boundary_check: Vec<BoundaryCheck>,
+    pub peaks: Vec<Peak>,
+}
+
+/// `x`, `ẋ`, `ẍ`, then `x⁽³⁾`, … : how the page names the derivatives.
+pub fn derivative_symbol(order: usize) -> String {
+    match order {
+        0 => "x".into(),
+        1 => "ẋ".into(),
+        2 => "ẍ".into(),
+        n => format!("x⁽{}⁾", superscript(n)),
+    }
+}
+
+impl BoundaryValueSolution {
+    fn condition_name(&self, derivative: usize, at_end: bool) -> String {
+        let t = if at_end { "T".to_string() } else { "0".to_string() };
+        format!("{}({t})", derivative_symbol(derivative))
+    }
+}
+
+impl fmt::Display for BoundaryValueSolution {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let n = self.rhs.len();
+        writeln!(f, "Polynomial of degree {} over T = {} s", n - 1, fixed(self.duration, 6))?;
+        writeln!(f)?;
+        writeln!(f, "Constraint system C a = b")?;
+        write!(f, "{:>8}", "row")?;
+        for i in 0..n {
+            write!(f, "{:>10}", format!("a{i}"))?;
+        }
+        writeln!(f, " | {:>10}", "b")?;
+        for (row, (c_row, b)) in self.constraint_matrix.iter().zip(&self.rhs).enumerate() {
+            let check = &self.boundary_check[row];
+            write!(f, "{:>8}", self.condition_name(check.derivative, check.at_end))?;
+            for v in c_row {
+                write!(f, "{:>10}", fixed(*v, 3))?;
+            }
+            writeln!(f, " | {:>10}", fixed(*b, 3))?;
+        }
+        writeln!(f)?;
+        writeln!(f, "Coefficients a = C⁻¹ b")?;
+        for (i, a) in self.polynomial.coefficients.iter().enumerate() {
+            writeln!(f, "  a{i} = {:>12}", fixed(*a, 6))?;
+        }
+        writeln!(f)?;
+        writeln!(f, "Boundary check (the polynomial evaluated at both ends)")?;
+        writeln!(f, "{:>8} {:>12} {:>12} {:>12}", "", "wanted", "achieved", "error")?;
+        for c in &self.boundary_check {
+            writeln!(
+                f,
+                "{:>8} {:>12} {:>12} {:>12}",
+                self.condition_name(c.derivative, c.at_end),
+                fixed(c.wanted, 6),
+                fixed(c.achieved, 6),
+                fixed(c.error, 9)
+            )?;
+        }
+        if !self.peaks.is_empty() {
+            writeln!(f)?;
+            writeln!(f, "Peaks over [0, T]")?;
+            for p in &self.peaks {
+                writeln!(
+                    f,
+                    "  max |{}| = {} at t = {} s",
+                    derivative_symbol(p.derivative),
+                    fixed(p.value.abs(), 6),
+                    fixed(p.t, 6)
+                )?;
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn derivative_of_cubic() {
+        let p = Polynomial { coefficients: vec![1.0, 2.0, 3.0, 4.0] };
+        assert_eq!(p.derivative(1).coefficients, vec![2.0, 6.0, 12.0]);
+        assert_eq!(p.derivative(2).coefficients, vec![6.0, 24.0]);
+        assert_eq!(p.derivative(4).coefficients, Vec::<f64>::new());
+        assert_eq!(p.eval(2.0), 1.0 + 4.0 + 12.0 + 32.0);
+    }
+
+    #[test]
+    fn matrix_matches_report_layout_at_t1() {
+        let c = constraint_matrix(3, 1.0);
+        let rows: Vec<Vec<f64>> = c.row_iter().map(|r| r.iter().copied().collect()).collect();
+        assert_eq!(rows[2], vec![0.0, 0.0, 2.0, 0.0, 0.0, 0.0]);
+        assert_eq!(rows[5], vec![0.0, 0.0, 2.0, 6.0, 12.0, 20.0]);
+    }
+
+    #[test]
+    fn rejects_bad_problems() {
+        assert_eq!(boundary_value_polynomial(&[0.0], &[1.0], 0.0), Err(TrajectoryError::NonPositiveDuration(0.0)));
+        assert!(matches!(
+            boundary_value_polynomial(&[0.0, 0.0], &[1.0], 1.0),
+            Err(TrajectoryError::MismatchedConditions { start: 2, end: 1 })
+        ));
+        assert_eq!(boundary_value_polynomial(&[], &[], 1.0), Err(TrajectoryError::NoConditions));
+        assert!(matches!(boundary_value_polynomial(&[f64::NAN], &[1.0], 1.0), Err(TrajectoryError::NotFinite(_))));
+    }
+}
+
+/// `12` → `¹²`, for derivative orders in printed names.
+fn superscript(n: usize) -> String {
+    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    n.to_string().chars().map(|c| DIGITS[c.to_digit(10).unwrap_or(0) as usize]).collect()
+}

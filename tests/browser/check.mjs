@@ -1,0 +1,93 @@
+// Opens every page of the built book from disk in headless Chromium and checks what a reader
+// would see: math rendered by KaTeX with its fonts loaded, every image loaded, no code block
+// empty, no page error, and no request that leaves the machine. Saves a screenshot per page.
+//
+//   node tests/browser/check.mjs BOOK_HTML_DIR SCREENSHOT_DIR
+import { chromium } from 'playwright-core';
+import fs from 'node:fs';
+import path from 'node:path';
+import { pathToFileURL } from 'node:url';
+
+const [htmlDir, shotDir] = process.argv.slice(2);
+if (!htmlDir || !shotDir) {
+  console.error('usage: node check.mjs BOOK_HTML_DIR SCREENSHOT_DIR');
+  process.exit(2);
+}
+
+// Every page a reader can open from disk; asset folders are skipped, and so is 404.html, which
+// links its assets from the server root and only works when served.
+function pages(dir) {
+  const out = [];
+  for (const entry of fs.readdirSync(dir, { withFileTypes: true })) {
+    const p = path.join(dir, entry.name);
+    if (entry.isDirectory()) {
+      if (!['katex', 'fonts', 'css', 'figures', 'FontAwesome'].includes(entry.name)) out.push(...pages(p));
+    } else if (entry.name.endsWith('.html') && !['toc.html', '404.html'].includes(entry.name)) {
+      out.push(p);
+    }
+  }
+  return out.sort();
+}
+
+const browser = await chromium.launch({
+  executablePath: '/usr/bin/chromium',
+  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
+    '--disable-component-update', '--disable-sync'],
+});
+const context = await browser.newContext({ viewport: { width: 1200, height: 900 } });
+fs.mkdirSync(shotDir, { recursive: true });
+
+const problems = new Map();
+let mathPages = 0, images = 0;
+const all = pages(htmlDir);
+for (const file of all) {
+  const rel = path.relative(htmlDir, file);
+  const page = await context.newPage();
+  const complain = (what) => problems.set(rel, [...(problems.get(rel) || []), what]);
+  page.on('request', (r) => {
+    const url = r.url();
+    if (!/^(file|data|about|blob):/.test(url)) complain(`request leaves the machine: ${url}`);
+  });
+  page.on('requestfailed', (r) => complain(`request failed: ${r.url()} (${r.failure()?.errorText})`));
+  page.on('pageerror', (e) => complain(`page error: ${e.message}`));
+  page.on('console', (m) => { if (m.type() === 'error') complain(`console error: ${m.text()}`); });
+
+  await page.goto(pathToFileURL(file).href, { waitUntil: 'load' });
+  await page.evaluate(() => document.fonts.ready);
+  const facts = await page.evaluate(() => {
+    const main = document.querySelector('main');
+    // Math that failed to render stays as raw TeX in the text (code blocks excluded).
+    const prose = main ? [...main.querySelectorAll('p, li, td, blockquote')].map((e) => e.innerText).join('\n') : '';
+    return {
+      katex: document.querySelectorAll('.katex').length,
+      katexErrors: document.querySelectorAll('.katex-error').length,
+      rawMath: /\$\$|\\begin\{|\\frac\{|\\dot\{?|\\mathbf/.test(prose),
+      emptyCode: [...document.querySelectorAll('pre code')].filter((c) => c.textContent.trim() === '').length,
+      imgs: [...document.querySelectorAll('main img')].map((i) => ({ src: i.getAttribute('src'), ok: i.complete && i.naturalWidth > 0 })),
+      fontsLoaded: [...document.fonts].filter((f) => f.family.replaceAll('"', '').startsWith('KaTeX') && f.status === 'loaded').length,
+      fontMath: document.fonts.check('16px KaTeX_Math'),
+    };
+  });
+  if (facts.katex > 0) {
+    mathPages += 1;
+    if (!facts.fontMath || facts.fontsLoaded === 0) complain(`KaTeX fonts did not load (${facts.fontsLoaded} faces loaded)`);
+  }
+  if (facts.katexErrors) complain(`${facts.katexErrors} formulas failed to render`);
+  if (facts.rawMath) complain('raw TeX left in the page text');
+  if (facts.emptyCode) complain(`${facts.emptyCode} empty code blocks`);
+  for (const img of facts.imgs) {
+    images += 1;
+    if (!img.ok) complain(`image did not load: ${img.src}`);
+  }
+  if (rel !== 'print.html' && rel !== '404.html') {
+    const shot = path.join(shotDir, rel.replace(/\.html$/, '.png').replaceAll(path.sep, '__'));
+    await page.screenshot({ path: shot, fullPage: true });
+  }
+  await page.close();
+}
+await browser.close();
+
+console.log(`browser check: ${all.length} pages, ${mathPages} with math, ${images} images; screenshots in ${shotDir}`);
+for (const [rel, list] of problems) for (const p of list) console.log(`  - ${rel}: ${p}`);
+console.log(`pages: ${all.length - problems.size} passed, ${problems.size} failed`);
+process.exit(problems.size ? 1 : 0);

@@ -1,0 +1,68 @@
+//! Shared by every chapter's test file: the snapshot settings that keep each pinned answer in
+//! `snapshots/NAME.snap` with exactly three header lines, so the book can include the body with
+//! `{{#include ../../snapshots/NAME.snap:4:}}`.
+#![allow(dead_code, unused_macros, unused_imports)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+pub fn snapshot_settings() -> insta::Settings {
+    let mut s = insta::Settings::clone_current();
+    s.set_snapshot_path(concat!(env!("CARGO_MANIFEST_DIR"), "/snapshots"));
+    s.set_prepend_module_to_snapshot(false);
+    s.set_omit_expression(true);
+    s
+}
+
+/// Pins printed text as `snapshots/NAME.snap`: what the book shows.
+macro_rules! pin_text {
+    ($name:expr, $text:expr) => {
+        common::snapshot_settings().bind(|| insta::assert_snapshot!($name, $text))
+    };
+}
+
+/// Pins a result as rounded JSON in `snapshots/NAME.json.snap`: what the CasADi checks read.
+macro_rules! pin_json {
+    ($name:expr, $value:expr) => {{
+        let rounded = uas::fixed::to_rounded_json(&$value);
+        common::snapshot_settings().bind(|| insta::assert_json_snapshot!(concat!($name, ".json"), rounded))
+    }};
+}
+
+pub(crate) use {pin_json, pin_text};
+
+/// The body of a pinned snapshot (everything after the three header lines).
+pub fn snapshot_body(name: &str) -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("snapshots").join(format!("{name}.snap"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let mut parts = text.splitn(3, "---\n");
+    let (_, _, body) = (parts.next(), parts.next(), parts.next().expect("snapshot has a header"));
+    body.to_string()
+}
+
+/// Builds (if needed) and runs an example with arguments, as a student would.
+pub fn run_example(name: &str, args: &[&str]) -> Output {
+    Command::new(example_binary(name)).args(args).output().expect("example runs")
+}
+
+/// The path of an example's binary, built with cargo's own lock so parallel tests are safe.
+pub fn example_binary(name: &str) -> PathBuf {
+    let status = Command::new(env!("CARGO"))
+        .args(["build", "--quiet", "--example", name])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .status()
+        .expect("cargo runs");
+    assert!(status.success(), "building example {name} failed");
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
+    target.join("debug").join("examples").join(format!("{name}{}", std::env::consts::EXE_SUFFIX))
+}
+
+/// A scratch folder for figures and bad data files, unique per test.
+pub fn scratch_dir(test: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(test);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir
+}

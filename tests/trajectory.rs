@@ -1,0 +1,128 @@
+//! Answer key for the Trajectories chapter (report Part V).
+
+mod common;
+use common::{pin_json, pin_text};
+
+use approx::assert_abs_diff_eq;
+use proptest::prelude::*;
+use uas::data::DataFile;
+use uas::trajectory::{boundary_value_polynomial, PolynomialProblem};
+
+fn bundled_quintic() -> PolynomialProblem {
+    PolynomialProblem::load(uas::cli::bundled_data("quintic.toml")).expect("bundled data is valid")
+}
+
+/// §5.1: the printed answer the book shows, and the JSON the CasADi check reads.
+#[test]
+fn quintic_answer_is_pinned() {
+    let solution = bundled_quintic().solve().unwrap();
+    pin_text!("quintic", solution.to_string());
+    pin_json!("quintic", solution);
+}
+
+/// §5.1 by hand: a3 = 10, a4 = −15, a5 = 6, the rest 0 (x = 10t³ − 15t⁴ + 6t⁵).
+#[test]
+fn quintic_rest_to_rest_coefficients() {
+    let p = boundary_value_polynomial(&[0.0, 0.0, 0.0], &[1.0, 0.0, 0.0], 1.0).unwrap();
+    let expected = [0.0, 0.0, 0.0, 10.0, -15.0, 6.0];
+    for (a, e) in p.coefficients.iter().zip(expected) {
+        assert_abs_diff_eq!(*a, e, epsilon = 1e-12);
+    }
+    // Peak velocity 15/8 at mid-move; peak acceleration 10/√3 at t = 1/2 − √3/6.
+    let (t, v) = p.derivative(1).max_abs_on(0.0, 1.0);
+    assert_abs_diff_eq!(v, 1.875, epsilon = 1e-12);
+    assert_abs_diff_eq!(t, 0.5, epsilon = 1e-9);
+    let (t, a) = p.derivative(2).max_abs_on(0.0, 1.0);
+    assert_abs_diff_eq!(a, 10.0 / 3f64.sqrt(), epsilon = 1e-9);
+    assert_abs_diff_eq!(t, 0.5 - 3f64.sqrt() / 6.0, epsilon = 1e-9);
+}
+
+/// A cubic (position and velocity only): x = 3t² − 2t³ on [0, 1].
+#[test]
+fn cubic_from_two_conditions_per_end() {
+    let p = boundary_value_polynomial(&[0.0, 0.0], &[1.0, 0.0], 1.0).unwrap();
+    assert_eq!(p.degree(), 3);
+    for (a, e) in p.coefficients.iter().zip([0.0, 0.0, 3.0, -2.0]) {
+        assert_abs_diff_eq!(*a, e, epsilon = 1e-12);
+    }
+}
+
+/// Scaling time: the rest-to-rest move over T is x(t) = d·s(t/T) with s the unit quintic.
+#[test]
+fn quintic_scales_with_duration_and_distance() {
+    let (d, big_t) = (2.5, 4.0);
+    let p = boundary_value_polynomial(&[0.0, 0.0, 0.0], &[d, 0.0, 0.0], big_t).unwrap();
+    let unit = boundary_value_polynomial(&[0.0, 0.0, 0.0], &[1.0, 0.0, 0.0], 1.0).unwrap();
+    for i in 0..=20 {
+        let t = big_t * i as f64 / 20.0;
+        assert_abs_diff_eq!(p.eval(t), d * unit.eval(t / big_t), epsilon = 1e-10);
+    }
+}
+
+proptest! {
+    /// Any boundary conditions and duration: the solved polynomial meets every one of them.
+    #[test]
+    fn solution_meets_every_condition(
+        start in prop::collection::vec(-5.0f64..5.0, 3),
+        end in prop::collection::vec(-5.0f64..5.0, 3),
+        duration in 0.2f64..10.0,
+    ) {
+        let p = boundary_value_polynomial(&start, &end, duration).unwrap();
+        for k in 0..3 {
+            let scale = 1.0 + start[k].abs().max(end[k].abs());
+            prop_assert!((p.derivative(k).eval(0.0) - start[k]).abs() < 1e-9 * scale);
+            prop_assert!((p.derivative(k).eval(duration) - end[k]).abs() < 1e-8 * scale);
+        }
+    }
+}
+
+// ---- bad input: each mistake names its file, line and field ----
+
+fn load_text(text: &str) -> Result<PolynomialProblem, uas::data::DataError> {
+    let file = DataFile::from_text("bad.toml", text);
+    let dir = common::scratch_dir(&format!("traj_{:x}", text.len() * 31 + text.bytes().map(usize::from).sum::<usize>()));
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, file.text()).unwrap();
+    PolynomialProblem::load(&path)
+}
+
+const GOOD: &str = "duration = 1.0\n[start]\nposition = 0.0\nvelocity = 0.0\nacceleration = 0.0\n[end]\nposition = 1.0\nvelocity = 0.0\nacceleration = 0.0\n";
+
+#[test]
+fn good_text_loads() {
+    assert!(load_text(GOOD).is_ok());
+}
+
+#[test]
+fn negative_duration_is_reported_at_its_line() {
+    let e = load_text(&GOOD.replace("duration = 1.0", "duration = -1.0")).unwrap_err();
+    assert_eq!((e.line, e.field.as_deref()), (Some(1), Some("duration")));
+    assert!(e.message.contains("greater than 0"), "{e}");
+}
+
+#[test]
+fn missing_condition_at_one_end_is_reported() {
+    let e = load_text(&GOOD.replace("acceleration = 0.0\n[end]", "[end]")).unwrap_err();
+    assert_eq!((e.line, e.field.as_deref()), (Some(8), Some("end.acceleration")), "{e}");
+}
+
+#[test]
+fn skipped_derivative_is_reported() {
+    let e = load_text(&GOOD.replace("velocity = 0.0\nacceleration = 0.0\n[end]", "acceleration = 0.0\n[end]")).unwrap_err();
+    assert_eq!((e.line, e.field.as_deref()), (Some(4), Some("start.acceleration")), "{e}");
+}
+
+#[test]
+fn misspelled_key_and_wrong_type_are_reported() {
+    let e = load_text(&GOOD.replace("velocity = 0.0\nacceleration = 0.0\n[end]", "velocty = 0.0\nacceleration = 0.0\n[end]")).unwrap_err();
+    assert_eq!(e.line, Some(4), "{e}");
+    assert!(e.message.contains("velocty"), "{e}");
+    let e = load_text(&GOOD.replace("position = 1.0", "position = \"one\"")).unwrap_err();
+    assert_eq!((e.line, e.field.as_deref()), (Some(7), Some("end.position")), "{e}");
+}
+
+#[test]
+fn nan_is_rejected() {
+    let e = load_text(&GOOD.replace("position = 1.0", "position = nan")).unwrap_err();
+    assert_eq!((e.line, e.field.as_deref()), (Some(7), Some("end.position")), "{e}");
+}
