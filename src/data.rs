@@ -15,8 +15,8 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use serde::de::DeserializeOwned;
-use toml::de::{DeTable, DeValue};
 use toml::Spanned;
+use toml::de::{DeTable, DeValue};
 
 /// A data file that could not be used. Display gives one line: `file:line: field: expected …`.
 #[derive(Debug, Clone, PartialEq)]
@@ -63,7 +63,9 @@ impl DataFile {
                 file: path,
                 line: None,
                 field: None,
-                message: format!("cannot read the file ({e}); expected a TOML data file, see examples/data/ for the bundled ones"),
+                message: format!(
+                    "cannot read the file ({e}); expected a TOML data file, see examples/data/ for the bundled ones"
+                ),
             }),
         }
     }
@@ -227,7 +229,8 @@ mod tests {
         cost: f64,
     }
 
-    const GOOD: &str = "duration = 1.0\n\n[end]\nposition = 2.0\n\n[[edge]]\ncost = 1\n\n[[edge]]\ncost = 5.0\n";
+    const GOOD: &str =
+        "duration = 1.0\n\n[end]\nposition = 2.0\n\n[[edge]]\ncost = 1\n\n[[edge]]\ncost = 5.0\n";
 
     #[test]
     fn lines_of_fields() {

@@ -25,7 +25,11 @@ fn every_example_prints_its_pinned_answer() {
         let out = common::run_example(&name, &["--figures", figures.to_str().unwrap()]);
         assert!(out.status.success(), "example {name} failed:\n{}", String::from_utf8_lossy(&out.stderr));
         let printed = String::from_utf8(out.stdout).unwrap();
-        assert_eq!(printed.trim_end(), common::snapshot_body(&name).trim_end(), "example {name} prints something other than snapshots/{name}.snap");
+        assert_eq!(
+            printed.trim_end(),
+            common::snapshot_body(&name).trim_end(),
+            "example {name} prints something other than snapshots/{name}.snap"
+        );
         checked += 1;
     }
     assert!(checked >= 1, "no example has a pinned answer");
@@ -35,7 +39,8 @@ fn assert_bad_input(example: &str, file_name: &str, text: &str, expect: &[&str])
     let dir = common::scratch_dir(&format!("bad_{example}_{file_name}"));
     let path = dir.join(file_name);
     std::fs::write(&path, text).unwrap();
-    let out = common::run_example(example, &["--data", path.to_str().unwrap(), "--figures", dir.to_str().unwrap()]);
+    let out =
+        common::run_example(example, &["--data", path.to_str().unwrap(), "--figures", dir.to_str().unwrap()]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{example} should exit 2 on bad input; stderr:\n{stderr}");
     assert!(!stderr.contains("panicked"), "{example} panicked:\n{stderr}");
@@ -55,7 +60,12 @@ fn quintic_rejects_bad_data_with_file_line_and_field() {
         &good.replace("duration = 1.0", "duration = -2.0"),
         &[&format!("negative.toml:{line}: field `duration`"), "greater than 0"],
     );
-    assert_bad_input("quintic", "syntax.toml", &good.replace("duration = 1.0", "duration = "), &["syntax.toml:"]);
+    assert_bad_input(
+        "quintic",
+        "syntax.toml",
+        &good.replace("duration = 1.0", "duration = "),
+        &["syntax.toml:"],
+    );
     assert_bad_input("quintic", "missing.toml", "", &["missing field `duration`"]);
 }
 

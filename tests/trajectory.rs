@@ -6,7 +6,7 @@ use common::{pin_json, pin_text};
 use approx::assert_abs_diff_eq;
 use proptest::prelude::*;
 use uas::data::DataFile;
-use uas::trajectory::{boundary_value_polynomial, PolynomialProblem};
+use uas::trajectory::{PolynomialProblem, boundary_value_polynomial};
 
 fn bundled_quintic() -> PolynomialProblem {
     PolynomialProblem::load(uas::cli::bundled_data("quintic.toml")).expect("bundled data is valid")
@@ -80,7 +80,10 @@ proptest! {
 
 fn load_text(text: &str) -> Result<PolynomialProblem, uas::data::DataError> {
     let file = DataFile::from_text("bad.toml", text);
-    let dir = common::scratch_dir(&format!("traj_{:x}", text.len() * 31 + text.bytes().map(usize::from).sum::<usize>()));
+    let dir = common::scratch_dir(&format!(
+        "traj_{:x}",
+        text.len() * 31 + text.bytes().map(usize::from).sum::<usize>()
+    ));
     let path = dir.join("bad.toml");
     std::fs::write(&path, file.text()).unwrap();
     PolynomialProblem::load(&path)
@@ -108,13 +111,19 @@ fn missing_condition_at_one_end_is_reported() {
 
 #[test]
 fn skipped_derivative_is_reported() {
-    let e = load_text(&GOOD.replace("velocity = 0.0\nacceleration = 0.0\n[end]", "acceleration = 0.0\n[end]")).unwrap_err();
+    let e =
+        load_text(&GOOD.replace("velocity = 0.0\nacceleration = 0.0\n[end]", "acceleration = 0.0\n[end]"))
+            .unwrap_err();
     assert_eq!((e.line, e.field.as_deref()), (Some(4), Some("start.acceleration")), "{e}");
 }
 
 #[test]
 fn misspelled_key_and_wrong_type_are_reported() {
-    let e = load_text(&GOOD.replace("velocity = 0.0\nacceleration = 0.0\n[end]", "velocty = 0.0\nacceleration = 0.0\n[end]")).unwrap_err();
+    let e = load_text(
+        &GOOD
+            .replace("velocity = 0.0\nacceleration = 0.0\n[end]", "velocty = 0.0\nacceleration = 0.0\n[end]"),
+    )
+    .unwrap_err();
     assert_eq!(e.line, Some(4), "{e}");
     assert!(e.message.contains("velocty"), "{e}");
     let e = load_text(&GOOD.replace("position = 1.0", "position = \"one\"")).unwrap_err();

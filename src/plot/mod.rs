@@ -51,7 +51,9 @@ impl PlotError {
 /// Creates the folder a figure goes into.
 pub fn ensure_parent(path: &Path) -> Result<(), PlotError> {
     match path.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => std::fs::create_dir_all(dir).map_err(|e| PlotError::new(path, e)),
+        Some(dir) if !dir.as_os_str().is_empty() => {
+            std::fs::create_dir_all(dir).map_err(|e| PlotError::new(path, e))
+        }
         _ => Ok(()),
     }
 }

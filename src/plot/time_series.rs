@@ -5,7 +5,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::{colour, ensure_parent, padded_range, PlotError};
+use super::{PlotError, colour, ensure_parent, padded_range};
 
 /// One curve: a legend label and its (t, value) samples.
 #[derive(Debug, Clone)]
@@ -45,7 +45,13 @@ pub struct TimeSeriesFigure {
 
 impl TimeSeriesFigure {
     pub fn new(title: impl Into<String>, x_label: impl Into<String>) -> Self {
-        Self { title: title.into(), x_label: x_label.into(), panels: Vec::new(), width: 720, panel_height: 220 }
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            panels: Vec::new(),
+            width: 720,
+            panel_height: 220,
+        }
     }
 
     pub fn panel(mut self, y_label: impl Into<String>, series: Vec<Series>) -> Self {
@@ -83,6 +89,8 @@ impl TimeSeriesFigure {
                 .x_desc(&self.x_label)
                 .y_desc(&panel.y_label)
                 .light_line_style(RGBColor(235, 235, 235))
+                .label_style(("sans-serif", 13))
+                .axis_desc_style(("sans-serif", 15))
                 .draw()
                 .map_err(|e| err(&e))?;
             for series in &panel.series {
@@ -102,13 +110,17 @@ impl TimeSeriesFigure {
                         .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], c.stroke_width(2)));
                 }
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(180, 180, 180))
-                .draw()
-                .map_err(|e| err(&e))?;
+            // A lone curve is named by its panel's y label; a legend would only hide data.
+            if panel.series.len() > 1 {
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::UpperRight)
+                    .label_font(("sans-serif", 14))
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(RGBColor(180, 180, 180))
+                    .draw()
+                    .map_err(|e| err(&e))?;
+            }
         }
         root.present().map_err(|e| err(&e))?;
         Ok(())

@@ -6,6 +6,6 @@
 pub mod polynomial;
 
 pub use polynomial::{
-    boundary_value_polynomial, constraint_matrix, BoundaryValueSolution, EndState, Polynomial, PolynomialProblem,
-    TrajectoryError,
+    BoundaryValueSolution, EndState, Polynomial, PolynomialProblem, TrajectoryError,
+    boundary_value_polynomial, constraint_matrix,
 };

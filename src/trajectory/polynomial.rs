@@ -12,7 +12,7 @@ use std::path::Path;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-use crate::data::{require_finite, DataError, DataFile};
+use crate::data::{DataError, DataFile, require_finite};
 use crate::fixed::fixed;
 
 /// Why a boundary-value problem has no polynomial answer.
@@ -126,27 +126,28 @@ fn roots_on(p: &Polynomial, t0: f64, t1: f64) -> Vec<f64> {
 pub fn constraint_matrix(conditions_per_end: usize, duration: f64) -> DMatrix<f64> {
     let n = 2 * conditions_per_end;
     DMatrix::from_fn(n, n, |row, col| {
-        let (order, t) = if row < conditions_per_end {
-            (row, 0.0)
-        } else {
-            (row - conditions_per_end, duration)
-        };
-        if col < order {
-            0.0
-        } else {
-            falling_factorial(col, order) * t.powi((col - order) as i32)
-        }
+        let (order, t) =
+            if row < conditions_per_end { (row, 0.0) } else { (row - conditions_per_end, duration) };
+        if col < order { 0.0 } else { falling_factorial(col, order) * t.powi((col - order) as i32) }
     })
 }
 // ANCHOR_END: constraint_matrix
 
 /// The polynomial with `start[j]` and `end[j]` as its j-th derivative at t = 0 and t = T.
 /// `start` and `end` list position first, then velocity, acceleration, … .
-pub fn boundary_value_polynomial(start: &[f64], end: &[f64], duration: f64) -> Result<Polynomial, TrajectoryError> {
+pub fn boundary_value_polynomial(
+    start: &[f64],
+    end: &[f64],
+    duration: f64,
+) -> Result<Polynomial, TrajectoryError> {
     Ok(solve(start, end, duration)?.2)
 }
 
-fn solve(start: &[f64], end: &[f64], duration: f64) -> Result<(DMatrix<f64>, DVector<f64>, Polynomial), TrajectoryError> {
+fn solve(
+    start: &[f64],
+    end: &[f64],
+    duration: f64,
+) -> Result<(DMatrix<f64>, DVector<f64>, Polynomial), TrajectoryError> {
     if !(duration.is_finite() && duration > 0.0) {
         return Err(TrajectoryError::NonPositiveDuration(duration));
     }
@@ -209,7 +210,10 @@ impl PolynomialProblem {
 
     fn check(&self, file: &DataFile) -> Result<(), DataError> {
         if !(self.duration.is_finite() && self.duration > 0.0) {
-            return Err(file.error("duration", format!("expected a duration in seconds greater than 0, found {}", self.duration)));
+            return Err(file.error(
+                "duration",
+                format!("expected a duration in seconds greater than 0, found {}", self.duration),
+            ));
         }
         for (end_name, end) in [("start", &self.start), ("end", &self.end)] {
             let mut gap: Option<&str> = None;
@@ -235,7 +239,9 @@ impl PolynomialProblem {
             let (longer, shorter) = if s > e { ("start", "end") } else { ("end", "start") };
             return Err(file.error(
                 &format!("{longer}.{name}"),
-                format!("`{longer}` gives {name} but `{shorter}` does not; both ends need the same conditions"),
+                format!(
+                    "`{longer}` gives {name} but `{shorter}` does not; both ends need the same conditions"
+                ),
             ));
         }
         Ok(())
@@ -258,7 +264,13 @@ impl PolynomialProblem {
             .map(|row| {
                 let (order, t) = if row < k { (row, 0.0) } else { (row - k, self.duration) };
                 let achieved = polynomial.derivative(order).eval(t);
-                BoundaryCheck { derivative: order, at_end: row >= k, wanted: b[row], achieved, error: achieved - b[row] }
+                BoundaryCheck {
+                    derivative: order,
+                    at_end: row >= k,
+                    wanted: b[row],
+                    achieved,
+                    error: achieved - b[row],
+                }
             })
             .collect();
         let peaks = (1..k.min(3) + 1)
@@ -403,13 +415,19 @@ mod tests {
 
     #[test]
     fn rejects_bad_problems() {
-        assert_eq!(boundary_value_polynomial(&[0.0], &[1.0], 0.0), Err(TrajectoryError::NonPositiveDuration(0.0)));
+        assert_eq!(
+            boundary_value_polynomial(&[0.0], &[1.0], 0.0),
+            Err(TrajectoryError::NonPositiveDuration(0.0))
+        );
         assert!(matches!(
             boundary_value_polynomial(&[0.0, 0.0], &[1.0], 1.0),
             Err(TrajectoryError::MismatchedConditions { start: 2, end: 1 })
         ));
         assert_eq!(boundary_value_polynomial(&[], &[], 1.0), Err(TrajectoryError::NoConditions));
-        assert!(matches!(boundary_value_polynomial(&[f64::NAN], &[1.0], 1.0), Err(TrajectoryError::NotFinite(_))));
+        assert!(matches!(
+            boundary_value_polynomial(&[f64::NAN], &[1.0], 1.0),
+            Err(TrajectoryError::NotFinite(_))
+        ));
     }
 }
 

@@ -34,7 +34,8 @@ pub(crate) use {pin_json, pin_text};
 /// The body of a pinned snapshot (everything after the three header lines).
 pub fn snapshot_body(name: &str) -> String {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("snapshots").join(format!("{name}.snap"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let text =
+        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     let mut parts = text.splitn(3, "---\n");
     let (_, _, body) = (parts.next(), parts.next(), parts.next().expect("snapshot has a header"));
     body.to_string()
