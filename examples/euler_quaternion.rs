@@ -1,0 +1,50 @@
+//! Report §2.2.1: Euler angles → quaternion by Hamilton products of the three axis quaternions,
+//! against the report's sum of them. Draws the error of the sum along three lines of attitudes.
+//!
+//! ```text
+//! cargo run --example euler_quaternion
+//! cargo run --example euler_quaternion -- --data my.toml
+//! ```
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Parser;
+use uas::cli;
+use uas::plot::{Series, TimeSeriesFigure};
+use uas::rotation::exercises::EulerQuaternionProblem;
+
+/// Euler angles to a quaternion, the right way and the report's way (report §2.2.1).
+#[derive(Parser)]
+struct Args {
+    /// Attitudes and the sweep of the figure: a TOML file like examples/data/euler_quaternion.toml.
+    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("euler_quaternion.toml"))]
+    data: PathBuf,
+    /// Folder for the figure euler_quaternion.svg.
+    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
+    figures: PathBuf,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
+        // ANCHOR: main
+        let problem = EulerQuaternionProblem::load(&args.data)?;
+        let report = problem.solve()?;
+        print!("{report}");
+        // ANCHOR_END: main
+
+        let series = report
+            .sweeps
+            .iter()
+            .map(|s| Series::line(s.label.clone(), s.points.iter().map(|&(a, e)| (a.to_degrees(), e.to_degrees())).collect()))
+            .collect();
+        let figure = TimeSeriesFigure::new("Orientation error of the report's summed quaternion (§2.2.1)", "a [°]")
+            .panel("error [°]", series);
+        let figure = TimeSeriesFigure { panel_height: 420, ..figure };
+        let path = args.figures.join("euler_quaternion.svg");
+        figure.write_svg(&path)?;
+        cli::report_figure(&path);
+        Ok(())
+    })
+}

@@ -1,0 +1,63 @@
+//! Report §2.1.1 and §2.1.2: the ZYX body → world matrix, the matrix W(φ, θ) that maps
+//! Euler-angle rates to body rates, its inverse, and how the inverse blows up at pitch ±90°.
+//!
+//! ```text
+//! cargo run --example euler_rates
+//! cargo run --example euler_rates -- --data my.toml
+//! ```
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Parser;
+use nalgebra::Vector3;
+use uas::cli;
+use uas::plot::{Series, TimeSeriesFigure};
+use uas::rotation::euler::euler_rate_matrix_inverse;
+use uas::rotation::exercises::EulerRatesProblem;
+
+/// ZYX matrix and Euler-rate matrix W (report §2.1.1, §2.1.2).
+#[derive(Parser)]
+struct Args {
+    /// Attitudes, a body rate and a pitch sweep: a TOML file like examples/data/euler_rates.toml.
+    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("euler_rates.toml"))]
+    data: PathBuf,
+    /// Folder for the figure euler_rates.svg.
+    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
+    figures: PathBuf,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
+        // ANCHOR: main
+        let problem = EulerRatesProblem::load(&args.data)?;
+        let report = problem.solve()?;
+        print!("{report}");
+        // ANCHOR_END: main
+
+        let omega = Vector3::from(report.body_rate);
+        let mut curves = [Vec::new(), Vec::new(), Vec::new()];
+        for i in 0..=170 {
+            let theta_deg = i as f64 * 0.5; // 0° … 85°
+            let rates = euler_rate_matrix_inverse(0.0, theta_deg.to_radians())? * omega;
+            for (c, r) in curves.iter_mut().zip(rates.iter()) {
+                c.push((theta_deg, *r));
+            }
+        }
+        let [phi, theta, psi] = curves;
+        let title = format!(
+            "Euler-angle rates for a fixed body rate ω_B = ({}, {}, {}) rad/s, roll 0",
+            report.body_rate[0], report.body_rate[1], report.body_rate[2]
+        );
+        let figure = TimeSeriesFigure::new(title, "pitch θ [°]").panel(
+            "rate [rad/s]",
+            vec![Series::line("φ̇", phi), Series::line("θ̇", theta), Series::line("ψ̇", psi)],
+        );
+        let figure = TimeSeriesFigure { panel_height: 420, ..figure };
+        let path = args.figures.join("euler_rates.svg");
+        figure.write_svg(&path)?;
+        cli::report_figure(&path);
+        Ok(())
+    })
+}

@@ -1,0 +1,219 @@
+//! Unit quaternions (scalar first, Hamilton product), their matrices and axis–angle.
+
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use serde::Serialize;
+
+use super::kernels::{self, Vec3};
+use super::{require_finite, require_rotation, require_unit, to_matrix, Quat, RotationError};
+
+/// Below this, sin(angle/2) or cos(angle/2) counts as zero: the rotation is the identity, or a
+/// half turn. Far below any angle the book shows, far above rounding.
+pub const HALF_ANGLE_EPS: f64 = 1e-12;
+
+impl Quat<f64> {
+    pub const IDENTITY: Quat<f64> = Quat { w: 1.0, x: 0.0, y: 0.0, z: 0.0 };
+
+    /// A quaternion from its four components, normalised; zero or non-finite is an error.
+    pub fn new_normalised(w: f64, x: f64, y: f64, z: f64) -> Result<Self, RotationError> {
+        let q = Quat { w, x, y, z };
+        let n = q.norm();
+        if !(n.is_finite() && n > 1e-300) {
+            return Err(RotationError::ZeroQuaternion);
+        }
+        Ok(kernels::normalise(&q))
+    }
+
+    /// cos(a/2) + n sin(a/2): the rotation by `angle` about the unit vector `axis`.
+    pub fn from_axis_angle(axis: &Vector3<f64>, angle: f64) -> Result<Self, RotationError> {
+        let n = require_unit("the rotation axis", axis)?;
+        let angle = require_finite("the rotation angle", angle)?;
+        let (s, c) = (0.5 * angle).sin_cos();
+        Ok(Quat { w: c, x: n.x * s, y: n.y * s, z: n.z * s })
+    }
+
+    /// The rotation matrix.
+    pub fn to_matrix(&self) -> Matrix3<f64> {
+        to_matrix(&kernels::quat_to_matrix(self))
+    }
+
+    /// A rotation matrix as a quaternion: checked to be a rotation first, then converted by
+    /// [`quat_from_matrix_unchecked`] (robust for every rotation, trace −1 included).
+    pub fn from_matrix(m: &Matrix3<f64>) -> Result<Self, RotationError> {
+        require_rotation(m)?;
+        Ok(quat_from_matrix_unchecked(m))
+    }
+
+    pub fn norm(&self) -> f64 {
+        (self.w * self.w + self.x * self.x + self.y * self.y + self.z * self.z).sqrt()
+    }
+
+    /// The Hamilton product self ⊗ q: q first, then self.
+    pub fn mul(&self, q: &Quat<f64>) -> Quat<f64> {
+        kernels::hamilton(self, q)
+    }
+
+    pub fn conjugate(&self) -> Quat<f64> {
+        kernels::conjugate(self)
+    }
+
+    pub fn rotate(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        let r = kernels::rotate_two_cross(self, &[v.x, v.y, v.z]);
+        Vector3::new(r[0], r[1], r[2])
+    }
+
+    /// The rotation angle in [0, π] (q and −q give the same).
+    pub fn angle(&self) -> f64 {
+        let s = (self.x * self.x + self.y * self.y + self.z * self.z).sqrt();
+        2.0 * s.atan2(self.w.abs())
+    }
+
+    /// Angle in [0, 2π] and axis read straight off this quaternion, sign as it stands:
+    /// w = cos(a/2), (x, y, z) = n sin(a/2) with sin(a/2) ≥ 0.
+    pub fn axis_angle(&self) -> AxisAngle {
+        let s = (self.x * self.x + self.y * self.y + self.z * self.z).sqrt();
+        let angle = 2.0 * s.atan2(self.w);
+        if s < HALF_ANGLE_EPS {
+            return AxisAngle { angle, axis: None, case: AxisAngleCase::Identity };
+        }
+        let axis = Some([self.x / s, self.y / s, self.z / s]);
+        let case = if self.w.abs() < HALF_ANGLE_EPS { AxisAngleCase::HalfTurn } else { AxisAngleCase::General };
+        AxisAngle { angle, axis, case }
+    }
+
+    /// The same orientation with w ≥ 0 (and, at w = 0, the first non-zero component positive).
+    pub fn canonical(&self) -> Quat<f64> {
+        let flip = if self.w.abs() > HALF_ANGLE_EPS {
+            self.w < 0.0
+        } else {
+            [self.x, self.y, self.z].into_iter().find(|c| c.abs() > HALF_ANGLE_EPS).is_some_and(|c| c < 0.0)
+        };
+        if flip { Quat { w: -self.w, x: -self.x, y: -self.y, z: -self.z } } else { *self }
+    }
+
+    pub fn to_nalgebra(&self) -> UnitQuaternion<f64> {
+        UnitQuaternion::new_normalize(Quaternion::new(self.w, self.x, self.y, self.z))
+    }
+
+    pub fn from_nalgebra(q: &UnitQuaternion<f64>) -> Self {
+        Quat { w: q.w, x: q.i, y: q.j, z: q.k }
+    }
+
+    pub fn components(&self) -> [f64; 4] {
+        [self.w, self.x, self.y, self.z]
+    }
+}
+
+// ANCHOR: from_matrix
+/// Matrix → quaternion by Shepperd's method: of w², x², y², z² (all four read off the diagonal)
+/// take the largest, which is at least 1/4, and get the other three from off-diagonal sums and
+/// differences divided by it. Never divides by a small number, so trace −1 (half turns) is fine.
+/// The result is canonical (w ≥ 0).
+pub fn quat_from_matrix_unchecked(m: &Matrix3<f64>) -> Quat<f64> {
+    let r = |i: usize, j: usize| m[(i, j)];
+    let trace = r(0, 0) + r(1, 1) + r(2, 2);
+    let q = if trace >= r(0, 0) && trace >= r(1, 1) && trace >= r(2, 2) {
+        let w = 0.5 * (1.0 + trace).sqrt();
+        let k = 0.25 / w;
+        Quat { w, x: (r(2, 1) - r(1, 2)) * k, y: (r(0, 2) - r(2, 0)) * k, z: (r(1, 0) - r(0, 1)) * k }
+    } else if r(0, 0) >= r(1, 1) && r(0, 0) >= r(2, 2) {
+        let x = 0.5 * (1.0 + r(0, 0) - r(1, 1) - r(2, 2)).sqrt();
+        let k = 0.25 / x;
+        Quat { w: (r(2, 1) - r(1, 2)) * k, x, y: (r(0, 1) + r(1, 0)) * k, z: (r(0, 2) + r(2, 0)) * k }
+    } else if r(1, 1) >= r(2, 2) {
+        let y = 0.5 * (1.0 - r(0, 0) + r(1, 1) - r(2, 2)).sqrt();
+        let k = 0.25 / y;
+        Quat { w: (r(0, 2) - r(2, 0)) * k, x: (r(0, 1) + r(1, 0)) * k, y, z: (r(1, 2) + r(2, 1)) * k }
+    } else {
+        let z = 0.5 * (1.0 - r(0, 0) - r(1, 1) + r(2, 2)).sqrt();
+        let k = 0.25 / z;
+        Quat { w: (r(1, 0) - r(0, 1)) * k, x: (r(0, 2) + r(2, 0)) * k, y: (r(1, 2) + r(2, 1)) * k, z }
+    };
+    kernels::normalise(&q).canonical()
+}
+// ANCHOR_END: from_matrix
+
+/// Which kind of rotation an axis–angle answer describes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum AxisAngleCase {
+    /// Angle 0: every axis is an answer; none is returned.
+    Identity,
+    /// Angle π: the axis is known up to its sign (n and −n give the same half turn).
+    HalfTurn,
+    General,
+}
+
+/// A rotation by `angle` about `axis` (right-hand rule).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AxisAngle {
+    pub angle: f64,
+    pub axis: Option<Vec3<f64>>,
+    pub case: AxisAngleCase,
+}
+
+impl AxisAngle {
+    /// Axis–angle of a rotation matrix, through the robust quaternion: angle in [0, π].
+    pub fn from_matrix(m: &Matrix3<f64>) -> Result<Self, RotationError> {
+        Ok(Quat::from_matrix(m)?.axis_angle())
+    }
+}
+
+// ANCHOR: trace_formula
+/// The textbook inverse the report uses: angle = acos((tr R − 1)/2) and
+/// axis = (R32 − R23, R13 − R31, R21 − R12) / (2 sin angle). The axis is `None` where
+/// 2 sin(angle) < 1e-6 and the formula divides by (nearly) zero: at angle 0 *and* at angle π.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TraceFormula {
+    pub trace: f64,
+    pub cos_angle: f64,
+    pub angle: f64,
+    pub axis: Option<Vec3<f64>>,
+}
+
+impl TraceFormula {
+    pub fn of(m: &Matrix3<f64>) -> Result<Self, RotationError> {
+        require_rotation(m)?;
+        let trace = m.trace();
+        let cos_angle = ((trace - 1.0) / 2.0).clamp(-1.0, 1.0);
+        let angle = cos_angle.acos();
+        let s = 2.0 * angle.sin();
+        let axis = (s.abs() > 1e-6)
+            .then(|| [(m[(2, 1)] - m[(1, 2)]) / s, (m[(0, 2)] - m[(2, 0)]) / s, (m[(1, 0)] - m[(0, 1)]) / s]);
+        Ok(TraceFormula { trace, cos_angle, angle, axis })
+    }
+}
+// ANCHOR_END: trace_formula
+
+/// How the turn from v onto w was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum VectorPairCase {
+    /// v = w: the identity (any rotation about v also works).
+    Parallel,
+    /// v = −w: v × w = 0, so the formula has no axis; any axis ⟂ v with a half turn works.
+    Antiparallel,
+    General,
+}
+
+// ANCHOR: between
+/// The shortest-arc unit quaternion that turns the unit vector v onto the unit vector w.
+///
+/// q ∝ (1 + v·w, v × w): its scalar is 2cos²(θ/2) and its vector 2 sin(θ/2)cos(θ/2) n, so after
+/// normalising it is (cos θ/2, n sin θ/2) with no arccos and no division by sin θ. It breaks down
+/// only when v × w = 0: parallel (identity) or antiparallel, where any axis ⟂ v is an answer and
+/// we take the one from v × e, e the coordinate axis least aligned with v.
+pub fn quaternion_between(v: &Vector3<f64>, w: &Vector3<f64>) -> Result<(Quat<f64>, VectorPairCase), RotationError> {
+    let v = require_unit("v", v)?;
+    let w = require_unit("w", w)?;
+    let c = v.cross(&w);
+    let d = v.dot(&w);
+    if c.norm() < HALF_ANGLE_EPS {
+        if d > 0.0 {
+            return Ok((Quat::IDENTITY, VectorPairCase::Parallel));
+        }
+        let least = v.iamin();
+        let e = Vector3::from_fn(|i, _| if i == least { 1.0 } else { 0.0 });
+        let n = v.cross(&e).normalize();
+        return Ok((Quat { w: 0.0, x: n.x, y: n.y, z: n.z }, VectorPairCase::Antiparallel));
+    }
+    Ok((Quat::new_normalised(1.0 + d, c.x, c.y, c.z)?, VectorPairCase::General))
+}
+// ANCHOR_END: between
