@@ -312,8 +312,8 @@ pub struct GimbalCase {
     pub other_error: f64,
     pub axis_angle: AxisAngle,
     pub trace_formula: TraceFormula,
-    /// §1.2 only: the report's angle formula as printed (no division by 2).
-    pub report_angle_as_written: Option<f64>,
+    /// §1.2 only: the argument of cos⁻¹ in the report's angle formula as printed (no division by 2).
+    pub report_argument_as_written: Option<f64>,
 }
 
 // ANCHOR: gimbal_case
@@ -342,8 +342,8 @@ pub fn gimbal_case(seq: EulerSequence, angles: [f64; 3]) -> Result<GimbalCase, R
         ("ZYX", true) => (Some("§1.3, θ = −90°"), Some(report::zyx_down(psi, phi))),
         _ => (None, None),
     };
-    let report_angle_as_written =
-        (seq == EulerSequence::ZXZ && inverse.lock.is_some() && ct > 0.0).then(|| report::eq_1_2_angle_as_written(psi, phi));
+    let report_argument_as_written =
+        (seq == EulerSequence::ZXZ && inverse.lock.is_some() && ct > 0.0).then(|| report::eq_1_2_argument_as_written(psi, phi));
     Ok(GimbalCase {
         sequence: seq.name(),
         angles,
@@ -357,7 +357,7 @@ pub fn gimbal_case(seq: EulerSequence, angles: [f64; 3]) -> Result<GimbalCase, R
         other_error,
         axis_angle: AxisAngle::from_matrix(&m)?,
         trace_formula: TraceFormula::of(&m)?,
-        report_angle_as_written,
+        report_argument_as_written,
     })
 }
 // ANCHOR_END: gimbal_case
@@ -421,8 +421,13 @@ impl fmt::Display for GimbalReport {
                 fixed(deg(t.angle), 3),
                 axis
             );
-            if let Some(a) = c.report_angle_as_written {
-                let _ = writeln!(s, "  report's §1.2 formula as printed (no /2): {}°", fixed(deg(a), 3));
+            if let Some(a) = c.report_argument_as_written {
+                let angle = if a.abs() <= 1.0 + 1e-12 {
+                    format!("{}°", fixed(deg(a.clamp(-1.0, 1.0).acos()), 3))
+                } else {
+                    "undefined (outside [−1, 1])".to_string()
+                };
+                let _ = writeln!(s, "  report's §1.2 formula as printed (no /2): cos⁻¹({}) = {angle}", fixed(a, 6));
             }
         }
         f.write_str(&s)

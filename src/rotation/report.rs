@@ -67,10 +67,11 @@ pub fn zyx_down(psi: f64, phi: f64) -> Matrix3<f64> {
     Matrix3::new(0.0, -s, -c, 0.0, c, -s, 1.0, 0.0, 0.0)
 }
 
-/// §1.2, first case, as written: θ = cos⁻¹(cos(ψ+φ) + cos(ψ+φ) + 1 − 1), no division by 2.
-pub fn eq_1_2_angle_as_written(psi: f64, phi: f64) -> f64 {
+/// §1.2, first case, as written: the argument of cos⁻¹(cos(ψ+φ) + cos(ψ+φ) + 1 − 1), with no
+/// division by 2. It leaves [−1, 1], where cos⁻¹ is undefined, for |cos(ψ+φ)| > 1/2.
+pub fn eq_1_2_argument_as_written(psi: f64, phi: f64) -> f64 {
     let c = (psi + phi).cos();
-    (c + c + 1.0 - 1.0).clamp(-1.0, 1.0).acos()
+    c + c + 1.0 - 1.0
 }
 
 /// §2.1.1: the report's passive elementary matrices, R_I^{v1}(ψ), R_{v1}^{v2}(θ), R_{v2}^B(φ).
