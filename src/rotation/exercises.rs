@@ -57,8 +57,8 @@ fn max_abs_diff(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
 
 fn axis_angle_text(aa: &AxisAngle) -> String {
     match (aa.case, &aa.axis) {
-        (AxisAngleCase::Identity, _) => format!("{}° (identity: every axis, none returned)", fixed(deg(aa.angle), 3)),
-        (AxisAngleCase::HalfTurn, Some(n)) => format!("{}° about ±{} (half turn: axis up to sign)", fixed(deg(aa.angle), 3), vec3(n, 6)),
+        (AxisAngleCase::Identity, _) => format!("{}° (the identity: no axis)", fixed(deg(aa.angle), 3)),
+        (AxisAngleCase::HalfTurn, Some(n)) => format!("{}° about ±{}, half turn", fixed(deg(aa.angle), 3), vec3(n, 6)),
         (_, Some(n)) => format!("{}° about {}", fixed(deg(aa.angle), 3), vec3(n, 6)),
         (_, None) => format!("{}°", fixed(deg(aa.angle), 3)),
     }
@@ -229,17 +229,13 @@ impl fmt::Display for ZxzCheck {
             let _ = writeln!(s);
             let _ = writeln!(s, "(ψ, θ, φ) = {}", degs(&sample.angles));
             write_matrix(&mut s, "  ", &super::to_matrix(&sample.product), 6);
-            let _ = writeln!(s, "  back to angles: {}{}", degs(&sample.recovered.angles), lock_text(&sample.recovered));
+            let _ = writeln!(s, "  back to angles: {}", degs(&sample.recovered.angles));
+            if let Some(l) = &sample.recovered.lock {
+                let _ = writeln!(s, "  gimbal lock: only {} = {}° is in the matrix", l.name, fixed(deg(l.combination), 3));
+            }
             let _ = writeln!(s, "  orientation error of the round trip: {}°", fixed(deg(sample.round_trip_error), 9));
         }
         f.write_str(&s)
-    }
-}
-
-fn lock_text(e: &EulerAngles) -> String {
-    match &e.lock {
-        None => String::new(),
-        Some(l) => format!("  [gimbal lock: only {} = {}° is in the matrix]", l.name, fixed(deg(l.combination), 3)),
     }
 }
 
@@ -399,35 +395,29 @@ impl fmt::Display for GimbalReport {
                 let verdict = if e < 1e-12 { "agrees" } else { "WRONG" };
                 let _ = writeln!(s, "  report's {form}: max |difference| {} ({verdict})", fixed(e, 6));
             }
-            let _ = writeln!(s, "  inverse returns {}{}", degs(&c.inverse.angles), lock_text(&c.inverse));
+            let _ = writeln!(s, "  inverse returns {}", degs(&c.inverse.angles));
             let _ = writeln!(s, "  orientation error of the round trip: {}°", fixed(deg(c.round_trip_error), 9));
-            let _ = writeln!(
-                s,
-                "  {} gives the same matrix: max |difference| {}",
-                degs(&c.other_angles),
-                fixed(c.other_error, 12)
-            );
-            let _ = writeln!(s, "  axis–angle (robust, via quaternion): {}", axis_angle_text(&c.axis_angle));
+            let _ = writeln!(s, "  same matrix from {}: max |difference| {}", degs(&c.other_angles), fixed(c.other_error, 12));
+            let _ = writeln!(s, "  axis–angle (robust): {}", axis_angle_text(&c.axis_angle));
             let t = &c.trace_formula;
-            let axis = match &t.axis {
-                Some(n) => vec3(n, 6),
-                None => "none: 2 sin(angle) = 0, the formula divides by zero".to_string(),
-            };
             let _ = writeln!(
                 s,
-                "  trace formula: tr R = {}, cos(angle) = (tr R − 1)/2 = {}, angle = {}°, axis {}",
+                "  trace formula: tr R = {}, cos a = (tr R − 1)/2 = {}, a = {}°",
                 fixed(t.trace, 6),
                 fixed(t.cos_angle, 6),
-                fixed(deg(t.angle), 3),
-                axis
+                fixed(deg(t.angle), 3)
             );
+            let _ = match &t.axis {
+                Some(n) => writeln!(s, "                 axis {}", vec3(n, 6)),
+                None => writeln!(s, "                 axis: none, 2 sin a = 0 and the formula divides by zero"),
+            };
             if let Some(a) = c.report_argument_as_written {
                 let angle = if a.abs() <= 1.0 + 1e-12 {
                     format!("{}°", fixed(deg(a.clamp(-1.0, 1.0).acos()), 3))
                 } else {
                     "undefined (outside [−1, 1])".to_string()
                 };
-                let _ = writeln!(s, "  report's §1.2 formula as printed (no /2): cos⁻¹({}) = {angle}", fixed(a, 6));
+                let _ = writeln!(s, "  report's §1.2 formula as printed (no /2): cos⁻¹({}) = {angle}", fixed(a, 3));
             }
         }
         f.write_str(&s)
@@ -551,7 +541,7 @@ impl fmt::Display for VectorPairReport {
             if k > 0 {
                 let _ = writeln!(s);
             }
-            let _ = writeln!(s, "v = {}  w = {}  v·w = {}", vec3(&p.v, 6), vec3(&p.w, 6), fixed(p.dot, 6));
+            let _ = writeln!(s, "v = {}  w = {}  v·w = {}", vec3(&p.v, 3), vec3(&p.w, 3), fixed(p.dot, 6));
             let case = match p.case {
                 VectorPairCase::General => "general",
                 VectorPairCase::Parallel => "parallel: the identity",
@@ -564,7 +554,8 @@ impl fmt::Display for VectorPairReport {
                 Some(a) => format!("R v misses w by {}°", fixed(deg(a), 3)),
                 None => "a zero quaternion: no rotation at all".to_string(),
             };
-            let _ = writeln!(s, "  report's formula: {}  |q| = {}; normalised, {miss}", quat(&p.report_q, 6), fixed(p.report_norm, 6));
+            let _ = writeln!(s, "  report's formula: {}", quat(&p.report_q, 6));
+            let _ = writeln!(s, "    |q| = {}; normalised, {miss}", fixed(p.report_norm, 6));
         }
         f.write_str(&s)
     }
@@ -700,7 +691,7 @@ impl fmt::Display for ComposeReport {
         }
         let _ = writeln!(s);
         let _ = writeln!(s, "q = q1 ⊗ q2 = {}", quat(&self.product, 6));
-        let _ = writeln!(s, "  angle and axis (w = cos(a/2), sin(a/2) ≥ 0): {}", axis_angle_text(&self.axis_angle));
+        let _ = writeln!(s, "  angle and axis: {}", axis_angle_text(&self.axis_angle));
         let _ = writeln!(s, "  check max |R(q) − R1 R2| = {}", fixed(self.matrix_check, 12));
         let _ = writeln!(s, "q2 ⊗ q1 = {}", quat(&self.reversed, 6));
         let _ = writeln!(s, "  angle and axis: {}", axis_angle_text(&self.reversed_axis_angle));
@@ -740,14 +731,14 @@ pub fn op_counts() -> OpCountTable {
     };
     OpCountTable {
         rows: vec![
-            row("compose two matrices  A·B", count_ops(|| kernels::mat_mul(&m, &m)).1, Some((27, 18))),
+            row("compose two matrices  A B", count_ops(|| kernels::mat_mul(&m, &m)).1, Some((27, 18))),
             row("compose two quaternions  p ⊗ q", count_ops(|| kernels::hamilton(&q, &q)).1, Some((16, 12))),
-            row("rotate a vector by a matrix  R v", count_ops(|| kernels::mat_vec(&m, &v)).1, Some((9, 6))),
-            row("rotate by a quaternion  q v q* (two full products)", count_ops(|| kernels::rotate_sandwich(&q, &v)).1, Some((39, 21))),
-            row("rotate by a quaternion  q v q* (zeros skipped)", count_ops(|| kernels::rotate_sandwich_sparse(&q, &v)).1, None),
-            row("rotate by a quaternion  v + w t + u × t", count_ops(|| kernels::rotate_two_cross(&q, &v)).1, None),
-            row("normalise a quaternion  q / |q|", count_ops(|| kernels::normalise(&q)).1, None),
-            row("quaternion to matrix", count_ops(|| kernels::quat_to_matrix(&q)).1, None),
+            row("rotate v by a matrix  R v", count_ops(|| kernels::mat_vec(&m, &v)).1, Some((9, 6))),
+            row("rotate v: q v q*, two full products", count_ops(|| kernels::rotate_sandwich(&q, &v)).1, Some((39, 21))),
+            row("rotate v: q v q*, zeros skipped", count_ops(|| kernels::rotate_sandwich_sparse(&q, &v)).1, None),
+            row("rotate v: v + w t + u × t", count_ops(|| kernels::rotate_two_cross(&q, &v)).1, None),
+            row("normalise  q / |q|", count_ops(|| kernels::normalise(&q)).1, None),
+            row("quaternion → matrix", count_ops(|| kernels::quat_to_matrix(&q)).1, None),
         ],
     }
 }
@@ -755,7 +746,7 @@ pub fn op_counts() -> OpCountTable {
 
 impl fmt::Display for OpCountTable {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(f, "{:<52}{:>5}{:>5}{:>5}{:>5}{:>6}   report", "operation (measured)", "mul", "add", "neg", "div", "sqrt")?;
+        writeln!(f, "{:<37}{:>5}{:>5}{:>5}{:>5}{:>6}   report", "operation (measured)", "mul", "add", "neg", "div", "sqrt")?;
         for r in &self.rows {
             let m = &r.measured;
             let claim = match r.report {
@@ -764,12 +755,12 @@ impl fmt::Display for OpCountTable {
             };
             writeln!(
                 f,
-                "{:<52}{:>5}{:>5}{:>5}{:>5}{:>6}   {claim}",
+                "{:<37}{:>5}{:>5}{:>5}{:>5}{:>6}   {claim}",
                 r.operation, m.multiplications, m.additions, m.negations, m.divisions, m.square_roots
             )?;
         }
         writeln!(f)?;
-        writeln!(f, "add counts subtractions; neg counts sign flips (free in hardware, listed for honesty).")
+        writeln!(f, "add counts subtractions too; neg counts sign flips (nearly free in hardware).")
     }
 }
 
@@ -907,16 +898,12 @@ impl fmt::Display for EulerRatesReport {
             let _ = writeln!(s, "(φ, θ, ψ) = {}", degs(&a.attitude));
             let _ = writeln!(s, "  R_B^I = Rz(ψ) Ry(θ) Rx(φ)");
             write_matrix(&mut s, "    ", &super::to_matrix(&a.matrix), 6);
-            let _ = writeln!(
-                s,
-                "  report §2.1.1 construction: max |difference| {}; report §1.3 closed form: {}",
-                fixed(a.report_construction_error, 12),
-                fixed(a.report_closed_form_error, 12)
-            );
+            let _ = writeln!(s, "  report §2.1.1 construction: max |difference| {}", fixed(a.report_construction_error, 12));
+            let _ = writeln!(s, "  report §1.3 closed form:    max |difference| {}", fixed(a.report_closed_form_error, 12));
             let _ = writeln!(s, "  W(φ, θ), ω_B = W (φ̇, θ̇, ψ̇)");
             write_matrix(&mut s, "    ", &super::to_matrix(&a.w), 6);
             let _ = writeln!(s, "  report §2.1.2 W: max |difference| {}", fixed(a.report_w_error, 12));
-            let _ = writeln!(s, "  ω_B from Rᵀ Ṙ (finite differences) against W Θ̇: max |difference| {}", fixed(a.kinematics_check, 6));
+            let _ = writeln!(s, "  ω_B from Rᵀ Ṙ (differences) against W Θ̇: max |difference| {}", fixed(a.kinematics_check, 6));
             let _ = writeln!(s, "  det W = {} (= cos θ)", fixed(a.det_w, 6));
             match (&a.w_inverse, a.inverse_check) {
                 (Some(wi), Some(e)) => {
@@ -1077,7 +1064,7 @@ impl fmt::Display for EulerQuaternionReport {
             let _ = writeln!(s, "(φ, θ, ψ) = {}", degs(&a.attitude));
             let _ = writeln!(s, "  q = q_ψ ⊗ q_θ ⊗ q_φ = {}", quat(&a.q, 6));
             let _ = writeln!(s, "  R(q) against Rz(ψ) Ry(θ) Rx(φ): {}° apart", fixed(deg(a.matrix_check), 9));
-            let _ = writeln!(s, "  report's summed quaternion  = {}: {}° off", quat(&a.summed, 6), fixed(deg(a.summed_error), 3));
+            let _ = writeln!(s, "  report's sum = {}: {}° off", quat(&a.summed, 6), fixed(deg(a.summed_error), 3));
             let _ = writeln!(s, "  product in the wrong order q_φ ⊗ q_θ ⊗ q_ψ: {}° off", fixed(deg(a.wrong_order_error), 3));
         }
         let _ = writeln!(s);

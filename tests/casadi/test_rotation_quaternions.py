@@ -156,22 +156,22 @@ def test_op_counts_match_casadi_instruction_counts():
     n2 = ql[0] * ql[0] + ql[1] * ql[1] + ql[2] * ql[2] + ql[3] * ql[3]
     inv = 1 / ca.sqrt(n2)
     expected = {
-        "compose two matrices  A·B": count([a, b], [ca.mtimes(a, b)]),
+        "compose two matrices  A B": count([a, b], [ca.mtimes(a, b)]),
         "compose two quaternions  p ⊗ q": count([p, q], [ca.vertcat(*hamilton(pl, ql))]),
-        "rotate a vector by a matrix  R v": count([a, v], [ca.mtimes(a, v)]),
+        "rotate v by a matrix  R v": count([a, v], [ca.mtimes(a, v)]),
         # v as a general quaternion p: two full products
-        "rotate by a quaternion  q v q* (two full products)": count([q, p], [ca.vertcat(*hamilton(hamilton(ql, pl), conj(ql))[1:])]),
+        "rotate v: q v q*, two full products": count([q, p], [ca.vertcat(*hamilton(hamilton(ql, pl), conj(ql))[1:])]),
         # v as (0, v): CasADi drops the products with the zero itself
-        "rotate by a quaternion  q v q* (zeros skipped)": count([q, v], [ca.vertcat(*hamilton(hamilton(ql, [0] + vl), conj(ql))[1:])]),
-        "rotate by a quaternion  v + w t + u × t": count([q, v], [two_cross(q, v)]),
-        "normalise a quaternion  q / |q|": count([q], [ca.vertcat(*[c * inv for c in ql])]),
+        "rotate v: q v q*, zeros skipped": count([q, v], [ca.vertcat(*hamilton(hamilton(ql, [0] + vl), conj(ql))[1:])]),
+        "rotate v: v + w t + u × t": count([q, v], [two_cross(q, v)]),
+        "normalise  q / |q|": count([q], [ca.vertcat(*[c * inv for c in ql])]),
     }
     for name, want in expected.items():
         got = {k: pinned[name][k] for k in want}
-        if name == "rotate by a quaternion  q v q* (two full products)":
+        if name == "rotate v: q v q*, two full products":
             # CasADi drops the scalar part of the result we do not output (4 mul, 3 add)
             got = dict(got, multiplications=got["multiplications"] - 4, additions=got["additions"] - 3)
-        if name == "normalise a quaternion  q / |q|":
+        if name == "normalise  q / |q|":
             # CasADi rewrites c · (1/|q|) as c / |q|: our one division and four products
             # become its four divisions
             got = dict(got, multiplications=got["multiplications"] - 4, divisions=got["divisions"] + 3)
