@@ -11,7 +11,8 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use uas::cli;
-use uas::plot::{Series, TimeSeriesFigure};
+use uas::plot::rotations::{LegendAt, XyFigure};
+use uas::plot::Series;
 use uas::rotation::exercises::EulerQuaternionProblem;
 
 /// Euler angles to a quaternion, the right way and the report's way (report §2.2.1).
@@ -39,9 +40,11 @@ fn main() -> ExitCode {
             .iter()
             .map(|s| Series::line(s.label.clone(), s.points.iter().map(|&(a, e)| (a.to_degrees(), e.to_degrees())).collect()))
             .collect();
-        let figure = TimeSeriesFigure::new("Orientation error of the report's summed quaternion (§2.2.1)", "a [°]")
-            .panel("error [°]", series);
-        let figure = TimeSeriesFigure { panel_height: 420, ..figure };
+        let figure = XyFigure {
+            legend: LegendAt::Below,
+            y_range: Some((0.0, 190.0)),
+            ..XyFigure::new("Orientation error of the report's summed quaternion (§2.2.1)", "a [°]", "orientation error [°]", series)
+        };
         let path = args.figures.join("euler_quaternion.svg");
         figure.write_svg(&path)?;
         cli::report_figure(&path);

@@ -12,7 +12,8 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use uas::cli;
-use uas::plot::{Series, TimeSeriesFigure};
+use uas::plot::rotations::{LegendAt, XyFigure};
+use uas::plot::Series;
 use uas::rotation::exercises::{same_matrix_pairs, GimbalProblem};
 
 /// Gimbal lock of the ZXZ and ZYX sequences (report §1.2, §1.3).
@@ -43,9 +44,13 @@ fn main() -> ExitCode {
                 series.push(Series::dots(label, pairs));
             }
         }
-        let figure = TimeSeriesFigure::new("Angle pairs with the same matrix at gimbal lock (5° grid)", "ψ [°]")
-            .panel("φ [°]", series);
-        let figure = TimeSeriesFigure { panel_height: 620, ..figure };
+        let figure = XyFigure {
+            x_range: Some((-185.0, 185.0)),
+            y_range: Some((-185.0, 185.0)),
+            legend: LegendAt::Below,
+            size: (640, 640),
+            ..XyFigure::new("Angle pairs with the same matrix at gimbal lock (5° grid)", "ψ [°]", "φ [°]", series)
+        };
         let path = args.figures.join("gimbal_lock.svg");
         figure.write_svg(&path)?;
         cli::report_figure(&path);

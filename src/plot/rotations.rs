@@ -1,0 +1,122 @@
+//! Figures of the Rotations chapter: one x–y chart with fixed axis ranges and the legend where
+//! it covers nothing (the shared time-series figure always puts it upper right).
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use super::{colour, ensure_parent, padded_range, PlotError, Series};
+
+/// Where the legend goes.
+#[derive(Debug, Clone, Copy)]
+pub enum LegendAt {
+    UpperLeft,
+    UpperRight,
+    LowerRight,
+    /// In a band below the chart, one entry per line.
+    Below,
+}
+
+/// One chart of several series over a shared x axis.
+#[derive(Debug, Clone)]
+pub struct XyFigure {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+    /// Fixed ranges; `None` fits the data.
+    pub x_range: Option<(f64, f64)>,
+    pub y_range: Option<(f64, f64)>,
+    pub legend: LegendAt,
+    pub size: (u32, u32),
+}
+
+impl XyFigure {
+    pub fn new(title: impl Into<String>, x_label: impl Into<String>, y_label: impl Into<String>, series: Vec<Series>) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            series,
+            x_range: None,
+            y_range: None,
+            legend: LegendAt::UpperRight,
+            size: (720, 480),
+        }
+    }
+
+    pub fn write_svg(&self, path: &Path) -> Result<(), PlotError> {
+        ensure_parent(path)?;
+        let err = |e: &dyn std::fmt::Display| PlotError::new(path, e);
+        let below = matches!(self.legend, LegendAt::Below);
+        let legend_band = if below { 24 * self.series.len() as u32 + 16 } else { 0 };
+        let root = SVGBackend::new(path, (self.size.0, self.size.1 + legend_band)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        let root = root.titled(&self.title, ("sans-serif", 20)).map_err(|e| err(&e))?;
+        let (chart_area, legend_area) = root.split_vertically(self.size.1 - 40);
+        let xs = self.series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
+        let ys = self.series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
+        let (x0, x1) = self.x_range.unwrap_or_else(|| padded_range(xs, 0.0));
+        let (y0, y1) = self.y_range.unwrap_or_else(|| padded_range(ys, 0.08));
+        let mut chart = ChartBuilder::on(&chart_area)
+            .margin(10)
+            .margin_right(24)
+            .x_label_area_size(40)
+            .y_label_area_size(64)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| err(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(|e| err(&e))?;
+        for (i, series) in self.series.iter().enumerate() {
+            let c = colour(i);
+            let inside = series.points.iter().copied().filter(|&(x, y)| x >= x0 && x <= x1 && y >= y0 && y <= y1);
+            if series.dotted {
+                chart
+                    .draw_series(inside.map(|p| Circle::new(p, 3, c.filled())))
+                    .map_err(|e| err(&e))?
+                    .label(&series.label)
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
+            } else {
+                chart
+                    .draw_series(LineSeries::new(inside, c.stroke_width(2)))
+                    .map_err(|e| err(&e))?
+                    .label(&series.label)
+                    .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], c.stroke_width(2)));
+            }
+        }
+        if below {
+            for (i, series) in self.series.iter().enumerate() {
+                let c = colour(i);
+                let y = 14 + 24 * i as i32;
+                if series.dotted {
+                    legend_area.draw(&Circle::new((84, y), 4, c.filled())).map_err(|e| err(&e))?;
+                } else {
+                    legend_area.draw(&PathElement::new([(74, y), (94, y)], c.stroke_width(2))).map_err(|e| err(&e))?;
+                }
+                legend_area
+                    .draw(&Text::new(series.label.clone(), (104, y - 7), ("sans-serif", 14)))
+                    .map_err(|e| err(&e))?;
+            }
+        } else {
+            let position = match self.legend {
+                LegendAt::UpperLeft => SeriesLabelPosition::UpperLeft,
+                LegendAt::LowerRight => SeriesLabelPosition::LowerRight,
+                _ => SeriesLabelPosition::UpperRight,
+            };
+            chart
+                .configure_series_labels()
+                .position(position)
+                .background_style(WHITE.mix(0.9))
+                .border_style(RGBColor(180, 180, 180))
+                .draw()
+                .map_err(|e| err(&e))?;
+        }
+        root.present().map_err(|e| err(&e))?;
+        Ok(())
+    }
+}
