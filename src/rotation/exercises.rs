@@ -768,6 +768,9 @@ impl fmt::Display for OpCountTable {
 // §2.1.1 / §2.1.2 ZYX and W(φ, θ)
 // ====================================================================================
 
+/// Attitudes, body rate and pitch sweep, checked and in radians.
+type ParsedRates = (Vec<[f64; 3]>, Vector3<f64>, Vec<f64>);
+
 /// `examples/data/euler_rates.toml`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -779,7 +782,7 @@ pub struct EulerRatesProblem {
     /// Pitch angles [deg] of the sweep toward θ = 90°.
     pub pitch_sweep_deg: Vec<f64>,
     #[serde(skip)]
-    parsed: Option<(Vec<[f64; 3]>, Vector3<f64>, Vec<f64>)>,
+    parsed: Option<ParsedRates>,
 }
 
 impl EulerRatesProblem {
@@ -956,7 +959,7 @@ impl EulerQuaternionProblem {
         for (i, a) in p.attitudes_deg.iter().enumerate() {
             p.attitudes.push(angles_field(&file, &format!("attitudes_deg[{i}]"), a)?);
         }
-        if p.sweep_deg.len() != 3 || p.sweep_deg.iter().any(|v| !v.is_finite()) || !(p.sweep_deg[2] > 0.0) || p.sweep_deg[1] <= p.sweep_deg[0] {
+        if p.sweep_deg.len() != 3 || p.sweep_deg.iter().any(|v| !v.is_finite()) || p.sweep_deg[2] <= 0.0 || p.sweep_deg[1] <= p.sweep_deg[0] {
             return Err(file.error("sweep_deg", "expected [from, to, step] in degrees with from < to and step > 0"));
         }
         if (p.sweep_deg[1] - p.sweep_deg[0]) / p.sweep_deg[2] > 100_000.0 {
@@ -1030,8 +1033,11 @@ pub struct ErrorSweep {
     pub at: f64,
 }
 
-/// The lines of attitudes the figure follows, as (label, a ↦ (φ, θ, ψ)).
-pub fn sweep_lines() -> Vec<(&'static str, fn(f64) -> [f64; 3])> {
+/// A line of attitudes: its label and a ↦ (φ, θ, ψ).
+pub type AttitudeLine = (&'static str, fn(f64) -> [f64; 3]);
+
+/// The lines of attitudes the figure follows.
+pub fn sweep_lines() -> Vec<AttitudeLine> {
     vec![
         ("roll only: (a, 0, 0)", |a| [a, 0.0, 0.0]),
         ("all equal: (a, a, a)", |a| [a, a, a]),

@@ -69,6 +69,7 @@ impl Add for Counted {
         Counted(self.0 + o.0)
     }
 }
+#[allow(clippy::suspicious_arithmetic_impl)] // the counter, not the arithmetic
 impl Sub for Counted {
     type Output = Counted;
     fn sub(self, o: Counted) -> Counted {
@@ -76,6 +77,7 @@ impl Sub for Counted {
         Counted(self.0 - o.0)
     }
 }
+#[allow(clippy::suspicious_arithmetic_impl)] // the counter, not the arithmetic
 impl Mul for Counted {
     type Output = Counted;
     fn mul(self, o: Counted) -> Counted {
@@ -83,6 +85,7 @@ impl Mul for Counted {
         Counted(self.0 * o.0)
     }
 }
+#[allow(clippy::suspicious_arithmetic_impl)] // the counter, not the arithmetic
 impl Div for Counted {
     type Output = Counted;
     fn div(self, o: Counted) -> Counted {
