@@ -15,6 +15,7 @@ use uas::cli;
 use uas::plot::rotations::{LegendAt, XyFigure};
 use uas::plot::Series;
 use uas::rotation::exercises::{same_matrix_pairs, GimbalProblem};
+use uas::rotation::AxisAngleCase;
 
 /// Gimbal lock of the ZXZ and ZYX sequences (report §1.2, §1.3).
 #[derive(Parser)]
@@ -38,7 +39,9 @@ fn main() -> ExitCode {
 
         let mut series = Vec::new();
         for ((seq, angles), case) in problem.cases().iter().zip(&report.cases) {
-            if let Some(lock) = &case.inverse.lock {
+            // The identity's line (ψ + φ = 0) is left out: it would need an eighth colour.
+            let identity = case.axis_angle.case == AxisAngleCase::Identity;
+            if let (Some(lock), false) = (&case.inverse.lock, identity) {
                 let pairs = same_matrix_pairs(*seq, *angles, 5.0)?;
                 let label = format!("{seq}, θ = {:.0}°: {} = {:.0}°", angles[1].to_degrees(), lock.name, lock.combination.to_degrees());
                 series.push(Series::dots(label, pairs));
