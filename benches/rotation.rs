@@ -2,8 +2,8 @@
 //! `cargo bench --bench rotation`; under `cargo test --all-targets` each runs once.
 
 use divan::black_box;
-use uas::rotation::kernels::{self, Mat3, Vec3};
 use uas::rotation::Quat;
+use uas::rotation::kernels::{self, Mat3, Vec3};
 
 fn main() {
     divan::main();

@@ -11,8 +11,8 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use uas::cli;
-use uas::plot::rotations::{LegendAt, XyFigure};
 use uas::plot::Series;
+use uas::plot::rotations::{LegendAt, XyFigure};
 use uas::rotation::exercises::EulerQuaternionProblem;
 
 /// Euler angles to a quaternion, the right way and the report's way (report §2.2.1).
@@ -38,12 +38,22 @@ fn main() -> ExitCode {
         let series = report
             .sweeps
             .iter()
-            .map(|s| Series::line(s.label.clone(), s.points.iter().map(|&(a, e)| (a.to_degrees(), e.to_degrees())).collect()))
+            .map(|s| {
+                Series::line(
+                    s.label.clone(),
+                    s.points.iter().map(|&(a, e)| (a.to_degrees(), e.to_degrees())).collect(),
+                )
+            })
             .collect();
         let figure = XyFigure {
             legend: LegendAt::Below,
             y_range: Some((0.0, 190.0)),
-            ..XyFigure::new("Orientation error of the report's summed quaternion (§2.2.1)", "a [°]", "orientation error [°]", series)
+            ..XyFigure::new(
+                "Orientation error of the report's summed quaternion (§2.2.1)",
+                "a [°]",
+                "orientation error [°]",
+                series,
+            )
         };
         let path = args.figures.join("euler_quaternion.svg");
         figure.write_svg(&path)?;

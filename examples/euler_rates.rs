@@ -12,8 +12,8 @@ use std::process::ExitCode;
 use clap::Parser;
 use nalgebra::Vector3;
 use uas::cli;
-use uas::plot::rotations::{LegendAt, XyFigure};
 use uas::plot::Series;
+use uas::plot::rotations::{LegendAt, XyFigure};
 use uas::rotation::euler::euler_rate_matrix_inverse;
 use uas::rotation::exercises::EulerRatesProblem;
 
@@ -51,8 +51,15 @@ fn main() -> ExitCode {
             "Euler-angle rates for a fixed body rate ω_B = ({}, {}, {}) rad/s, roll 0",
             report.body_rate[0], report.body_rate[1], report.body_rate[2]
         );
-        let series = vec![Series::line("roll rate dφ/dt", phi), Series::line("pitch rate dθ/dt", theta), Series::line("yaw rate dψ/dt", psi)];
-        let figure = XyFigure { legend: LegendAt::UpperLeft, ..XyFigure::new(title, "pitch θ [°]", "Euler-angle rate [rad/s]", series) };
+        let series = vec![
+            Series::line("roll rate dφ/dt", phi),
+            Series::line("pitch rate dθ/dt", theta),
+            Series::line("yaw rate dψ/dt", psi),
+        ];
+        let figure = XyFigure {
+            legend: LegendAt::UpperLeft,
+            ..XyFigure::new(title, "pitch θ [°]", "Euler-angle rate [rad/s]", series)
+        };
         let path = args.figures.join("euler_rates.svg");
         figure.write_svg(&path)?;
         cli::report_figure(&path);

@@ -12,10 +12,10 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use uas::cli;
-use uas::plot::rotations::{LegendAt, XyFigure};
 use uas::plot::Series;
-use uas::rotation::exercises::{same_matrix_pairs, GimbalProblem};
+use uas::plot::rotations::{LegendAt, XyFigure};
 use uas::rotation::AxisAngleCase;
+use uas::rotation::exercises::{GimbalProblem, same_matrix_pairs};
 
 /// Gimbal lock of the ZXZ and ZYX sequences (report §1.2, §1.3).
 #[derive(Parser)]
@@ -43,7 +43,12 @@ fn main() -> ExitCode {
             let identity = case.axis_angle.case == AxisAngleCase::Identity;
             if let (Some(lock), false) = (&case.inverse.lock, identity) {
                 let pairs = same_matrix_pairs(*seq, *angles, 5.0)?;
-                let label = format!("{seq}, θ = {:.0}°: {} = {:.0}°", angles[1].to_degrees(), lock.name, lock.combination.to_degrees());
+                let label = format!(
+                    "{seq}, θ = {:.0}°: {} = {:.0}°",
+                    angles[1].to_degrees(),
+                    lock.name,
+                    lock.combination.to_degrees()
+                );
                 series.push(Series::dots(label, pairs));
             }
         }
@@ -52,7 +57,12 @@ fn main() -> ExitCode {
             y_range: Some((-185.0, 185.0)),
             legend: LegendAt::Below,
             size: (640, 640),
-            ..XyFigure::new("Angle pairs with the same matrix at gimbal lock (5° grid)", "ψ [°]", "φ [°]", series)
+            ..XyFigure::new(
+                "Angle pairs with the same matrix at gimbal lock (5° grid)",
+                "ψ [°]",
+                "φ [°]",
+                series,
+            )
         };
         let path = args.figures.join("gimbal_lock.svg");
         figure.write_svg(&path)?;

@@ -11,9 +11,10 @@ use uas::cli::bundled_data;
 use uas::rotation::euler::{elementary, euler_rate_matrix, euler_rate_matrix_inverse, zyx_matrix};
 use uas::rotation::exercises::*;
 use uas::rotation::kernels;
-use uas::rotation::quaternion::{quaternion_between, VectorPairCase};
+use uas::rotation::quaternion::{VectorPairCase, quaternion_between};
 use uas::rotation::{
-    orientation_distance, require_rotation, Axis, AxisAngle, AxisAngleCase, EulerSequence, Quat, RotationError, TraceFormula,
+    Axis, AxisAngle, AxisAngleCase, EulerSequence, Quat, RotationError, TraceFormula, orientation_distance,
+    require_rotation,
 };
 
 fn d(a: f64) -> f64 {
@@ -110,7 +111,17 @@ fn zxz_collapses_as_derived() {
     let m = EulerSequence::ZXZ.matrix([psi, 0.0, phi]).unwrap();
     assert!((m - elementary(Axis::Z, psi + phi)).abs().max() < 1e-15);
     let m = EulerSequence::ZXZ.matrix([psi, PI, phi]).unwrap();
-    let expect = Matrix3::new((psi - phi).cos(), (psi - phi).sin(), 0.0, (psi - phi).sin(), -(psi - phi).cos(), 0.0, 0.0, 0.0, -1.0);
+    let expect = Matrix3::new(
+        (psi - phi).cos(),
+        (psi - phi).sin(),
+        0.0,
+        (psi - phi).sin(),
+        -(psi - phi).cos(),
+        0.0,
+        0.0,
+        0.0,
+        -1.0,
+    );
     assert!((m - expect).abs().max() < 1e-15);
     let eq5 = uas::rotation::report::eq5(psi, phi);
     // The report's eq. (5) negates the whole upper-left block: off by 2 cos(ψ − φ) in R11.
@@ -229,7 +240,11 @@ fn all_rotation_kernels_agree() {
         let m = uas::rotation::to_rows(&q.to_matrix());
         let v = [rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0)];
         let by_m = kernels::mat_vec(&m, &v);
-        for r in [kernels::rotate_sandwich(&q, &v), kernels::rotate_sandwich_sparse(&q, &v), kernels::rotate_two_cross(&q, &v)] {
+        for r in [
+            kernels::rotate_sandwich(&q, &v),
+            kernels::rotate_sandwich_sparse(&q, &v),
+            kernels::rotate_two_cross(&q, &v),
+        ] {
             for i in 0..3 {
                 assert_abs_diff_eq!(r[i], by_m[i], epsilon = 1e-13);
             }
@@ -352,7 +367,10 @@ fn library_rejects_bad_input() {
     let e = Vector3::x();
     assert!(matches!(quaternion_between(&zero, &e), Err(RotationError::NotUnit { .. })));
     assert!(matches!(quaternion_between(&e, &(2.0 * e)), Err(RotationError::NotUnit { .. })));
-    assert!(matches!(quaternion_between(&Vector3::new(f64::NAN, 0.0, 0.0), &e), Err(RotationError::NotFinite { .. })));
+    assert!(matches!(
+        quaternion_between(&Vector3::new(f64::NAN, 0.0, 0.0), &e),
+        Err(RotationError::NotFinite { .. })
+    ));
     let err = EulerSequence::ZXZ.matrix([0.0, f64::NAN, 0.0]).unwrap_err();
     assert!(err.to_string().contains("θ"), "{err}");
     assert!(matches!(zyx_quaternion(f64::INFINITY, 0.0, 0.0), Err(RotationError::NotFinite { .. })));
@@ -365,7 +383,8 @@ fn assert_bad_input(example: &str, file_name: &str, text: &str, expect: &[&str])
     let dir = common::scratch_dir(&format!("bad_{example}_{file_name}"));
     let path = dir.join(file_name);
     std::fs::write(&path, text).unwrap();
-    let out = common::run_example(example, &["--data", path.to_str().unwrap(), "--figures", dir.to_str().unwrap()]);
+    let out =
+        common::run_example(example, &["--data", path.to_str().unwrap(), "--figures", dir.to_str().unwrap()]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{example} should exit 2 on bad input; stderr:\n{stderr}");
     assert!(!stderr.contains("panicked"), "{example} panicked:\n{stderr}");
@@ -388,8 +407,18 @@ fn zxz_matrix_rejects_bad_data() {
     let good = bundled("zxz_matrix.toml");
     let text = good.replace("[30.0, 45.0, 60.0]", "[30.0, nan, 60.0]");
     let line = line_of(&text, "nan");
-    assert_bad_input("zxz_matrix", "nan.toml", &text, &[&format!("nan.toml:{line}: field `samples_deg[0]`"), "finite"]);
-    assert_bad_input("zxz_matrix", "two.toml", &good.replace("[30.0, 45.0, 60.0]", "[30.0, 45.0]"), &["three angles"]);
+    assert_bad_input(
+        "zxz_matrix",
+        "nan.toml",
+        &text,
+        &[&format!("nan.toml:{line}: field `samples_deg[0]`"), "finite"],
+    );
+    assert_bad_input(
+        "zxz_matrix",
+        "two.toml",
+        &good.replace("[30.0, 45.0, 60.0]", "[30.0, 45.0]"),
+        &["three angles"],
+    );
 }
 
 #[test]
@@ -397,7 +426,12 @@ fn gimbal_lock_rejects_bad_data() {
     let good = bundled("gimbal_lock.toml");
     let text = good.replacen("sequence = \"ZXZ\"", "sequence = \"ZZX\"", 1);
     let line = line_of(&text, "ZZX");
-    assert_bad_input("gimbal_lock", "seq.toml", &text, &[&format!("seq.toml:{line}: field `case[0].sequence`"), "\"ZXZ\" or \"ZYX\""]);
+    assert_bad_input(
+        "gimbal_lock",
+        "seq.toml",
+        &text,
+        &[&format!("seq.toml:{line}: field `case[0].sequence`"), "\"ZXZ\" or \"ZYX\""],
+    );
 }
 
 #[test]
@@ -405,7 +439,12 @@ fn vector_to_vector_rejects_non_unit_and_zero_vectors() {
     let good = bundled("vector_to_vector.toml");
     let text = good.replacen("w = [0.0, 1.0, 0.0]", "w = [0.0, 2.0, 0.0]", 1);
     let line = line_of(&text, "2.0, 0.0]");
-    assert_bad_input("vector_to_vector", "long.toml", &text, &[&format!("long.toml:{line}: field `pair[0].w`"), "unit vector", "length is 2"]);
+    assert_bad_input(
+        "vector_to_vector",
+        "long.toml",
+        &text,
+        &[&format!("long.toml:{line}: field `pair[0].w`"), "unit vector", "length is 2"],
+    );
     let text = good.replacen("v = [1.0, 0.0, 0.0]", "v = [0.0, 0.0, 0.0]", 1);
     assert_bad_input("vector_to_vector", "zero.toml", &text, &["field `pair[0].v`", "length is 0"]);
 }
@@ -424,7 +463,12 @@ fn euler_rates_rejects_bad_data() {
     let good = bundled("euler_rates.toml");
     let text = good.replace("body_rate = [0.0, 0.0, 1.0]", "body_rate = [0.0, 1.0]");
     let line = line_of(&text, "body_rate =");
-    assert_bad_input("euler_rates", "rate.toml", &text, &[&format!("rate.toml:{line}: field `body_rate`"), "three numbers"]);
+    assert_bad_input(
+        "euler_rates",
+        "rate.toml",
+        &text,
+        &[&format!("rate.toml:{line}: field `body_rate`"), "three numbers"],
+    );
 }
 
 #[test]

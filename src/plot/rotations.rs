@@ -5,7 +5,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::{colour, ensure_parent, padded_range, PlotError, Series};
+use super::{PlotError, Series, colour, ensure_parent, padded_range};
 
 /// Where the legend goes.
 #[derive(Debug, Clone, Copy)]
@@ -32,7 +32,12 @@ pub struct XyFigure {
 }
 
 impl XyFigure {
-    pub fn new(title: impl Into<String>, x_label: impl Into<String>, y_label: impl Into<String>, series: Vec<Series>) -> Self {
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+        series: Vec<Series>,
+    ) -> Self {
         Self {
             title: title.into(),
             x_label: x_label.into(),
@@ -74,7 +79,8 @@ impl XyFigure {
             .map_err(|e| err(&e))?;
         for (i, series) in self.series.iter().enumerate() {
             let c = colour(i);
-            let inside = series.points.iter().copied().filter(|&(x, y)| x >= x0 && x <= x1 && y >= y0 && y <= y1);
+            let inside =
+                series.points.iter().copied().filter(|&(x, y)| x >= x0 && x <= x1 && y >= y0 && y <= y1);
             if series.dotted {
                 chart
                     .draw_series(inside.map(|p| Circle::new(p, 3, c.filled())))
@@ -96,7 +102,9 @@ impl XyFigure {
                 if series.dotted {
                     legend_area.draw(&Circle::new((84, y), 4, c.filled())).map_err(|e| err(&e))?;
                 } else {
-                    legend_area.draw(&PathElement::new([(74, y), (94, y)], c.stroke_width(2))).map_err(|e| err(&e))?;
+                    legend_area
+                        .draw(&PathElement::new([(74, y), (94, y)], c.stroke_width(2)))
+                        .map_err(|e| err(&e))?;
                 }
                 legend_area
                     .draw(&Text::new(series.label.clone(), (104, y - 7), ("sans-serif", 14)))

@@ -12,7 +12,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
 
 use super::kernels::mat_mul;
-use super::{require_finite, require_rotation, to_matrix, to_rows, wrap_angle, RotationError};
+use super::{RotationError, require_finite, require_rotation, to_matrix, to_rows, wrap_angle};
 
 /// Below this, |sin β| (proper) or |cos β| (Tait–Bryan) counts as zero: gimbal lock.
 pub const GIMBAL_EPS: f64 = 1e-9;
@@ -174,11 +174,19 @@ impl EulerSequence {
             let combination = wrap_angle(angle_about(&ea, &perpendicular(a), &(locked * perpendicular(a))));
             let name = format!("{} {} {}", names[0], if sign > 0.0 { "+" } else { "−" }, names[2]);
             let lock = GimbalLock { sign, combination, name };
-            return Ok(EulerAngles { sequence: self.name(), angles: [combination, beta, 0.0], lock: Some(lock) });
+            return Ok(EulerAngles {
+                sequence: self.name(),
+                angles: [combination, beta, 0.0],
+                lock: Some(lock),
+            });
         }
         let alpha = angle_about(&ea, &(rb * ec), &u);
         let gamma = angle_about(&ec, &(m.transpose() * ea), &(rb.transpose() * ea));
-        Ok(EulerAngles { sequence: self.name(), angles: [wrap_angle(alpha), beta, wrap_angle(gamma)], lock: None })
+        Ok(EulerAngles {
+            sequence: self.name(),
+            angles: [wrap_angle(alpha), beta, wrap_angle(gamma)],
+            lock: None,
+        })
     }
     // ANCHOR_END: angles
 

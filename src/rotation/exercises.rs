@@ -7,12 +7,14 @@ use std::path::Path;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::euler::{elementary, euler_rate_matrix, euler_rate_matrix_inverse, zyx_matrix, Axis, EulerAngles, EulerSequence};
+use super::euler::{
+    Axis, EulerAngles, EulerSequence, elementary, euler_rate_matrix, euler_rate_matrix_inverse, zyx_matrix,
+};
 use super::kernels::{self, Mat3};
-use super::quaternion::{quaternion_between, AxisAngle, AxisAngleCase, TraceFormula, VectorPairCase};
-use super::scalar::{count_ops, Counted, OpCount};
-use super::{orientation_distance, report, to_rows, Quat, RotationError};
-use crate::data::{require_finite, DataError, DataFile};
+use super::quaternion::{AxisAngle, AxisAngleCase, TraceFormula, VectorPairCase, quaternion_between};
+use super::scalar::{Counted, OpCount, count_ops};
+use super::{Quat, RotationError, orientation_distance, report, to_rows};
+use crate::data::{DataError, DataFile, require_finite};
 use crate::fixed::fixed;
 
 // ---------- printing helpers ----------
@@ -44,7 +46,13 @@ fn vec3(v: &[f64; 3], decimals: usize) -> String {
 }
 
 fn quat(q: &Quat<f64>, decimals: usize) -> String {
-    format!("[{}, {}, {}, {}]", fixed(q.w, decimals), fixed(q.x, decimals), fixed(q.y, decimals), fixed(q.z, decimals))
+    format!(
+        "[{}, {}, {}, {}]",
+        fixed(q.w, decimals),
+        fixed(q.x, decimals),
+        fixed(q.y, decimals),
+        fixed(q.z, decimals)
+    )
 }
 
 fn degs(a: &[f64; 3]) -> String {
@@ -58,7 +66,9 @@ fn max_abs_diff(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
 fn axis_angle_text(aa: &AxisAngle) -> String {
     match (aa.case, &aa.axis) {
         (AxisAngleCase::Identity, _) => format!("{}° (the identity: no axis)", fixed(deg(aa.angle), 3)),
-        (AxisAngleCase::HalfTurn, Some(n)) => format!("{}° about ±{}, half turn", fixed(deg(aa.angle), 3), vec3(n, 6)),
+        (AxisAngleCase::HalfTurn, Some(n)) => {
+            format!("{}° about ±{}, half turn", fixed(deg(aa.angle), 3), vec3(n, 6))
+        }
         (_, Some(n)) => format!("{}° about {}", fixed(deg(aa.angle), 3), vec3(n, 6)),
         (_, None) => format!("{}°", fixed(deg(aa.angle), 3)),
     }
@@ -89,7 +99,10 @@ impl SplitMix {
 
 fn angles_field(file: &DataFile, field: &str, a: &[f64]) -> Result<[f64; 3], DataError> {
     if a.len() != 3 {
-        return Err(file.error(field, format!("expected three angles in degrees [first, second, third], found {}", a.len())));
+        return Err(file.error(
+            field,
+            format!("expected three angles in degrees [first, second, third], found {}", a.len()),
+        ));
     }
     for &v in a {
         require_finite(file, field, v)?;
@@ -132,7 +145,10 @@ impl ZxzProblem {
             p.samples.push(angles_field(&file, &format!("samples_deg[{i}]"), a)?);
         }
         if !(1..=1_000_000).contains(&p.random_samples) {
-            return Err(file.error("random_samples", format!("expected between 1 and 1000000, found {}", p.random_samples)));
+            return Err(file.error(
+                "random_samples",
+                format!("expected between 1 and 1000000, found {}", p.random_samples),
+            ));
         }
         Ok(p)
     }
@@ -209,15 +225,32 @@ impl fmt::Display for ZxzCheck {
         let _ = writeln!(s, "ZXZ: R_B^I(ψ, θ, φ) = Rz(ψ) Rx(θ) Rz(φ)");
         let _ = writeln!(s);
         let _ = writeln!(s, "Report eq. (3) against the product, entry by entry: max |eq.3 − product|");
-        let _ = writeln!(s, "over {} random triples in [−180°, 180°)³ (seed {})", self.random_samples, self.seed);
+        let _ =
+            writeln!(s, "over {} random triples in [−180°, 180°)³ (seed {})", self.random_samples, self.seed);
         let _ = writeln!(s, "{:>8}{:>18}{:>18}{:>18}", "", "column 1", "column 2", "column 3");
         for (i, row) in self.eq3_max_error.iter().enumerate() {
-            let _ = writeln!(s, "{:>8}{:>18}{:>18}{:>18}", format!("row {}", i + 1), fixed(row[0], 12), fixed(row[1], 12), fixed(row[2], 12));
+            let _ = writeln!(
+                s,
+                "{:>8}{:>18}{:>18}{:>18}",
+                format!("row {}", i + 1),
+                fixed(row[0], 12),
+                fixed(row[1], 12),
+                fixed(row[2], 12)
+            );
         }
         let worst = self.eq3_max_error.iter().flatten().fold(0.0f64, |a, &b| a.max(b));
-        let _ = writeln!(s, "verdict: {}", if worst < 1e-12 { "all nine entries of eq. (3) are correct" } else { "eq. (3) has wrong entries" });
+        let _ = writeln!(
+            s,
+            "verdict: {}",
+            if worst < 1e-12 {
+                "all nine entries of eq. (3) are correct"
+            } else {
+                "eq. (3) has wrong entries"
+            }
+        );
         let _ = writeln!(s);
-        let _ = writeln!(s, "Report eq. (1a), (1b), (1c) (passive form at −angle) against Rz(ψ), Rx(θ), Rz(φ):");
+        let _ =
+            writeln!(s, "Report eq. (1a), (1b), (1c) (passive form at −angle) against Rz(ψ), Rx(θ), Rz(φ):");
         let _ = writeln!(
             s,
             "  max |difference| = {}, {}, {}",
@@ -231,9 +264,18 @@ impl fmt::Display for ZxzCheck {
             write_matrix(&mut s, "  ", &super::to_matrix(&sample.product), 6);
             let _ = writeln!(s, "  back to angles: {}", degs(&sample.recovered.angles));
             if let Some(l) = &sample.recovered.lock {
-                let _ = writeln!(s, "  gimbal lock: only {} = {}° is in the matrix", l.name, fixed(deg(l.combination), 3));
+                let _ = writeln!(
+                    s,
+                    "  gimbal lock: only {} = {}° is in the matrix",
+                    l.name,
+                    fixed(deg(l.combination), 3)
+                );
             }
-            let _ = writeln!(s, "  orientation error of the round trip: {}°", fixed(deg(sample.round_trip_error), 9));
+            let _ = writeln!(
+                s,
+                "  orientation error of the round trip: {}°",
+                fixed(deg(sample.round_trip_error), 9)
+            );
         }
         f.write_str(&s)
     }
@@ -272,7 +314,10 @@ impl GimbalProblem {
                 "ZXZ" => EulerSequence::ZXZ,
                 "ZYX" => EulerSequence::ZYX,
                 other => {
-                    return Err(file.error(&format!("case[{i}].sequence"), format!("expected \"ZXZ\" or \"ZYX\", found \"{other}\"")))
+                    return Err(file.error(
+                        &format!("case[{i}].sequence"),
+                        format!("expected \"ZXZ\" or \"ZYX\", found \"{other}\""),
+                    ));
                 }
             };
             p.cases.push((seq, angles_field(&file, &format!("case[{i}].angles_deg"), &c.angles_deg)?));
@@ -322,7 +367,8 @@ pub fn gimbal_case(seq: EulerSequence, angles: [f64; 3]) -> Result<GimbalCase, R
     let [psi, theta, phi] = angles;
     let (collapsed_error, other_angles) = match &inverse.lock {
         Some(lock) => {
-            let collapsed = elementary(seq.axes[0], psi + lock.sign * phi) * elementary(seq.axes[1], inverse.angles[1]);
+            let collapsed =
+                elementary(seq.axes[0], psi + lock.sign * phi) * elementary(seq.axes[1], inverse.angles[1]);
             // Shift ψ by 30° and φ by ∓30°: the combination, and so the matrix, stays the same.
             let shift = rad(30.0);
             (Some(max_abs_diff(&collapsed, &m)), [psi + shift, theta, phi - lock.sign * shift])
@@ -338,8 +384,8 @@ pub fn gimbal_case(seq: EulerSequence, angles: [f64; 3]) -> Result<GimbalCase, R
         ("ZYX", true) => (Some("§1.3, θ = −90°"), Some(report::zyx_down(psi, phi))),
         _ => (None, None),
     };
-    let report_argument_as_written =
-        (seq == EulerSequence::ZXZ && inverse.lock.is_some() && ct > 0.0).then(|| report::eq_1_2_argument_as_written(psi, phi));
+    let report_argument_as_written = (seq == EulerSequence::ZXZ && inverse.lock.is_some() && ct > 0.0)
+        .then(|| report::eq_1_2_argument_as_written(psi, phi));
     Ok(GimbalCase {
         sequence: seq.name(),
         angles,
@@ -385,7 +431,12 @@ impl fmt::Display for GimbalReport {
                         fixed(deg(c.inverse.angles[1]), 0),
                         fixed(e, 12)
                     );
-                    let _ = writeln!(s, "  only {} = {}° can be recovered", lock.name, fixed(deg(lock.combination), 3));
+                    let _ = writeln!(
+                        s,
+                        "  only {} = {}° can be recovered",
+                        lock.name,
+                        fixed(deg(lock.combination), 3)
+                    );
                 }
                 _ => {
                     let _ = writeln!(s, "  not at gimbal lock");
@@ -396,8 +447,14 @@ impl fmt::Display for GimbalReport {
                 let _ = writeln!(s, "  report's {form}: max |difference| {} ({verdict})", fixed(e, 6));
             }
             let _ = writeln!(s, "  inverse returns {}", degs(&c.inverse.angles));
-            let _ = writeln!(s, "  orientation error of the round trip: {}°", fixed(deg(c.round_trip_error), 9));
-            let _ = writeln!(s, "  same matrix from {}: max |difference| {}", degs(&c.other_angles), fixed(c.other_error, 12));
+            let _ =
+                writeln!(s, "  orientation error of the round trip: {}°", fixed(deg(c.round_trip_error), 9));
+            let _ = writeln!(
+                s,
+                "  same matrix from {}: max |difference| {}",
+                degs(&c.other_angles),
+                fixed(c.other_error, 12)
+            );
             let _ = writeln!(s, "  axis–angle (robust): {}", axis_angle_text(&c.axis_angle));
             let t = &c.trace_formula;
             let _ = writeln!(
@@ -409,7 +466,9 @@ impl fmt::Display for GimbalReport {
             );
             let _ = match &t.axis {
                 Some(n) => writeln!(s, "                 axis {}", vec3(n, 6)),
-                None => writeln!(s, "                 axis: none, 2 sin a = 0 and the formula divides by zero"),
+                None => {
+                    writeln!(s, "                 axis: none, 2 sin a = 0 and the formula divides by zero")
+                }
             };
             if let Some(a) = c.report_argument_as_written {
                 let angle = if a.abs() <= 1.0 + 1e-12 {
@@ -417,7 +476,11 @@ impl fmt::Display for GimbalReport {
                 } else {
                     "undefined (outside [−1, 1])".to_string()
                 };
-                let _ = writeln!(s, "  report's §1.2 formula as printed (no /2): cos⁻¹({}) = {angle}", fixed(a, 3));
+                let _ = writeln!(
+                    s,
+                    "  report's §1.2 formula as printed (no /2): cos⁻¹({}) = {angle}",
+                    fixed(a, 3)
+                );
             }
         }
         f.write_str(&s)
@@ -426,7 +489,11 @@ impl fmt::Display for GimbalReport {
 
 /// For the figure: the (ψ, φ) pairs on a grid of `step` degrees whose matrix equals that of
 /// `angles` (θ kept) to 1e-9.
-pub fn same_matrix_pairs(seq: EulerSequence, angles: [f64; 3], step_deg: f64) -> Result<Vec<(f64, f64)>, RotationError> {
+pub fn same_matrix_pairs(
+    seq: EulerSequence,
+    angles: [f64; 3],
+    step_deg: f64,
+) -> Result<Vec<(f64, f64)>, RotationError> {
     let target = seq.matrix(angles)?;
     let n = (360.0 / step_deg).round() as i64;
     let mut pairs = Vec::new();
@@ -473,7 +540,8 @@ impl VectorPairProblem {
             for (name, a) in [("v", &pair.v), ("w", &pair.w)] {
                 let field = format!("pair[{i}].{name}");
                 let x = vector_field(&file, &field, a)?;
-                super::require_unit(name, &x).map_err(|e| file.error(&field, format!("expected a unit vector: {e}")))?;
+                super::require_unit(name, &x)
+                    .map_err(|e| file.error(&field, format!("expected a unit vector: {e}")))?;
                 two.push(x);
             }
             p.pairs.push((two[0], two[1]));
@@ -589,7 +657,8 @@ impl ComposeProblem {
                 }
             }
             let m = Matrix3::from_fn(|i, j| rows[i][j]);
-            super::require_rotation(&m).map_err(|e| file.error(name, format!("expected a rotation matrix: {e}")))?;
+            super::require_rotation(&m)
+                .map_err(|e| file.error(name, format!("expected a rotation matrix: {e}")))?;
             p.matrices.push(m);
         }
         Ok(p)
@@ -695,7 +764,8 @@ impl fmt::Display for ComposeReport {
         let _ = writeln!(s, "  check max |R(q) − R1 R2| = {}", fixed(self.matrix_check, 12));
         let _ = writeln!(s, "q2 ⊗ q1 = {}", quat(&self.reversed, 6));
         let _ = writeln!(s, "  angle and axis: {}", axis_angle_text(&self.reversed_axis_angle));
-        let _ = writeln!(s, "  the two orders differ by a rotation of {}°", fixed(deg(self.orders_differ_by), 6));
+        let _ =
+            writeln!(s, "  the two orders differ by a rotation of {}°", fixed(deg(self.orders_differ_by), 6));
         f.write_str(&s)
     }
 }
@@ -721,7 +791,8 @@ pub struct OpCountTable {
 /// §1.6: each operation run once on [`Counted`] numbers; the counts are what the code did.
 pub fn op_counts() -> OpCountTable {
     let c = |v: f64| Counted(v);
-    let m: Mat3<Counted> = [[c(0.36), c(0.48), c(-0.8)], [c(-0.8), c(0.6), c(0.0)], [c(0.48), c(0.64), c(0.6)]];
+    let m: Mat3<Counted> =
+        [[c(0.36), c(0.48), c(-0.8)], [c(-0.8), c(0.6), c(0.0)], [c(0.48), c(0.64), c(0.6)]];
     let q = Quat { w: c(0.5), x: c(0.5), y: c(-0.5), z: c(0.5) };
     let v = [c(1.0), c(2.0), c(3.0)];
     let row = |operation: &str, measured: OpCount, report: Option<(u64, u64)>| OpCountRow {
@@ -734,8 +805,16 @@ pub fn op_counts() -> OpCountTable {
             row("compose two matrices  A B", count_ops(|| kernels::mat_mul(&m, &m)).1, Some((27, 18))),
             row("compose two quaternions  p ⊗ q", count_ops(|| kernels::hamilton(&q, &q)).1, Some((16, 12))),
             row("rotate v by a matrix  R v", count_ops(|| kernels::mat_vec(&m, &v)).1, Some((9, 6))),
-            row("rotate v: q v q*, two full products", count_ops(|| kernels::rotate_sandwich(&q, &v)).1, Some((39, 21))),
-            row("rotate v: q v q*, zeros skipped", count_ops(|| kernels::rotate_sandwich_sparse(&q, &v)).1, None),
+            row(
+                "rotate v: q v q*, two full products",
+                count_ops(|| kernels::rotate_sandwich(&q, &v)).1,
+                Some((39, 21)),
+            ),
+            row(
+                "rotate v: q v q*, zeros skipped",
+                count_ops(|| kernels::rotate_sandwich_sparse(&q, &v)).1,
+                None,
+            ),
             row("rotate v: v + w t + u × t", count_ops(|| kernels::rotate_two_cross(&q, &v)).1, None),
             row("normalise  q / |q|", count_ops(|| kernels::normalise(&q)).1, None),
             row("quaternion → matrix", count_ops(|| kernels::quat_to_matrix(&q)).1, None),
@@ -746,7 +825,11 @@ pub fn op_counts() -> OpCountTable {
 
 impl fmt::Display for OpCountTable {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(f, "{:<37}{:>5}{:>5}{:>5}{:>5}{:>6}   report", "operation (measured)", "mul", "add", "neg", "div", "sqrt")?;
+        writeln!(
+            f,
+            "{:<37}{:>5}{:>5}{:>5}{:>5}{:>6}   report",
+            "operation (measured)", "mul", "add", "neg", "div", "sqrt"
+        )?;
         for r in &self.rows {
             let m = &r.measured;
             let claim = match r.report {
@@ -843,17 +926,27 @@ pub struct EulerRatesReport {
 /// The body rate of a moving attitude, from the matrices alone: ω× = Rᵀ Ṙ by central differences.
 fn body_rate_by_differences(attitude: [f64; 3], rates: [f64; 3]) -> Result<Vector3<f64>, RotationError> {
     let h = 1e-6;
-    let at = |s: f64| zyx_matrix(attitude[0] + s * rates[0], attitude[1] + s * rates[1], attitude[2] + s * rates[2]);
+    let at = |s: f64| {
+        zyx_matrix(attitude[0] + s * rates[0], attitude[1] + s * rates[1], attitude[2] + s * rates[2])
+    };
     let r = at(0.0)?;
     let r_dot = (at(h)? - at(-h)?) / (2.0 * h);
     let omega = r.transpose() * r_dot;
-    Ok(Vector3::new(0.5 * (omega[(2, 1)] - omega[(1, 2)]), 0.5 * (omega[(0, 2)] - omega[(2, 0)]), 0.5 * (omega[(1, 0)] - omega[(0, 1)])))
+    Ok(Vector3::new(
+        0.5 * (omega[(2, 1)] - omega[(1, 2)]),
+        0.5 * (omega[(0, 2)] - omega[(2, 0)]),
+        0.5 * (omega[(1, 0)] - omega[(0, 1)]),
+    ))
 }
 
 // ANCHOR: euler_rates
 /// §2.1.1/§2.1.2: the ZYX matrix, W(φ, θ) and its inverse at each attitude, each checked, and the
 /// Euler-angle rates a fixed body rate needs as the pitch nears 90°.
-pub fn euler_rates(attitudes: &[[f64; 3]], body_rate: &Vector3<f64>, sweep: &[f64]) -> Result<EulerRatesReport, RotationError> {
+pub fn euler_rates(
+    attitudes: &[[f64; 3]],
+    body_rate: &Vector3<f64>,
+    sweep: &[f64],
+) -> Result<EulerRatesReport, RotationError> {
     let attitudes = attitudes
         .iter()
         .map(|&[phi, theta, psi]| {
@@ -901,12 +994,24 @@ impl fmt::Display for EulerRatesReport {
             let _ = writeln!(s, "(φ, θ, ψ) = {}", degs(&a.attitude));
             let _ = writeln!(s, "  R_B^I = Rz(ψ) Ry(θ) Rx(φ)");
             write_matrix(&mut s, "    ", &super::to_matrix(&a.matrix), 6);
-            let _ = writeln!(s, "  report §2.1.1 construction: max |difference| {}", fixed(a.report_construction_error, 12));
-            let _ = writeln!(s, "  report §1.3 closed form:    max |difference| {}", fixed(a.report_closed_form_error, 12));
+            let _ = writeln!(
+                s,
+                "  report §2.1.1 construction: max |difference| {}",
+                fixed(a.report_construction_error, 12)
+            );
+            let _ = writeln!(
+                s,
+                "  report §1.3 closed form:    max |difference| {}",
+                fixed(a.report_closed_form_error, 12)
+            );
             let _ = writeln!(s, "  W(φ, θ), ω_B = W (φ̇, θ̇, ψ̇)");
             write_matrix(&mut s, "    ", &super::to_matrix(&a.w), 6);
             let _ = writeln!(s, "  report §2.1.2 W: max |difference| {}", fixed(a.report_w_error, 12));
-            let _ = writeln!(s, "  ω_B from Rᵀ Ṙ (differences) against W Θ̇: max |difference| {}", fixed(a.kinematics_check, 6));
+            let _ = writeln!(
+                s,
+                "  ω_B from Rᵀ Ṙ (differences) against W Θ̇: max |difference| {}",
+                fixed(a.kinematics_check, 6)
+            );
             let _ = writeln!(s, "  det W = {} (= cos θ)", fixed(a.det_w, 6));
             match (&a.w_inverse, a.inverse_check) {
                 (Some(wi), Some(e)) => {
@@ -920,12 +1025,23 @@ impl fmt::Display for EulerRatesReport {
             }
         }
         let _ = writeln!(s);
-        let _ = writeln!(s, "Euler-angle rates for ω_B = {} rad/s at φ = 0, as θ nears 90°", vec3(&self.body_rate, 3));
+        let _ = writeln!(
+            s,
+            "Euler-angle rates for ω_B = {} rad/s at φ = 0, as θ nears 90°",
+            vec3(&self.body_rate, 3)
+        );
         let _ = writeln!(s, "{:>10}{:>14}{:>14}{:>14}", "θ [°]", "φ̇ [rad/s]", "θ̇ [rad/s]", "ψ̇ [rad/s]");
         for p in &self.sweep {
             match &p.euler_rates {
                 Some(r) => {
-                    let _ = writeln!(s, "{:>10}{:>14}{:>14}{:>14}", fixed(deg(p.theta), 3), fixed(r[0], 6), fixed(r[1], 6), fixed(r[2], 6));
+                    let _ = writeln!(
+                        s,
+                        "{:>10}{:>14}{:>14}{:>14}",
+                        fixed(deg(p.theta), 3),
+                        fixed(r[0], 6),
+                        fixed(r[1], 6),
+                        fixed(r[2], 6)
+                    );
                 }
                 None => {
                     let _ = writeln!(s, "{:>10}   singular: W⁻¹ does not exist", fixed(deg(p.theta), 3));
@@ -959,8 +1075,14 @@ impl EulerQuaternionProblem {
         for (i, a) in p.attitudes_deg.iter().enumerate() {
             p.attitudes.push(angles_field(&file, &format!("attitudes_deg[{i}]"), a)?);
         }
-        if p.sweep_deg.len() != 3 || p.sweep_deg.iter().any(|v| !v.is_finite()) || p.sweep_deg[2] <= 0.0 || p.sweep_deg[1] <= p.sweep_deg[0] {
-            return Err(file.error("sweep_deg", "expected [from, to, step] in degrees with from < to and step > 0"));
+        if p.sweep_deg.len() != 3
+            || p.sweep_deg.iter().any(|v| !v.is_finite())
+            || p.sweep_deg[2] <= 0.0
+            || p.sweep_deg[1] <= p.sweep_deg[0]
+        {
+            return Err(
+                file.error("sweep_deg", "expected [from, to, step] in degrees with from < to and step > 0")
+            );
         }
         if (p.sweep_deg[1] - p.sweep_deg[0]) / p.sweep_deg[2] > 100_000.0 {
             return Err(file.error("sweep_deg", "expected at most 100000 steps"));
@@ -1049,8 +1171,12 @@ pub fn summed_error_sweeps(sweep: &[f64]) -> Result<Vec<ErrorSweep>, RotationErr
     sweep_lines()
         .into_iter()
         .map(|(label, line)| {
-            let points = sweep.iter().map(|&a| Ok((a, euler_quaternion(line(a))?.summed_error))).collect::<Result<Vec<_>, RotationError>>()?;
-            let (at, max_error) = points.iter().copied().fold((0.0, -1.0), |b, p| if p.1 > b.1 + 1e-12 { p } else { b });
+            let points = sweep
+                .iter()
+                .map(|&a| Ok((a, euler_quaternion(line(a))?.summed_error)))
+                .collect::<Result<Vec<_>, RotationError>>()?;
+            let (at, max_error) =
+                points.iter().copied().fold((0.0, -1.0), |b, p| if p.1 > b.1 + 1e-12 { p } else { b });
             Ok(ErrorSweep { label: label.to_string(), points, max_error, at })
         })
         .collect()
@@ -1070,13 +1196,28 @@ impl fmt::Display for EulerQuaternionReport {
             let _ = writeln!(s, "(φ, θ, ψ) = {}", degs(&a.attitude));
             let _ = writeln!(s, "  q = q_ψ ⊗ q_θ ⊗ q_φ = {}", quat(&a.q, 6));
             let _ = writeln!(s, "  R(q) against Rz(ψ) Ry(θ) Rx(φ): {}° apart", fixed(deg(a.matrix_check), 9));
-            let _ = writeln!(s, "  report's sum = {}: {}° off", quat(&a.summed, 6), fixed(deg(a.summed_error), 3));
-            let _ = writeln!(s, "  product in the wrong order q_φ ⊗ q_θ ⊗ q_ψ: {}° off", fixed(deg(a.wrong_order_error), 3));
+            let _ = writeln!(
+                s,
+                "  report's sum = {}: {}° off",
+                quat(&a.summed, 6),
+                fixed(deg(a.summed_error), 3)
+            );
+            let _ = writeln!(
+                s,
+                "  product in the wrong order q_φ ⊗ q_θ ⊗ q_ψ: {}° off",
+                fixed(deg(a.wrong_order_error), 3)
+            );
         }
         let _ = writeln!(s);
         let _ = writeln!(s, "Largest error of the summed quaternion along each line of the figure");
         for sw in &self.sweeps {
-            let _ = writeln!(s, "  {:<44} {}° at a = {}°", sw.label, fixed(deg(sw.max_error), 3), fixed(deg(sw.at), 1));
+            let _ = writeln!(
+                s,
+                "  {:<44} {}° at a = {}°",
+                sw.label,
+                fixed(deg(sw.max_error), 3),
+                fixed(deg(sw.at), 1)
+            );
         }
         f.write_str(&s)
     }

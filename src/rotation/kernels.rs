@@ -2,8 +2,8 @@
 //! operation counts of report §1.6 are measured on the code that computes every other answer.
 //! Matrices are row-major `[[T; 3]; 3]`, vectors `[T; 3]`, quaternions [`Quat`] (scalar first).
 
-use super::scalar::Real;
 use super::Quat;
+use super::scalar::Real;
 
 pub type Mat3<T> = [[T; 3]; 3];
 pub type Vec3<T> = [T; 3];

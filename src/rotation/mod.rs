@@ -40,7 +40,9 @@ pub enum RotationError {
     NotFinite { what: String, value: f64 },
     #[error("{what} must be a unit vector, but its length is {length}")]
     NotUnit { what: String, length: f64 },
-    #[error("the matrix is not orthonormal: the largest entry of RᵀR − I is {deviation:e} (at most {INPUT_TOLERANCE:e} is accepted)")]
+    #[error(
+        "the matrix is not orthonormal: the largest entry of RᵀR − I is {deviation:e} (at most {INPUT_TOLERANCE:e} is accepted)"
+    )]
     NotOrthonormal { deviation: f64 },
     #[error("the matrix is a reflection, not a rotation: its determinant is {determinant}")]
     Reflection { determinant: f64 },

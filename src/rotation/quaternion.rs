@@ -4,7 +4,7 @@ use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use serde::Serialize;
 
 use super::kernels::{self, Vec3};
-use super::{require_finite, require_rotation, require_unit, to_matrix, Quat, RotationError};
+use super::{Quat, RotationError, require_finite, require_rotation, require_unit, to_matrix};
 
 /// Below this, sin(angle/2) or cos(angle/2) counts as zero: the rotation is the identity, or a
 /// half turn. Far below any angle the book shows, far above rounding.
@@ -76,7 +76,8 @@ impl Quat<f64> {
             return AxisAngle { angle, axis: None, case: AxisAngleCase::Identity };
         }
         let axis = Some([self.x / s, self.y / s, self.z / s]);
-        let case = if self.w.abs() < HALF_ANGLE_EPS { AxisAngleCase::HalfTurn } else { AxisAngleCase::General };
+        let case =
+            if self.w.abs() < HALF_ANGLE_EPS { AxisAngleCase::HalfTurn } else { AxisAngleCase::General };
         AxisAngle { angle, axis, case }
     }
 
@@ -200,7 +201,10 @@ pub enum VectorPairCase {
 /// normalising it is (cos θ/2, n sin θ/2) with no arccos and no division by sin θ. It breaks down
 /// only when v × w = 0: parallel (identity) or antiparallel, where any axis ⟂ v is an answer and
 /// we take the one from v × e, e the coordinate axis least aligned with v.
-pub fn quaternion_between(v: &Vector3<f64>, w: &Vector3<f64>) -> Result<(Quat<f64>, VectorPairCase), RotationError> {
+pub fn quaternion_between(
+    v: &Vector3<f64>,
+    w: &Vector3<f64>,
+) -> Result<(Quat<f64>, VectorPairCase), RotationError> {
     let v = require_unit("v", v)?;
     let w = require_unit("w", w)?;
     let c = v.cross(&w);

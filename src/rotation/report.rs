@@ -24,9 +24,15 @@ pub fn eq3(psi: f64, theta: f64, phi: f64) -> Matrix3<f64> {
     let (st, ct) = theta.sin_cos();
     let (sf, cf) = phi.sin_cos();
     Matrix3::new(
-        cp * cf - sf * ct * sp, -cp * sf - sp * ct * cf, sp * st,
-        sp * cf + cp * ct * sf, -sp * sf + cp * ct * cf, -cp * st,
-        st * sf, st * cf, ct,
+        cp * cf - sf * ct * sp,
+        -cp * sf - sp * ct * cf,
+        sp * st,
+        sp * cf + cp * ct * sf,
+        -sp * sf + cp * ct * cf,
+        -cp * st,
+        st * sf,
+        st * cf,
+        ct,
     )
 }
 // ANCHOR_END: eq3
@@ -49,9 +55,15 @@ pub fn zyx(psi: f64, theta: f64, phi: f64) -> Matrix3<f64> {
     let (st, ct) = theta.sin_cos();
     let (sf, cf) = phi.sin_cos();
     Matrix3::new(
-        cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf,
-        sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf,
-        -st, ct * sf, ct * cf,
+        cp * ct,
+        cp * st * sf - sp * cf,
+        cp * st * cf + sp * sf,
+        sp * ct,
+        sp * st * sf + cp * cf,
+        sp * st * cf - cp * sf,
+        -st,
+        ct * sf,
+        ct * cf,
     )
 }
 
