@@ -35,38 +35,23 @@ fn every_example_prints_its_pinned_answer() {
     assert!(checked >= 1, "no example has a pinned answer");
 }
 
-fn assert_bad_input(example: &str, file_name: &str, text: &str, expect: &[&str]) {
-    let dir = common::scratch_dir(&format!("bad_{example}_{file_name}"));
-    let path = dir.join(file_name);
-    std::fs::write(&path, text).unwrap();
-    let out =
-        common::run_example(example, &["--data", path.to_str().unwrap(), "--figures", dir.to_str().unwrap()]);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{example} should exit 2 on bad input; stderr:\n{stderr}");
-    assert!(!stderr.contains("panicked"), "{example} panicked:\n{stderr}");
-    for e in expect {
-        assert!(stderr.contains(e), "{example}: stderr lacks {e:?}:\n{stderr}");
-    }
-    assert!(out.stdout.is_empty(), "{example} printed an answer for bad input");
-}
-
 #[test]
 fn quintic_rejects_bad_data_with_file_line_and_field() {
     let good = std::fs::read_to_string(uas::cli::bundled_data("quintic.toml")).unwrap();
     let line = good.lines().position(|l| l.starts_with("duration")).unwrap() + 1;
-    assert_bad_input(
+    common::assert_bad_input(
         "quintic",
         "negative.toml",
         &good.replace("duration = 1.0", "duration = -2.0"),
         &[&format!("negative.toml:{line}: field `duration`"), "greater than 0"],
     );
-    assert_bad_input(
+    common::assert_bad_input(
         "quintic",
         "syntax.toml",
         &good.replace("duration = 1.0", "duration = "),
         &["syntax.toml:"],
     );
-    assert_bad_input("quintic", "missing.toml", "", &["missing field `duration`"]);
+    common::assert_bad_input("quintic", "missing.toml", "", &["missing field `duration`"]);
 }
 
 #[test]

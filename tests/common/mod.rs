@@ -67,3 +67,24 @@ pub fn scratch_dir(test: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).expect("scratch dir");
     dir
 }
+
+/// Runs `example --data FILE` on a broken data file and checks what a student sees: exit code 2,
+/// no panic, no answer on stdout, and every string of `expect` in the message.
+pub fn assert_bad_input(example: &str, file_name: &str, text: &str, expect: &[&str]) {
+    assert_bad_input_with(example, "--data", file_name, text, expect)
+}
+
+/// As [`assert_bad_input`], for an example whose data flag has another name (`--graph FILE`).
+pub fn assert_bad_input_with(example: &str, flag: &str, file_name: &str, text: &str, expect: &[&str]) {
+    let dir = scratch_dir(&format!("bad_{example}_{file_name}"));
+    let path = dir.join(file_name);
+    std::fs::write(&path, text).unwrap();
+    let out = run_example(example, &[flag, path.to_str().unwrap(), "--figures", dir.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{example} should exit 2 on bad input; stderr:\n{stderr}");
+    assert!(!stderr.contains("panicked"), "{example} panicked:\n{stderr}");
+    for e in expect {
+        assert!(stderr.contains(e), "{example}: stderr lacks {e:?}:\n{stderr}");
+    }
+    assert!(out.stdout.is_empty(), "{example} printed an answer for bad input");
+}
