@@ -1,0 +1,106 @@
+//! Hover linearization (report §2.3): the state and input deviations from hover,
+//! δẋ = A δx + B δΩ, derived analytically.
+//!
+//! Hover: p, ṗ, Θ, ω all zero (yaw ψ0 = 0) and every rotor at Ω0 = √(mg / 4k), so that the
+//! total thrust 4kΩ0² equals the weight. State order [p, ṗ, Θ, ω] as in the Euler form.
+
+use nalgebra::{SMatrix, SVector, Vector3};
+use serde::Serialize;
+
+use super::attitude::quat_from_zyx;
+use super::dynamics::{EulerState, Model, Sample};
+use super::vehicle::Vehicle;
+
+pub type StateMatrix = SMatrix<f64, 12, 12>;
+pub type InputMatrix = SMatrix<f64, 12, 4>;
+
+/// The linear model at hover.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HoverLinearization {
+    /// Ω0 [rad/s]
+    pub hover_speed: f64,
+    /// A, 12 × 12, rows of the matrix.
+    pub a: Vec<Vec<f64>>,
+    /// B, 12 × 4, rows of the matrix.
+    pub b: Vec<Vec<f64>>,
+}
+
+// ANCHOR: hover_ab
+/// A and B at hover, from the derivatives of the Euler form by hand:
+/// - ṗ = v: ∂ṗ/∂v = I.
+/// - v̇ = −g e3 + R(Θ) e3 T/m − D v/m: ∂/∂v = −D/m; at Θ = 0, ∂(R e3)/∂θ = e1 and
+///   ∂(R e3)/∂φ = −e2 (ψ does not tilt the thrust), times T0/m = 4kΩ0²/m = g;
+///   ∂T/∂Ωi = 2kΩ0 along e3.
+/// - Θ̇ = W(Θ)⁻¹ ω: W(0) = I, and the terms in ∂W⁻¹/∂Θ multiply ω = 0: ∂Θ̇/∂ω = I.
+/// - ω̇ = I⁻¹(τ − ω × Iω): the gyroscopic term is quadratic in ω, so its Jacobian vanishes
+///   at ω = 0; ∂τ/∂Ωi = 2Ω0 times column i of the torque rows of the mixing matrix.
+pub fn hover_matrices(v: &Vehicle) -> (f64, StateMatrix, InputMatrix) {
+    let w0 = v.hover_speed();
+    let hover_thrust = 4.0 * v.thrust_coefficient * w0 * w0;
+    let mut a = StateMatrix::zeros();
+    let mut b = InputMatrix::zeros();
+    for i in 0..3 {
+        a[(i, 3 + i)] = 1.0;
+        a[(3 + i, 3 + i)] = -v.linear_drag[i] / v.mass;
+        a[(6 + i, 9 + i)] = 1.0;
+    }
+    a[(3, 7)] = hover_thrust / v.mass; // ẍ from pitch θ
+    a[(4, 6)] = -hover_thrust / v.mass; // ÿ from roll φ
+    let mixing = v.mixing_matrix();
+    for j in 0..4 {
+        b[(5, j)] = 2.0 * w0 * mixing[(0, j)] / v.mass;
+        for axis in 0..3 {
+            b[(9 + axis, j)] = 2.0 * w0 * mixing[(1 + axis, j)] / v.inertia[axis];
+        }
+    }
+    (w0, a, b)
+}
+// ANCHOR_END: hover_ab
+
+impl HoverLinearization {
+    pub fn of(v: &Vehicle) -> Self {
+        let (hover_speed, a, b) = hover_matrices(v);
+        Self {
+            hover_speed,
+            a: a.row_iter().map(|r| r.iter().copied().collect()).collect(),
+            b: b.row_iter().map(|r| r.iter().copied().collect()).collect(),
+        }
+    }
+}
+
+/// The linear model driven by constant rotor speeds Ω: δΩ = Ω − Ω0 on every rotor.
+#[derive(Debug, Clone)]
+pub struct LinearModel {
+    pub a: StateMatrix,
+    pub b: InputMatrix,
+    pub delta_input: SVector<f64, 4>,
+}
+
+impl LinearModel {
+    pub fn new(v: &Vehicle, rotor_speeds: [f64; 4]) -> Self {
+        let (w0, a, b) = hover_matrices(v);
+        Self { a, b, delta_input: SVector::<f64, 4>::from(rotor_speeds).add_scalar(-w0) }
+    }
+}
+
+impl Model<12> for LinearModel {
+    fn derivative(&self, x: &EulerState) -> EulerState {
+        self.a * x + self.b * self.delta_input
+    }
+
+    fn sample(&self, t: f64, x: &EulerState) -> Sample {
+        let at = |i: usize| [x[i], x[i + 1], x[i + 2]];
+        Sample {
+            t,
+            position: at(0),
+            velocity: at(3),
+            euler: at(6),
+            quaternion: quat_from_zyx(&Vector3::from(at(6))).into(),
+            body_rate: at(9),
+        }
+    }
+
+    fn name(&self) -> &'static str {
+        "linear at hover (12 states)"
+    }
+}

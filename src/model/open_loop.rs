@@ -1,0 +1,636 @@
+//! The open-loop exercises (report §2.1.4, §2.2.3, §2.3): from rest at the origin, hold the
+//! rotor speeds constant, integrate both forms and the linear model, compare.
+//!
+//! The runs come from `examples/data/open_loop.toml` (rotor speeds, horizon, sample step,
+//! tolerances); the vehicle from `examples/data/vehicle.toml`.
+
+use std::fmt;
+use std::path::Path;
+
+use nalgebra::{Matrix3, Vector3, Vector4};
+use serde::{Deserialize, Serialize};
+
+use super::attitude::{angle_between, quat_matrix};
+use super::dynamics::{EulerModel, EulerState, QuaternionModel, Sample};
+use super::linear::{HoverLinearization, LinearModel};
+use super::simulate::{simulate, Integrator, Outcome, Run, SimulationError};
+use super::vehicle::Vehicle;
+use crate::data::{require_finite, DataError, DataFile};
+use crate::fixed::fixed;
+
+/// Dormand–Prince tolerances shared by every run.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tolerances {
+    pub rtol: f64,
+    pub atol: f64,
+}
+
+/// One open-loop run as the data file gives it.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSpec {
+    pub name: String,
+    /// Ω1..Ω4 [rad/s], held constant.
+    pub rotor_speeds: [f64; 4],
+    /// [s]
+    pub horizon: f64,
+    /// [s] between samples (figures, comparisons).
+    pub sample_step: f64,
+    /// [s] the fixed step of the RK4 run.
+    pub rk4_step: f64,
+}
+
+/// The small-input case: rotor speeds Ω0 + δΩ.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SmallInputSpec {
+    pub delta_rotor_speeds: [f64; 4],
+    pub horizon: f64,
+    pub sample_step: f64,
+}
+
+/// `examples/data/open_loop.toml`.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct OpenLoopSpec {
+    pub dopri5: Tolerances,
+    pub run: Vec<RunSpec>,
+    pub small_input: SmallInputSpec,
+}
+
+impl OpenLoopSpec {
+    pub fn bundled() -> Result<Self, DataError> {
+        Self::load(crate::cli::bundled_data("open_loop.toml"))
+    }
+
+    /// Reads and checks a run file; every mistake is reported with its line.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
+        let file = DataFile::read(path)?;
+        let spec: OpenLoopSpec = file.parse()?;
+        spec.check(&file)?;
+        Ok(spec)
+    }
+
+    fn check(&self, file: &DataFile) -> Result<(), DataError> {
+        let positive = |field: &str, v: f64, what: &str| -> Result<(), DataError> {
+            require_finite(file, field, v)?;
+            if v > 0.0 {
+                Ok(())
+            } else {
+                Err(file.error(field, format!("expected {what} greater than 0, found {v}")))
+            }
+        };
+        positive("dopri5.rtol", self.dopri5.rtol, "a relative tolerance")?;
+        positive("dopri5.atol", self.dopri5.atol, "an absolute tolerance")?;
+        if self.run.is_empty() {
+            return Err(file.error("run", "expected at least one [[run]]"));
+        }
+        for (i, r) in self.run.iter().enumerate() {
+            for (j, &w) in r.rotor_speeds.iter().enumerate() {
+                let field = format!("run[{i}].rotor_speeds[{j}]");
+                require_finite(file, &field, w)?;
+                if w < 0.0 {
+                    return Err(file.error(&field, format!("expected a rotor speed of at least 0 rad/s, found {w}")));
+                }
+            }
+            positive(&format!("run[{i}].horizon"), r.horizon, "a horizon in s")?;
+            positive(&format!("run[{i}].sample_step"), r.sample_step, "a sample step in s")?;
+            if r.sample_step > r.horizon {
+                return Err(file.error(&format!("run[{i}].sample_step"), format!("expected a sample step of at most the horizon {} s, found {}", r.horizon, r.sample_step)));
+            }
+            if r.horizon / r.sample_step > 100_000.0 {
+                return Err(file.error(&format!("run[{i}].sample_step"), "expected at most 100000 samples per run; make the sample step larger"));
+            }
+            positive(&format!("run[{i}].rk4_step"), r.rk4_step, "an RK4 step in s")?;
+            let per = (r.sample_step / r.rk4_step).round();
+            if per < 1.0 || (per * r.rk4_step - r.sample_step).abs() > 1e-9 * r.sample_step {
+                return Err(file.error(&format!("run[{i}].rk4_step"), format!("expected a step that divides the sample step {} s a whole number of times, found {}", r.sample_step, r.rk4_step)));
+            }
+            if r.horizon / r.rk4_step > 1e6 {
+                return Err(file.error(&format!("run[{i}].rk4_step"), "expected at most 1e6 RK4 steps per run; make the step larger"));
+            }
+        }
+        let s = &self.small_input;
+        for (j, &w) in s.delta_rotor_speeds.iter().enumerate() {
+            require_finite(file, &format!("small_input.delta_rotor_speeds[{j}]"), w)?;
+        }
+        positive("small_input.horizon", s.horizon, "a horizon in s")?;
+        positive("small_input.sample_step", s.sample_step, "a sample step in s")?;
+        if s.sample_step > s.horizon {
+            return Err(file.error("small_input.sample_step", "expected a sample step of at most the horizon"));
+        }
+        Ok(())
+    }
+
+    pub fn dopri5(&self) -> Integrator {
+        Integrator::Dopri5 { rtol: self.dopri5.rtol, atol: self.dopri5.atol }
+    }
+}
+
+/// z(t) and ψ(t) from rest when the thrust stays vertical (τx = τy = 0):
+/// z = v∞ (t − τ (1 − e^(−t/τ))) with τ = m / D_z and v∞ = (T/m − g) τ; ψ = ½ (τz / Izz) t².
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClosedForm {
+    pub z: f64,
+    pub vz: f64,
+    pub psi: f64,
+    pub yaw_rate: f64,
+    /// v∞ [m/s] (infinite without drag: then the last two are ±inf and not shown).
+    pub terminal_velocity: f64,
+    /// τ = m / D_z [s]
+    pub time_constant: f64,
+}
+
+// ANCHOR: closed_form
+/// The exact solution of the vertical, yawing motion at time t (None when the thrust tilts).
+pub fn closed_form(v: &Vehicle, rotor_speeds: &[f64; 4], t: f64) -> Option<ClosedForm> {
+    let (thrust, torque) = v.thrust_and_torque(rotor_speeds);
+    if torque.x != 0.0 || torque.y != 0.0 {
+        return None;
+    }
+    let a0 = thrust / v.mass - v.gravity;
+    let yaw_acc = torque.z / v.inertia[2];
+    let d = v.linear_drag[2];
+    let (z, vz, tau, v_inf) = if d == 0.0 {
+        (0.5 * a0 * t * t, a0 * t, f64::INFINITY, f64::INFINITY * a0.signum())
+    } else {
+        let tau = v.mass / d;
+        let x = t / tau;
+        // x − (1 − e^(−x)) without cancellation for small x: x²/2 − x³/6 + x⁴/24 − …
+        let g = if x < 0.1 {
+            let mut term = x * x / 2.0;
+            let mut sum = 0.0;
+            for n in 2..30 {
+                sum += term;
+                term *= -x / (n as f64 + 1.0);
+            }
+            sum
+        } else {
+            x + (-x).exp_m1()
+        };
+        (a0 * tau * tau * g, -a0 * tau * (-x).exp_m1(), tau, a0 * tau)
+    };
+    Some(ClosedForm { z, vz, psi: 0.5 * yaw_acc * t * t, yaw_rate: yaw_acc * t, terminal_velocity: v_inf, time_constant: tau })
+}
+// ANCHOR_END: closed_form
+
+/// Largest differences between two runs over their common samples.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Difference {
+    /// max ‖Δp‖ [m]
+    pub position: f64,
+    /// max angle between the two attitudes [rad]
+    pub attitude: f64,
+    /// max ‖Δω‖ [rad/s]
+    pub body_rate: f64,
+    /// The largest ‖p‖, ‖ω‖ over the first run: the scale the differences compare to.
+    pub position_scale: f64,
+    pub body_rate_scale: f64,
+    pub samples_compared: usize,
+}
+
+fn rotation(s: &Sample) -> Matrix3<f64> {
+    quat_matrix(&Vector4::from(s.quaternion))
+}
+
+/// Compares two runs sample by sample (up to the shorter one).
+pub fn difference(a: &Run, b: &Run) -> Difference {
+    let mut d = Difference { position: 0.0, attitude: 0.0, body_rate: 0.0, position_scale: 0.0, body_rate_scale: 0.0, samples_compared: 0 };
+    for (x, y) in a.samples.iter().zip(&b.samples) {
+        d.position = d.position.max((Vector3::from(x.position) - Vector3::from(y.position)).norm());
+        d.attitude = d.attitude.max(angle_between(&rotation(x), &rotation(y)));
+        d.body_rate = d.body_rate.max((Vector3::from(x.body_rate) - Vector3::from(y.body_rate)).norm());
+        d.position_scale = d.position_scale.max(Vector3::from(x.position).norm());
+        d.body_rate_scale = d.body_rate_scale.max(Vector3::from(x.body_rate).norm());
+        d.samples_compared += 1;
+    }
+    d
+}
+
+/// Everything one open-loop run produced.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunResult {
+    pub spec: RunSpec,
+    pub thrust: f64,
+    pub torque: [f64; 3],
+    pub euler: Run,
+    pub quaternion: Run,
+    pub quaternion_rk4: Run,
+    pub linear: Run,
+    pub closed_form: Option<ClosedForm>,
+    pub euler_vs_quaternion: Difference,
+    pub dopri5_vs_rk4: Difference,
+}
+
+/// The three report runs (and any others in the file), with the vehicle they flew.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OpenLoopStudy {
+    pub vehicle: Vehicle,
+    pub tolerances: Tolerances,
+    pub runs: Vec<RunResult>,
+}
+
+/// From rest at the origin, level: the Euler-form state.
+pub fn rest_euler() -> EulerState {
+    EulerState::zeros()
+}
+
+// ANCHOR: study
+impl OpenLoopStudy {
+    pub fn run(vehicle: &Vehicle, spec: &OpenLoopSpec) -> Result<Self, SimulationError> {
+        let mut runs = Vec::new();
+        for r in &spec.run {
+            let euler_model = EulerModel { vehicle, rotor_speeds: r.rotor_speeds };
+            let quaternion_model = QuaternionModel { vehicle, rotor_speeds: r.rotor_speeds };
+            let x0q = QuaternionModel::state_from([0.0; 3], [0.0; 3]);
+            let euler = simulate(&euler_model, rest_euler(), r.horizon, r.sample_step, spec.dopri5())?;
+            let quaternion = simulate(&quaternion_model, x0q, r.horizon, r.sample_step, spec.dopri5())?;
+            let quaternion_rk4 = simulate(&quaternion_model, x0q, r.horizon, r.sample_step, Integrator::Rk4 { step: r.rk4_step })?;
+            let linear = simulate(&LinearModel::new(vehicle, r.rotor_speeds), rest_euler(), r.horizon, r.sample_step, spec.dopri5())?;
+            let (thrust, torque) = vehicle.thrust_and_torque(&r.rotor_speeds);
+            runs.push(RunResult {
+                spec: r.clone(),
+                thrust,
+                torque: torque.into(),
+                closed_form: closed_form(vehicle, &r.rotor_speeds, euler.last().t),
+                euler_vs_quaternion: difference(&euler, &quaternion),
+                dopri5_vs_rk4: difference(&quaternion, &quaternion_rk4),
+                euler,
+                quaternion,
+                quaternion_rk4,
+                linear,
+            });
+        }
+        Ok(Self { vehicle: vehicle.clone(), tolerances: spec.dopri5, runs })
+    }
+}
+// ANCHOR_END: study
+
+/// `< 1e-7`: the smallest power of ten above a non-negative difference (`0` when exactly 0).
+/// Differences at the level of integration error are shown as bounds, not digits.
+pub fn bound(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if !v.is_finite() {
+        format!("{v}")
+    } else {
+        format!("< 1e{}", v.log10().floor() as i32 + 1)
+    }
+}
+
+fn speeds(w: &[f64; 4]) -> String {
+    let items: Vec<String> = w.iter().map(|x| fixed(*x, 3).to_string()).collect();
+    format!("[{}]", items.join(", "))
+}
+
+fn outcome_text(run: &Run) -> String {
+    match &run.outcome {
+        Outcome::Completed => format!("reached the horizon ({} steps, {} rejected)", run.accepted_steps, run.rejected_steps),
+        Outcome::Stopped { t, reason } => format!("STOPPED after t = {} s: {reason}", fixed(*t, 9)),
+    }
+}
+
+/// The sample rows a table shows: about five, evenly spread, always the last one.
+pub fn table_rows(samples: &[Sample]) -> Vec<&Sample> {
+    let n = samples.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let mut idx: Vec<usize> = (0..=4).map(|k| k * (n - 1) / 4).collect();
+    idx.dedup();
+    idx.into_iter().map(|i| &samples[i]).collect()
+}
+
+fn write_table(f: &mut fmt::Formatter<'_>, samples: &[Sample]) -> fmt::Result {
+    writeln!(f, "    {:>13} {:>15} {:>15} {:>15} {:>12} {:>12} {:>16}", "t [s]", "x [m]", "y [m]", "z [m]", "φ [rad]", "θ [rad]", "ψ [rad]")?;
+    for s in table_rows(samples) {
+        writeln!(
+            f,
+            "    {:>13} {:>15} {:>15} {:>15} {:>12} {:>12} {:>16}",
+            fixed(s.t, 9),
+            fixed(s.position[0], 9),
+            fixed(s.position[1], 9),
+            fixed(s.position[2], 9),
+            fixed(s.euler[0], 6),
+            fixed(s.euler[1], 6),
+            fixed(s.euler[2], 6)
+        )?;
+    }
+    Ok(())
+}
+
+impl fmt::Display for OpenLoopStudy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = &self.vehicle;
+        writeln!(f, "Open-loop runs from rest at the origin (report §2.1.4, §2.2.3)")?;
+        writeln!(
+            f,
+            "Vehicle: m = {} kg, k = {} N s², L = {} m, b = {} N m s², hover speed Ω0 = {} rad/s",
+            fixed(v.mass, 3),
+            fixed(v.thrust_coefficient, 3),
+            fixed(v.arm_length, 3),
+            fixed(v.drag_torque_coefficient, 3),
+            fixed(v.hover_speed(), 6)
+        )?;
+        writeln!(f, "Dopri5 tolerances: rtol {:e}, atol {:e}", self.tolerances.rtol, self.tolerances.atol)?;
+        for r in &self.runs {
+            writeln!(f)?;
+            writeln!(f, "Run \"{}\": Ω = {} rad/s for {} s", r.spec.name, speeds(&r.spec.rotor_speeds), fixed(r.spec.horizon, 9))?;
+            writeln!(
+                f,
+                "  thrust T = {} N ({} × weight), torque τ = [{}, {}, {}] N m",
+                fixed(r.thrust, 3),
+                fixed(r.thrust / (v.mass * v.gravity), 3),
+                fixed(r.torque[0], 3),
+                fixed(r.torque[1], 3),
+                fixed(r.torque[2], 3)
+            )?;
+            writeln!(f, "  Euler form, Dopri5: {}", outcome_text(&r.euler))?;
+            write_table(f, &r.euler.samples)?;
+            writeln!(f, "  Quaternion form, Dopri5: {}", outcome_text(&r.quaternion))?;
+            write_table(f, &r.quaternion.samples)?;
+            writeln!(f, "    max |‖q‖ − 1| over the samples: {}", bound(r.quaternion.max_constraint_error))?;
+            if let Some(c) = &r.closed_form {
+                let last = r.euler.last();
+                writeln!(
+                    f,
+                    "  Closed form at t = {} s: z = {} m, ż = {} m/s, ψ = {} rad, ψ̇ = {} rad/s",
+                    fixed(last.t, 9),
+                    fixed(c.z, 9),
+                    fixed(c.vz, 6),
+                    fixed(c.psi, 6),
+                    fixed(c.yaw_rate, 3)
+                )?;
+                if c.time_constant.is_finite() {
+                    writeln!(f, "    (drag time constant m/D = {} s, terminal speed {} m/s)", fixed(c.time_constant, 3), fixed(c.terminal_velocity, 3))?;
+                }
+                let scale_z = c.z.abs().max(1e-300);
+                writeln!(
+                    f,
+                    "    Euler form vs closed form: |Δz|/|z| {}, |Δψ| {} rad",
+                    bound((last.position[2] - c.z).abs() / scale_z),
+                    bound((last.euler[2] - c.psi).abs())
+                )?;
+            }
+            let d = &r.euler_vs_quaternion;
+            writeln!(
+                f,
+                "  Euler vs quaternion form ({} samples): max ‖Δp‖ {} m, max attitude difference {} rad, max ‖Δω‖ {} rad/s",
+                d.samples_compared,
+                bound(d.position),
+                bound(d.attitude),
+                bound(d.body_rate)
+            )?;
+            let d = &r.dopri5_vs_rk4;
+            writeln!(
+                f,
+                "  Quaternion form, Dopri5 vs RK4 (step {:e} s, {}): max ‖Δp‖ {} m, max attitude difference {} rad",
+                r.spec.rk4_step,
+                if r.quaternion_rk4.completed() { "completed".to_string() } else { outcome_text(&r.quaternion_rk4) },
+                bound(d.position),
+                bound(d.attitude)
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// Linear against nonlinear at the end of one run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LinearComparison {
+    pub name: String,
+    pub rotor_speeds: [f64; 4],
+    pub horizon: f64,
+    pub thrust: f64,
+    pub linear_thrust: f64,
+    pub yaw_torque: f64,
+    pub linear_yaw_torque: f64,
+    pub nonlinear_end: Sample,
+    pub linear_end: Sample,
+    /// The first sample time at which ‖Δp‖ exceeds 1% of ‖p‖ (and 1 µm), if any.
+    pub parts_at: Option<f64>,
+    pub difference: Difference,
+}
+
+/// Linear model within its validity: small deviations from hover.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SmallInputResult {
+    pub delta_rotor_speeds: [f64; 4],
+    pub rotor_speeds: [f64; 4],
+    pub horizon: f64,
+    pub nonlinear_end: Sample,
+    pub linear_end: Sample,
+    pub difference: Difference,
+    /// max ‖Δp‖ / max ‖p‖ over the run.
+    pub relative_position_error: f64,
+}
+
+/// §2.3: the hover linearization and how it compares with the nonlinear model.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HoverStudy {
+    pub linearization: HoverLinearization,
+    pub comparisons: Vec<LinearComparison>,
+    pub small_input: SmallInputResult,
+    #[serde(skip)]
+    pub runs: Vec<(String, Run, Run)>,
+}
+
+// ANCHOR: hover_study
+impl HoverStudy {
+    pub fn run(vehicle: &Vehicle, spec: &OpenLoopSpec) -> Result<Self, SimulationError> {
+        let linearization = HoverLinearization::of(vehicle);
+        let w0 = linearization.hover_speed;
+        let (k, b) = (vehicle.thrust_coefficient, vehicle.drag_torque_coefficient);
+        let mut comparisons = Vec::new();
+        let mut runs = Vec::new();
+        for r in &spec.run {
+            let nonlinear = simulate(&EulerModel { vehicle, rotor_speeds: r.rotor_speeds }, rest_euler(), r.horizon, r.sample_step, spec.dopri5())?;
+            let linear = simulate(&LinearModel::new(vehicle, r.rotor_speeds), rest_euler(), r.horizon, r.sample_step, spec.dopri5())?;
+            let (thrust, torque) = vehicle.thrust_and_torque(&r.rotor_speeds);
+            let d: Vec<f64> = r.rotor_speeds.iter().map(|w| w - w0).collect();
+            let parts_at = nonlinear.samples.iter().zip(&linear.samples).find_map(|(n, l)| {
+                let dp = (Vector3::from(n.position) - Vector3::from(l.position)).norm();
+                (dp > 0.01 * Vector3::from(n.position).norm() && dp > 1e-6).then_some(n.t)
+            });
+            comparisons.push(LinearComparison {
+                name: r.name.clone(),
+                rotor_speeds: r.rotor_speeds,
+                horizon: r.horizon,
+                thrust,
+                linear_thrust: 4.0 * k * w0 * w0 + 2.0 * k * w0 * d.iter().sum::<f64>(),
+                yaw_torque: torque.z,
+                linear_yaw_torque: 2.0 * b * w0 * (d[0] - d[1] + d[2] - d[3]),
+                nonlinear_end: nonlinear.last().clone(),
+                // Compared where the nonlinear run ended (it may stop early, at gimbal lock).
+                linear_end: linear.samples[(nonlinear.samples.len() - 1).min(linear.samples.len() - 1)].clone(),
+                parts_at,
+                difference: difference(&nonlinear, &linear),
+            });
+            runs.push((r.name.clone(), nonlinear, linear));
+        }
+        let s = &spec.small_input;
+        let speeds: [f64; 4] = std::array::from_fn(|i| w0 + s.delta_rotor_speeds[i]);
+        let nonlinear = simulate(&EulerModel { vehicle, rotor_speeds: speeds }, rest_euler(), s.horizon, s.sample_step, spec.dopri5())?;
+        let linear = simulate(&LinearModel::new(vehicle, speeds), rest_euler(), s.horizon, s.sample_step, spec.dopri5())?;
+        let difference = difference(&nonlinear, &linear);
+        let small_input = SmallInputResult {
+            delta_rotor_speeds: s.delta_rotor_speeds,
+            rotor_speeds: speeds,
+            horizon: s.horizon,
+            nonlinear_end: nonlinear.last().clone(),
+            linear_end: linear.last().clone(),
+            relative_position_error: difference.position / difference.position_scale.max(1e-300),
+            difference,
+        };
+        runs.push(("small input".to_string(), nonlinear, linear));
+        Ok(Self { linearization, comparisons, small_input, runs })
+    }
+}
+// ANCHOR_END: hover_study
+
+const STATE_NAMES: [&str; 12] = ["x", "y", "z", "ẋ", "ẏ", "ż", "φ", "θ", "ψ", "ωx", "ωy", "ωz"];
+
+fn write_matrix(f: &mut fmt::Formatter<'_>, rows: &[Vec<f64>], columns: &[&str], decimals: usize) -> fmt::Result {
+    write!(f, "{:>6}", "")?;
+    for c in columns {
+        write!(f, "{:>11}", format!("{c}"))?;
+    }
+    writeln!(f)?;
+    for (name, row) in STATE_NAMES.iter().zip(rows) {
+        write!(f, "{:>6}", format!("d{name}"))?;
+        for v in row {
+            write!(f, "{:>11}", fixed(*v, decimals))?;
+        }
+        writeln!(f)?;
+    }
+    Ok(())
+}
+
+fn end_line(f: &mut fmt::Formatter<'_>, label: &str, s: &Sample) -> fmt::Result {
+    writeln!(
+        f,
+        "    {label:<10} p = [{}, {}, {}] m, Θ = [{}, {}, {}] rad",
+        fixed(s.position[0], 9),
+        fixed(s.position[1], 9),
+        fixed(s.position[2], 9),
+        fixed(s.euler[0], 6),
+        fixed(s.euler[1], 6),
+        fixed(s.euler[2], 6)
+    )
+}
+
+impl fmt::Display for HoverStudy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let l = &self.linearization;
+        writeln!(f, "Hover linearization (report §2.3)")?;
+        writeln!(f, "Hover rotor speed Ω0 = √(mg / 4k) = {} rad/s", fixed(l.hover_speed, 6))?;
+        writeln!(f)?;
+        writeln!(f, "A = ∂f/∂x at hover (state [p, ṗ, Θ, ω]; rows dx/dt, columns x):")?;
+        let state_cols: Vec<&str> = STATE_NAMES.to_vec();
+        write_matrix(f, &l.a, &state_cols, 3)?;
+        writeln!(f)?;
+        writeln!(f, "B = ∂f/∂Ω at hover (columns δΩ1..δΩ4):")?;
+        write_matrix(f, &l.b, &["δΩ1", "δΩ2", "δΩ3", "δΩ4"], 3)?;
+        for c in &self.comparisons {
+            writeln!(f)?;
+            writeln!(f, "Run \"{}\": Ω = {} rad/s for {} s", c.name, speeds(&c.rotor_speeds), fixed(c.horizon, 9))?;
+            writeln!(f, "  thrust: nonlinear kΣΩ² = {} N, linear 4kΩ0² + 2kΩ0ΣδΩ = {} N", fixed(c.thrust, 3), fixed(c.linear_thrust, 3))?;
+            writeln!(f, "  yaw torque: nonlinear {} N m, linear {} N m", fixed(c.yaw_torque, 3), fixed(c.linear_yaw_torque, 3))?;
+            writeln!(f, "  at t = {} s:", fixed(c.nonlinear_end.t, 9))?;
+            end_line(f, "nonlinear", &c.nonlinear_end)?;
+            end_line(f, "linear", &c.linear_end)?;
+            match c.parts_at {
+                Some(t) => writeln!(f, "  the positions differ by more than 1% from t = {} s on", fixed(t, 9))?,
+                None => writeln!(f, "  the positions stay within 1% of each other")?,
+            }
+        }
+        let s = &self.small_input;
+        writeln!(f)?;
+        writeln!(f, "Small input: Ω = Ω0 + {} rad/s for {} s", speeds_fine(&s.delta_rotor_speeds), fixed(s.horizon, 3))?;
+        end_line(f, "nonlinear", &s.nonlinear_end)?;
+        end_line(f, "linear", &s.linear_end)?;
+        writeln!(
+            f,
+            "  over the run: max ‖Δp‖ = {} m of max ‖p‖ = {} m (relative {}), max attitude difference = {} rad",
+            fixed(s.difference.position, 9),
+            fixed(s.difference.position_scale, 6),
+            fixed(s.relative_position_error, 6),
+            fixed(s.difference.attitude, 9)
+        )?;
+        Ok(())
+    }
+}
+
+fn speeds_fine(w: &[f64; 4]) -> String {
+    let items: Vec<String> = w.iter().map(|x| fixed(*x, 4).to_string()).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// What the CasADi cross-check reads: for each run, the states of both forms at a few sample
+/// times (about 20, evenly spread), as plain state vectors.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OpenLoopCheck {
+    pub rtol: f64,
+    pub atol: f64,
+    pub runs: Vec<RunCheck>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunCheck {
+    pub name: String,
+    pub rotor_speeds: [f64; 4],
+    pub horizon: f64,
+    /// Where the Euler form stopped early (gimbal lock), if it did.
+    pub euler_stopped_at: Option<f64>,
+    /// [t, x, y, z, ẋ, ẏ, ż, φ, θ, ψ, ωx, ωy, ωz]
+    pub euler: Vec<Vec<f64>>,
+    /// [t, x, y, z, ẋ, ẏ, ż, qw, qx, qy, qz, ωx, ωy, ωz]
+    pub quaternion: Vec<Vec<f64>>,
+    /// The linear model: [t, δx (12)]
+    pub linear: Vec<Vec<f64>>,
+}
+
+fn thinned(samples: &[Sample], row: impl Fn(&Sample) -> Vec<f64>) -> Vec<Vec<f64>> {
+    let every = (samples.len() / 20).max(1);
+    let mut rows: Vec<Vec<f64>> = samples.iter().step_by(every).map(&row).collect();
+    if (samples.len() - 1) % every != 0 {
+        rows.push(row(samples.last().expect("a run has samples")));
+    }
+    rows
+}
+
+impl OpenLoopStudy {
+    pub fn check_points(&self) -> OpenLoopCheck {
+        let euler_row = |s: &Sample| {
+            let mut v = vec![s.t];
+            v.extend(s.position.iter().chain(&s.velocity).chain(&s.euler).chain(&s.body_rate));
+            v
+        };
+        let quaternion_row = |s: &Sample| {
+            let mut v = vec![s.t];
+            v.extend(s.position.iter().chain(&s.velocity).chain(&s.quaternion).chain(&s.body_rate));
+            v
+        };
+        OpenLoopCheck {
+            rtol: self.tolerances.rtol,
+            atol: self.tolerances.atol,
+            runs: self
+                .runs
+                .iter()
+                .map(|r| RunCheck {
+                    name: r.spec.name.clone(),
+                    rotor_speeds: r.spec.rotor_speeds,
+                    horizon: r.spec.horizon,
+                    euler_stopped_at: match &r.euler.outcome {
+                        Outcome::Completed => None,
+                        Outcome::Stopped { t, .. } => Some(*t),
+                    },
+                    euler: thinned(&r.euler.samples, euler_row),
+                    quaternion: thinned(&r.quaternion.samples, quaternion_row),
+                    linear: thinned(&r.linear.samples, euler_row),
+                })
+                .collect(),
+        }
+    }
+}

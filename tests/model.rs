@@ -1,0 +1,417 @@
+//! Answer key for the Modelling chapter (report Part II).
+
+mod common;
+use common::{pin_json, pin_text};
+
+use approx::assert_abs_diff_eq;
+use nalgebra::{SVector, Vector3, Vector4};
+use proptest::prelude::*;
+use uas::model::attitude::{euler_rate_matrix, euler_rate_matrix_inverse, quat_from_zyx, quat_matrix, quat_mul, zyx_from_matrix, zyx_matrix};
+use uas::model::dynamics::{angular_acceleration, report_angular_acceleration, EULER_PITCH_LIMIT};
+use uas::model::open_loop::closed_form;
+use uas::model::*;
+
+fn vehicle() -> Vehicle {
+    Vehicle::course().expect("bundled vehicle is valid")
+}
+
+fn spec() -> OpenLoopSpec {
+    OpenLoopSpec::bundled().expect("bundled runs are valid")
+}
+
+// ---- the pinned answers ----
+
+/// §2.1.4 / §2.2.3: the open-loop runs the book shows, and the states CasADi re-integrates.
+#[test]
+fn open_loop_answer_is_pinned() {
+    let study = OpenLoopStudy::run(&vehicle(), &spec()).unwrap();
+    pin_text!("open_loop", study.to_string());
+    pin_json!("open_loop", study.check_points());
+}
+
+/// §2.3: Ω0, A, B and the linear-vs-nonlinear comparison.
+#[test]
+fn hover_linear_answer_is_pinned() {
+    let study = HoverStudy::run(&vehicle(), &spec()).unwrap();
+    pin_text!("hover_linear", study.to_string());
+    pin_json!("hover_linear", study);
+}
+
+// ---- vehicle and rotor conventions ----
+
+#[test]
+fn course_vehicle_is_report_8_2_1() {
+    let v = vehicle();
+    assert_eq!((v.mass, v.gravity, v.thrust_coefficient, v.arm_length, v.drag_torque_coefficient), (0.5, 9.81, 0.01, 0.225, 0.001));
+    assert_eq!(v.linear_drag, [0.01; 3]);
+    assert_eq!(v.inertia, [3e-6, 3e-6, 1e-5]);
+    // Izz > Ixx + Iyy: no rigid body has this inertia (the chapter says so).
+    assert!(!v.inertia_is_physical());
+}
+
+proptest! {
+    /// The geometry (rotor positions, spins) gives exactly the report's torque equations.
+    #[test]
+    fn geometry_gives_report_torques(w in prop::array::uniform4(0.0f64..2000.0)) {
+        let v = vehicle();
+        let (k, l, b) = (v.thrust_coefficient, v.arm_length, v.drag_torque_coefficient);
+        let s: Vec<f64> = w.iter().map(|x| x * x).collect();
+        let (thrust, tau) = v.thrust_and_torque(&w);
+        let scale = 1.0 + s.iter().sum::<f64>() * k;
+        prop_assert!((thrust - k * s.iter().sum::<f64>()).abs() < 1e-12 * scale);
+        prop_assert!((tau.x - l * k * (s[0] - s[2])).abs() < 1e-12 * scale);
+        prop_assert!((tau.y - l * k * (s[1] - s[3])).abs() < 1e-12 * scale);
+        prop_assert!((tau.z - b * (s[0] - s[1] + s[2] - s[3])).abs() < 1e-12 * scale);
+    }
+
+    /// The quaternion of ZYX angles gives the same matrix Rz Ry Rx, and the angles come back.
+    #[test]
+    fn zyx_quaternion_and_matrix_agree(phi in -3.0f64..3.0, theta in -1.5f64..1.5, psi in -3.0f64..3.0) {
+        let e = Vector3::new(phi, theta, psi);
+        let r = zyx_matrix(&e);
+        prop_assert!((quat_matrix(&quat_from_zyx(&e)) - r).norm() < 1e-12);
+        prop_assert!((r.transpose() * r - nalgebra::Matrix3::identity()).norm() < 1e-12);
+        prop_assert!((zyx_from_matrix(&r) - e).norm() < 1e-9);
+        prop_assert!((euler_rate_matrix(&e) * euler_rate_matrix_inverse(&e) - nalgebra::Matrix3::identity()).norm() < 1e-9);
+    }
+
+    /// ω = W(Θ) Θ̇ is the body angular velocity: Rᵀ Ṙ = [ω]× (checked by a finite difference).
+    #[test]
+    fn euler_rates_give_body_rates(phi in -1.0f64..1.0, theta in -1.0f64..1.0, psi in -3.0f64..3.0,
+                                   rates in prop::array::uniform3(-2.0f64..2.0)) {
+        let e = Vector3::new(phi, theta, psi);
+        let de = Vector3::from(rates);
+        let h = 1e-6;
+        let r_dot = (zyx_matrix(&(e + de * h)) - zyx_matrix(&(e - de * h))) / (2.0 * h);
+        let skew = zyx_matrix(&e).transpose() * r_dot;
+        let w = Vector3::new(skew[(2, 1)], skew[(0, 2)], skew[(1, 0)]);
+        prop_assert!((w - euler_rate_matrix(&e) * de).norm() < 1e-7);
+    }
+
+    /// Both forms have the same physics: at the same attitude and rates, the same accelerations,
+    /// and q̇ is the derivative of the quaternion along Θ̇.
+    #[test]
+    fn both_forms_agree_on_the_derivative(phi in -1.0f64..1.0, theta in -1.0f64..1.0, psi in -3.0f64..3.0,
+                                          rates in prop::array::uniform3(-5.0f64..5.0),
+                                          vel in prop::array::uniform3(-3.0f64..3.0),
+                                          w in prop::array::uniform4(0.0f64..20.0)) {
+        let v = vehicle();
+        let mut xe = EulerState::zeros();
+        xe.fixed_rows_mut::<3>(3).copy_from(&Vector3::from(vel));
+        xe.fixed_rows_mut::<3>(6).copy_from(&Vector3::new(phi, theta, psi));
+        xe.fixed_rows_mut::<3>(9).copy_from(&Vector3::from(rates));
+        let mut xq = QuaternionModel::state_from([0.0; 3], [phi, theta, psi]);
+        xq.fixed_rows_mut::<3>(3).copy_from(&Vector3::from(vel));
+        xq.fixed_rows_mut::<3>(10).copy_from(&Vector3::from(rates));
+        let de = EulerModel { vehicle: &v, rotor_speeds: w }.derivative(&xe);
+        let dq = QuaternionModel { vehicle: &v, rotor_speeds: w }.derivative(&xq);
+        for i in 0..6 {
+            prop_assert!((de[i] - dq[i]).abs() < 1e-9 * (1.0 + de[i].abs()), "row {}", i);
+        }
+        for i in 0..3 {
+            prop_assert!((de[9 + i] - dq[10 + i]).abs() < 1e-9 * (1.0 + de[9 + i].abs()));
+        }
+        let e = Vector3::new(phi, theta, psi);
+        let euler_rate = Vector3::new(de[6], de[7], de[8]);
+        let h = 1e-6;
+        let q_dot = (quat_from_zyx(&(e + euler_rate * h)) - quat_from_zyx(&(e - euler_rate * h))) / (2.0 * h);
+        let model_q_dot = Vector4::new(dq[6], dq[7], dq[8], dq[9]);
+        prop_assert!((q_dot - model_q_dot).norm() < 1e-6 * (1.0 + q_dot.norm()));
+    }
+}
+
+#[test]
+fn hover_speed_carries_the_weight() {
+    let v = vehicle();
+    let w0 = v.hover_speed();
+    assert_abs_diff_eq!(w0, (0.5f64 * 9.81 / 0.04).sqrt(), epsilon = 1e-12);
+    let (thrust, tau) = v.thrust_and_torque(&[w0; 4]);
+    assert_abs_diff_eq!(thrust, v.mass * v.gravity, epsilon = 1e-12);
+    assert_abs_diff_eq!(tau.norm(), 0.0, epsilon = 1e-15);
+    // At hover, from rest, nothing moves.
+    let d = EulerModel { vehicle: &v, rotor_speeds: [w0; 4] }.derivative(&EulerState::zeros());
+    assert!(d.norm() < 1e-12, "{d}");
+}
+
+// ---- the report's §2.1.3 equations ----
+
+/// The report's expanded angular dynamics flip the sign of every gyroscopic term and divide
+/// the yaw row by Ixx; Euler's equations I ω̇ = τ − ω × Iω say otherwise.
+#[test]
+fn report_expanded_angular_dynamics_are_wrong() {
+    let v = vehicle();
+    let [ixx, iyy, izz] = v.inertia;
+    let rate = Vector3::new(2.0, -3.0, 5.0);
+    let omega = [0.0; 4];
+    let ours = angular_acceleration(&v, &rate, &omega);
+    // Euler's equations written out: Ixx ω̇x = (Iyy − Izz) ωy ωz, and so on.
+    let by_hand = Vector3::new(
+        (iyy - izz) / ixx * rate.y * rate.z,
+        (izz - ixx) / iyy * rate.x * rate.z,
+        (ixx - iyy) / izz * rate.x * rate.y,
+    );
+    assert_abs_diff_eq!((ours - by_hand).norm(), 0.0, epsilon = 1e-9);
+    let report = report_angular_acceleration(&v, &rate, &omega);
+    assert_abs_diff_eq!(report.x, -ours.x, epsilon = 1e-9);
+    assert_abs_diff_eq!(report.y, -ours.y, epsilon = 1e-9);
+    // With Ixx = Iyy the yaw gyroscopic term is 0 either way; with unequal ones the report's
+    // 1/Ixx shows: make Iyy differ.
+    let mut w = v.clone();
+    w.inertia = [3e-6, 4e-6, 1e-5];
+    let ours = angular_acceleration(&w, &rate, &omega);
+    let report = report_angular_acceleration(&w, &rate, &omega);
+    assert_abs_diff_eq!(ours.z, (3e-6 - 4e-6) / 1e-5 * rate.x * rate.y, epsilon = 1e-9);
+    assert_abs_diff_eq!(report.z, -(3e-6 - 4e-6) / 3e-6 * rate.x * rate.y, epsilon = 1e-9);
+    // And the torque terms agree: the yaw torque row of the report does use Izz.
+    let spin = [100.0, 0.0, 0.0, 0.0];
+    let a = angular_acceleration(&v, &Vector3::zeros(), &spin);
+    let b = report_angular_acceleration(&v, &Vector3::zeros(), &spin);
+    assert_abs_diff_eq!((a - b).norm(), 0.0, epsilon = 1e-6);
+}
+
+/// Report §2.2.1 sums the axis quaternions; the rotation is their product.
+#[test]
+fn euler_quaternion_is_a_product_not_a_sum() {
+    let (phi, theta, psi) = (0.3f64, -0.2f64, 1.1f64);
+    let q = quat_from_zyx(&Vector3::new(phi, theta, psi));
+    let axis = |i: usize, a: f64| {
+        let mut q = Vector4::new((a / 2.0).cos(), 0.0, 0.0, 0.0);
+        q[i] = (a / 2.0).sin();
+        q
+    };
+    let product = quat_mul(&quat_mul(&axis(3, psi), &axis(2, theta)), &axis(1, phi));
+    assert_abs_diff_eq!((q - product).norm(), 0.0, epsilon = 1e-15);
+    let sum = Vector4::new((phi / 2.0).cos() + (theta / 2.0).cos() + (psi / 2.0).cos(), (phi / 2.0).sin(), (theta / 2.0).sin(), (psi / 2.0).sin());
+    let sum = sum / sum.norm();
+    assert!((quat_matrix(&sum) - zyx_matrix(&Vector3::new(phi, theta, psi))).norm() > 0.1);
+}
+
+// ---- open-loop runs: real values ----
+
+#[test]
+fn free_fall_matches_the_closed_form() {
+    let v = vehicle();
+    let run = simulate(&EulerModel { vehicle: &v, rotor_speeds: [0.0; 4] }, EulerState::zeros(), 2.0, 0.01, Integrator::Dopri5 { rtol: 1e-10, atol: 1e-12 }).unwrap();
+    assert!(run.completed());
+    let tau = v.mass / v.linear_drag[2];
+    for s in &run.samples {
+        let z = -v.gravity * tau * (s.t - tau * (1.0 - (-s.t / tau).exp()));
+        assert!((s.position[2] - z).abs() < 1e-9 * (1.0 + z.abs()), "t = {}: {} vs {}", s.t, s.position[2], z);
+    }
+    // Almost −g t²/2 over 2 s: drag takes 0.4 m off the 19.6 m of a vacuum fall.
+    assert_abs_diff_eq!(run.last().position[2], -19.360995, epsilon = 1e-6);
+}
+
+#[test]
+fn diagonal_rotors_spin_the_vehicle_in_opposite_directions() {
+    let study = OpenLoopStudy::run(&vehicle(), &spec()).unwrap();
+    let (a, b) = (&study.runs[1], &study.runs[2]);
+    assert_eq!(a.spec.rotor_speeds, [10000.0, 0.0, 10000.0, 0.0]);
+    let (ea, eb) = (a.euler.last(), b.euler.last());
+    // ψ = ½ (τz / Izz) t² = ½ · 2e10 · (1e-4)² = 100 rad, not an exponential.
+    assert_abs_diff_eq!(ea.euler[2], 100.0, epsilon = 1e-8);
+    assert_abs_diff_eq!(eb.euler[2], -100.0, epsilon = 1e-8);
+    assert_abs_diff_eq!(ea.position[2], eb.position[2], epsilon = 1e-15);
+    let c = closed_form(&study.vehicle, &a.spec.rotor_speeds, 1e-4).unwrap();
+    assert_abs_diff_eq!(ea.position[2], c.z, epsilon = 1e-12);
+    // Terminal speed (T − mg)/D ≈ 2e8 m/s, reached only after many m/D = 50 s.
+    assert!(c.terminal_velocity > 1.99e8 && c.time_constant == 50.0);
+    for r in &study.runs {
+        assert!(r.quaternion.max_constraint_error < 1e-8, "{}: {}", r.spec.name, r.quaternion.max_constraint_error);
+        assert!(r.euler_vs_quaternion.attitude < 1e-8, "{}", r.spec.name);
+        assert!(r.euler_vs_quaternion.position < 1e-12 * (1.0 + r.euler_vs_quaternion.position_scale));
+        assert!(r.dopri5_vs_rk4.attitude < 1e-8, "{}", r.spec.name);
+        assert!(r.quaternion.completed());
+    }
+}
+
+#[test]
+fn euler_form_stops_at_gimbal_lock_and_quaternion_form_carries_on() {
+    let study = OpenLoopStudy::run(&vehicle(), &spec()).unwrap();
+    let r = study.runs.iter().find(|r| r.spec.name == "rotor 2 alone").unwrap();
+    match &r.euler.outcome {
+        Outcome::Stopped { t, reason } => {
+            assert_eq!(*reason, StopReason::GimbalLock);
+            assert!(*t > 5e-6 && *t < 8e-6, "{t}");
+        }
+        other => panic!("expected a stop, got {other:?}"),
+    }
+    assert!(r.euler.samples.iter().all(|s| s.euler[1].abs() <= EULER_PITCH_LIMIT));
+    assert!(r.euler.samples.iter().flat_map(|s| s.position.iter().chain(&s.euler)).all(|v| v.is_finite()));
+    assert!(r.quaternion.completed());
+    assert_abs_diff_eq!(r.quaternion.last().t, 1e-5, epsilon = 1e-15);
+}
+
+/// ẋ = x², x(0) = 1 blows up at t = 1: the run stops as diverged, with finite samples only.
+#[test]
+fn a_diverging_run_stops_with_a_reason() {
+    struct BlowUp;
+    impl Model<1> for BlowUp {
+        fn derivative(&self, x: &SVector<f64, 1>) -> SVector<f64, 1> {
+            SVector::<f64, 1>::new(x[0] * x[0])
+        }
+        fn sample(&self, t: f64, x: &SVector<f64, 1>) -> Sample {
+            Sample { t, position: [x[0], 0.0, 0.0], velocity: [0.0; 3], euler: [0.0; 3], quaternion: [1.0, 0.0, 0.0, 0.0], body_rate: [0.0; 3] }
+        }
+        fn name(&self) -> &'static str {
+            "blow-up"
+        }
+    }
+    for integrator in [Integrator::Dopri5 { rtol: 1e-8, atol: 1e-10 }, Integrator::Rk4 { step: 1e-4 }] {
+        let run = simulate(&BlowUp, SVector::<f64, 1>::new(1.0), 2.0, 0.01, integrator).unwrap();
+        assert!(!run.completed(), "{integrator}");
+        let Outcome::Stopped { t, .. } = run.outcome else { unreachable!() };
+        assert!(t < 1.0 + 1e-9 && t > 0.9, "{integrator}: {t}");
+        assert!(run.samples.iter().all(|s| s.position[0].is_finite()));
+    }
+}
+
+#[test]
+fn bad_simulation_settings_are_errors() {
+    let v = vehicle();
+    let m = EulerModel { vehicle: &v, rotor_speeds: [0.0; 4] };
+    let x0 = EulerState::zeros();
+    let d = Integrator::Dopri5 { rtol: 1e-8, atol: 1e-10 };
+    assert_eq!(simulate(&m, x0, 0.0, 0.1, d).unwrap_err(), SimulationError::BadHorizon(0.0));
+    assert_eq!(simulate(&m, x0, 1.0, 2.0, d).unwrap_err(), SimulationError::BadSampleStep(2.0));
+    assert!(matches!(simulate(&m, x0, 1.0, 0.1, Integrator::Rk4 { step: 0.03 }), Err(SimulationError::BadStep { .. })));
+    assert!(matches!(simulate(&m, x0, 1.0, 0.1, Integrator::Dopri5 { rtol: -1.0, atol: 1e-9 }), Err(SimulationError::BadTolerance { .. })));
+    let mut locked = x0;
+    locked[7] = 1.56;
+    assert_eq!(simulate(&m, locked, 1.0, 0.1, d).unwrap_err(), SimulationError::BadInitialState(StopReason::GimbalLock));
+}
+
+// ---- hover linearization ----
+
+/// A and B by hand equal central differences of the nonlinear Euler form at hover.
+#[test]
+fn hover_matrices_match_finite_differences() {
+    let v = vehicle();
+    let (w0, a, b) = hover_matrices(&v);
+    let f = |x: &EulerState, w: [f64; 4]| EulerModel { vehicle: &v, rotor_speeds: w }.derivative(x);
+    let h = 1e-6;
+    for j in 0..12 {
+        let mut e = EulerState::zeros();
+        e[j] = h;
+        let col = (f(&e, [w0; 4]) - f(&(-e), [w0; 4])) / (2.0 * h);
+        for i in 0..12 {
+            assert!((col[i] - a[(i, j)]).abs() < 1e-6 * (1.0 + a[(i, j)].abs()), "A[{i},{j}]: {} vs {}", col[i], a[(i, j)]);
+        }
+    }
+    for j in 0..4 {
+        let (mut up, mut down) = ([w0; 4], [w0; 4]);
+        up[j] += h;
+        down[j] -= h;
+        let col = (f(&EulerState::zeros(), up) - f(&EulerState::zeros(), down)) / (2.0 * h);
+        for i in 0..12 {
+            assert!((col[i] - b[(i, j)]).abs() < 1e-5 * (1.0 + b[(i, j)].abs()), "B[{i},{j}]: {} vs {}", col[i], b[(i, j)]);
+        }
+    }
+    // The entries the chapter names.
+    assert_abs_diff_eq!(a[(3, 7)], v.gravity, epsilon = 1e-12);
+    assert_abs_diff_eq!(a[(4, 6)], -v.gravity, epsilon = 1e-12);
+    assert_abs_diff_eq!(b[(5, 0)], 2.0 * v.thrust_coefficient * w0 / v.mass, epsilon = 1e-12);
+    assert_abs_diff_eq!(b[(9, 0)], 2.0 * w0 * v.arm_length * v.thrust_coefficient / v.inertia[0], epsilon = 1e-9);
+    assert_abs_diff_eq!(b[(11, 1)], -2.0 * w0 * v.drag_torque_coefficient / v.inertia[2], epsilon = 1e-9);
+}
+
+#[test]
+fn linear_model_falls_twice_as_fast_with_rotors_off() {
+    let study = HoverStudy::run(&vehicle(), &spec()).unwrap();
+    let c = &study.comparisons[0];
+    // δΩ = −Ω0 on every rotor: linear thrust mg − 8kΩ0² = −mg.
+    assert_abs_diff_eq!(c.linear_thrust, -0.5 * 9.81, epsilon = 1e-12);
+    assert_abs_diff_eq!(c.linear_end.position[2] / c.nonlinear_end.position[2], 2.0, epsilon = 1e-9);
+    // 10000 rad/s: the linear thrust and yaw torque are short by about Ω / 2Ω0 ≈ 450.
+    let big = &study.comparisons[1];
+    assert!(big.thrust / big.linear_thrust > 400.0 && big.yaw_torque / big.linear_yaw_torque > 400.0);
+    // Small input: within a quarter percent.
+    assert!(study.small_input.relative_position_error < 3e-3, "{}", study.small_input.relative_position_error);
+    assert!(study.small_input.relative_position_error > 1e-4);
+}
+
+// ---- bad input: each mistake names its file, line and field ----
+
+fn write_scratch(test: &str, name: &str, text: &str) -> std::path::PathBuf {
+    let dir = common::scratch_dir(test);
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn bundled_text(name: &str) -> String {
+    std::fs::read_to_string(uas::cli::bundled_data(name)).unwrap()
+}
+
+#[test]
+fn vehicle_errors_name_line_and_field() {
+    let good = bundled_text("vehicle.toml");
+    let line = |key: &str| good.lines().position(|l| l.starts_with(key)).unwrap() + 1;
+    let cases = [
+        ("mass = 0.5 ", "mass = -0.5 ", "mass", "greater than 0"),
+        ("inertia = [3e-6, 3e-6, 1e-5]", "inertia = [3e-6, 0.0, 1e-5]", "inertia[1]", "greater than 0"),
+        ("arm_length = 0.225", "arm_length = nan", "arm_length", "finite"),
+        ("linear_drag = [0.01, 0.01, 0.01]", "linear_drag = [0.01, -1.0, 0.01]", "linear_drag[1]", "at least 0"),
+    ];
+    for (i, (from, to, field, expect)) in cases.iter().enumerate() {
+        assert!(good.contains(from), "{from}");
+        let path = write_scratch(&format!("vehicle_bad_{i}"), "vehicle.toml", &good.replace(from, to));
+        let e = Vehicle::load(&path).unwrap_err();
+        assert_eq!(e.field.as_deref(), Some(*field), "{e}");
+        assert_eq!(e.line, Some(line(field.split('[').next().unwrap())), "{e}");
+        assert!(e.message.contains(expect), "{e}");
+    }
+    let path = write_scratch("vehicle_bad_key", "vehicle.toml", &good.replace("mass =", "masss ="));
+    let e = Vehicle::load(&path).unwrap_err();
+    assert!(e.to_string().contains("masss"), "{e}");
+    let path = write_scratch("vehicle_bad_len", "vehicle.toml", &good.replace("[3e-6, 3e-6, 1e-5]", "[3e-6, 3e-6]"));
+    let e = Vehicle::load(&path).unwrap_err();
+    assert_eq!(e.line, Some(line("inertia")), "{e}");
+}
+
+#[test]
+fn run_file_errors_name_line_and_field() {
+    let good = bundled_text("open_loop.toml");
+    let cases = [
+        ("horizon = 2.0 ", "horizon = 0.0 ", "run[0].horizon", "greater than 0"),
+        ("rk4_step = 0.001", "rk4_step = 0.003", "run[0].rk4_step", "whole number"),
+        ("rotor_speeds = [0.0, 0.0, 0.0, 0.0]", "rotor_speeds = [0.0, -5.0, 0.0, 0.0]", "run[0].rotor_speeds[1]", "at least 0"),
+        ("rtol = 1e-10", "rtol = 0.0", "dopri5.rtol", "greater than 0"),
+    ];
+    for (i, (from, to, field, expect)) in cases.iter().enumerate() {
+        assert!(good.contains(from), "{from}");
+        let text = good.replacen(from, to, 1);
+        let path = write_scratch(&format!("runs_bad_{i}"), "runs.toml", &text);
+        let e = OpenLoopSpec::load(&path).unwrap_err();
+        assert_eq!(e.field.as_deref(), Some(*field), "{e}");
+        let want_line = text.lines().position(|l| l.starts_with(to.split(' ').next().unwrap()) && l.contains(to.trim())).unwrap() + 1;
+        assert_eq!(e.line, Some(want_line), "{e}");
+        assert!(e.message.contains(expect), "{e}");
+    }
+}
+
+/// The examples as a student runs them: a broken file ends them with exit code 2 and a message
+/// naming file, line and field; nothing on stdout, no panic.
+#[test]
+fn examples_reject_bad_files() {
+    let good_vehicle = bundled_text("vehicle.toml");
+    let line = good_vehicle.lines().position(|l| l.starts_with("mass")).unwrap() + 1;
+    let bad = write_scratch("example_bad_vehicle", "heavy.toml", &good_vehicle.replace("mass = 0.5 ", "mass = 0.0 "));
+    let figures = common::scratch_dir("example_bad_figures");
+    for example in ["open_loop", "hover_linear"] {
+        let out = common::run_example(example, &["--vehicle", bad.to_str().unwrap(), "--figures", figures.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{example}: {stderr}");
+        assert!(stderr.contains(&format!("heavy.toml:{line}: field `mass`")), "{example}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        assert!(out.stdout.is_empty());
+        let runs = write_scratch(&format!("example_bad_runs_{example}"), "runs.toml", "[dopri5]\nrtol = 1e-9\n");
+        let out = common::run_example(example, &["--data", runs.to_str().unwrap(), "--figures", figures.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{example}: {stderr}");
+        assert!(stderr.contains("runs.toml") && stderr.contains("atol"), "{example}: {stderr}");
+        let out = common::run_example(example, &["--vehicle", "/no/such/vehicle.toml"]);
+        assert_eq!(out.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/vehicle.toml: cannot read"));
+    }
+}
