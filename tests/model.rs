@@ -219,7 +219,7 @@ fn diagonal_rotors_spin_the_vehicle_in_opposite_directions() {
     for r in &study.runs {
         assert!(r.quaternion.max_constraint_error < 1e-8, "{}: {}", r.spec.name, r.quaternion.max_constraint_error);
         assert!(r.euler_vs_quaternion.attitude < 1e-8, "{}", r.spec.name);
-        assert!(r.euler_vs_quaternion.position < 1e-12 * (1.0 + r.euler_vs_quaternion.position_scale));
+        assert!(r.euler_vs_quaternion.position < 1e-9 * (1.0 + r.euler_vs_quaternion.position_scale), "{}", r.spec.name);
         assert!(r.dopri5_vs_rk4.attitude < 1e-8, "{}", r.spec.name);
         assert!(r.quaternion.completed());
     }

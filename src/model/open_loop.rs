@@ -303,11 +303,11 @@ pub fn table_rows(samples: &[Sample]) -> Vec<&Sample> {
 }
 
 fn write_table(f: &mut fmt::Formatter<'_>, samples: &[Sample]) -> fmt::Result {
-    writeln!(f, "    {:>13} {:>15} {:>15} {:>15} {:>12} {:>12} {:>16}", "t [s]", "x [m]", "y [m]", "z [m]", "φ [rad]", "θ [rad]", "ψ [rad]")?;
+    writeln!(f, "  {:>12} {:>14} {:>14} {:>14} {:>10} {:>10} {:>12}", "t [s]", "x [m]", "y [m]", "z [m]", "φ [rad]", "θ [rad]", "ψ [rad]")?;
     for s in table_rows(samples) {
         writeln!(
             f,
-            "    {:>13} {:>15} {:>15} {:>15} {:>12} {:>12} {:>16}",
+            "  {:>12} {:>14} {:>14} {:>14} {:>10} {:>10} {:>12}",
             fixed(s.t, 9),
             fixed(s.position[0], 9),
             fixed(s.position[1], 9),
@@ -491,16 +491,16 @@ impl HoverStudy {
 
 const STATE_NAMES: [&str; 12] = ["x", "y", "z", "ẋ", "ẏ", "ż", "φ", "θ", "ψ", "ωx", "ωy", "ωz"];
 
-fn write_matrix(f: &mut fmt::Formatter<'_>, rows: &[Vec<f64>], columns: &[&str], decimals: usize) -> fmt::Result {
+fn write_matrix(f: &mut fmt::Formatter<'_>, rows: &[Vec<f64>], columns: &[&str], decimals: usize, width: usize) -> fmt::Result {
     write!(f, "{:>6}", "")?;
     for c in columns {
-        write!(f, "{:>11}", format!("{c}"))?;
+        write!(f, "{:>width$}", c.to_string())?;
     }
     writeln!(f)?;
     for (name, row) in STATE_NAMES.iter().zip(rows) {
         write!(f, "{:>6}", format!("d{name}"))?;
         for v in row {
-            write!(f, "{:>11}", fixed(*v, decimals))?;
+            write!(f, "{:>width$}", fixed(*v, decimals))?;
         }
         writeln!(f)?;
     }
@@ -528,10 +528,10 @@ impl fmt::Display for HoverStudy {
         writeln!(f)?;
         writeln!(f, "A = ∂f/∂x at hover (state [p, ṗ, Θ, ω]; rows dx/dt, columns x):")?;
         let state_cols: Vec<&str> = STATE_NAMES.to_vec();
-        write_matrix(f, &l.a, &state_cols, 3)?;
+        write_matrix(f, &l.a, &state_cols, 3, 8)?;
         writeln!(f)?;
         writeln!(f, "B = ∂f/∂Ω at hover (columns δΩ1..δΩ4):")?;
-        write_matrix(f, &l.b, &["δΩ1", "δΩ2", "δΩ3", "δΩ4"], 3)?;
+        write_matrix(f, &l.b, &["δΩ1", "δΩ2", "δΩ3", "δΩ4"], 3, 11)?;
         for c in &self.comparisons {
             writeln!(f)?;
             writeln!(f, "Run \"{}\": Ω = {} rad/s for {} s", c.name, speeds(&c.rotor_speeds), fixed(c.horizon, 9))?;

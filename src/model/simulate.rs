@@ -120,12 +120,15 @@ pub fn simulate<M: Model<N>, const N: usize>(
                 return Err(SimulationError::BadTolerance { rtol, atol });
             }
             // Steps never longer than the sample step: a fast spin cannot be stepped over unseen.
-            // The run goes half a sample past the horizon, so that the sample at the horizon is
-            // interpolated inside a step like every other one (ode_solvers' extra end-point
-            // sample is less accurate than its interior ones).
+            // The first step is at most one sample long: from rest every rate is zero, and an
+            // automatic first step could jump over a spin that has not started yet. After it
+            // the error control alone sets the step. The run goes half a sample past the
+            // horizon, so that the sample at the horizon is interpolated inside a step like
+            // every other one (ode_solvers' extra end-point sample is less accurate).
+            let end = horizon + 0.5 * sample_step;
             let mut solver = Dopri5::from_param(
-                bridge, 0.0, horizon + 0.5 * sample_step, sample_step, x0, rtol, atol, 0.9, 0.04, 0.2, 10.0, sample_step, 0.0,
-                1_000_000, 1000, ode_solvers::OutputType::Dense,
+                bridge, 0.0, end, sample_step, x0, rtol, atol, 0.9, 0.04, 0.2, 10.0, end, sample_step, 1_000_000, 1000,
+                ode_solvers::OutputType::Dense,
             );
             let result = solver.integrate();
             let (t, y) = solver.results().get();
