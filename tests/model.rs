@@ -73,6 +73,11 @@ proptest! {
         prop_assert!((r.transpose() * r - nalgebra::Matrix3::identity()).norm() < 1e-12);
         prop_assert!((zyx_from_matrix(&r) - e).norm() < 1e-9);
         prop_assert!((euler_rate_matrix(&e) * euler_rate_matrix_inverse(&e) - nalgebra::Matrix3::identity()).norm() < 1e-9);
+        // The fused version the Euler form uses is the same arithmetic.
+        let w = Vector3::new(0.3, -1.2, 2.5);
+        let (d, rates) = uas::model::dynamics::thrust_direction_and_euler_rates(&e, &w);
+        prop_assert!((d - r.column(2)).norm() < 1e-15);
+        prop_assert!((rates - euler_rate_matrix_inverse(&e) * w).norm() < 1e-12 * (1.0 + rates.norm()));
     }
 
     /// ω = W(Θ) Θ̇ is the body angular velocity: Rᵀ Ṙ = [ω]× (checked by a finite difference).

@@ -14,7 +14,7 @@
 use nalgebra::{SVector, Vector3, Vector4};
 use serde::Serialize;
 
-use super::attitude::{euler_rate_matrix_inverse, quat_from_zyx, quat_matrix, quat_mul, zyx_matrix};
+use super::attitude::{quat_from_zyx, quat_matrix, quat_mul};
 use super::vehicle::Vehicle;
 
 pub type EulerState = SVector<f64, 12>;
@@ -109,6 +109,24 @@ fn accelerations(v: &Vehicle, rotation_e3: &Vector3<f64>, velocity: &Vector3<f64
 }
 // ANCHOR_END: newton_euler
 
+/// R(Θ) e3 (the thrust direction) and Θ̇ = W(Θ)⁻¹ ω, sharing one set of sines and cosines.
+/// The same expressions as [`zyx_matrix`](super::attitude::zyx_matrix) (third column) and
+/// [`euler_rate_matrix_inverse`](super::attitude::euler_rate_matrix_inverse)
+/// (a test checks them against those).
+pub fn thrust_direction_and_euler_rates(euler: &Vector3<f64>, rate: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let (sf, cf) = euler.x.sin_cos();
+    let (st, ct) = euler.y.sin_cos();
+    let (sp, cp) = euler.z.sin_cos();
+    let direction = Vector3::new(cp * st * cf + sp * sf, sp * st * cf - cp * sf, ct * cf);
+    let tt = st / ct;
+    let euler_rate = Vector3::new(
+        rate.x + sf * tt * rate.y + cf * tt * rate.z,
+        cf * rate.y - sf * rate.z,
+        sf / ct * rate.y + cf / ct * rate.z,
+    );
+    (direction, euler_rate)
+}
+
 /// The Euler-angle form, rotor speeds held constant.
 #[derive(Debug, Clone)]
 pub struct EulerModel<'a> {
@@ -120,9 +138,8 @@ pub struct EulerModel<'a> {
 impl Model<12> for EulerModel<'_> {
     fn derivative(&self, x: &EulerState) -> EulerState {
         let (velocity, euler, rate) = (vec3(x, 3), vec3(x, 6), vec3(x, 9));
-        let thrust_direction = zyx_matrix(&euler).column(2).into_owned();
+        let (thrust_direction, euler_rate) = thrust_direction_and_euler_rates(&euler, &rate);
         let (accel, angular) = accelerations(self.vehicle, &thrust_direction, &velocity, &rate, &self.rotor_speeds);
-        let euler_rate = euler_rate_matrix_inverse(&euler) * rate;
         let mut dx = EulerState::zeros();
         dx.fixed_rows_mut::<3>(0).copy_from(&velocity);
         dx.fixed_rows_mut::<3>(3).copy_from(&accel);

@@ -31,13 +31,13 @@ pub fn open_loop_figure(r: &RunResult) -> TimeSeriesFigure {
     let w = r.spec.rotor_speeds;
     let title = format!("Open loop, Ω = [{}, {}, {}, {}] rad/s", w[0], w[1], w[2], w[3]);
     let mut positions = Vec::new();
-    for i in 0..3 {
-        positions.push(Series::line(format!("{} (Euler form)", POSITION[i]), series(&r.euler, k, |s| s.position[i])));
+    for (i, name) in POSITION.iter().enumerate() {
+        positions.push(Series::line(format!("{name} (Euler form)"), series(&r.euler, k, |s| s.position[i])));
     }
     positions.push(Series::dots("z (quaternion form)", thin(series(&r.quaternion, k, |s| s.position[2]))));
     let mut angles = Vec::new();
-    for i in 0..3 {
-        angles.push(Series::line(format!("{} (Euler form)", ANGLES[i]), series(&r.euler, k, |s| s.euler[i])));
+    for (i, name) in ANGLES.iter().enumerate() {
+        angles.push(Series::line(format!("{name} (Euler form)"), series(&r.euler, k, |s| s.euler[i])));
     }
     let big = if r.quaternion.samples.iter().any(|s| s.euler[1].abs() > 1e-9) { 1 } else { 2 };
     angles.push(Series::dots(format!("{} (quaternion form)", ANGLES[big]), thin(series(&r.quaternion, k, move |s| s.euler[big]))));
@@ -49,25 +49,42 @@ pub fn open_loop_figure(r: &RunResult) -> TimeSeriesFigure {
         .collect();
     let (dp, dp_unit) = scaled(dp, "m");
     let (da, da_unit) = scaled(da, "rad");
+    let (position_label, positions) = panel_scaled(positions, "position", "m");
+    let (angle_label, angles) = panel_scaled(angles, "ZYX angles", "rad");
     TimeSeriesFigure::new(title, x_label)
-        .panel("position [m]", positions)
-        .panel("ZYX angles [rad]", angles)
+        .panel(position_label, positions)
+        .panel(angle_label, angles)
         .panel(format!("Euler − quaternion ‖Δp‖ [{dp_unit}]"), vec![Series::line("‖Δp‖", dp)])
         .panel(format!("attitude difference [{da_unit}]"), vec![Series::line("angle between the two attitudes", da)])
 }
 
 /// Values in a unit with an SI prefix that keeps the axis labels readable (m, µ, n, p).
 fn scaled(points: Vec<(f64, f64)>, unit: &str) -> (Vec<(f64, f64)>, String) {
-    let top = points.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
-    let (factor, prefix) = match top {
+    let (factor, prefix) = prefix_for(points.iter().map(|p| p.1.abs()).fold(0.0, f64::max));
+    (points.into_iter().map(|(t, v)| (t, v * factor)).collect(), format!("{prefix}{unit}"))
+}
+
+/// A panel's curves in one prefixed unit: `label` is the quantity, e.g. "position".
+fn panel_scaled(mut series: Vec<Series>, label: &str, unit: &str) -> (String, Vec<Series>) {
+    let top = series.iter().flat_map(|s| s.points.iter().map(|p| p.1.abs())).fold(0.0, f64::max);
+    let (factor, prefix) = prefix_for(top);
+    for s in &mut series {
+        for p in &mut s.points {
+            p.1 *= factor;
+        }
+    }
+    (format!("{label} [{prefix}{unit}]"), series)
+}
+
+fn prefix_for(top: f64) -> (f64, &'static str) {
+    match top {
         t if t == 0.0 || t >= 1.0 => (1.0, ""),
         t if t >= 1e-3 => (1e3, "m"),
         t if t >= 1e-6 => (1e6, "µ"),
         t if t >= 1e-9 => (1e9, "n"),
         t if t >= 1e-12 => (1e12, "p"),
         _ => (1e15, "f"),
-    };
-    (points.into_iter().map(|(t, v)| (t, v * factor)).collect(), format!("{prefix}{unit}"))
+    }
 }
 
 /// Every n-th point, so that dots stay readable (about 40 per curve).
@@ -76,13 +93,15 @@ fn thin(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     points.into_iter().enumerate().filter(|(i, _)| i % every == 0).map(|(_, p)| p).collect()
 }
 
+type Getter = Box<dyn Fn(&Sample) -> f64>;
+
 /// Nonlinear against linear: one panel per position or angle that moves.
 pub fn linear_figure(name: &str, nonlinear: &Run, linear: &Run) -> TimeSeriesFigure {
     let horizon = nonlinear.last().t;
     let (x_label, k) = time_unit(horizon);
     let mut figure = TimeSeriesFigure::new(format!("Nonlinear vs linear at hover: {name}"), x_label);
     for i in 0..6 {
-        let (label, unit, get): (&str, &str, Box<dyn Fn(&Sample) -> f64>) = if i < 3 {
+        let (label, unit, get): (&str, &str, Getter) = if i < 3 {
             (POSITION[i], "m", Box::new(move |s: &Sample| s.position[i]))
         } else {
             (ANGLES[i - 3], "rad", Box::new(move |s: &Sample| s.euler[i - 3]))
@@ -91,10 +110,12 @@ pub fn linear_figure(name: &str, nonlinear: &Run, linear: &Run) -> TimeSeriesFig
         if !(moves(nonlinear) || moves(linear)) {
             continue;
         }
-        figure = figure.panel(
-            format!("{label} [{unit}]"),
+        let (y_label, curves) = panel_scaled(
             vec![Series::line(format!("{label} nonlinear"), series(nonlinear, k, &get)), Series::line(format!("{label} linear"), series(linear, k, &get))],
+            label,
+            unit,
         );
+        figure = figure.panel(y_label, curves);
     }
     let dp: Vec<(f64, f64)> = nonlinear
         .samples
