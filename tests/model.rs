@@ -420,3 +420,18 @@ fn examples_reject_bad_files() {
         assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/vehicle.toml: cannot read"));
     }
 }
+
+/// One sample interval (sample step = horizon) from rest into a fast spin: the first step is
+/// bounded by the sample step, so the spin is not stepped over and the end sample is right.
+#[test]
+fn a_single_sample_interval_is_integrated_properly() {
+    let v = vehicle();
+    let m = QuaternionModel { vehicle: &v, rotor_speeds: [10000.0, 0.0, 10000.0, 0.0] };
+    let run = simulate(&m, QuaternionModel::state_from([0.0; 3], [0.0; 3]), 1e-4, 1e-4, Integrator::Dopri5 { rtol: 1e-10, atol: 1e-12 }).unwrap();
+    assert!(run.completed(), "{:?}", run.outcome);
+    assert_eq!(run.samples.len(), 2);
+    let q = run.last().quaternion;
+    // ψ = 100 rad: q = (cos 50, 0, 0, sin 50).
+    assert_abs_diff_eq!(q[0], 50f64.cos(), epsilon = 1e-6);
+    assert_abs_diff_eq!(q[3], 50f64.sin(), epsilon = 1e-6);
+}
