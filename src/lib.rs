@@ -16,5 +16,6 @@ pub mod data;
 pub mod fixed;
 pub mod plot;
 
+pub mod model;
 pub mod rotation;
 pub mod trajectory;
