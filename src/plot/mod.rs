@@ -74,3 +74,11 @@ pub fn padded_range(values: impl IntoIterator<Item = f64>, margin: f64) -> (f64,
     let pad = if span > 1e-12 { span * margin } else { lo.abs().max(1.0) * 0.1 };
     (lo - pad, hi + pad)
 }
+
+/// A tick label for an axis spanning `lo..hi`: enough decimals to tell ten ticks apart, and no
+/// `-0.0` (plotters' default prints tiny negatives that way).
+pub fn tick_label(value: f64, lo: f64, hi: f64) -> String {
+    let step = ((hi - lo).abs() / 10.0).max(1e-12);
+    let decimals = (-step.log10().floor()).clamp(0.0, 9.0) as usize;
+    crate::fixed::fixed(value, decimals).to_string()
+}

@@ -90,6 +90,8 @@ impl TimeSeriesFigure {
                 .y_desc(&panel.y_label)
                 .light_line_style(RGBColor(235, 235, 235))
                 .label_style(("sans-serif", 13))
+                .x_label_formatter(&|v| super::tick_label(*v, t0, t1))
+                .y_label_formatter(&|v| super::tick_label(*v, y0, y1))
                 .axis_desc_style(("sans-serif", 15))
                 .draw()
                 .map_err(|e| err(&e))?;

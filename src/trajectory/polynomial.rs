@@ -392,6 +392,12 @@ impl fmt::Display for BoundaryValueSolution {
     }
 }
 
+/// `12` → `¹²`, for derivative orders in printed names.
+fn superscript(n: usize) -> String {
+    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    n.to_string().chars().map(|c| DIGITS[c.to_digit(10).unwrap_or(0) as usize]).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -429,10 +435,4 @@ mod tests {
             Err(TrajectoryError::NotFinite(_))
         ));
     }
-}
-
-/// `12` → `¹²`, for derivative orders in printed names.
-fn superscript(n: usize) -> String {
-    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
-    n.to_string().chars().map(|c| DIGITS[c.to_digit(10).unwrap_or(0) as usize]).collect()
 }

@@ -65,12 +65,13 @@ for (const file of all) {
       emptyCode: [...document.querySelectorAll('pre code')].filter((c) => c.textContent.trim() === '').length,
       imgs: [...document.querySelectorAll('main img')].map((i) => ({ src: i.getAttribute('src'), ok: i.complete && i.naturalWidth > 0 })),
       fontsLoaded: [...document.fonts].filter((f) => f.family.replaceAll('"', '').startsWith('KaTeX') && f.status === 'loaded').length,
-      fontMath: document.fonts.check('16px KaTeX_Math'),
     };
   });
   if (facts.katex > 0) {
     mathPages += 1;
-    if (!facts.fontMath || facts.fontsLoaded === 0) complain(`KaTeX fonts did not load (${facts.fontsLoaded} faces loaded)`);
+    // Which faces a page needs depends on its math ($10^{-10}$ uses only KaTeX_Main), so the
+    // check is that at least one KaTeX face was fetched from the book and loaded.
+    if (facts.fontsLoaded === 0) complain('KaTeX fonts did not load');
   }
   if (facts.katexErrors) complain(`${facts.katexErrors} formulas failed to render`);
   if (facts.rawMath) complain('raw TeX left in the page text');
