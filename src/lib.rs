@@ -16,4 +16,5 @@ pub mod data;
 pub mod fixed;
 pub mod plot;
 
+pub mod search;
 pub mod trajectory;

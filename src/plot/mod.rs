@@ -2,6 +2,7 @@
 //! output run to run). Chapters own what they draw; this module holds the shared pieces:
 //! the palette, the error type and the common "quantities over time" figure.
 
+pub mod search;
 mod time_series;
 
 pub use time_series::{Panel, Series, TimeSeriesFigure};

@@ -1,0 +1,44 @@
+//! Report §4.5: A* search on the course map, traced step by
+//! step from the start to the goal, and the map figure with the path found.
+//!
+//! ```text
+//! cargo run --example astar_trace                        # the course map
+//! cargo run --example astar_trace -- --graph my-map.toml  # your own map
+//! ```
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Parser;
+use uas::cli;
+use uas::search::{trace, Algorithm, Graph};
+
+/// Trace a search on a graph (report Part IV) and draw the path on the map.
+#[derive(Parser)]
+#[command(long_about = None)]
+struct Args {
+    /// The map: a TOML file with `nodes`, `start`, `goal`, `[heuristic]`, `[[edge]]`
+    /// and optionally `[position]` (see examples/data/course-graph.toml).
+    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("course-graph.toml"))]
+    graph: PathBuf,
+    /// Folder for the figure astar_trace.svg.
+    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
+    figures: PathBuf,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
+        // ANCHOR: main
+        let graph = Graph::load(&args.graph)?;
+        let algorithm = Algorithm::AStar;
+        let traced = trace(&graph, algorithm);
+        print!("{traced}");
+        // ANCHOR_END: main
+        let path = args.figures.join("astar_trace.svg");
+        if uas::plot::search::draw_graph_paths(&graph, &[(algorithm.short(), &traced)], algorithm.title(), &path)? {
+            cli::report_figure(&path);
+        }
+        Ok(())
+    })
+}

@@ -1,0 +1,397 @@
+//! One search loop for every algorithm of the chapter. What differs between depth-first,
+//! breadth-first, Dijkstra, greedy best-first and A* is only the frontier: which node it gives
+//! back next, and whether a cheaper way to a node already seen replaces the old one.
+//!
+//! Conventions (the counts a trace reports depend on them):
+//! - **Goal test on removal.** The goal is recognised when it is taken from the frontier, not when
+//!   it is generated. It is not expanded: `expanded` counts the nodes whose successors were
+//!   generated, and does not include the goal.
+//! - **Successor order.** Successors come in the space's order (for the course map: ascending
+//!   node number). A stack pushes them so that the lowest (or, with [`Order::Highest`], the
+//!   highest) is on top; a queue appends them in order.
+//! - **Ties** in a priority frontier: smaller key first; equal keys (equal to 1e-9) prefer the
+//!   larger g (the deeper node, as `pathfinding::astar` does), then the lower node number.
+//! - **Duplicates.** A stack pushes any successor not yet expanded (an older entry for the same
+//!   node is then superseded, as in recursive DFS); a queue and a priority frontier without
+//!   improvement add a node only the first time it is seen. A priority frontier with improvement
+//!   (Dijkstra, A*) replaces a node's entry when a strictly cheaper g is found, and **reopens** an
+//!   expanded node in that case (only an inconsistent heuristic makes that happen in A*).
+//! - **generated** counts every insertion into the frontier, the start's included.
+
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, VecDeque};
+
+use super::SearchSpace;
+
+/// Which successor a depth-first search takes first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Order {
+    Lowest,
+    Highest,
+}
+
+/// The frontier policy: the only thing that changes between the algorithms.
+#[derive(Debug, Clone, Copy)]
+pub enum Frontier<K = fn(f64, f64, usize) -> f64> {
+    /// Last in, first out: depth-first search.
+    Stack(Order),
+    /// First in, first out: breadth-first search.
+    Queue,
+    /// Smallest `key(g, h, node)` first. `improve`: a strictly cheaper g replaces a node's entry
+    /// and reopens an expanded node.
+    Priority { key: K, key_name: &'static str, improve: bool },
+}
+
+fn key_g(g: f64, _h: f64, _n: usize) -> f64 {
+    g
+}
+fn key_h(_g: f64, h: f64, _n: usize) -> f64 {
+    h
+}
+fn key_f(g: f64, h: f64, _n: usize) -> f64 {
+    g + h
+}
+
+impl Frontier {
+    /// Dijkstra / uniform-cost search: priority g.
+    pub fn dijkstra() -> Self {
+        Frontier::Priority { key: key_g, key_name: "g", improve: true }
+    }
+    /// Greedy best-first: priority h, no updates.
+    pub fn greedy() -> Self {
+        Frontier::Priority { key: key_h, key_name: "h", improve: false }
+    }
+    /// A*: priority f = g + h, with updates and reopening.
+    pub fn astar() -> Self {
+        Frontier::Priority { key: key_f, key_name: "f", improve: true }
+    }
+}
+
+impl<K> Frontier<K> {
+    /// What the trace calls the frontier.
+    pub fn container_name(&self) -> &'static str {
+        match self {
+            Frontier::Stack(_) => "stack",
+            Frontier::Queue => "queue",
+            Frontier::Priority { .. } => "open",
+        }
+    }
+    /// The value shown next to each frontier entry.
+    pub fn value_name(&self) -> &'static str {
+        match self {
+            Frontier::Stack(_) | Frontier::Queue => "layer",
+            Frontier::Priority { key_name, .. } => key_name,
+        }
+    }
+}
+
+/// What happened to one successor of an expanded node.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub enum Outcome {
+    /// Put into the frontier for the first time.
+    New,
+    /// Pushed on the stack again (its older entry is superseded).
+    Repushed,
+    /// Already in the frontier; a strictly cheaper g replaced the old one.
+    Improved { old_g: f64 },
+    /// Already expanded; a strictly cheaper g reopened it.
+    Reopened { old_g: f64 },
+    /// Already in the frontier, and this way is not cheaper (or the policy never updates).
+    InFrontier { g: f64 },
+    /// Already expanded, and not reopened.
+    Expanded,
+}
+
+impl Outcome {
+    /// Whether the successor went into the frontier.
+    pub fn inserted(&self) -> bool {
+        matches!(self, Outcome::New | Outcome::Repushed | Outcome::Improved { .. } | Outcome::Reopened { .. })
+    }
+}
+
+/// One successor as the trace shows it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Generated {
+    pub node: usize,
+    pub g: f64,
+    /// The frontier value: layer for stack and queue, the key for a priority frontier.
+    pub value: f64,
+    pub outcome: Outcome,
+}
+
+/// One entry of the frontier, in the order the frontier will give them back (next first).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct FrontierEntry {
+    pub node: usize,
+    pub parent: Option<usize>,
+    pub value: f64,
+}
+
+/// One step of a traced search: a node taken from the frontier.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Step {
+    pub node: usize,
+    pub parent: Option<usize>,
+    pub g: f64,
+    pub layer: usize,
+    /// The node's frontier value when it was taken.
+    pub value: f64,
+    /// Whether this is the goal (taken, not expanded).
+    pub goal: bool,
+    pub successors: Vec<Generated>,
+    /// The frontier after this step, next first.
+    pub frontier: Vec<FrontierEntry>,
+}
+
+/// What a search found.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SearchResult {
+    /// Start to goal, `None` if the frontier ran empty first.
+    pub path: Option<Vec<usize>>,
+    /// Path cost (sum of edge costs); 0 when there is no path.
+    pub cost: f64,
+    /// Nodes whose successors were generated (the goal is not).
+    pub expanded: usize,
+    /// Insertions into the frontier, the start's included.
+    pub generated: usize,
+    /// Expanded nodes that reopened (see the conventions).
+    pub reopened: usize,
+    /// Largest number of entries the frontier held (stale entries included).
+    pub max_frontier: usize,
+}
+
+const NONE: u32 = u32::MAX;
+const UNSEEN: u8 = 0;
+const OPEN: u8 = 1;
+const CLOSED: u8 = 2;
+
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    node: u32,
+    parent: u32,
+    depth: u32,
+    g: f64,
+}
+
+/// Keys are compared on a grid of 1e-9, so that 2.2 + 2.2 and 4.4 tie as a person expects.
+fn quantise(x: f64) -> i64 {
+    (x * 1e9).round() as i64
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Ranked {
+    key: i64,
+    gq: i64,
+    entry: Entry,
+}
+
+impl PartialEq for Ranked {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl Eq for Ranked {}
+impl PartialOrd for Ranked {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Ranked {
+    /// "Greater" pops first from the max-heap: smaller key, then larger g, then lower node.
+    fn cmp(&self, other: &Self) -> Ordering {
+        other.key.cmp(&self.key).then(self.gq.cmp(&other.gq)).then(other.entry.node.cmp(&self.entry.node))
+    }
+}
+
+enum Store {
+    Stack(Vec<Entry>),
+    Queue(VecDeque<Entry>),
+    Heap(BinaryHeap<Ranked>),
+}
+
+impl Store {
+    fn len(&self) -> usize {
+        match self {
+            Store::Stack(s) => s.len(),
+            Store::Queue(q) => q.len(),
+            Store::Heap(h) => h.len(),
+        }
+    }
+    fn pop(&mut self) -> Option<Entry> {
+        match self {
+            Store::Stack(s) => s.pop(),
+            Store::Queue(q) => q.pop_front(),
+            Store::Heap(h) => h.pop().map(|r| r.entry),
+        }
+    }
+}
+
+/// Searches `space` from `start` to `goal` with the given frontier policy. With `trace`, every
+/// step is recorded (the frontier is copied at each step: for small maps only).
+pub fn search<S, K>(space: &S, start: usize, goal: usize, frontier: &Frontier<K>, mut trace: Option<&mut Vec<Step>>) -> SearchResult
+where
+    S: SearchSpace,
+    K: Fn(f64, f64, usize) -> f64,
+{
+    let n = space.node_count();
+    let mut state = vec![UNSEEN; n];
+    let mut best_g = vec![f64::INFINITY; n];
+    let mut parent = vec![NONE; n];
+    let key_of = |g: f64, node: usize| -> f64 {
+        match frontier {
+            Frontier::Priority { key, .. } => key(g, space.heuristic(node), node),
+            _ => 0.0,
+        }
+    };
+    let mut store = match frontier {
+        Frontier::Stack(_) => Store::Stack(Vec::new()),
+        Frontier::Queue => Store::Queue(VecDeque::new()),
+        Frontier::Priority { .. } => Store::Heap(BinaryHeap::new()),
+    };
+    let improve = matches!(frontier, Frontier::Priority { improve: true, .. });
+    let push = |store: &mut Store, e: Entry| match store {
+        Store::Stack(s) => s.push(e),
+        Store::Queue(q) => q.push_back(e),
+        Store::Heap(h) => h.push(Ranked { key: quantise(key_of(e.g, e.node as usize)), gq: quantise(e.g), entry: e }),
+    };
+
+    let mut result = SearchResult { path: None, cost: 0.0, expanded: 0, generated: 1, reopened: 0, max_frontier: 1 };
+    push(&mut store, Entry { node: start as u32, parent: NONE, depth: 0, g: 0.0 });
+    state[start] = OPEN;
+    best_g[start] = 0.0;
+    let mut scratch: Vec<(usize, f64)> = Vec::new();
+
+    while let Some(e) = store.pop() {
+        let u = e.node as usize;
+        // Stale entries: already expanded, or superseded by a cheaper one.
+        if state[u] == CLOSED || (improve && e.g != best_g[u]) {
+            continue;
+        }
+        state[u] = CLOSED;
+        parent[u] = e.parent;
+        best_g[u] = e.g;
+        let value = match frontier {
+            Frontier::Priority { .. } => key_of(e.g, u),
+            _ => e.depth as f64,
+        };
+        let mut step = trace.as_ref().map(|_| Step {
+            node: u,
+            parent: (e.parent != NONE).then_some(e.parent as usize),
+            g: e.g,
+            layer: e.depth as usize,
+            value,
+            goal: u == goal,
+            successors: Vec::new(),
+            frontier: Vec::new(),
+        });
+        if u == goal {
+            let mut path = vec![u];
+            let mut p = parent[u];
+            while p != NONE {
+                path.push(p as usize);
+                p = parent[p as usize];
+            }
+            path.reverse();
+            result.path = Some(path);
+            result.cost = e.g;
+            if let (Some(t), Some(s)) = (trace.as_mut(), step) {
+                t.push(Step { frontier: snapshot(&store, &state, &best_g, improve, &key_of), ..s });
+            }
+            return result;
+        }
+        result.expanded += 1;
+
+        scratch.clear();
+        space.successors(u, |v, c| scratch.push((v, c)));
+        if let Frontier::Stack(order) = frontier {
+            // The entry pushed last is taken first.
+            if *order == Order::Lowest {
+                scratch.reverse();
+            }
+        }
+        for &(v, c) in &scratch {
+            let g = e.g + c;
+            let outcome = match (frontier, state[v]) {
+                (Frontier::Stack(_), CLOSED) => Outcome::Expanded,
+                (Frontier::Stack(_), s) => {
+                    state[v] = OPEN;
+                    push(&mut store, Entry { node: v as u32, parent: e.node, depth: e.depth + 1, g });
+                    if s == UNSEEN { Outcome::New } else { Outcome::Repushed }
+                }
+                (_, UNSEEN) => {
+                    state[v] = OPEN;
+                    best_g[v] = g;
+                    parent[v] = e.node;
+                    push(&mut store, Entry { node: v as u32, parent: e.node, depth: e.depth + 1, g });
+                    Outcome::New
+                }
+                (_, s) if improve && quantise(g) < quantise(best_g[v]) => {
+                    let old_g = best_g[v];
+                    best_g[v] = g;
+                    parent[v] = e.node;
+                    state[v] = OPEN;
+                    push(&mut store, Entry { node: v as u32, parent: e.node, depth: e.depth + 1, g });
+                    if s == CLOSED {
+                        result.reopened += 1;
+                        Outcome::Reopened { old_g }
+                    } else {
+                        Outcome::Improved { old_g }
+                    }
+                }
+                (_, CLOSED) => Outcome::Expanded,
+                (_, _) => Outcome::InFrontier { g: best_g[v] },
+            };
+            if outcome.inserted() {
+                result.generated += 1;
+            }
+            if let Some(s) = step.as_mut() {
+                let value = match frontier {
+                    Frontier::Priority { .. } => key_of(g, v),
+                    _ => (e.depth + 1) as f64,
+                };
+                s.successors.push(Generated { node: v, g, value, outcome });
+            }
+        }
+        result.max_frontier = result.max_frontier.max(store.len());
+        if let (Some(t), Some(mut s)) = (trace.as_mut(), step) {
+            if let Frontier::Stack(Order::Lowest) = frontier {
+                s.successors.reverse(); // show them in ascending order
+            }
+            s.frontier = snapshot(&store, &state, &best_g, improve, &key_of);
+            t.push(s);
+        }
+    }
+    result
+}
+
+/// The live frontier entries in the order they will be taken.
+fn snapshot(store: &Store, state: &[u8], best_g: &[f64], improve: bool, key_of: &impl Fn(f64, usize) -> f64) -> Vec<FrontierEntry> {
+    let entry = |e: &Entry, value: f64| FrontierEntry {
+        node: e.node as usize,
+        parent: (e.parent != NONE).then_some(e.parent as usize),
+        value,
+    };
+    match store {
+        Store::Stack(s) => {
+            let mut seen = std::collections::HashSet::new();
+            s.iter()
+                .rev()
+                .filter(|e| state[e.node as usize] != CLOSED && seen.insert(e.node))
+                .map(|e| entry(e, e.depth as f64))
+                .collect()
+        }
+        Store::Queue(q) => q.iter().filter(|e| state[e.node as usize] != CLOSED).map(|e| entry(e, e.depth as f64)).collect(),
+        Store::Heap(h) => {
+            let mut live: Vec<Ranked> = h
+                .iter()
+                .filter(|r| {
+                    let u = r.entry.node as usize;
+                    state[u] != CLOSED && (!improve || r.entry.g == best_g[u])
+                })
+                .copied()
+                .collect();
+            live.sort_by(|a, b| b.cmp(a));
+            live.iter().map(|r| entry(&r.entry, key_of(r.entry.g, r.entry.node as usize))).collect()
+        }
+    }
+}

@@ -1,0 +1,155 @@
+//! Is the heuristic admissible (never above the true remaining cost h*(n)) and consistent
+//! (h(u) ≤ c(u, v) + h(v) on every edge)? A* with a closed list returns an optimal path when
+//! h is consistent; with an admissible but inconsistent h it still does if expanded nodes may
+//! reopen (as ours may), at the price of re-expansions.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::fmt;
+
+use serde::Serialize;
+
+use crate::fixed::fixed;
+
+use super::graph::Graph;
+
+/// Slack below which a violation is taken for rounding.
+const EPS: f64 = 1e-9;
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NodeCheck {
+    pub node: usize,
+    pub h: f64,
+    /// h*(n), `None` if the goal cannot be reached from n.
+    pub true_cost: Option<f64>,
+    pub admissible: bool,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EdgeViolation {
+    pub from: usize,
+    pub to: usize,
+    pub cost: f64,
+    pub h_from: f64,
+    pub h_to: f64,
+    /// h(from) − c − h(to) > 0: by how much the triangle inequality fails.
+    pub excess: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HeuristicCheck {
+    pub names: Vec<String>,
+    pub goal: usize,
+    pub nodes: Vec<NodeCheck>,
+    pub inconsistent_edges: Vec<EdgeViolation>,
+}
+
+impl HeuristicCheck {
+    pub fn admissible(&self) -> bool {
+        self.nodes.iter().all(|n| n.admissible)
+    }
+    pub fn consistent(&self) -> bool {
+        self.inconsistent_edges.is_empty() && self.nodes[self.goal].h.abs() <= EPS
+    }
+}
+
+/// h*(n) for every node: Dijkstra from the goal over the reversed edges.
+pub fn true_costs_to_goal(graph: &Graph) -> Vec<Option<f64>> {
+    let n = graph.names.len();
+    let mut reverse = vec![Vec::new(); n];
+    for u in 0..n {
+        for &(v, c) in &graph.adjacency[u] {
+            reverse[v].push((u, c));
+        }
+    }
+    let mut dist = vec![f64::INFINITY; n];
+    let mut heap = BinaryHeap::new();
+    dist[graph.goal] = 0.0;
+    heap.push(Reverse((Ordered(0.0), graph.goal)));
+    while let Some(Reverse((Ordered(d), u))) = heap.pop() {
+        if d > dist[u] {
+            continue;
+        }
+        for &(v, c) in &reverse[u] {
+            if d + c < dist[v] {
+                dist[v] = d + c;
+                heap.push(Reverse((Ordered(d + c), v)));
+            }
+        }
+    }
+    dist.into_iter().map(|d| d.is_finite().then_some(d)).collect()
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Ordered(f64);
+impl Eq for Ordered {}
+impl PartialOrd for Ordered {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Ordered {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0)
+    }
+}
+
+/// Checks the graph's heuristic against the true costs and along every edge.
+pub fn check_heuristic(graph: &Graph) -> HeuristicCheck {
+    let truth = true_costs_to_goal(graph);
+    let nodes = (0..graph.names.len())
+        .map(|i| {
+            let h = graph.heuristic[i];
+            NodeCheck { node: i, h, true_cost: truth[i], admissible: truth[i].is_none_or(|t| h <= t + EPS) }
+        })
+        .collect();
+    let mut inconsistent_edges = Vec::new();
+    for u in 0..graph.names.len() {
+        for &(v, c) in &graph.adjacency[u] {
+            let excess = graph.heuristic[u] - c - graph.heuristic[v];
+            if excess > EPS {
+                inconsistent_edges.push(EdgeViolation { from: u, to: v, cost: c, h_from: graph.heuristic[u], h_to: graph.heuristic[v], excess });
+            }
+        }
+    }
+    HeuristicCheck { names: graph.names.clone(), goal: graph.goal, nodes, inconsistent_edges }
+}
+
+impl fmt::Display for HeuristicCheck {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let name = |i: usize| self.names[i].as_str();
+        writeln!(f, "heuristic h(n) against the true cost h*(n) to {} (Dijkstra from the goal)", name(self.goal))?;
+        writeln!(f, "node      h(n)   h*(n)   h*-h   admissible")?;
+        for n in &self.nodes {
+            let (t, slack) = match n.true_cost {
+                Some(t) => (fixed(t, 1).to_string(), fixed(t - n.h, 1).to_string()),
+                None => ("unreachable".into(), "-".into()),
+            };
+            writeln!(f, "{:<6} {:>7} {:>7} {:>6}   {}", name(n.node), fixed(n.h, 1), t, slack, if n.admissible { "yes" } else { "NO" })?;
+        }
+        let bad: Vec<&str> = self.nodes.iter().filter(|n| !n.admissible).map(|n| name(n.node)).collect();
+        writeln!(f)?;
+        writeln!(f, "admissible: {}", if bad.is_empty() { "yes, h(n) <= h*(n) at every node".to_string() } else { format!("NO, h(n) > h*(n) at {}", bad.join(" ")) })?;
+        if self.nodes[self.goal].h.abs() > EPS {
+            writeln!(f, "h(goal) = {} is not 0", fixed(self.nodes[self.goal].h, 1))?;
+        }
+        if self.inconsistent_edges.is_empty() {
+            writeln!(f, "consistent: yes, h(u) <= c(u,v) + h(v) on every edge")?;
+        } else {
+            writeln!(f, "consistent: NO, h(u) > c(u,v) + h(v) on {} directed edges:", self.inconsistent_edges.len())?;
+            for e in &self.inconsistent_edges {
+                writeln!(
+                    f,
+                    "  {:<4} -> {:<4} h {:>5} > c {:>4} + h {:>5} by {}",
+                    name(e.from),
+                    name(e.to),
+                    fixed(e.h_from, 1),
+                    fixed(e.cost, 1),
+                    fixed(e.h_to, 1),
+                    fixed(e.excess, 1)
+                )?;
+            }
+        }
+        Ok(())
+    }
+}

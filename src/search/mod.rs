@@ -1,0 +1,28 @@
+//! Path planning (book chapter "Path planning", report Part IV).
+//!
+//! - [`engine`]: one search loop; depth-first, breadth-first, Dijkstra, greedy best-first and A*
+//!   differ only in the [`Frontier`] policy. The loop is generic over a [`SearchSpace`], so the
+//!   course graph and the grid mazes share it.
+//! - [`graph`]: the 24-node course map, read from TOML with clear errors.
+//! - [`trace`]: step-by-step traces of §4.1–4.5 in the report's kind of table.
+
+pub mod engine;
+pub mod graph;
+pub mod heuristic;
+pub mod trace;
+
+pub use engine::{search, Frontier, Order, Outcome, SearchResult, Step};
+pub use graph::Graph;
+pub use heuristic::{check_heuristic, HeuristicCheck};
+pub use trace::{trace, Algorithm, Trace};
+
+/// Anything the search loop can walk: nodes are numbered `0..node_count()`.
+pub trait SearchSpace {
+    fn node_count(&self) -> usize;
+    /// Calls `visit(successor, edge cost)` for each successor, always in the same order.
+    fn successors(&self, node: usize, visit: impl FnMut(usize, f64));
+    /// h(n): the estimate of the remaining cost to the goal.
+    fn heuristic(&self, node: usize) -> f64;
+    /// A name for traces.
+    fn name(&self, node: usize) -> String;
+}

@@ -1,0 +1,207 @@
+//! A search on the course map, step by step, printed in the report's kind of table: the node
+//! taken and its parent, each successor and what happened to it, the frontier in the order it
+//! will be taken, the closed (expanded) nodes with their parents and the terminal nodes.
+
+use std::fmt;
+
+use serde::Serialize;
+
+use crate::fixed::fixed;
+
+use super::engine::{search, Frontier, Order, Outcome, SearchResult, Step};
+use super::graph::Graph;
+use super::SearchSpace;
+
+/// The algorithms of report §4.1–4.5.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Algorithm {
+    DfsLowest,
+    DfsHighest,
+    Bfs,
+    Dijkstra,
+    Greedy,
+    AStar,
+}
+
+impl Algorithm {
+    pub const ALL: [Algorithm; 6] =
+        [Algorithm::DfsLowest, Algorithm::DfsHighest, Algorithm::Bfs, Algorithm::Dijkstra, Algorithm::Greedy, Algorithm::AStar];
+
+    pub fn title(&self) -> &'static str {
+        match self {
+            Algorithm::DfsLowest => "Depth-first search, lowest number first (report §4.1.1)",
+            Algorithm::DfsHighest => "Depth-first search, highest number first (report §4.1.2)",
+            Algorithm::Bfs => "Breadth-first search (report §4.2)",
+            Algorithm::Dijkstra => "Dijkstra / uniform-cost search (report §4.3)",
+            Algorithm::Greedy => "Greedy best-first search (report §4.4)",
+            Algorithm::AStar => "A* search (report §4.5)",
+        }
+    }
+
+    pub fn short(&self) -> &'static str {
+        match self {
+            Algorithm::DfsLowest => "DFS lowest",
+            Algorithm::DfsHighest => "DFS highest",
+            Algorithm::Bfs => "BFS",
+            Algorithm::Dijkstra => "Dijkstra",
+            Algorithm::Greedy => "greedy",
+            Algorithm::AStar => "A*",
+        }
+    }
+
+    pub fn frontier(&self) -> Frontier {
+        match self {
+            Algorithm::DfsLowest => Frontier::Stack(Order::Lowest),
+            Algorithm::DfsHighest => Frontier::Stack(Order::Highest),
+            Algorithm::Bfs => Frontier::Queue,
+            Algorithm::Dijkstra => Frontier::dijkstra(),
+            Algorithm::Greedy => Frontier::greedy(),
+            Algorithm::AStar => Frontier::astar(),
+        }
+    }
+}
+
+/// A traced search on a graph, ready to print.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Trace {
+    pub algorithm: Algorithm,
+    pub names: Vec<String>,
+    pub heuristic: Vec<f64>,
+    pub start: usize,
+    pub goal: usize,
+    pub container: &'static str,
+    pub value_name: &'static str,
+    pub steps: Vec<Step>,
+    pub result: SearchResult,
+}
+
+/// Runs `algorithm` on `graph` from its start to its goal, recording every step.
+pub fn trace(graph: &Graph, algorithm: Algorithm) -> Trace {
+    let frontier = algorithm.frontier();
+    let mut steps = Vec::new();
+    let result = search(graph, graph.start, graph.goal, &frontier, Some(&mut steps));
+    Trace {
+        algorithm,
+        names: (0..graph.node_count()).map(|i| graph.name(i)).collect(),
+        heuristic: graph.heuristic.clone(),
+        start: graph.start,
+        goal: graph.goal,
+        container: frontier.container_name(),
+        value_name: frontier.value_name(),
+        steps,
+        result,
+    }
+}
+
+impl Trace {
+    /// Expanded nodes in the order they were expanded (a reopened node appears once per expansion).
+    pub fn expansion_order(&self) -> Vec<usize> {
+        self.steps.iter().filter(|s| !s.goal).map(|s| s.node).collect()
+    }
+
+    /// Expanded nodes none of whose successors went into the frontier.
+    pub fn terminal_nodes(&self) -> Vec<usize> {
+        self.steps.iter().filter(|s| !s.goal && !s.successors.iter().any(|g| g.outcome.inserted())).map(|s| s.node).collect()
+    }
+
+    fn priority(&self) -> bool {
+        self.container == "open"
+    }
+
+    fn describe(&self, s: &Step) -> String {
+        let parent = s.parent.map_or("-".to_string(), |p| self.names[p].clone());
+        let h = self.heuristic[s.node];
+        match self.value_name {
+            "layer" => format!("parent {parent}, layer {}, g {}", s.layer, fixed(s.g, 1)),
+            "g" => format!("parent {parent}, g {}", fixed(s.g, 1)),
+            "h" => format!("parent {parent}, h {}, g {}", fixed(h, 1), fixed(s.g, 1)),
+            _ => format!("parent {parent}, g {}, h {}, {} {}", fixed(s.g, 1), fixed(h, 1), self.value_name, fixed(s.value, 1)),
+        }
+    }
+
+    fn value(&self, v: f64) -> String {
+        if self.priority() { fixed(v, 1).to_string() } else { format!("{v:.0}") }
+    }
+}
+
+impl fmt::Display for Trace {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let name = |i: usize| self.names[i].as_str();
+        writeln!(f, "{}: {} to {}", self.algorithm.title(), name(self.start), name(self.goal))?;
+        writeln!(
+            f,
+            "frontier: {} (listed next first), value shown: {}; goal test when taken from the {}",
+            self.container, self.value_name, self.container
+        )?;
+        let mut closed: Vec<String> = Vec::new();
+        let mut terminal: Vec<&str> = Vec::new();
+        let width = self.names.iter().map(String::len).max().unwrap_or(2);
+        for (i, s) in self.steps.iter().enumerate() {
+            writeln!(f)?;
+            let goal = if s.goal { "  GOAL, not expanded" } else { "" };
+            writeln!(f, "step {:>2}  take {} ({}){goal}", i + 1, name(s.node), self.describe(s))?;
+            for g in &s.successors {
+                let what = match g.outcome {
+                    Outcome::New => "new".to_string(),
+                    Outcome::Repushed => "pushed again (older entry superseded)".to_string(),
+                    Outcome::Improved { old_g } => format!("updated (was g {})", fixed(old_g, 1)),
+                    Outcome::Reopened { old_g } => format!("reopened (was g {})", fixed(old_g, 1)),
+                    Outcome::InFrontier { g } => format!("- (already in the {} with g {})", self.container, fixed(g, 1)),
+                    Outcome::Expanded => "- (already expanded)".to_string(),
+                };
+                let shown = if g.outcome.inserted() {
+                    match self.value_name {
+                        "layer" => format!("layer {:<3} g {:>5}", self.value(g.value), fixed(g.g, 1)),
+                        "g" => format!("g {:>5}", fixed(g.g, 1)),
+                        v => format!("g {:>5}  {v} {:>5}", fixed(g.g, 1), fixed(g.value, 1)),
+                    }
+                } else {
+                    String::new()
+                };
+                writeln!(f, "            {:<width$}  {:<22} {what}", name(g.node), shown)?;
+            }
+            if !s.goal {
+                if !s.successors.iter().any(|g| g.outcome.inserted()) {
+                    terminal.push(name(s.node));
+                }
+                let p = s.parent.map_or("-", name);
+                let entry = format!("{}({p})", name(s.node));
+                if !closed.contains(&entry) {
+                    closed.push(entry);
+                }
+            }
+            let frontier: Vec<String> =
+                s.frontier.iter().map(|e| format!("{}({})", name(e.node), self.value(e.value))).collect();
+            writeln!(f, "          {}: {}", self.container, if frontier.is_empty() { "-".into() } else { frontier.join(" ") })?;
+            writeln!(f, "          closed: {}", closed.join(" "))?;
+            writeln!(f, "          terminal: {}", if terminal.is_empty() { "-".into() } else { terminal.join(" ") })?;
+        }
+        writeln!(f)?;
+        let r = &self.result;
+        match &r.path {
+            Some(path) => {
+                writeln!(f, "goal {} taken at step {}", name(self.goal), self.steps.len())?;
+                writeln!(f, "expanded nodes: {} (the goal not counted)", r.expanded)?;
+                writeln!(f, "generated (insertions into the {}, start included): {}", self.container, r.generated)?;
+                if r.reopened > 0 {
+                    writeln!(f, "reopened nodes: {}", r.reopened)?;
+                }
+                let p: Vec<&str> = path.iter().map(|&i| name(i)).collect();
+                writeln!(f, "path: {}", p.join(" → "))?;
+                writeln!(f, "path length: {} edges, cost {}", path.len() - 1, fixed(r.cost, 3))?;
+            }
+            None => {
+                writeln!(f, "no path: the {} ran empty after {} expansions; {} is unreachable", self.container, r.expanded, name(self.goal))?;
+            }
+        }
+        if !self.priority() {
+            let max = self.steps.iter().map(|s| s.layer).max().unwrap_or(0);
+            writeln!(f, "layers of the search tree (nodes taken from the {}):", self.container)?;
+            for layer in 0..=max {
+                let nodes: Vec<&str> = self.steps.iter().filter(|s| s.layer == layer).map(|s| name(s.node)).collect();
+                writeln!(f, "  {layer:>2}: {}", nodes.join(" "))?;
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,263 @@
+//! Answer key for the Path-planning chapter (report Part IV).
+
+mod common;
+use common::pin_text;
+
+use uas::data::DataFile;
+use uas::search::{check_heuristic, trace, Algorithm, Graph};
+
+fn course() -> Graph {
+    Graph::load(uas::cli::bundled_data("course-graph.toml")).expect("bundled map is valid")
+}
+
+fn names(g: &Graph, nodes: &[usize]) -> Vec<String> {
+    nodes.iter().map(|&i| g.names[i].clone()).collect()
+}
+
+fn path_of(g: &Graph, a: Algorithm) -> (Vec<String>, f64, usize) {
+    let t = trace(g, a);
+    (names(g, t.result.path.as_ref().expect("a path")), t.result.cost, t.result.expanded)
+}
+
+fn s(list: &str) -> Vec<String> {
+    list.split_whitespace().map(String::from).collect()
+}
+
+// ---- §4.1–4.5: the traces the book shows ----
+
+#[test]
+fn traces_are_pinned() {
+    let g = course();
+    for (name, a) in [
+        ("dfs_trace", Algorithm::DfsLowest),
+        ("dfs_trace_highest", Algorithm::DfsHighest),
+        ("bfs_trace", Algorithm::Bfs),
+        ("dijkstra_trace", Algorithm::Dijkstra),
+        ("greedy_trace", Algorithm::Greedy),
+        ("astar_trace", Algorithm::AStar),
+    ] {
+        pin_text!(name, trace(&g, a).to_string());
+    }
+}
+
+#[test]
+fn heuristic_check_is_pinned() {
+    pin_text!("heuristic_check", check_heuristic(&course()).to_string());
+}
+
+/// §4.1.1: lowest-first DFS finds the report's 19-edge path of cost 66.4, having expanded every
+/// node but the goal; s4, s8 and s14 are the only expansions that add nothing to the stack.
+#[test]
+fn dfs_lowest_matches_the_report_path() {
+    let g = course();
+    let (path, cost, expanded) = path_of(&g, Algorithm::DfsLowest);
+    assert_eq!(path, s("s0 s1 s2 s5 s9 s12 s16 s21 s22 s20 s15 s11 s7 s6 s10 s13 s18 s17 s19 s23"));
+    assert!((cost - 66.4).abs() < 1e-9, "{cost}");
+    assert_eq!(expanded, 23);
+    let t = trace(&g, Algorithm::DfsLowest);
+    assert_eq!(names(&g, &t.terminal_nodes()), s("s4 s8 s14"));
+    assert_eq!(
+        names(&g, &t.expansion_order()),
+        s("s0 s1 s2 s5 s4 s9 s12 s16 s21 s22 s20 s15 s11 s7 s3 s8 s6 s10 s13 s18 s14 s17 s19")
+    );
+}
+
+/// §4.1.2: highest-first DFS runs straight down s0 s3 s8 s11 s15 s20 s22 s23, cost 23.6.
+#[test]
+fn dfs_highest_matches_the_report() {
+    let (path, cost, expanded) = path_of(&course(), Algorithm::DfsHighest);
+    assert_eq!(path, s("s0 s3 s8 s11 s15 s20 s22 s23"));
+    assert!((cost - 23.6).abs() < 1e-9);
+    assert_eq!(expanded, 7);
+}
+
+/// §4.2: BFS ends with s12 → s23 (the report prints s22), 5 edges, cost 22.3; 18 nodes expanded
+/// before the goal is taken (19 taken, as the report counts), 5 of them childless.
+#[test]
+fn bfs_fewest_edges_but_not_cheapest() {
+    let g = course();
+    let (path, cost, expanded) = path_of(&g, Algorithm::Bfs);
+    assert_eq!(path, s("s0 s2 s5 s9 s12 s23"));
+    assert!((cost - 22.3).abs() < 1e-9);
+    assert_eq!(expanded, 18);
+    assert_eq!(names(&g, &trace(&g, Algorithm::Bfs).terminal_nodes()), s("s4 s8 s10 s14 s17"));
+    let (_, dijkstra, _) = path_of(&g, Algorithm::Dijkstra);
+    assert!(cost > dijkstra + 4.0, "BFS minimises edges, not cost");
+}
+
+/// §4.3: Dijkstra's path and cost, with s16 and s21 never expanded.
+#[test]
+fn dijkstra_matches_the_report() {
+    let g = course();
+    let (path, cost, expanded) = path_of(&g, Algorithm::Dijkstra);
+    assert_eq!(path, s("s0 s3 s7 s11 s14 s15 s19 s23"));
+    assert!((cost - 18.1).abs() < 1e-9);
+    assert_eq!(expanded, 21);
+    let order = names(&g, &trace(&g, Algorithm::Dijkstra).expansion_order());
+    assert!(!order.contains(&"s16".to_string()) && !order.contains(&"s21".to_string()));
+    // The report's steps 1-4 and 12: s0, s3, s7, s1 first; s9 twelfth.
+    assert_eq!(&order[..4], &s("s0 s3 s7 s1")[..]);
+    assert_eq!(order[11], "s9");
+}
+
+/// §4.4: greedy reaches s23 from s17 (the report writes s23(s18)); 7 expanded, cost 24.6.
+#[test]
+fn greedy_matches_the_report_path() {
+    let (path, cost, expanded) = path_of(&course(), Algorithm::Greedy);
+    assert_eq!(path, s("s0 s2 s6 s10 s13 s18 s17 s23"));
+    assert!((cost - 24.6).abs() < 1e-9);
+    assert_eq!(expanded, 7);
+}
+
+/// §4.5: A* expands s18 (f 17.8) before s15 (f 18.8): 11 expansions, not the report's 10.
+#[test]
+fn astar_expands_s18_before_s15() {
+    let g = course();
+    let (path, cost, expanded) = path_of(&g, Algorithm::AStar);
+    assert_eq!(path, s("s0 s3 s7 s11 s14 s15 s19 s23"));
+    assert!((cost - 18.1).abs() < 1e-9);
+    assert_eq!(expanded, 11);
+    let order = names(&g, &trace(&g, Algorithm::AStar).expansion_order());
+    assert_eq!(order, s("s0 s2 s3 s7 s6 s10 s11 s14 s18 s15 s19"));
+}
+
+/// The course heuristic is neither admissible nor consistent; s11 and s15 fail on certain values.
+#[test]
+fn course_heuristic_is_not_admissible() {
+    let g = course();
+    let c = check_heuristic(&g);
+    assert!(!c.admissible() && !c.consistent());
+    let bad: Vec<_> = c.nodes.iter().filter(|n| !n.admissible).map(|n| g.names[n.node].clone()).collect();
+    assert_eq!(bad, s("s4 s8 s11 s15 s20"));
+    let s15 = &c.nodes[g.node("s15").unwrap()];
+    assert!((s15.true_cost.unwrap() - 6.0).abs() < 1e-9); // s15-s19-s23 = 3.2 + 2.8
+    // With h = 0 (admissible and consistent) A* is Dijkstra: same cost.
+    let zero = g.with_heuristic(vec![0.0; 24]);
+    assert!(check_heuristic(&zero).consistent());
+    assert!((trace(&zero, Algorithm::AStar).result.cost - 18.1).abs() < 1e-9);
+}
+
+/// A heuristic that is admissible but not consistent makes A* reopen a node, and the answer
+/// stays optimal. Graph: a-b 1, a-c 4, b-c 1, c-d 5 (goal d).
+#[test]
+fn inconsistent_admissible_heuristic_reopens() {
+    let text = r#"
+nodes = ["a", "b", "c", "d"]
+start = "a"
+goal = "d"
+heuristic = { a = 0, b = 5, c = 0, d = 0 }
+[[edge]]
+between = ["a", "b"]
+cost = 1
+[[edge]]
+between = ["a", "c"]
+cost = 4
+[[edge]]
+between = ["b", "c"]
+cost = 1
+[[edge]]
+between = ["c", "d"]
+cost = 5
+"#;
+    let g = Graph::from_file(&DataFile::from_text("tiny.toml", text)).unwrap();
+    let c = check_heuristic(&g);
+    assert!(c.admissible() && !c.consistent());
+    let t = trace(&g, Algorithm::AStar);
+    assert_eq!(t.result.reopened, 1);
+    assert!((t.result.cost - 7.0).abs() < 1e-12);
+}
+
+// ---- bad input: the graph reader names the file, the line and the field ----
+
+fn bad(text: &str) -> uas::data::DataError {
+    Graph::from_file(&DataFile::from_text("bad.toml", text)).unwrap_err()
+}
+
+const GOOD: &str = "nodes = [\"a\", \"b\", \"c\"]\nstart = \"a\"\ngoal = \"c\"\n[heuristic]\na = 2\nb = 1\nc = 0\n[[edge]]\nbetween = [\"a\", \"b\"]\ncost = 1.0\n[[edge]]\nbetween = [\"b\", \"c\"]\ncost = 1.0\n";
+
+#[test]
+fn good_graph_loads() {
+    let g = Graph::from_file(&DataFile::from_text("good.toml", GOOD)).unwrap();
+    assert_eq!(g.cost(1, 0), Some(1.0));
+    assert_eq!(trace(&g, Algorithm::AStar).result.cost, 2.0);
+}
+
+#[test]
+fn unknown_node_is_reported() {
+    let e = bad(&GOOD.replace("between = [\"b\", \"c\"]", "between = [\"b\", \"x\"]"));
+    assert_eq!((e.line, e.field.as_deref()), (Some(12), Some("edge[1].between")), "{e}");
+    assert!(e.message.contains("unknown node `x`"), "{e}");
+    let e = bad(&GOOD.replace("goal = \"c\"", "goal = \"z\""));
+    assert_eq!((e.line, e.field.as_deref()), (Some(3), Some("goal")), "{e}");
+}
+
+#[test]
+fn duplicate_edge_is_reported() {
+    let e = bad(&format!("{GOOD}[[edge]]\nbetween = [\"b\", \"a\"]\ncost = 2.0\n"));
+    assert_eq!((e.line, e.field.as_deref()), (Some(15), Some("edge[2].between")), "{e}");
+    assert!(e.message.contains("duplicate edge b–a: already given as edge 1 (line 8)"), "{e}");
+}
+
+#[test]
+fn negative_nan_and_missing_costs_are_reported() {
+    let e = bad(&GOOD.replacen("cost = 1.0", "cost = -1.0", 1));
+    assert_eq!((e.line, e.field.as_deref()), (Some(10), Some("edge[0].cost")), "{e}");
+    assert!(e.message.contains("≥ 0"), "{e}");
+    let e = bad(&GOOD.replacen("cost = 1.0", "cost = nan", 1));
+    assert_eq!((e.line, e.field.as_deref()), (Some(10), Some("edge[0].cost")), "{e}");
+    let e = bad(&GOOD.replacen("cost = 1.0\n", "", 1));
+    assert_eq!((e.line, e.field.as_deref()), (Some(8), Some("edge[0]")), "{e}");
+    assert!(e.message.contains("missing field `cost`"), "{e}");
+}
+
+#[test]
+fn missing_heuristic_is_reported() {
+    let e = bad(&GOOD.replace("b = 1\n", ""));
+    assert_eq!((e.line, e.field.as_deref()), (Some(4), Some("heuristic")), "{e}");
+    assert!(e.message.contains("missing heuristic for node `b`"), "{e}");
+    let e = bad(&GOOD.replace("a = 2", "a = -2"));
+    assert_eq!((e.line, e.field.as_deref()), (Some(5), Some("heuristic.a")), "{e}");
+}
+
+#[test]
+fn misspelled_key_and_self_loop_are_reported() {
+    let e = bad(&GOOD.replace("goal =", "gaol ="));
+    assert!(e.message.contains("gaol"), "{e}");
+    let e = bad(&GOOD.replace("between = [\"a\", \"b\"]", "between = [\"a\", \"a\"]"));
+    assert_eq!(e.field.as_deref(), Some("edge[0].between"), "{e}");
+}
+
+/// Unreachable goal: the trace says so, no panic.
+#[test]
+fn unreachable_goal_is_a_result() {
+    let text = GOOD.replace("between = [\"b\", \"c\"]", "between = [\"b\", \"a\"]\n[[edge]]\nbetween = [\"c\", \"c2\"]").replace("[\"a\", \"b\", \"c\"]", "[\"a\", \"b\", \"c\", \"c2\"]").replace("c = 0\n", "c = 0\nc2 = 0\n");
+    // b-a duplicates a-b: make the second edge c-c2 only.
+    let text = text.replacen("[[edge]]\nbetween = [\"b\", \"a\"]\n", "", 1);
+    let g = Graph::from_file(&DataFile::from_text("split.toml", text)).unwrap();
+    for a in Algorithm::ALL {
+        let t = trace(&g, a);
+        assert!(t.result.path.is_none());
+        assert!(t.to_string().contains("no path: "), "{t}");
+    }
+}
+
+/// The example binaries: bad map → exit 2 with file:line: field; the DFS order flag works.
+#[test]
+fn trace_examples_reject_a_bad_map() {
+    let dir = common::scratch_dir("bad_graph");
+    let good = std::fs::read_to_string(uas::cli::bundled_data("course-graph.toml")).unwrap();
+    let broken = good.replacen("cost = 4.5", "cost = -4.5", 1);
+    let line = broken.lines().position(|l| l == "cost = -4.5").unwrap() + 1;
+    let path = dir.join("broken.toml");
+    std::fs::write(&path, broken).unwrap();
+    for ex in ["dfs_trace", "bfs_trace", "dijkstra_trace", "greedy_trace", "astar_trace", "heuristic_check"] {
+        let out = common::run_example(ex, &["--graph", path.to_str().unwrap(), "--figures", dir.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{ex}: {err}");
+        assert!(err.contains(&format!("broken.toml:{line}: field `edge[0].cost`")), "{ex}: {err}");
+        assert!(!err.contains("panicked") && out.stdout.is_empty(), "{ex}: {err}");
+    }
+    let out = common::run_example("dfs_trace", &["--order", "highest", "--figures", dir.to_str().unwrap()]);
+    assert!(out.status.success());
+    assert_eq!(String::from_utf8(out.stdout).unwrap().trim_end(), common::snapshot_body("dfs_trace_highest").trim_end());
+}
