@@ -103,3 +103,101 @@ fn draw_map_panel(
         .draw()?;
     Ok(())
 }
+
+/// Draws a maze (one panel per layer z) with each planner's path; a triangle marks a move up
+/// (▲) or down (▼) between layers.
+pub fn draw_maze(grid: &crate::search::Grid, runs: &[(&str, Option<&[usize]>)], title: &str, path: &Path) -> Result<(), PlotError> {
+    ensure_parent(path)?;
+    let e = err(path);
+    let nz = grid.nz;
+    let cols = nz.min(3);
+    let rows = nz.div_ceil(cols);
+    let cell_px = (560 / grid.nx.max(grid.ny)).clamp(8, 56) as u32;
+    let (pw, ph) = (cell_px * grid.nx as u32 + 90, cell_px * grid.ny as u32 + 110);
+    let root = SVGBackend::new(path, (pw * cols as u32, 40 + ph * rows as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(|x| e(&x))?;
+    let root = root.titled(title, ("sans-serif", 20)).map_err(|x| e(&x))?;
+    let areas = root.split_evenly((rows, cols));
+    for (z, area) in areas.iter().enumerate().take(nz) {
+        draw_maze_layer(grid, runs, z, area).map_err(|x| e(&x))?;
+    }
+    root.present().map_err(|x| e(&x))?;
+    Ok(())
+}
+
+fn draw_maze_layer(grid: &crate::search::Grid, runs: &[(&str, Option<&[usize]>)], z: usize, area: &Area<'_>) -> Result<(), Box<dyn std::error::Error>> {
+    let caption = if grid.nz == 1 { String::new() } else { format!("layer z = {z}") };
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 15))
+        .margin(8)
+        .x_label_area_size(32)
+        .y_label_area_size(36)
+        .build_cartesian_2d(-0.5..grid.nx as f64 - 0.5, -0.5..grid.ny as f64 - 0.5)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels(grid.nx.min(12))
+        .y_labels(grid.ny.min(12))
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .x_desc("x [cells]")
+        .y_desc("y [cells]")
+        .draw()?;
+    let wall = RGBColor(90, 90, 90);
+    chart.draw_series((0..grid.ny).flat_map(|y| (0..grid.nx).map(move |x| (x, y))).filter(|&(x, y)| grid.is_wall([x, y, z])).map(|(x, y)| {
+        Rectangle::new([(x as f64 - 0.5, y as f64 - 0.5), (x as f64 + 0.5, y as f64 + 0.5)], wall.filled())
+    }))?;
+    let k = runs.len() as f64;
+    for (i, (label, cells)) in runs.iter().enumerate() {
+        let Some(cells) = cells else { continue };
+        let c = colour(i);
+        let off = (i as f64 - (k - 1.0) / 2.0) * 0.12;
+        let pts: Vec<[usize; 3]> = cells.iter().map(|&j| grid.cell(j)).collect();
+        // Segments of the path that lie in this layer.
+        let mut segment: Vec<(f64, f64)> = Vec::new();
+        let mut first = true;
+        let mut flush = |seg: &mut Vec<(f64, f64)>, chart: &mut ChartContext<'_, SVGBackend<'_>, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>| -> Result<(), Box<dyn std::error::Error>> {
+            if !seg.is_empty() {
+                let s = chart.draw_series(std::iter::once(PathElement::new(seg.clone(), c.stroke_width(3))))?;
+                if first {
+                    s.label(*label).legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], c.stroke_width(3)));
+                    first = false;
+                }
+                seg.clear();
+            }
+            Ok(())
+        };
+        for (n, p) in pts.iter().enumerate() {
+            if p[2] == z {
+                segment.push((p[0] as f64 + off, p[1] as f64 + off));
+            } else {
+                flush(&mut segment, &mut chart)?;
+            }
+            if let Some(q) = pts.get(n + 1) {
+                if p[2] == z && q[2] != z {
+                    let up = q[2] > z;
+                    let (x, y) = (p[0] as f64 + off, p[1] as f64 + off);
+                    chart.draw_series(std::iter::once(TriangleMarker::new((x, y), if up { 7 } else { 5 }, c.filled())))?;
+                }
+            }
+        }
+        flush(&mut segment, &mut chart)?;
+    }
+    let (s, g) = (grid.start, grid.goal);
+    for (mark, cell, colr) in [("S", s, RGBColor(0, 120, 0)), ("G", g, RGBColor(200, 0, 0))] {
+        if let Some(c) = cell.filter(|c| c[2] == z) {
+            chart.draw_series(std::iter::once(Circle::new((c[0] as f64, c[1] as f64), 7, colr.filled())))?;
+            chart.draw_series(std::iter::once(Text::new(mark, (c[0] as f64 + 0.15, c[1] as f64 + 0.3), ("sans-serif", 14).into_font())))?;
+        }
+    }
+    // The legend goes on the first floor of a 3D maze (all wall there), else on the only layer.
+    if z == usize::from(grid.nz > 2) {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.9))
+            .border_style(RGBColor(180, 180, 180))
+            .draw()?;
+    }
+    Ok(())
+}

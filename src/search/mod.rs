@@ -8,12 +8,16 @@
 
 pub mod engine;
 pub mod graph;
+pub mod grid;
 pub mod heuristic;
+pub mod maze;
 pub mod trace;
 
 pub use engine::{search, Frontier, Order, Outcome, SearchResult, Step};
 pub use graph::Graph;
+pub use grid::{Cell, Grid, GridError, GridSpace};
 pub use heuristic::{check_heuristic, HeuristicCheck};
+pub use maze::{compare_planners, run_planner, MazeComparison, Planner, PlannerRun};
 pub use trace::{trace, Algorithm, Trace};
 
 /// Anything the search loop can walk: nodes are numbered `0..node_count()`.

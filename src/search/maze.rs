@@ -1,0 +1,214 @@
+//! Greedy best-first and A* on grid mazes (report §4.7–4.8), next to the report's own MATLAB
+//! planners (listings 8.3): their "A*" takes g as the straight-line distance from the start
+//! instead of the cost of the path walked, and both keep their open and closed nodes in plain
+//! lists that are scanned in full for every neighbour.
+
+use std::fmt;
+
+use serde::Serialize;
+
+use super::engine::{search, Frontier};
+use super::grid::{Cell, Grid, GridError, GridSpace};
+
+/// The four planners the chapter compares.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Planner {
+    /// Our loop, priority h.
+    Greedy,
+    /// Our loop, priority g + h, g the path cost.
+    AStar,
+    /// The report's list-based greedy (f = h).
+    ReportGreedy,
+    /// The report's list-based "A*" with g = straight-line distance from the start.
+    ReportAStar,
+}
+
+impl Planner {
+    pub const ALL: [Planner; 4] = [Planner::Greedy, Planner::AStar, Planner::ReportGreedy, Planner::ReportAStar];
+    pub fn label(&self) -> &'static str {
+        match self {
+            Planner::Greedy => "greedy best-first (ours)",
+            Planner::AStar => "A* (ours, g = path cost)",
+            Planner::ReportGreedy => "report greedy_3d (lists)",
+            Planner::ReportAStar => "report astar_3d (g = |n - start|)",
+        }
+    }
+}
+
+/// One planner's run on one maze.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlannerRun {
+    pub planner: Planner,
+    /// Cells from start to goal (grid indices), `None` when the goal is unreachable.
+    pub path: Option<Vec<usize>>,
+    pub expanded: usize,
+    /// List entries the report's planners compare against (theirs only: ours use arrays and a heap).
+    pub scanned: Option<u64>,
+}
+
+impl PlannerRun {
+    /// Moves from start to goal (each costs 1).
+    pub fn moves(&self) -> Option<usize> {
+        self.path.as_ref().map(|p| p.len() - 1)
+    }
+}
+
+/// Runs one planner. Start and goal must already be checked ([`Grid::check_cell`]).
+pub fn run_planner(grid: &Grid, start: Cell, goal: Cell, planner: Planner) -> PlannerRun {
+    let (s, g) = (grid.index(start), grid.index(goal));
+    let space = GridSpace { grid, goal: g };
+    match planner {
+        Planner::Greedy | Planner::AStar => {
+            let frontier = if planner == Planner::Greedy { Frontier::greedy() } else { Frontier::astar() };
+            let r = search(&space, s, g, &frontier, None);
+            PlannerRun { planner, path: r.path, expanded: r.expanded, scanned: None }
+        }
+        Planner::ReportGreedy | Planner::ReportAStar => {
+            let (path, expanded, scanned) = report_list_search(grid, s, g, planner == Planner::ReportAStar);
+            PlannerRun { planner, path, expanded, scanned: Some(scanned) }
+        }
+    }
+}
+
+/// The report's MATLAB planner (listing "A* 3D"), step for step: children and closed are lists,
+/// every neighbour is compared with every entry of both, the child with the smallest f (the first
+/// one on ties) becomes the next parent. f = h, or with `start_distance` f = |n − start| + h.
+/// Returns the path, the number of expanded nodes and the number of list entries scanned.
+pub fn report_list_search(grid: &Grid, start: usize, goal: usize, start_distance: bool) -> (Option<Vec<usize>>, usize, u64) {
+    struct Node {
+        cell: usize,
+        parent: Option<usize>,
+        f: f64,
+    }
+    let f = |c: usize| grid.distance(c, goal) + if start_distance { grid.distance(c, start) } else { 0.0 };
+    let mut nodes = vec![Node { cell: start, parent: None, f: f(start) }];
+    let mut closed: Vec<usize> = Vec::new(); // indices into nodes
+    let mut children: Vec<usize> = Vec::new();
+    let mut current = 0;
+    let mut scanned: u64 = 0;
+    let mut candidates = Vec::with_capacity(6);
+    while nodes[current].cell != goal {
+        // MATLAB loops x, y, z over -1..1: the order −x, −y, −z, +z, +y, +x.
+        candidates.clear();
+        let c = grid.cell(nodes[current].cell);
+        let dims = grid.dims();
+        for (axis, step) in [(0, -1i64), (1, -1), (2, -1), (2, 1), (1, 1), (0, 1)] {
+            let v = c[axis] as i64 + step;
+            if v < 0 || v as usize >= dims[axis] {
+                continue;
+            }
+            let mut n = c;
+            n[axis] = v as usize;
+            if !grid.is_wall(n) {
+                candidates.push(grid.index(n));
+            }
+        }
+        for &cell in &candidates {
+            scanned += (closed.len() + children.len()) as u64;
+            let known = closed.iter().chain(children.iter()).any(|&i| nodes[i].cell == cell);
+            if known {
+                continue;
+            }
+            nodes.push(Node { cell, parent: Some(current), f: f(cell) });
+            children.push(nodes.len() - 1);
+        }
+        closed.push(current);
+        if children.is_empty() {
+            return (None, closed.len(), scanned);
+        }
+        scanned += children.len() as u64;
+        let mut best = 0;
+        for (k, &i) in children.iter().enumerate() {
+            if nodes[i].f < nodes[children[best]].f {
+                best = k;
+            }
+        }
+        current = children.remove(best);
+    }
+    let mut path = vec![nodes[current].cell];
+    let mut p = nodes[current].parent;
+    while let Some(i) = p {
+        path.push(nodes[i].cell);
+        p = nodes[i].parent;
+    }
+    path.reverse();
+    (Some(path), closed.len(), scanned)
+}
+
+/// Every planner on one maze, ready to print.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MazeComparison {
+    pub dims: [usize; 3],
+    pub start: Cell,
+    pub goal: Cell,
+    pub runs: Vec<PlannerRun>,
+    /// The corners (turning points) of each path, in cell coordinates.
+    pub corners: Vec<Option<Vec<Cell>>>,
+}
+
+/// Checks the start and goal, then runs all four planners.
+pub fn compare_planners(grid: &Grid, start: [i64; 3], goal: [i64; 3]) -> Result<MazeComparison, GridError> {
+    let start = grid.check_cell("start", start)?;
+    let goal = grid.check_cell("goal", goal)?;
+    let runs: Vec<PlannerRun> = Planner::ALL.iter().map(|&p| run_planner(grid, start, goal, p)).collect();
+    let corners = runs.iter().map(|r| r.path.as_ref().map(|p| corners(grid, p))).collect();
+    Ok(MazeComparison { dims: grid.dims(), start, goal, runs, corners })
+}
+
+/// The start, every cell where the direction changes, and the goal.
+pub fn corners(grid: &Grid, path: &[usize]) -> Vec<Cell> {
+    let cells: Vec<Cell> = path.iter().map(|&i| grid.cell(i)).collect();
+    let dir = |a: Cell, b: Cell| [b[0] as i64 - a[0] as i64, b[1] as i64 - a[1] as i64, b[2] as i64 - a[2] as i64];
+    let mut out = vec![cells[0]];
+    for k in 1..cells.len().saturating_sub(1) {
+        if dir(cells[k - 1], cells[k]) != dir(cells[k], cells[k + 1]) {
+            out.push(cells[k]);
+        }
+    }
+    if cells.len() > 1 {
+        out.push(cells[cells.len() - 1]);
+    }
+    out
+}
+
+impl MazeComparison {
+    fn show(&self, c: Cell) -> String {
+        if self.dims[2] == 1 { format!("({},{})", c[0], c[1]) } else { format!("({},{},{})", c[0], c[1], c[2]) }
+    }
+    pub fn run(&self, p: Planner) -> &PlannerRun {
+        self.runs.iter().find(|r| r.planner == p).expect("every planner runs")
+    }
+}
+
+impl fmt::Display for MazeComparison {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let [nx, ny, nz] = self.dims;
+        let conn = if nz == 1 { "4-connected" } else { "6-connected" };
+        writeln!(f, "maze {nx} x {ny} x {nz}, start {}, goal {}", self.show(self.start), self.show(self.goal))?;
+        writeln!(f, "{conn}, every move costs 1, h = straight-line distance to the goal")?;
+        let shortest = self.run(Planner::AStar).moves();
+        writeln!(f)?;
+        writeln!(f, "{:<34} {:>8} {:>6} {:>8} {:>14}", "planner", "expanded", "moves", "optimal", "list scans")?;
+        for r in &self.runs {
+            let moves = r.moves().map_or("none".to_string(), |m| m.to_string());
+            let optimal = match (r.moves(), shortest) {
+                (Some(m), Some(s)) => if m == s { "yes" } else { "no" },
+                _ => "-",
+            };
+            let scans = r.scanned.map_or("-".to_string(), |s| s.to_string());
+            writeln!(f, "{:<34} {:>8} {:>6} {:>8} {:>14}", r.planner.label(), r.expanded, moves, optimal, scans)?;
+        }
+        writeln!(f)?;
+        match shortest {
+            Some(s) => writeln!(f, "shortest path: {s} moves (A* with a consistent heuristic)")?,
+            None => writeln!(f, "no path: the goal cannot be reached from the start")?,
+        }
+        for (r, c) in self.runs.iter().zip(&self.corners) {
+            if let Some(c) = c {
+                let list: Vec<String> = c.iter().map(|&x| self.show(x)).collect();
+                writeln!(f, "{} corners: {}", r.planner.label(), list.join(" → "))?;
+            }
+        }
+        Ok(())
+    }
+}
