@@ -30,6 +30,7 @@ pub enum Order {
     Highest,
 }
 
+// ANCHOR: frontier
 /// The frontier policy: the only thing that changes between the algorithms.
 #[derive(Debug, Clone, Copy)]
 pub enum Frontier<K = fn(f64, f64, usize) -> f64> {
@@ -66,6 +67,7 @@ impl Frontier {
         Frontier::Priority { key: key_f, key_name: "f", improve: true }
     }
 }
+// ANCHOR_END: frontier
 
 impl<K> Frontier<K> {
     /// What the trace calls the frontier.
@@ -156,7 +158,8 @@ pub struct SearchResult {
     pub generated: usize,
     /// Expanded nodes that reopened (see the conventions).
     pub reopened: usize,
-    /// Largest number of entries the frontier held (stale entries included).
+    /// Largest number of distinct nodes waiting in the frontier at once (superseded and stale
+    /// entries not counted): the memory the frontier needs.
     pub max_frontier: usize,
 }
 
@@ -210,13 +213,6 @@ enum Store {
 }
 
 impl Store {
-    fn len(&self) -> usize {
-        match self {
-            Store::Stack(s) => s.len(),
-            Store::Queue(q) => q.len(),
-            Store::Heap(h) => h.len(),
-        }
-    }
     fn pop(&mut self) -> Option<Entry> {
         match self {
             Store::Stack(s) => s.pop(),
@@ -259,8 +255,10 @@ where
     push(&mut store, Entry { node: start as u32, parent: NONE, depth: 0, g: 0.0 });
     state[start] = OPEN;
     best_g[start] = 0.0;
+    let mut open_nodes: usize = 1;
     let mut scratch: Vec<(usize, f64)> = Vec::new();
 
+    // ANCHOR: loop
     while let Some(e) = store.pop() {
         let u = e.node as usize;
         // Stale entries: already expanded, or superseded by a cheaper one.
@@ -268,6 +266,7 @@ where
             continue;
         }
         state[u] = CLOSED;
+        open_nodes -= 1;
         parent[u] = e.parent;
         best_g[u] = e.g;
         let value = match frontier {
@@ -314,11 +313,13 @@ where
             let outcome = match (frontier, state[v]) {
                 (Frontier::Stack(_), CLOSED) => Outcome::Expanded,
                 (Frontier::Stack(_), s) => {
+                    open_nodes += usize::from(s != OPEN);
                     state[v] = OPEN;
                     push(&mut store, Entry { node: v as u32, parent: e.node, depth: e.depth + 1, g });
                     if s == UNSEEN { Outcome::New } else { Outcome::Repushed }
                 }
                 (_, UNSEEN) => {
+                    open_nodes += 1;
                     state[v] = OPEN;
                     best_g[v] = g;
                     parent[v] = e.node;
@@ -329,6 +330,7 @@ where
                     let old_g = best_g[v];
                     best_g[v] = g;
                     parent[v] = e.node;
+                    open_nodes += usize::from(s == CLOSED);
                     state[v] = OPEN;
                     push(&mut store, Entry { node: v as u32, parent: e.node, depth: e.depth + 1, g });
                     if s == CLOSED {
@@ -352,7 +354,8 @@ where
                 s.successors.push(Generated { node: v, g, value, outcome });
             }
         }
-        result.max_frontier = result.max_frontier.max(store.len());
+        // ANCHOR_END: loop
+        result.max_frontier = result.max_frontier.max(open_nodes);
         if let (Some(t), Some(mut s)) = (trace.as_mut(), step) {
             if let Frontier::Stack(Order::Lowest) = frontier {
                 s.successors.reverse(); // show them in ascending order

@@ -74,6 +74,7 @@ pub fn run_planner(grid: &Grid, start: Cell, goal: Cell, planner: Planner) -> Pl
 /// every neighbour is compared with every entry of both, the child with the smallest f (the first
 /// one on ties) becomes the next parent. f = h, or with `start_distance` f = |n − start| + h.
 /// Returns the path, the number of expanded nodes and the number of list entries scanned.
+// ANCHOR: report_list_search
 pub fn report_list_search(grid: &Grid, start: usize, goal: usize, start_distance: bool) -> (Option<Vec<usize>>, usize, u64) {
     struct Node {
         cell: usize,
@@ -134,6 +135,7 @@ pub fn report_list_search(grid: &Grid, start: usize, goal: usize, start_distance
     path.reverse();
     (Some(path), closed.len(), scanned)
 }
+// ANCHOR_END: report_list_search
 
 /// Every planner on one maze, ready to print.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -208,6 +210,63 @@ impl fmt::Display for MazeComparison {
                 let list: Vec<String> = c.iter().map(|&x| self.show(x)).collect();
                 writeln!(f, "{} corners: {}", r.planner.label(), list.join(" → "))?;
             }
+        }
+        Ok(())
+    }
+}
+
+/// The first of the grids [`Grid::random`] makes (seeds 1, 2, …) whose two corners are connected.
+pub fn connected_random_grid(dims: [usize; 3], wall_percent: u64) -> Grid {
+    (1..)
+        .map(|seed| Grid::random(dims, wall_percent, seed))
+        .find(|g| {
+            let goal = g.walls.len() - 1;
+            search(&GridSpace { grid: g, goal }, 0, goal, &Frontier::astar(), None).path.is_some()
+        })
+        .expect("some seed connects the corners")
+}
+
+/// One grid size of the scaling study: work of our A* and of the report's list-based "A*".
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ScalingRow {
+    pub side: usize,
+    pub cells: usize,
+    pub ours: PlannerRun,
+    pub report: Option<PlannerRun>,
+}
+
+/// Our A* on square random grids of each side (30 % walls, corner to corner), and the report's
+/// planner on those up to `report_max_side`.
+pub fn scaling_study(sides: &[usize], report_max_side: usize) -> Vec<ScalingRow> {
+    sides
+        .iter()
+        .map(|&side| {
+            let g = connected_random_grid([side, side, 1], 30);
+            let goal = g.cell(g.walls.len() - 1);
+            let ours = run_planner(&g, [0, 0, 0], goal, Planner::AStar);
+            let report = (side <= report_max_side).then(|| run_planner(&g, [0, 0, 0], goal, Planner::ReportAStar));
+            ScalingRow { side, cells: side * side, ours, report }
+        })
+        .collect()
+}
+
+/// The scaling study as a table.
+pub struct Scaling(pub Vec<ScalingRow>);
+
+impl fmt::Display for Scaling {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "square random grids, 30 % walls, corner to corner (first seed that connects them)")?;
+        writeln!(f, "{:>5} {:>7} | {:>11} {:>6} | {:>11} {:>6} {:>12} {:>14}", "side", "cells", "A* expanded", "moves", "report exp.", "moves", "list scans", "scans/exp.^2")?;
+        for r in &self.0 {
+            let moves = |p: &PlannerRun| p.moves().map_or("none".into(), |m| m.to_string());
+            let (re, rm, rs, ratio) = match &r.report {
+                Some(p) => {
+                    let s = p.scanned.unwrap_or(0);
+                    (p.expanded.to_string(), moves(p), s.to_string(), crate::fixed::fixed(s as f64 / (p.expanded as f64).powi(2), 2).to_string())
+                }
+                None => ("-".into(), "-".into(), "-".into(), "-".into()),
+            };
+            writeln!(f, "{:>5} {:>7} | {:>11} {:>6} | {:>11} {:>6} {:>12} {:>14}", r.side, r.cells, r.ours.expanded, moves(&r.ours), re, rm, rs, ratio)?;
         }
         Ok(())
     }

@@ -17,8 +17,8 @@ pub use engine::{search, Frontier, Order, Outcome, SearchResult, Step};
 pub use graph::Graph;
 pub use grid::{Cell, Grid, GridError, GridSpace};
 pub use heuristic::{check_heuristic, HeuristicCheck};
-pub use maze::{compare_planners, run_planner, MazeComparison, Planner, PlannerRun};
-pub use trace::{trace, Algorithm, Trace};
+pub use maze::{compare_planners, connected_random_grid, run_planner, scaling_study, MazeComparison, Planner, PlannerRun, Scaling, ScalingRow};
+pub use trace::{summary_table, trace, Algorithm, Trace};
 
 /// Anything the search loop can walk: nodes are numbered `0..node_count()`.
 pub trait SearchSpace {

@@ -205,3 +205,23 @@ impl fmt::Display for Trace {
         Ok(())
     }
 }
+
+/// Every algorithm of §4.1–4.5 on one map, side by side: the numbers behind the comparisons of
+/// §4.1.3, §4.2.2 and §4.6.
+pub fn summary_table(graph: &Graph) -> String {
+    let mut out = String::new();
+    out.push_str(&format!(
+        "{:<12} {:>8} {:>9} {:>12} {:>6} {:>8}  path\n",
+        "algorithm", "expanded", "generated", "max frontier", "edges", "cost"
+    ));
+    for a in Algorithm::ALL {
+        let t = trace(graph, a);
+        let r = &t.result;
+        let (edges, cost, path) = match &r.path {
+            Some(p) => ((p.len() - 1).to_string(), fixed(r.cost, 1).to_string(), p.iter().map(|&i| graph.names[i].as_str()).collect::<Vec<_>>().join(" ")),
+            None => ("-".into(), "-".into(), "no path".into()),
+        };
+        out.push_str(&format!("{:<12} {:>8} {:>9} {:>12} {:>6} {:>8}  {path}\n", a.short(), r.expanded, r.generated, r.max_frontier, edges, cost));
+    }
+    out
+}
