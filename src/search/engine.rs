@@ -75,7 +75,7 @@ impl<K> Frontier<K> {
         match self {
             Frontier::Stack(_) => "stack",
             Frontier::Queue => "queue",
-            Frontier::Priority { .. } => "open",
+            Frontier::Priority { .. } => "open list",
         }
     }
     /// The value shown next to each frontier entry.

@@ -105,7 +105,7 @@ impl Trace {
     }
 
     fn priority(&self) -> bool {
-        self.container == "open"
+        self.container == "open list"
     }
 
     fn describe(&self, s: &Step) -> String {
