@@ -582,7 +582,7 @@ proptest! {
         for r in &c.runs {
             prop_assert_eq!(r.path.is_some(), bfs.is_some());
             if let Some(p) = &r.path {
-                prop_assert!(p.len() - 1 >= bfs.unwrap());
+                prop_assert!(p.len() > bfs.unwrap());
                 for w in p.windows(2) {
                     let mut adjacent = false;
                     g.neighbours(w[0], |j| adjacent |= j == w[1]);

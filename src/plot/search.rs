@@ -214,7 +214,6 @@ pub fn draw_loglog(title: &str, x_label: &str, panels: &[LogPanel], path: &Path)
     let root = root.titled(title, ("sans-serif", 20)).map_err(|x| e(&x))?;
     let areas = root.split_evenly((1, panels.len().max(1)));
     for ((y_label, curves), area) in panels.iter().zip(areas.iter()) {
-        let mut index = 0; // the same colour for the same planner in every panel
         let xs = curves.iter().flat_map(|c| c.1.iter().map(|p| p.0));
         let ys = curves.iter().flat_map(|c| c.1.iter().map(|p| p.1));
         let (x0, x1) = xs.fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
@@ -234,9 +233,9 @@ pub fn draw_loglog(title: &str, x_label: &str, panels: &[LogPanel], path: &Path)
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .draw()
             .map_err(|x| e(&x))?;
-        for (label, points) in curves {
+        // Colours restart in each panel: the same planner has the same colour everywhere.
+        for (index, (label, points)) in curves.iter().enumerate() {
             let c = colour(index);
-            index += 1;
             chart
                 .draw_series(LineSeries::new(points.iter().copied(), c.stroke_width(2)))
                 .map_err(|x| e(&x))?

@@ -269,16 +269,15 @@ where
         open_nodes -= 1;
         parent[u] = e.parent;
         best_g[u] = e.g;
-        let value = match frontier {
-            Frontier::Priority { .. } => key_of(e.g, u),
-            _ => e.depth as f64,
-        };
         let mut step = trace.as_ref().map(|_| Step {
             node: u,
             parent: (e.parent != NONE).then_some(e.parent as usize),
             g: e.g,
             layer: e.depth as usize,
-            value,
+            value: match frontier {
+                Frontier::Priority { .. } => key_of(e.g, u),
+                _ => e.depth as f64,
+            },
             goal: u == goal,
             successors: Vec::new(),
             frontier: Vec::new(),
