@@ -25,7 +25,7 @@ struct Args {
     /// Which successor to stack on top: the lowest-numbered or the highest-numbered.
     #[arg(long, value_enum, default_value_t = Which::Lowest)]
     order: Which,
-    /// Folder for the figure dfs_trace.svg.
+    /// Folder for the figure dfs_trace.svg (both orders).
     #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
     figures: PathBuf,
 }
@@ -48,8 +48,11 @@ fn main() -> ExitCode {
         let traced = trace(&graph, algorithm);
         print!("{traced}");
         // ANCHOR_END: main
+        // The figure shows both orders side by side, whichever one was printed.
+        let (low, high) = (trace(&graph, Algorithm::DfsLowest), trace(&graph, Algorithm::DfsHighest));
+        let panels = [(Algorithm::DfsLowest.short(), &low), (Algorithm::DfsHighest.short(), &high)];
         let path = args.figures.join("dfs_trace.svg");
-        if uas::plot::search::draw_graph_paths(&graph, &[(algorithm.short(), &traced)], algorithm.title(), &path)? {
+        if uas::plot::search::draw_graph_paths(&graph, &panels, "Depth-first search, lowest and highest number first (report §4.1)", &path)? {
             cli::report_figure(&path);
         }
         Ok(())
