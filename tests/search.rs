@@ -592,3 +592,93 @@ proptest! {
         }
     }
 }
+
+/// The report's greedy table (§4.4), step by step: the node taken and the frontier values it
+/// lists after each step (in its order, the next one on the right) agree with ours.
+#[test]
+fn greedy_frontiers_match_the_report_table() {
+    let g = course();
+    let t = trace(&g, Algorithm::Greedy);
+    let report: [&str; 7] = [
+        "s1(15.5) s3(15.1) s2(11.0)",
+        "s1(15.5) s3(15.1) s5(10.8) s6(10.2)",
+        "s1(15.5) s3(15.1) s5(10.8) s7(12.4) s10(6.7)",
+        "s1(15.5) s3(15.1) s5(10.8) s7(12.4) s13(7.3)",
+        "s1(15.5) s3(15.1) s5(10.8) s7(12.4) s9(8.6) s18(5.1)",
+        "s1(15.5) s3(15.1) s5(10.8) s7(12.4) s9(8.6) s14(6.7) s17(3.2)",
+        "s1(15.5) s3(15.1) s5(10.8) s7(12.4) s9(8.6) s14(6.7) s12(5.1) s19(2.8) s23(0.0)",
+    ];
+    for (k, listed) in report.iter().enumerate() {
+        let mut theirs: Vec<String> = listed.split_whitespace().map(String::from).collect();
+        theirs.sort();
+        let mut ours: Vec<String> =
+            t.steps[k].frontier.iter().map(|e| format!("{}({})", g.names[e.node], uas::fixed::fixed(e.value, 1))).collect();
+        ours.sort();
+        assert_eq!(ours, theirs, "step {}", k + 1);
+    }
+}
+
+/// The report's A* table (§4.5): the values it lists agree with ours except s3 (17.8 there, from
+/// h = 15.6) and its step 9, where it expands s15 instead of s18 (see the erratum).
+#[test]
+fn astar_values_match_the_report_table() {
+    let g = course();
+    let t = trace(&g, Algorithm::AStar);
+    let value = |step: usize, node: &str| {
+        let n = g.node(node).unwrap();
+        t.steps[step - 1].frontier.iter().find(|e| e.node == n).map(|e| (e.value * 10.0).round() / 10.0)
+    };
+    for (step, node, f) in [
+        (1, "s2", 16.4),
+        (1, "s1", 20.0),
+        (2, "s6", 18.8),
+        (2, "s5", 19.8),
+        (3, "s7", 16.8),
+        (3, "s8", 20.6),
+        (4, "s6", 16.0),
+        (4, "s11", 18.3),
+        (5, "s10", 14.5),
+        (6, "s13", 19.1),
+        (7, "s14", 17.4),
+        (7, "s15", 19.3),
+        (8, "s18", 17.8),
+        (8, "s15", 18.8),
+        (9, "s17", 19.5),
+        (10, "s19", 18.1),
+        (10, "s20", 21.4),
+        (11, "s23", 18.1),
+    ] {
+        assert_eq!(value(step, node), Some(f), "step {step}, {node}");
+    }
+    assert_eq!(value(1, "s3"), Some(17.3)); // the report: 17.8
+}
+
+/// The report's Dijkstra tables (§4.3), as far as they survive the conversion: the node expanded
+/// at each numbered step and the g values it writes for the successors it updates.
+#[test]
+fn dijkstra_values_match_the_report_tables() {
+    let g = course();
+    let t = trace(&g, Algorithm::Dijkstra);
+    for (step, expanded, updates) in [
+        (1, "s0", vec![("s1", 4.5), ("s2", 5.4), ("s3", 2.2)]),
+        (2, "s3", vec![("s7", 4.4), ("s8", 5.4)]),
+        (3, "s7", vec![("s6", 5.8), ("s11", 6.6)]),
+        (4, "s1", vec![("s4", 6.7)]),
+        (7, "s6", vec![("s10", 7.8)]),
+        (8, "s11", vec![("s14", 10.7), ("s15", 12.6)]),
+        (12, "s9", vec![("s12", 16.3)]),
+        (13, "s14", vec![("s15", 12.1), ("s18", 12.7)]),
+        (15, "s15", vec![("s19", 15.3), ("s20", 14.1)]),
+    ] {
+        let s = &t.steps[step - 1];
+        assert_eq!(g.names[s.node], expanded, "step {step}");
+        let inserted: Vec<(String, f64)> = s
+            .successors
+            .iter()
+            .filter(|x| x.outcome.inserted())
+            .map(|x| (g.names[x.node].clone(), (x.g * 10.0).round() / 10.0))
+            .collect();
+        let expected: Vec<(String, f64)> = updates.iter().map(|&(n, v)| (n.to_string(), v)).collect();
+        assert_eq!(inserted, expected, "step {step}");
+    }
+}
