@@ -18,4 +18,5 @@ pub mod plot;
 
 pub mod model;
 pub mod rotation;
+pub mod search;
 pub mod trajectory;

@@ -4,6 +4,7 @@
 
 pub mod modelling;
 pub mod rotations;
+pub mod search;
 mod time_series;
 
 pub use time_series::{Panel, Series, TimeSeriesFigure};

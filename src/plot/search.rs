@@ -1,0 +1,299 @@
+//! Figures of the Path-planning chapter: the course map with the path each search found, grid
+//! mazes with their paths, and the scaling of search cost with grid size.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::{PlotError, colour, ensure_parent, padded_range};
+use crate::search::{Graph, Trace};
+
+type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+
+fn err(path: &Path) -> impl Fn(&dyn std::fmt::Display) -> PlotError + '_ {
+    move |e| PlotError::new(path, e)
+}
+
+/// Draws the map once per trace (small multiples), each panel with that trace's path in colour.
+/// Returns `false` (and writes nothing) when the graph has no `[position]` table.
+pub fn draw_graph_paths(
+    graph: &Graph,
+    traces: &[(&str, &Trace)],
+    title: &str,
+    path: &Path,
+) -> Result<bool, PlotError> {
+    let Some(pos) = &graph.positions else { return Ok(false) };
+    ensure_parent(path)?;
+    let e = err(path);
+    let cols = traces.len().clamp(1, 3);
+    let rows = traces.len().div_ceil(cols).max(1);
+    let (pw, ph) = (if cols == 1 { 720 } else { 440 }, if cols == 1 { 640 } else { 420 });
+    let root = SVGBackend::new(path, (pw * cols as u32, 40 + ph * rows as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(|x| e(&x))?;
+    let root = root.titled(title, ("sans-serif", 20)).map_err(|x| e(&x))?;
+    let areas = root.split_evenly((rows, cols));
+    let (x0, x1) = padded_range(pos.iter().map(|p| p.0), 0.06);
+    let (y0, y1) = padded_range(pos.iter().map(|p| p.1), 0.06);
+    for (i, ((label, trace), area)) in traces.iter().zip(areas.iter()).enumerate() {
+        draw_map_panel(graph, pos, trace, label, i, area, (x0, x1), (y0, y1), cols == 1)
+            .map_err(|x| e(&x))?;
+    }
+    root.present().map_err(|x| e(&x))?;
+    Ok(true)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn draw_map_panel(
+    graph: &Graph,
+    pos: &[(f64, f64)],
+    trace: &Trace,
+    label: &str,
+    index: usize,
+    area: &Area<'_>,
+    xr: (f64, f64),
+    yr: (f64, f64),
+    costs: bool,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let caption = match &trace.result.path {
+        Some(p) => {
+            format!("{label}: {} edges, cost {}", p.len() - 1, crate::fixed::fixed(trace.result.cost, 1))
+        }
+        None => format!("{label}: no path"),
+    };
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 16))
+        .margin(8)
+        .x_label_area_size(32)
+        .y_label_area_size(44)
+        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x (assumed layout) [cost units]")
+        .y_desc("y (assumed) [cost units]")
+        .draw()?;
+    let grey = RGBColor(170, 170, 170);
+    for &(u, v, c) in &graph.edges {
+        chart.draw_series(std::iter::once(PathElement::new([pos[u], pos[v]], grey.stroke_width(1))))?;
+        if costs {
+            let mid = ((pos[u].0 + pos[v].0) / 2.0, (pos[u].1 + pos[v].1) / 2.0);
+            chart.draw_series(std::iter::once(Text::new(
+                crate::fixed::fixed(c, 1).to_string(),
+                mid,
+                ("sans-serif", 11).into_font().color(&RGBColor(110, 110, 110)),
+            )))?;
+        }
+    }
+    let c = colour(index);
+    let closed: Vec<usize> = trace.expansion_order();
+    if let Some(p) = &trace.result.path {
+        let pts: Vec<(f64, f64)> = p.iter().map(|&i| pos[i]).collect();
+        chart
+            .draw_series(std::iter::once(PathElement::new(pts, c.stroke_width(4))))?
+            .label("path found")
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], c.stroke_width(4)));
+    }
+    chart
+        .draw_series(closed.iter().take(1).map(|&i| Circle::new(pos[i], 6, c.mix(0.35).filled())))?
+        .label("expanded")
+        .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.mix(0.35).filled()));
+    chart.draw_series(closed.iter().map(|&i| Circle::new(pos[i], 6, c.mix(0.35).filled())))?;
+    chart.draw_series(pos.iter().map(|&p| Circle::new(p, 6, BLACK.stroke_width(1))))?;
+    chart.draw_series(pos.iter().enumerate().map(|(i, &p)| {
+        Text::new(graph.names[i].clone(), (p.0 + 0.25, p.1 + 0.25), ("sans-serif", 12).into_font())
+    }))?;
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(180, 180, 180))
+        .draw()?;
+    Ok(())
+}
+
+/// Draws a maze (one panel per layer z) with each planner's path; a triangle marks a move up
+/// (▲) or down (▼) between layers.
+pub fn draw_maze(
+    grid: &crate::search::Grid,
+    runs: &[(&str, Option<&[usize]>)],
+    title: &str,
+    path: &Path,
+) -> Result<(), PlotError> {
+    ensure_parent(path)?;
+    let e = err(path);
+    let nz = grid.nz;
+    let cols = nz.min(3);
+    let rows = nz.div_ceil(cols);
+    let cell_px = (560 / grid.nx.max(grid.ny)).clamp(8, 56) as u32;
+    let (pw, ph) = (cell_px * grid.nx as u32 + 90, cell_px * grid.ny as u32 + 110);
+    let root = SVGBackend::new(path, (pw * cols as u32, 40 + ph * rows as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(|x| e(&x))?;
+    let root = root.titled(title, ("sans-serif", 20)).map_err(|x| e(&x))?;
+    let areas = root.split_evenly((rows, cols));
+    for (z, area) in areas.iter().enumerate().take(nz) {
+        draw_maze_layer(grid, runs, z, area).map_err(|x| e(&x))?;
+    }
+    root.present().map_err(|x| e(&x))?;
+    Ok(())
+}
+
+fn draw_maze_layer(
+    grid: &crate::search::Grid,
+    runs: &[(&str, Option<&[usize]>)],
+    z: usize,
+    area: &Area<'_>,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let caption = if grid.nz == 1 { String::new() } else { format!("layer z = {z}") };
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 15))
+        .margin(8)
+        .x_label_area_size(32)
+        .y_label_area_size(36)
+        .build_cartesian_2d(-0.5..grid.nx as f64 - 0.5, -0.5..grid.ny as f64 - 0.5)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels(grid.nx.min(12))
+        .y_labels(grid.ny.min(12))
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .x_desc("x [cells]")
+        .y_desc("y [cells]")
+        .draw()?;
+    let wall = RGBColor(90, 90, 90);
+    chart.draw_series(
+        (0..grid.ny)
+            .flat_map(|y| (0..grid.nx).map(move |x| (x, y)))
+            .filter(|&(x, y)| grid.is_wall([x, y, z]))
+            .map(|(x, y)| {
+                Rectangle::new(
+                    [(x as f64 - 0.5, y as f64 - 0.5), (x as f64 + 0.5, y as f64 + 0.5)],
+                    wall.filled(),
+                )
+            }),
+    )?;
+    let k = runs.len() as f64;
+    for (i, (label, cells)) in runs.iter().enumerate() {
+        let Some(cells) = cells else { continue };
+        let c = colour(i);
+        let off = (i as f64 - (k - 1.0) / 2.0) * 0.12;
+        let pts: Vec<[usize; 3]> = cells.iter().map(|&j| grid.cell(j)).collect();
+        // Segments of the path that lie in this layer.
+        let mut segment: Vec<(f64, f64)> = Vec::new();
+        let mut first = true;
+        let mut flush = |seg: &mut Vec<(f64, f64)>,
+                         chart: &mut ChartContext<
+            '_,
+            SVGBackend<'_>,
+            Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+        >|
+         -> Result<(), Box<dyn std::error::Error>> {
+            if !seg.is_empty() {
+                let s =
+                    chart.draw_series(std::iter::once(PathElement::new(seg.clone(), c.stroke_width(3))))?;
+                if first {
+                    s.label(*label)
+                        .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], c.stroke_width(3)));
+                    first = false;
+                }
+                seg.clear();
+            }
+            Ok(())
+        };
+        for (n, p) in pts.iter().enumerate() {
+            if p[2] == z {
+                segment.push((p[0] as f64 + off, p[1] as f64 + off));
+            } else {
+                flush(&mut segment, &mut chart)?;
+            }
+            if let Some(q) = pts.get(n + 1) {
+                if p[2] == z && q[2] != z {
+                    let up = q[2] > z;
+                    let (x, y) = (p[0] as f64 + off, p[1] as f64 + off);
+                    chart.draw_series(std::iter::once(TriangleMarker::new(
+                        (x, y),
+                        if up { 7 } else { 5 },
+                        c.filled(),
+                    )))?;
+                }
+            }
+        }
+        flush(&mut segment, &mut chart)?;
+    }
+    let (s, g) = (grid.start, grid.goal);
+    for (mark, cell, colr) in [("S", s, RGBColor(0, 120, 0)), ("G", g, RGBColor(200, 0, 0))] {
+        if let Some(c) = cell.filter(|c| c[2] == z) {
+            chart.draw_series(std::iter::once(Circle::new((c[0] as f64, c[1] as f64), 7, colr.filled())))?;
+            chart.draw_series(std::iter::once(Text::new(
+                mark,
+                (c[0] as f64 + 0.15, c[1] as f64 + 0.3),
+                ("sans-serif", 14).into_font(),
+            )))?;
+        }
+    }
+    // The legend goes on the first floor of a 3D maze (all wall there), else on the only layer.
+    if z == usize::from(grid.nz > 2) {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.9))
+            .border_style(RGBColor(180, 180, 180))
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// One panel of a log–log figure: a y label and its labelled curves of (x, y) points.
+pub type LogPanel = (String, Vec<(String, Vec<(f64, f64)>)>);
+
+/// Panels side by side with logarithmic axes (for the scaling study).
+pub fn draw_loglog(title: &str, x_label: &str, panels: &[LogPanel], path: &Path) -> Result<(), PlotError> {
+    ensure_parent(path)?;
+    let e = err(path);
+    let root = SVGBackend::new(path, (460 * panels.len().max(1) as u32, 460)).into_drawing_area();
+    root.fill(&WHITE).map_err(|x| e(&x))?;
+    let root = root.titled(title, ("sans-serif", 20)).map_err(|x| e(&x))?;
+    let areas = root.split_evenly((1, panels.len().max(1)));
+    for ((y_label, curves), area) in panels.iter().zip(areas.iter()) {
+        let xs = curves.iter().flat_map(|c| c.1.iter().map(|p| p.0));
+        let ys = curves.iter().flat_map(|c| c.1.iter().map(|p| p.1));
+        let (x0, x1) = xs.fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
+        let (y0, y1) =
+            ys.filter(|v| *v > 0.0).fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
+        let mut chart = ChartBuilder::on(area)
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(64)
+            .build_cartesian_2d((x0 * 0.8..x1 * 1.25).log_scale(), (y0 * 0.5..y1 * 2.0).log_scale())
+            .map_err(|x| e(&x))?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .light_line_style(RGBColor(235, 235, 235))
+            .x_label_formatter(&|v| format!("{v:.0e}"))
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .draw()
+            .map_err(|x| e(&x))?;
+        // Colours restart in each panel: the same planner has the same colour everywhere.
+        for (index, (label, points)) in curves.iter().enumerate() {
+            let c = colour(index);
+            chart
+                .draw_series(LineSeries::new(points.iter().copied(), c.stroke_width(2)))
+                .map_err(|x| e(&x))?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], c.stroke_width(2)));
+            chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, c.filled()))).map_err(|x| e(&x))?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(180, 180, 180))
+            .draw()
+            .map_err(|x| e(&x))?;
+    }
+    root.present().map_err(|x| e(&x))?;
+    Ok(())
+}
