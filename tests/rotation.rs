@@ -194,6 +194,15 @@ fn vector_to_vector_cases() {
     // The report's formula is not a unit quaternion unless v ⟂ w.
     let r = uas::rotation::report::vector_pair_quaternion(&v, &w);
     assert!((r.norm() - 1.0).abs() > 0.03);
+    // At w = −v it is the zero quaternion (up to rounding): no rotation, so no miss angle, and
+    // the general pair misses w by the closed-form angle acos(0.8) − 2 atan(sin(θ/2)·0.6 / cos(θ/2)).
+    let anti = uas::rotation::exercises::vector_pair(&u, &-u).unwrap();
+    assert!(anti.report_norm < 1e-12);
+    assert_eq!(anti.report_miss, None);
+    let general = uas::rotation::exercises::vector_pair(&v, &w).unwrap();
+    let half = 0.5 * 0.8f64.acos();
+    let turned = 2.0 * (0.6 * half.sin()).atan2(half.cos());
+    assert_abs_diff_eq!(general.report_miss.unwrap(), 0.8f64.acos() - turned, epsilon = 1e-12);
 }
 
 /// §1.5: 180° about x and z from their matrices; q1 ⊗ q2 = −j, a half turn about y.

@@ -579,8 +579,11 @@ pub fn vector_pair(v: &Vector3<f64>, w: &Vector3<f64>) -> Result<VectorPair, Rot
     let residual = (q.rotate(v) - w).norm();
     let report_q = report::vector_pair_quaternion(v, w);
     let report_norm = report_q.norm();
-    let report_miss = Quat::new_normalised(report_q.w, report_q.x, report_q.y, report_q.z)
-        .ok()
+    // At w = −v the report's quaternion is zero in exact arithmetic; in floating point its scalar
+    // is cos(π/2) ≈ 6e-17, which normalises to the identity. Count that as the zero it is.
+    let report_miss = (report_norm > 1e-12)
+        .then(|| Quat::new_normalised(report_q.w, report_q.x, report_q.y, report_q.z).ok())
+        .flatten()
         .map(|r| r.rotate(v).angle(w));
     Ok(VectorPair {
         v: [v.x, v.y, v.z],
@@ -619,11 +622,11 @@ impl fmt::Display for VectorPairReport {
             let _ = writeln!(s, "  q = {}  (angle {}°)", quat(&p.q, 6), fixed(deg(p.angle), 3));
             let _ = writeln!(s, "  check |R(q) v − w| = {}", fixed(p.residual, 12));
             let miss = match p.report_miss {
-                Some(a) => format!("R v misses w by {}°", fixed(deg(a), 3)),
-                None => "a zero quaternion: no rotation at all".to_string(),
+                Some(a) => format!("; normalised, R v misses w by {}°", fixed(deg(a), 3)),
+                None => ": the zero quaternion, which has no normalised form and is no rotation".to_string(),
             };
             let _ = writeln!(s, "  report's formula: {}", quat(&p.report_q, 6));
-            let _ = writeln!(s, "    |q| = {}; normalised, {miss}", fixed(p.report_norm, 6));
+            let _ = writeln!(s, "    |q| = {}{miss}", fixed(p.report_norm, 6));
         }
         f.write_str(&s)
     }

@@ -73,6 +73,14 @@ def test_vector_to_vector():
         t = np.arccos(np.clip(v @ w, -1, 1))
         expect = np.sqrt(np.cos(t / 2) ** 2 + np.linalg.norm(np.cross(v, w)) ** 2 * np.sin(t / 2) ** 2)
         assert p["report_norm"] == pytest.approx(expect, abs=PINNED_TOL)
+        # the report's quaternion itself, and how far its normalised form turns v from w
+        r = np.array([np.cos(t / 2), *(np.cross(v, w) * np.sin(t / 2))])
+        np.testing.assert_allclose(q_of(p["report_q"]), r, atol=PINNED_TOL)
+        if np.linalg.norm(r) < 1e-12:
+            assert p["report_miss"] is None  # the zero quaternion: nothing to normalise
+        else:
+            turned = quat_matrix(list(r / np.linalg.norm(r))) @ v
+            assert p["report_miss"] == pytest.approx(np.arccos(np.clip(turned @ w, -1, 1)), abs=ANGLE_TOL)
         if p["case"] == "Antiparallel":
             assert p["report_norm"] == pytest.approx(0.0, abs=PINNED_TOL)
             assert np.dot(q[1:], v) == pytest.approx(0.0, abs=PINNED_TOL)
