@@ -161,6 +161,16 @@ def test_op_counts_match_casadi_instruction_counts():
         t = 2 * ca.cross(u, v)
         return v + q[0] * t + ca.cross(u, t)
 
+    def to_matrix(q):
+        # each of the nine products once (SX does not merge repeated products by itself)
+        w, x, y, z = q
+        xx, yy, zz, xy, xz, yz, wx, wy, wz = x * x, y * y, z * z, x * y, x * z, y * z, w * x, w * y, w * z
+        return [
+            1 - 2 * (yy + zz), 2 * (xy - wz), 2 * (xz + wy),
+            2 * (xy + wz), 1 - 2 * (xx + zz), 2 * (yz - wx),
+            2 * (xz - wy), 2 * (yz + wx), 1 - 2 * (xx + yy),
+        ]
+
     n2 = ql[0] * ql[0] + ql[1] * ql[1] + ql[2] * ql[2] + ql[3] * ql[3]
     inv = 1 / ca.sqrt(n2)
     expected = {
@@ -173,6 +183,7 @@ def test_op_counts_match_casadi_instruction_counts():
         "rotate v: q v q*, zeros skipped": count([q, v], [ca.vertcat(*hamilton(hamilton(ql, [0] + vl), conj(ql))[1:])]),
         "rotate v: v + w t + u × t": count([q, v], [two_cross(q, v)]),
         "normalise  q / |q|": count([q], [ca.vertcat(*[c * inv for c in ql])]),
+        "quaternion → matrix": count([q], [ca.vertcat(*to_matrix(ql))]),
     }
     for name, want in expected.items():
         got = {k: pinned[name][k] for k in want}
