@@ -69,6 +69,14 @@ examples_in_book() {
 }
 run_check "examples and book agree" examples_in_book
 
+# 4b. No number by hand: every decimal a page states in prose is one of the answers it pins, or
+#     is declared as a quote of the report (tests/book/check_numbers.py, with its own tests).
+numbers_in_book() {
+  (cd "$ROOT/tests/book" && "$TOOLS/venv/bin/python" -m pytest -q -p no:cacheprovider) && \
+  "$TOOLS/venv/bin/python" "$ROOT/tests/book/check_numbers.py" "$ROOT/book/src" "$ROOT/snapshots"
+}
+run_check "no number by hand in the book" numbers_in_book
+
 # 5. The book builds clean: no ERROR or WARN line (but mdbook-katex's harmless version notice),
 #    no broken link (linkcheck2), no empty code block.
 book_build() {
