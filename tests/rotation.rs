@@ -1,7 +1,7 @@
 //! Answer key for the Rotations chapter (report Part I, §2.1.1, §2.1.2, §2.2.1).
 
 mod common;
-use common::{pin_json, pin_text};
+use common::{assert_bad_input, pin_json, pin_text};
 
 use approx::assert_abs_diff_eq;
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
@@ -386,21 +386,6 @@ fn library_rejects_bad_input() {
     assert!(matches!(Quat::new_normalised(0.0, 0.0, 0.0, 0.0), Err(RotationError::ZeroQuaternion)));
     assert!(matches!(EulerSequence::parse("ZZX"), Err(RotationError::BadSequence(_))));
     assert_eq!(EulerSequence::parse("zxz").unwrap(), EulerSequence::ZXZ);
-}
-
-fn assert_bad_input(example: &str, file_name: &str, text: &str, expect: &[&str]) {
-    let dir = common::scratch_dir(&format!("bad_{example}_{file_name}"));
-    let path = dir.join(file_name);
-    std::fs::write(&path, text).unwrap();
-    let out =
-        common::run_example(example, &["--data", path.to_str().unwrap(), "--figures", dir.to_str().unwrap()]);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{example} should exit 2 on bad input; stderr:\n{stderr}");
-    assert!(!stderr.contains("panicked"), "{example} panicked:\n{stderr}");
-    for e in expect {
-        assert!(stderr.contains(e), "{example}: stderr lacks {e:?}:\n{stderr}");
-    }
-    assert!(out.stdout.is_empty(), "{example} printed an answer for bad input");
 }
 
 fn bundled(name: &str) -> String {
