@@ -4,7 +4,8 @@
 # only ever one that an example draws.
 render_figures() {
   local dir="$ROOT/book/src/figures" exe name failed=0
-  mkdir -p "$dir"
+  # Start empty, so a figure no example draws any more cannot linger and hide a broken page.
+  rm -rf "$dir"; mkdir -p "$dir"
   step "building the examples"
   (cd "$ROOT" && cargo build --quiet --examples)
   step "rendering the figures into book/src/figures/"
