@@ -337,7 +337,7 @@ fn outcome_text(run: &Run) -> String {
         Outcome::Completed => {
             format!("reached the horizon ({} steps, {} rejected)", run.accepted_steps, run.rejected_steps)
         }
-        Outcome::Stopped { t, reason } => format!("STOPPED after t = {} s: {reason}", fixed(*t, 9)),
+        Outcome::Stopped { t, reason } => format!("STOPPED after t = {} s:\n    {reason}", fixed(*t, 9)),
     }
 }
 
@@ -355,13 +355,13 @@ pub fn table_rows(samples: &[Sample]) -> Vec<&Sample> {
 fn write_table(f: &mut fmt::Formatter<'_>, samples: &[Sample]) -> fmt::Result {
     writeln!(
         f,
-        "  {:>12} {:>14} {:>14} {:>14} {:>10} {:>10} {:>12}",
+        "  {:>11} {:>13} {:>13} {:>13} {:>9} {:>9} {:>11}",
         "t [s]", "x [m]", "y [m]", "z [m]", "φ [rad]", "θ [rad]", "ψ [rad]"
     )?;
     for s in table_rows(samples) {
         writeln!(
             f,
-            "  {:>12} {:>14} {:>14} {:>14} {:>10} {:>10} {:>12}",
+            "  {:>11} {:>13} {:>13} {:>13} {:>9} {:>9} {:>11}",
             fixed(s.t, 9),
             fixed(s.position[0], 9),
             fixed(s.position[1], 9),
@@ -380,7 +380,7 @@ impl fmt::Display for OpenLoopStudy {
         writeln!(f, "Open-loop runs from rest at the origin (report §2.1.4, §2.2.3)")?;
         writeln!(
             f,
-            "Vehicle: m = {} kg, k = {} N s², L = {} m, b = {} N m s², hover speed Ω0 = {} rad/s",
+            "Vehicle: m = {} kg, k = {} N s², L = {} m, b = {} N m s²\nHover speed Ω0 = {} rad/s",
             fixed(v.mass, 3),
             fixed(v.thrust_coefficient, 3),
             fixed(v.arm_length, 3),
@@ -399,7 +399,7 @@ impl fmt::Display for OpenLoopStudy {
             )?;
             writeln!(
                 f,
-                "  thrust T = {} N ({} × weight), torque τ = [{}, {}, {}] N m",
+                "  thrust T = {} N ({} × weight)\n  torque τ = [{}, {}, {}] N m",
                 fixed(r.thrust, 3),
                 fixed(r.thrust / (v.mass * v.gravity), 3),
                 fixed(r.torque[0], 3),
@@ -415,7 +415,7 @@ impl fmt::Display for OpenLoopStudy {
                 let last = r.euler.last();
                 writeln!(
                     f,
-                    "  Closed form at t = {} s: z = {} m, ż = {} m/s, ψ = {} rad, ψ̇ = {} rad/s",
+                    "  Closed form at t = {} s: z = {} m, ż = {} m/s,\n    ψ = {} rad, ψ̇ = {} rad/s",
                     fixed(last.t, 9),
                     fixed(c.z, 9),
                     fixed(c.vz, 6),
@@ -441,7 +441,7 @@ impl fmt::Display for OpenLoopStudy {
             let d = &r.euler_vs_quaternion;
             writeln!(
                 f,
-                "  Euler vs quaternion form ({} samples): max ‖Δp‖ {} m, max attitude difference {} rad, max ‖Δω‖ {} rad/s",
+                "  Euler vs quaternion form ({} samples): max ‖Δp‖ {} m,\n    max attitude difference {} rad, max ‖Δω‖ {} rad/s",
                 d.samples_compared,
                 bound(d.position),
                 bound(d.attitude),
@@ -450,7 +450,7 @@ impl fmt::Display for OpenLoopStudy {
             let d = &r.dopri5_vs_rk4;
             writeln!(
                 f,
-                "  Quaternion form, Dopri5 vs RK4 (step {:e} s, {}): max ‖Δp‖ {} m, max attitude difference {} rad",
+                "  Quaternion form, Dopri5 vs RK4 (step {:e} s, {}):\n    max ‖Δp‖ {} m, max attitude difference {} rad",
                 r.spec.rk4_step,
                 if r.quaternion_rk4.completed() {
                     "completed".to_string()
@@ -592,13 +592,13 @@ fn write_matrix(
     decimals: usize,
     width: usize,
 ) -> fmt::Result {
-    write!(f, "{:>6}", "")?;
+    write!(f, "{:<3}", "")?;
     for c in columns {
         write!(f, "{:>width$}", c.to_string())?;
     }
     writeln!(f)?;
     for (name, row) in STATE_NAMES.iter().zip(rows) {
-        write!(f, "{:>6}", format!("d{name}"))?;
+        write!(f, "{:<3}", format!("d{name}"))?;
         for v in row {
             write!(f, "{:>width$}", fixed(*v, decimals))?;
         }
@@ -610,10 +610,11 @@ fn write_matrix(
 fn end_line(f: &mut fmt::Formatter<'_>, label: &str, s: &Sample) -> fmt::Result {
     writeln!(
         f,
-        "    {label:<10} p = [{}, {}, {}] m, Θ = [{}, {}, {}] rad",
+        "    {label:<10} p = [{}, {}, {}] m\n    {:<10} Θ = [{}, {}, {}] rad",
         fixed(s.position[0], 9),
         fixed(s.position[1], 9),
         fixed(s.position[2], 9),
+        "",
         fixed(s.euler[0], 6),
         fixed(s.euler[1], 6),
         fixed(s.euler[2], 6)
@@ -628,7 +629,7 @@ impl fmt::Display for HoverStudy {
         writeln!(f)?;
         writeln!(f, "A = ∂f/∂x at hover (state [p, ṗ, Θ, ω]; rows dx/dt, columns x):")?;
         let state_cols: Vec<&str> = STATE_NAMES.to_vec();
-        write_matrix(f, &l.a, &state_cols, 3, 8)?;
+        write_matrix(f, &l.a, &state_cols, 3, 7)?;
         writeln!(f)?;
         writeln!(f, "B = ∂f/∂Ω at hover (columns δΩ1..δΩ4):")?;
         write_matrix(f, &l.b, &["δΩ1", "δΩ2", "δΩ3", "δΩ4"], 3, 11)?;
@@ -675,7 +676,7 @@ impl fmt::Display for HoverStudy {
         end_line(f, "linear", &s.linear_end)?;
         writeln!(
             f,
-            "  over the run: max ‖Δp‖ = {} m of max ‖p‖ = {} m (relative {}), max attitude difference = {} rad",
+            "  over the run: max ‖Δp‖ = {} m of max ‖p‖ = {} m (relative {}),\n  max attitude difference = {} rad",
             fixed(s.difference.position, 9),
             fixed(s.difference.position_scale, 6),
             fixed(s.relative_position_error, 6),
