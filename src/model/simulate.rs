@@ -121,7 +121,6 @@ pub fn simulate<M: Model<N>, const N: usize>(
             if !(rtol.is_finite() && atol.is_finite() && rtol > 0.0 && atol > 0.0) {
                 return Err(SimulationError::BadTolerance { rtol, atol });
             }
-            // Steps never longer than the sample step: a fast spin cannot be stepped over unseen.
             // The first step is at most one sample long: from rest every rate is zero, and an
             // automatic first step could jump over a spin that has not started yet. After it
             // the error control alone sets the step. The run goes half a sample past the

@@ -111,10 +111,12 @@ fn prefix_for(top: f64) -> (f64, &'static str) {
     }
 }
 
-/// Every n-th point, so that dots stay readable (about 40 per curve).
+/// Every n-th point, so that dots stay readable (about 40 per curve), and always the last one,
+/// so that the time axis reaches the end of the run.
 fn thin(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     let every = (points.len() / 40).max(1);
-    points.into_iter().enumerate().filter(|(i, _)| i % every == 0).map(|(_, p)| p).collect()
+    let last = points.len().saturating_sub(1);
+    points.into_iter().enumerate().filter(|(i, _)| i % every == 0 || *i == last).map(|(_, p)| p).collect()
 }
 
 type Getter = Box<dyn Fn(&Sample) -> f64>;
