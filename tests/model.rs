@@ -535,3 +535,24 @@ fn a_single_sample_interval_is_integrated_properly() {
     assert_abs_diff_eq!(q[0], 50f64.cos(), epsilon = 1e-6);
     assert_abs_diff_eq!(q[3], 50f64.sin(), epsilon = 1e-6);
 }
+
+/// The Euler form's angles are its own states, continuous by construction: a coarse sample step
+/// (the spin turns more than half a turn between samples) must not "unwrap" them.
+#[test]
+fn euler_form_angles_are_not_unwrapped_at_coarse_samples() {
+    let v = vehicle();
+    let w = [10000.0, 0.0, 10000.0, 0.0];
+    let run = simulate(
+        &EulerModel { vehicle: &v, rotor_speeds: w },
+        EulerState::zeros(),
+        1e-4,
+        1e-5,
+        Integrator::Dopri5 { rtol: 1e-10, atol: 1e-12 },
+    )
+    .unwrap();
+    assert!(run.completed());
+    for s in &run.samples {
+        let c = closed_form(&v, &w, s.t).unwrap();
+        assert_abs_diff_eq!(s.euler[2], c.psi, epsilon = 1e-9 * (1.0 + c.psi.abs()));
+    }
+}

@@ -62,7 +62,8 @@ pub struct Sample {
     pub t: f64,
     pub position: [f64; 3],
     pub velocity: [f64; 3],
-    /// (φ, θ, ψ) [rad]; continuous along a run (unwrapped), so ψ can exceed 2π.
+    /// (φ, θ, ψ) [rad]; continuous along a run (the quaternion form's are unwrapped), so ψ can
+    /// exceed 2π.
     pub euler: [f64; 3],
     /// Scalar-first unit quaternion.
     pub quaternion: [f64; 4],
@@ -84,6 +85,11 @@ pub trait Model<const N: usize> {
     /// How far the state is off its constraint (|‖q‖ − 1| for quaternions; 0 otherwise).
     fn constraint_error(&self, _x: &SVector<f64, N>) -> f64 {
         0.0
+    }
+    /// Whether the sample's roll and yaw are read back from a rotation (atan2, in (−π, π]) and
+    /// must be unwrapped along a run; false when they are states of the model, continuous already.
+    fn angles_are_wrapped(&self) -> bool {
+        false
     }
     fn name(&self) -> &'static str;
 }
@@ -242,6 +248,10 @@ impl Model<13> for QuaternionModel<'_> {
 
     fn constraint_error(&self, x: &QuaternionState) -> f64 {
         (Vector4::new(x[6], x[7], x[8], x[9]).norm() - 1.0).abs()
+    }
+
+    fn angles_are_wrapped(&self) -> bool {
+        true
     }
 
     fn name(&self) -> &'static str {

@@ -197,7 +197,9 @@ pub fn simulate<M: Model<N>, const N: usize>(
             };
         }
     }
-    unwrap_angles(&mut samples);
+    if model.angles_are_wrapped() {
+        unwrap_angles(&mut samples);
+    }
     let (accepted_steps, rejected_steps, evaluations) =
         stats.map(|s| (s.accepted_steps, s.rejected_steps, s.num_eval)).unwrap_or((0, 0, 0));
     Ok(Run {
