@@ -72,14 +72,20 @@ pub fn open_loop_figure(r: &RunResult) -> TimeSeriesFigure {
     let (da, da_unit) = scaled(da, "rad");
     let (position_label, positions) = panel_scaled(positions, "position", "m");
     let (angle_label, angles) = panel_scaled(angles, "ZYX angles", "rad");
-    TimeSeriesFigure::new(title, x_label)
-        .panel(position_label, positions)
-        .panel(angle_label, angles)
-        .panel(format!("Euler − quaternion ‖Δp‖ [{dp_unit}]"), vec![Series::line("‖Δp‖", dp)])
-        .panel(
-            format!("attitude difference [{da_unit}]"),
-            vec![Series::line("angle between the two attitudes", da)],
-        )
+    let mut figure =
+        TimeSeriesFigure::new(title, x_label).panel(position_label, positions).panel(angle_label, angles);
+    if !r.euler.completed() {
+        // The Euler form stopped early: the quaternion form's pitch over the whole run, as a lone
+        // curve (no legend over the part only the quaternion form reaches).
+        figure = figure.panel(
+            "θ, quaternion form [rad]",
+            vec![Series::line("θ (quaternion form)", series(&r.quaternion, k, |s| s.euler[1]))],
+        );
+    }
+    figure.panel(format!("Euler − quaternion ‖Δp‖ [{dp_unit}]"), vec![Series::line("‖Δp‖", dp)]).panel(
+        format!("attitude difference [{da_unit}]"),
+        vec![Series::line("angle between the two attitudes", da)],
+    )
 }
 
 /// Values in a unit with an SI prefix that keeps the axis labels readable (m, µ, n, p).
