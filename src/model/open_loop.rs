@@ -415,7 +415,7 @@ impl fmt::Display for OpenLoopStudy {
                 let last = r.euler.last();
                 writeln!(
                     f,
-                    "  Closed form at t = {} s: z = {} m, ż = {} m/s,\n    ψ = {} rad, ψ̇ = {} rad/s",
+                    "  Closed form at t = {} s: z = {} m, ż = {} m/s,\n    ψ = {} rad, dψ/dt = {} rad/s",
                     fixed(last.t, 9),
                     fixed(c.z, 9),
                     fixed(c.vz, 6),
