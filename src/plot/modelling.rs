@@ -72,14 +72,20 @@ pub fn open_loop_figure(r: &RunResult) -> TimeSeriesFigure {
     let (da, da_unit) = scaled(da, "rad");
     let (position_label, positions) = panel_scaled(positions, "position", "m");
     let (angle_label, angles) = panel_scaled(angles, "ZYX angles", "rad");
-    TimeSeriesFigure::new(title, x_label)
-        .panel(position_label, positions)
-        .panel(angle_label, angles)
-        .panel(format!("Euler − quaternion ‖Δp‖ [{dp_unit}]"), vec![Series::line("‖Δp‖", dp)])
-        .panel(
-            format!("attitude difference [{da_unit}]"),
-            vec![Series::line("angle between the two attitudes", da)],
-        )
+    let mut figure =
+        TimeSeriesFigure::new(title, x_label).panel(position_label, positions).panel(angle_label, angles);
+    if !r.euler.completed() {
+        // The Euler form stopped early: the quaternion form's pitch over the whole run, as a lone
+        // curve (no legend over the part only the quaternion form reaches).
+        figure = figure.panel(
+            "θ, quaternion form [rad]",
+            vec![Series::line("θ (quaternion form)", series(&r.quaternion, k, |s| s.euler[1]))],
+        );
+    }
+    figure.panel(format!("Euler − quaternion ‖Δp‖ [{dp_unit}]"), vec![Series::line("‖Δp‖", dp)]).panel(
+        format!("attitude difference [{da_unit}]"),
+        vec![Series::line("angle between the two attitudes", da)],
+    )
 }
 
 /// Values in a unit with an SI prefix that keeps the axis labels readable (m, µ, n, p).
@@ -111,10 +117,12 @@ fn prefix_for(top: f64) -> (f64, &'static str) {
     }
 }
 
-/// Every n-th point, so that dots stay readable (about 40 per curve).
+/// Every n-th point, so that dots stay readable (about 40 per curve), and always the last one,
+/// so that the time axis reaches the end of the run.
 fn thin(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     let every = (points.len() / 40).max(1);
-    points.into_iter().enumerate().filter(|(i, _)| i % every == 0).map(|(_, p)| p).collect()
+    let last = points.len().saturating_sub(1);
+    points.into_iter().enumerate().filter(|(i, _)| i % every == 0 || *i == last).map(|(_, p)| p).collect()
 }
 
 type Getter = Box<dyn Fn(&Sample) -> f64>;
