@@ -116,7 +116,7 @@ impl TimeSeriesFigure {
             if panel.series.len() > 1 {
                 chart
                     .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperRight)
+                    .position(emptiest_corner(panel, (t0, t1), (y0, y1)))
                     .label_font(("sans-serif", 14))
                     .background_style(WHITE.mix(0.85))
                     .border_style(RGBColor(180, 180, 180))
@@ -127,4 +127,34 @@ impl TimeSeriesFigure {
         root.present().map_err(|e| err(&e))?;
         Ok(())
     }
+}
+
+/// The corner of a panel where the legend hides the fewest samples: it takes roughly the outer
+/// 40 % of the width and 30 % of the height.
+fn emptiest_corner(panel: &Panel, (t0, t1): (f64, f64), (y0, y1): (f64, f64)) -> SeriesLabelPosition {
+    let corners = [
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::LowerRight, true, false),
+        (SeriesLabelPosition::LowerLeft, false, false),
+    ];
+    let hidden = |right: bool, upper: bool| {
+        let points = panel.series.iter().flat_map(|s| s.points.iter());
+        points
+            .filter(|&&(t, y)| {
+                let u = (t - t0) / (t1 - t0);
+                let v = (y - y0) / (y1 - y0);
+                (if right { u > 0.6 } else { u < 0.4 }) && (if upper { v > 0.7 } else { v < 0.3 })
+            })
+            .count()
+    };
+    // Ties keep the earlier corner, so a figure whose data changes little keeps its layout.
+    let mut best = (SeriesLabelPosition::UpperRight, usize::MAX);
+    for (position, right, upper) in corners {
+        let n = hidden(right, upper);
+        if n < best.1 {
+            best = (position, n);
+        }
+    }
+    best.0
 }
