@@ -11,7 +11,7 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use uas::cli;
-use uas::search::{Grid, GridError, Planner, compare_planners};
+use uas::search::{Grid, compare_planners, endpoints, parse_cell};
 
 /// Run greedy best-first and A* (ours and the report's) on a grid maze.
 #[derive(Parser)]
@@ -32,44 +32,17 @@ struct Args {
     figures: PathBuf,
 }
 
-fn parse_cell(text: &str) -> Result<[i64; 3], String> {
-    let parts: Result<Vec<i64>, _> = text.split(',').map(|p| p.trim().parse::<i64>()).collect();
-    match parts.map_err(|e| e.to_string())?.as_slice() {
-        [x, y] => Ok([*x, *y, 0]),
-        [x, y, z] => Ok([*x, *y, *z]),
-        _ => Err(format!("expected x,y or x,y,z (whole numbers), found {text:?}")),
-    }
-}
-
 fn main() -> ExitCode {
     let args = Args::parse();
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
         // ANCHOR: main
-        let mut grid = Grid::load(&args.maze)?;
-        let as_signed = |c: [usize; 3]| c.map(|v| v as i64);
-        let start = args
-            .start
-            .or(grid.start.map(as_signed))
-            .ok_or(GridError::Missing { which: "start", mark: 'S' })?;
-        let goal =
-            args.goal.or(grid.goal.map(as_signed)).ok_or(GridError::Missing { which: "goal", mark: 'G' })?;
+        let grid = Grid::load(&args.maze)?;
+        let (start, goal) = endpoints(&grid, args.start, args.goal)?;
         let comparison = compare_planners(&grid, start, goal)?;
         print!("{comparison}");
         // ANCHOR_END: main
-        (grid.start, grid.goal) = (Some(comparison.start), Some(comparison.goal));
-        let runs: Vec<(&str, Option<&[usize]>)> = comparison
-            .runs
-            .iter()
-            .filter(|r| r.planner != Planner::ReportGreedy)
-            .map(|r| (r.planner.label(), r.path.as_deref()))
-            .collect();
         let path = args.figures.join("maze_2d.svg");
-        let title = if grid.nz == 1 {
-            "2D maze: greedy, A* and the report's A* variant"
-        } else {
-            "3D maze, corner to corner, layer by layer"
-        };
-        uas::plot::search::draw_maze(&grid, &runs, title, &path)?;
+        uas::plot::search::draw_maze_comparison(&grid, &comparison, &path)?;
         cli::report_figure(&path);
         Ok(())
     })

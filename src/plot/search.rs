@@ -112,6 +112,30 @@ fn draw_map_panel(
     Ok(())
 }
 
+/// The figure of a planner comparison: the maze with its start and goal, and every planner's
+/// path but the report's greedy one (it coincides with ours and would hide it).
+pub fn draw_maze_comparison(
+    grid: &crate::search::Grid,
+    comparison: &crate::search::MazeComparison,
+    path: &Path,
+) -> Result<(), PlotError> {
+    use crate::search::Planner;
+    let mut grid = grid.clone();
+    (grid.start, grid.goal) = (Some(comparison.start), Some(comparison.goal));
+    let runs: Vec<(&str, Option<&[usize]>)> = comparison
+        .runs
+        .iter()
+        .filter(|r| r.planner != Planner::ReportGreedy)
+        .map(|r| (r.planner.label(), r.path.as_deref()))
+        .collect();
+    let title = if grid.nz == 1 {
+        "2D maze: greedy, A* and the report's A* variant"
+    } else {
+        "3D maze, corner to corner, layer by layer"
+    };
+    draw_maze(&grid, &runs, title, path)
+}
+
 /// Draws a maze (one panel per layer z) with each planner's path; a triangle marks a move up
 /// (▲) or down (▼) between layers.
 pub fn draw_maze(

@@ -154,6 +154,29 @@ pub struct MazeComparison {
     pub corners: Vec<Option<Vec<Cell>>>,
 }
 
+/// A cell typed on the command line: `x,y` (a 2D maze, z = 0) or `x,y,z`, whole numbers.
+pub fn parse_cell(text: &str) -> Result<[i64; 3], String> {
+    let parts: Result<Vec<i64>, _> = text.split(',').map(|p| p.trim().parse::<i64>()).collect();
+    match parts.map_err(|e| e.to_string())?.as_slice() {
+        [x, y] => Ok([*x, *y, 0]),
+        [x, y, z] => Ok([*x, *y, *z]),
+        _ => Err(format!("expected x,y or x,y,z (whole numbers), found {text:?}")),
+    }
+}
+
+/// The start and goal to search between: the ones given, else the file's `S` and `G` marks.
+pub fn endpoints(
+    grid: &Grid,
+    start: Option<[i64; 3]>,
+    goal: Option<[i64; 3]>,
+) -> Result<([i64; 3], [i64; 3]), GridError> {
+    let as_signed = |c: Cell| c.map(|v| v as i64);
+    let start =
+        start.or(grid.start.map(as_signed)).ok_or(GridError::Missing { which: "start", mark: 'S' })?;
+    let goal = goal.or(grid.goal.map(as_signed)).ok_or(GridError::Missing { which: "goal", mark: 'G' })?;
+    Ok((start, goal))
+}
+
 /// Checks the start and goal, then runs all four planners.
 pub fn compare_planners(grid: &Grid, start: [i64; 3], goal: [i64; 3]) -> Result<MazeComparison, GridError> {
     let start = grid.check_cell("start", start)?;

@@ -19,7 +19,7 @@ pub use grid::{Cell, Grid, GridError, GridSpace};
 pub use heuristic::{HeuristicCheck, check_heuristic};
 pub use maze::{
     MazeComparison, Planner, PlannerRun, Scaling, ScalingRow, compare_planners, connected_random_grid,
-    run_planner, scaling_study,
+    endpoints, parse_cell, run_planner, scaling_study,
 };
 pub use trace::{Algorithm, Trace, summary_table, trace};
 
