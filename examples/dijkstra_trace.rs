@@ -36,12 +36,7 @@ fn main() -> ExitCode {
         print!("{traced}");
         // ANCHOR_END: main
         let path = args.figures.join("dijkstra_trace.svg");
-        if uas::plot::search::draw_graph_paths(
-            &graph,
-            &[(algorithm.short(), &traced)],
-            algorithm.title(),
-            &path,
-        )? {
+        if uas::plot::search::draw_trace(&graph, algorithm, &traced, &path)? {
             cli::report_figure(&path);
         }
         Ok(())

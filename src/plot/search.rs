@@ -16,6 +16,17 @@ fn err(path: &Path) -> impl Fn(&dyn std::fmt::Display) -> PlotError + '_ {
 }
 
 /// Draws the map once per trace (small multiples), each panel with that trace's path in colour.
+/// The map figure of one traced search: its path highlighted, titled by the algorithm.
+/// Returns false, writing nothing, when the map has no node positions to draw with.
+pub fn draw_trace(
+    graph: &Graph,
+    algorithm: crate::search::Algorithm,
+    traced: &Trace,
+    path: &Path,
+) -> Result<bool, PlotError> {
+    draw_graph_paths(graph, &[(algorithm.short(), traced)], algorithm.title(), path)
+}
+
 /// Returns `false` (and writes nothing) when the graph has no `[position]` table.
 pub fn draw_graph_paths(
     graph: &Graph,
