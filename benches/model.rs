@@ -1,12 +1,20 @@
-//! Simulating 10 s of flight at a 1 kHz output rate, both model forms, RK4 (1 ms step) and
-//! Dopri5 (rtol 1e-10, atol 1e-12). The input is the small-input case of
-//! `examples/data/open_loop.toml` (hover plus a little collective and yaw).
+//! Simulating 10 s of flight on the sim core.
+//! - Open loop at a 1 kHz output rate, both model forms, RK4 (1 ms step) and Dopri5 (rtol
+//!   1e-10, atol 1e-12). The input is the small-input case of `examples/data/open_loop.toml`
+//!   (hover plus a little collective and yaw).
+//! - Closed loop: the hover hold (`uas::model::HoverHold`) at 500 Hz on the Euler form, RK4 at
+//!   1 ms, from rest to z = 1 m and ψ = 0.2 rad, every control instant logged.
 //!
-//! `cargo bench --bench model`; `python3 benches/model_vs_casadi.py` runs this and the same
-//! simulation with CasADi's CVODES, and prints the ratio.
+//! `cargo bench --bench model`; `.tools/venv/bin/python benches/model_vs_casadi.py` runs this
+//! and the same simulations with CasADi (CVODES and its own fixed-step RK4), and prints the
+//! ratios and the closed loop's real-time factor.
 
 use divan::black_box;
-use uas::model::{EulerModel, EulerState, Integrator, OpenLoopSpec, QuaternionModel, Vehicle, simulate};
+use nalgebra::SVector;
+use uas::model::{
+    EulerModel, EulerState, HoverGains, HoverHold, Integrator, OpenLoopSpec, QuaternionModel, Vehicle, hold, simulate,
+};
+use uas::sim::{LoopSettings, run_closed_loop};
 
 const HORIZON: f64 = 10.0;
 const SAMPLE: f64 = 1e-3;
@@ -30,15 +38,15 @@ const RK4: Integrator = Integrator::Rk4 { step: SAMPLE };
 
 fn euler(integrator: Integrator) -> usize {
     let (vehicle, speeds) = setup();
-    let model = EulerModel { vehicle, rotor_speeds: *speeds };
-    simulate(&model, black_box(EulerState::zeros()), HORIZON, SAMPLE, integrator).expect("runs").samples.len()
+    let model = EulerModel { vehicle };
+    simulate(&model, &hold(*speeds), black_box(EulerState::zeros()), HORIZON, SAMPLE, integrator).expect("runs").samples.len()
 }
 
 fn quaternion(integrator: Integrator) -> usize {
     let (vehicle, speeds) = setup();
-    let model = QuaternionModel { vehicle, rotor_speeds: *speeds };
+    let model = QuaternionModel { vehicle };
     let x0 = QuaternionModel::state_from([0.0; 3], [0.0; 3]);
-    simulate(&model, black_box(x0), HORIZON, SAMPLE, integrator).expect("runs").samples.len()
+    simulate(&model, &hold(*speeds), black_box(x0), HORIZON, SAMPLE, integrator).expect("runs").samples.len()
 }
 
 // ANCHOR: bench
@@ -60,6 +68,19 @@ fn quaternion_rk4() -> usize {
 #[divan::bench]
 fn quaternion_dopri5() -> usize {
     quaternion(DOPRI5)
+}
+
+#[divan::bench]
+fn closed_loop_euler_rk4() -> usize {
+    let (vehicle, _) = setup();
+    let mut controller = HoverHold::new(vehicle, HoverGains::DEFAULT);
+    let reference = |_t: f64| SVector::<f64, 2>::new(1.0, 0.2);
+    let settings = LoopSettings { horizon: HORIZON, control_period: 0.002, integrator: RK4, log_every: 1 };
+    let model = EulerModel { vehicle };
+    run_closed_loop(&model, &mut controller, &reference, black_box(EulerState::zeros()), settings, &mut [])
+        .expect("runs")
+        .log
+        .len()
 }
 
 // ANCHOR_END: bench

@@ -19,4 +19,5 @@ pub mod plot;
 pub mod model;
 pub mod rotation;
 pub mod search;
+pub mod sim;
 pub mod trajectory;

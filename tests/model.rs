@@ -6,11 +6,9 @@ use common::{pin_json, pin_text};
 use approx::assert_abs_diff_eq;
 use nalgebra::{SVector, Vector3, Vector4};
 use proptest::prelude::*;
-use uas::model::attitude::{
-    euler_rate_matrix, euler_rate_matrix_inverse, quat_from_zyx, quat_matrix, quat_mul, zyx_from_matrix,
-    zyx_matrix,
-};
 use uas::model::dynamics::{EULER_PITCH_LIMIT, angular_acceleration, report_angular_acceleration};
+use uas::rotation::Quat;
+use uas::sim::Dynamics;
 use uas::model::open_loop::closed_form;
 use uas::model::*;
 
@@ -20,6 +18,33 @@ fn vehicle() -> Vehicle {
 
 fn spec() -> OpenLoopSpec {
     OpenLoopSpec::bundled().expect("bundled runs are valid")
+}
+
+// The rotation functions the model uses, in the vector form these tests compare (all from
+// uas::rotation: the model keeps no rotation code of its own).
+fn zyx_matrix(e: &Vector3<f64>) -> nalgebra::Matrix3<f64> {
+    uas::rotation::euler::zyx_matrix(e.x, e.y, e.z).unwrap()
+}
+fn euler_rate_matrix(e: &Vector3<f64>) -> nalgebra::Matrix3<f64> {
+    uas::rotation::euler::euler_rate_matrix(e.x, e.y).unwrap()
+}
+fn euler_rate_matrix_inverse(e: &Vector3<f64>) -> nalgebra::Matrix3<f64> {
+    uas::rotation::euler::euler_rate_matrix_inverse(e.x, e.y).unwrap()
+}
+fn quat_from_zyx(e: &Vector3<f64>) -> Vector4<f64> {
+    Vector4::from(uas::rotation::quaternion::zyx_quaternion(e.x, e.y, e.z).unwrap().components())
+}
+fn quat(q: &Vector4<f64>) -> Quat<f64> {
+    Quat { w: q[0], x: q[1], y: q[2], z: q[3] }
+}
+fn quat_matrix(q: &Vector4<f64>) -> nalgebra::Matrix3<f64> {
+    quat(q).to_matrix()
+}
+fn zyx_from_matrix(r: &nalgebra::Matrix3<f64>) -> Vector3<f64> {
+    Vector3::from(uas::rotation::euler::zyx_angles(r))
+}
+fn speeds(w: [f64; 4]) -> RotorSpeeds {
+    RotorSpeeds::from(w)
 }
 
 // ---- the pinned answers ----
@@ -38,6 +63,20 @@ fn hover_linear_answer_is_pinned() {
     let study = HoverStudy::run(&vehicle(), &spec()).unwrap();
     pin_text!("hover_linear", study.to_string());
     pin_json!("hover_linear", study);
+}
+
+/// The bundled airframes and the hover hold flown on each through the sim core.
+#[test]
+fn airframes_answer_is_pinned() {
+    let vehicles: Vec<Vehicle> =
+        ["vehicle.toml", "maze-vehicle.toml", "crazyflie.toml"].iter().map(|f| Vehicle::bundled(f).unwrap()).collect();
+    let report = fly_airframes(&vehicles).unwrap();
+    pin_text!("airframes", report.to_string());
+    for flight in &report.flights {
+        assert!(flight.run.completed(), "{}: {:?}", flight.vehicle.name, flight.run.outcome);
+        let z = *flight.run.log.channel("z").unwrap().last().unwrap();
+        assert_abs_diff_eq!(z, 1.0, epsilon = 1e-3);
+    }
 }
 
 // ---- vehicle and rotor conventions ----
@@ -114,8 +153,8 @@ proptest! {
         let mut xq = QuaternionModel::state_from([0.0; 3], [phi, theta, psi]);
         xq.fixed_rows_mut::<3>(3).copy_from(&Vector3::from(vel));
         xq.fixed_rows_mut::<3>(10).copy_from(&Vector3::from(rates));
-        let de = EulerModel { vehicle: &v, rotor_speeds: w }.derivative(&xe);
-        let dq = QuaternionModel { vehicle: &v, rotor_speeds: w }.derivative(&xq);
+        let de = EulerModel { vehicle: &v }.derivative(0.0, &xe, &speeds(w));
+        let dq = QuaternionModel { vehicle: &v }.derivative(0.0, &xq, &speeds(w));
         for i in 0..6 {
             prop_assert!((de[i] - dq[i]).abs() < 1e-9 * (1.0 + de[i].abs()), "row {}", i);
         }
@@ -140,7 +179,7 @@ fn hover_speed_carries_the_weight() {
     assert_abs_diff_eq!(thrust, v.mass * v.gravity, epsilon = 1e-12);
     assert_abs_diff_eq!(tau.norm(), 0.0, epsilon = 1e-15);
     // At hover, from rest, nothing moves.
-    let d = EulerModel { vehicle: &v, rotor_speeds: [w0; 4] }.derivative(&EulerState::zeros());
+    let d = EulerModel { vehicle: &v }.derivative(0.0, &EulerState::zeros(), &speeds([w0; 4]));
     assert!(d.norm() < 1e-12, "{d}");
 }
 
@@ -184,14 +223,10 @@ fn report_expanded_angular_dynamics_are_wrong() {
 #[test]
 fn euler_quaternion_is_a_product_not_a_sum() {
     let (phi, theta, psi) = (0.3f64, -0.2f64, 1.1f64);
+    // The product's matrix is Rz(ψ) Ry(θ) Rx(φ), taken from nalgebra as an outside reference.
     let q = quat_from_zyx(&Vector3::new(phi, theta, psi));
-    let axis = |i: usize, a: f64| {
-        let mut q = Vector4::new((a / 2.0).cos(), 0.0, 0.0, 0.0);
-        q[i] = (a / 2.0).sin();
-        q
-    };
-    let product = quat_mul(&quat_mul(&axis(3, psi), &axis(2, theta)), &axis(1, phi));
-    assert_abs_diff_eq!((q - product).norm(), 0.0, epsilon = 1e-15);
+    let reference = nalgebra::Rotation3::from_euler_angles(phi, theta, psi).into_inner();
+    assert_abs_diff_eq!((quat_matrix(&q) - reference).norm(), 0.0, epsilon = 1e-14);
     let sum = Vector4::new(
         (phi / 2.0).cos() + (theta / 2.0).cos() + (psi / 2.0).cos(),
         (phi / 2.0).sin(),
@@ -199,7 +234,9 @@ fn euler_quaternion_is_a_product_not_a_sum() {
         (psi / 2.0).sin(),
     );
     let sum = sum / sum.norm();
-    assert!((quat_matrix(&sum) - zyx_matrix(&Vector3::new(phi, theta, psi))).norm() > 0.1);
+    // The summed quaternion is a different rotation: about 0.80 rad (46°) off at this attitude.
+    let error = uas::rotation::orientation_distance(&quat_matrix(&sum), &reference);
+    assert!((0.78..0.82).contains(&error), "the summed quaternion is {error} rad off");
 }
 
 // ---- open-loop runs: real values ----
@@ -208,7 +245,8 @@ fn euler_quaternion_is_a_product_not_a_sum() {
 fn free_fall_matches_the_closed_form() {
     let v = vehicle();
     let run = simulate(
-        &EulerModel { vehicle: &v, rotor_speeds: [0.0; 4] },
+        &EulerModel { vehicle: &v },
+        &hold([0.0; 4]),
         EulerState::zeros(),
         2.0,
         0.01,
@@ -284,10 +322,21 @@ fn euler_form_stops_at_gimbal_lock_and_quaternion_form_carries_on() {
 #[test]
 fn a_diverging_run_stops_with_a_reason() {
     struct BlowUp;
-    impl Model<1> for BlowUp {
-        fn derivative(&self, x: &SVector<f64, 1>) -> SVector<f64, 1> {
+    impl Dynamics<1, 4> for BlowUp {
+        fn derivative(&self, _t: f64, x: &SVector<f64, 1>, _u: &RotorSpeeds) -> SVector<f64, 1> {
             SVector::<f64, 1>::new(x[0] * x[0])
         }
+        fn state_names(&self) -> [&'static str; 1] {
+            ["x"]
+        }
+        fn input_names(&self) -> [&'static str; 4] {
+            uas::model::dynamics::ROTOR_NAMES
+        }
+        fn name(&self) -> &'static str {
+            "blow-up"
+        }
+    }
+    impl Model<1> for BlowUp {
         fn sample(&self, t: f64, x: &SVector<f64, 1>) -> Sample {
             Sample {
                 t,
@@ -298,12 +347,9 @@ fn a_diverging_run_stops_with_a_reason() {
                 body_rate: [0.0; 3],
             }
         }
-        fn name(&self) -> &'static str {
-            "blow-up"
-        }
     }
     for integrator in [Integrator::Dopri5 { rtol: 1e-8, atol: 1e-10 }, Integrator::Rk4 { step: 1e-4 }] {
-        let run = simulate(&BlowUp, SVector::<f64, 1>::new(1.0), 2.0, 0.01, integrator).unwrap();
+        let run = simulate(&BlowUp, &hold([0.0; 4]), SVector::<f64, 1>::new(1.0), 2.0, 0.01, integrator).unwrap();
         assert!(!run.completed(), "{integrator}");
         let Outcome::Stopped { t, .. } = run.outcome else { unreachable!() };
         assert!(t < 1.0 + 1e-9 && t > 0.9, "{integrator}: {t}");
@@ -314,23 +360,24 @@ fn a_diverging_run_stops_with_a_reason() {
 #[test]
 fn bad_simulation_settings_are_errors() {
     let v = vehicle();
-    let m = EulerModel { vehicle: &v, rotor_speeds: [0.0; 4] };
+    let m = EulerModel { vehicle: &v };
+    let u = hold([0.0; 4]);
     let x0 = EulerState::zeros();
     let d = Integrator::Dopri5 { rtol: 1e-8, atol: 1e-10 };
-    assert_eq!(simulate(&m, x0, 0.0, 0.1, d).unwrap_err(), SimulationError::BadHorizon(0.0));
-    assert_eq!(simulate(&m, x0, 1.0, 2.0, d).unwrap_err(), SimulationError::BadSampleStep(2.0));
+    assert_eq!(simulate(&m, &u, x0, 0.0, 0.1, d).unwrap_err(), SimulationError::BadHorizon(0.0));
+    assert_eq!(simulate(&m, &u, x0, 1.0, 2.0, d).unwrap_err(), SimulationError::BadSampleStep(2.0));
     assert!(matches!(
-        simulate(&m, x0, 1.0, 0.1, Integrator::Rk4 { step: 0.03 }),
+        simulate(&m, &u, x0, 1.0, 0.1, Integrator::Rk4 { step: 0.03 }),
         Err(SimulationError::BadStep { .. })
     ));
     assert!(matches!(
-        simulate(&m, x0, 1.0, 0.1, Integrator::Dopri5 { rtol: -1.0, atol: 1e-9 }),
+        simulate(&m, &u, x0, 1.0, 0.1, Integrator::Dopri5 { rtol: -1.0, atol: 1e-9 }),
         Err(SimulationError::BadTolerance { .. })
     ));
     let mut locked = x0;
     locked[7] = 1.56;
     assert_eq!(
-        simulate(&m, locked, 1.0, 0.1, d).unwrap_err(),
+        simulate(&m, &u, locked, 1.0, 0.1, d).unwrap_err(),
         SimulationError::BadInitialState(StopReason::GimbalLock)
     );
 }
@@ -342,7 +389,7 @@ fn bad_simulation_settings_are_errors() {
 fn hover_matrices_match_finite_differences() {
     let v = vehicle();
     let (w0, a, b) = hover_matrices(&v);
-    let f = |x: &EulerState, w: [f64; 4]| EulerModel { vehicle: &v, rotor_speeds: w }.derivative(x);
+    let f = |x: &EulerState, w: [f64; 4]| EulerModel { vehicle: &v }.derivative(0.0, x, &speeds(w));
     let h = 1e-6;
     for j in 0..12 {
         let mut e = EulerState::zeros();
@@ -519,9 +566,10 @@ fn examples_reject_bad_files() {
 #[test]
 fn a_single_sample_interval_is_integrated_properly() {
     let v = vehicle();
-    let m = QuaternionModel { vehicle: &v, rotor_speeds: [10000.0, 0.0, 10000.0, 0.0] };
+    let m = QuaternionModel { vehicle: &v };
     let run = simulate(
         &m,
+        &hold([10000.0, 0.0, 10000.0, 0.0]),
         QuaternionModel::state_from([0.0; 3], [0.0; 3]),
         1e-4,
         1e-4,
@@ -543,7 +591,8 @@ fn euler_form_angles_are_not_unwrapped_at_coarse_samples() {
     let v = vehicle();
     let w = [10000.0, 0.0, 10000.0, 0.0];
     let run = simulate(
-        &EulerModel { vehicle: &v, rotor_speeds: w },
+        &EulerModel { vehicle: &v },
+        &hold(w),
         EulerState::zeros(),
         1e-4,
         1e-5,
@@ -555,4 +604,55 @@ fn euler_form_angles_are_not_unwrapped_at_coarse_samples() {
         let c = closed_form(&v, &w, s.t).unwrap();
         assert_abs_diff_eq!(s.euler[2], c.psi, epsilon = 1e-9 * (1.0 + c.psi.abs()));
     }
+}
+
+/// A vehicle file written here (not the bundled one edited), so the test does not depend on
+/// the bundled values: a plus layout with the given spins and rotors.
+fn airframe_text(rotors: &[(f64, &str)], extra: &str) -> String {
+    let mut text = String::from(
+        "name = \"test airframe\"\nmass = 1.0\ngravity = 9.81\nthrust_coefficient = 1e-5\narm_length = 0.2\n\
+         drag_torque_coefficient = 1e-7\nlinear_drag = [0.0, 0.0, 0.0]\ninertia = [0.01, 0.01, 0.02]\n",
+    );
+    text.push_str(extra);
+    for (angle, spin) in rotors {
+        text.push_str(&format!("\n[[rotor]]\narm_angle = {angle}\nspin = \"{spin}\"\n"));
+    }
+    text
+}
+
+#[test]
+fn airframe_layout_errors_name_line_and_field() {
+    let plus = [(0.0, "clockwise"), (90.0, "counter-clockwise"), (180.0, "clockwise"), (270.0, "counter-clockwise")];
+    let load = |test: &str, text: &str| Vehicle::load(write_scratch(test, "airframe.toml", text));
+    assert!(load("airframe_good", &airframe_text(&plus, "")).is_ok());
+    let e = load("airframe_three", &airframe_text(&plus[..3], "")).unwrap_err();
+    assert_eq!(e.field.as_deref(), Some("rotor"), "{e}");
+    assert!(e.message.contains("exactly four") && e.message.contains("found 3"), "{e}");
+    // All four the same way round: no yaw torque can be made, the mixing matrix is singular.
+    let same: Vec<(f64, &str)> = plus.iter().map(|(a, _)| (*a, "clockwise")).collect();
+    let e = load("airframe_singular", &airframe_text(&same, "")).unwrap_err();
+    assert!(e.message.contains("singular"), "{e}");
+    let text = airframe_text(&[plus[0], (90.0, "sideways"), plus[2], plus[3]], "");
+    let e = load("airframe_spin", &text).unwrap_err();
+    let line = text.lines().position(|l| l.contains("sideways")).unwrap() + 1;
+    assert_eq!(e.line, Some(line), "{e}");
+    assert!(e.message.contains("counter-clockwise"), "{e}");
+    let text = airframe_text(&plus, "max_rotor_speed = -5.0\n");
+    let e = load("airframe_limit", &text).unwrap_err();
+    let line = text.lines().position(|l| l.starts_with("max_rotor_speed")).unwrap() + 1;
+    assert_eq!((e.field.as_deref(), e.line), (Some("max_rotor_speed"), Some(line)), "{e}");
+    let e = load("airframe_name", &airframe_text(&plus, "").replace("\"test airframe\"", "\"  \"")).unwrap_err();
+    assert_eq!(e.field.as_deref(), Some("name"), "{e}");
+}
+
+/// The X layout at 45° multiples is exactly symmetric (no sin/cos rounding between rotors).
+#[test]
+fn x_layout_positions_are_exact() {
+    let x = [(45.0, "clockwise"), (135.0, "counter-clockwise"), (225.0, "clockwise"), (315.0, "counter-clockwise")];
+    let v = Vehicle::load(write_scratch("airframe_x", "airframe.toml", &airframe_text(&x, ""))).unwrap();
+    let p: Vec<_> = (0..4).map(|i| v.rotor_position(i)).collect();
+    assert_eq!((p[0].x, p[0].y), (p[3].x, -p[3].y));
+    assert_eq!((p[1].x, p[1].y), (-p[0].x, p[0].y));
+    assert_eq!(p[2], -p[0]);
+    assert_abs_diff_eq!(p[0].x, 0.2 / 2f64.sqrt(), epsilon = 1e-16);
 }

@@ -14,11 +14,16 @@
 use nalgebra::{SVector, Vector3, Vector4};
 use serde::Serialize;
 
-use super::attitude::{quat_from_zyx, quat_matrix, quat_mul};
 use super::vehicle::Vehicle;
+use crate::rotation::Quat;
+use crate::rotation::euler::zyx_angles;
+use crate::rotation::quaternion::zyx_quaternion;
+use crate::sim::{Dynamics, StopReason, require_bounded};
 
 pub type EulerState = SVector<f64, 12>;
 pub type QuaternionState = SVector<f64, 13>;
+/// The input of both forms: the four rotor speeds Ω1..Ω4 [rad/s].
+pub type RotorSpeeds = SVector<f64, 4>;
 
 /// The largest |pitch| [rad] the Euler form accepts: 89°. Beyond it W(Θ)⁻¹ grows as 1/cos θ
 /// and the run stops with [`StopReason::GimbalLock`].
@@ -29,31 +34,14 @@ pub const EULER_PITCH_LIMIT: f64 = 89.0 * std::f64::consts::PI / 180.0;
 /// accurate than the drift it corrects.
 pub const NORM_GAIN: f64 = 0.01;
 
-/// A state component beyond this magnitude ends a run as diverged (well before overflow).
-pub const DIVERGENCE_BOUND: f64 = 1e15;
+/// Names of the rotor-speed inputs in a log.
+pub const ROTOR_NAMES: [&str; 4] = ["Ω1", "Ω2", "Ω3", "Ω4"];
 
-/// Why a run ended before its horizon.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub enum StopReason {
-    /// A state component became NaN or infinite, or beyond [`DIVERGENCE_BOUND`].
-    Diverged,
-    /// The Euler form reached |θ| > [`EULER_PITCH_LIMIT`].
-    GimbalLock,
-    /// The integrator could not continue (step size underflow, too many steps, stiffness).
-    IntegratorGaveUp(String),
-}
-
-impl std::fmt::Display for StopReason {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            StopReason::Diverged => write!(f, "the state diverged (a component beyond 1e15 or not finite)"),
-            StopReason::GimbalLock => {
-                write!(f, "pitch reached 89°: the Euler angles are near gimbal lock (θ = ±90°)")
-            }
-            StopReason::IntegratorGaveUp(m) => write!(f, "the integrator gave up: {m}"),
-        }
-    }
-}
+/// State names of the 12-state forms (Euler and linear), as log channels.
+pub const EULER_STATE_NAMES: [&str; 12] = ["x", "y", "z", "vx", "vy", "vz", "φ", "θ", "ψ", "ωx", "ωy", "ωz"];
+/// State names of the quaternion form.
+pub const QUATERNION_STATE_NAMES: [&str; 13] =
+    ["x", "y", "z", "vx", "vy", "vz", "qw", "qx", "qy", "qz", "ωx", "ωy", "ωz"];
 
 /// One sample of a run, whatever the form: position, velocity, ZYX angles, the attitude as a
 /// quaternion, and the body angular velocity.
@@ -70,17 +58,9 @@ pub struct Sample {
     pub body_rate: [f64; 3],
 }
 
-/// A model a run can integrate: N states, a derivative, a validity check and a sample view.
-pub trait Model<const N: usize> {
-    fn derivative(&self, x: &SVector<f64, N>) -> SVector<f64, N>;
-    /// `Err` when the state is outside the range the model is valid in.
-    fn check(&self, x: &SVector<f64, N>) -> Result<(), StopReason> {
-        if x.iter().all(|v| v.is_finite() && v.abs() <= DIVERGENCE_BOUND) {
-            Ok(())
-        } else {
-            Err(StopReason::Diverged)
-        }
-    }
+/// A form of the quadrotor model the sim core integrates (u = rotor speeds), with the
+/// quadrotor's view of its state: a [`Sample`], how far it is off its constraint.
+pub trait Model<const N: usize>: Dynamics<N, 4> {
     fn sample(&self, t: f64, x: &SVector<f64, N>) -> Sample;
     /// How far the state is off its constraint (|‖q‖ − 1| for quaternions; 0 otherwise).
     fn constraint_error(&self, _x: &SVector<f64, N>) -> f64 {
@@ -91,7 +71,6 @@ pub trait Model<const N: usize> {
     fn angles_are_wrapped(&self) -> bool {
         false
     }
-    fn name(&self) -> &'static str;
 }
 
 fn vec3<const N: usize>(x: &SVector<f64, N>, at: usize) -> Vector3<f64> {
@@ -111,7 +90,11 @@ fn accelerations(
     let (thrust, torque) = v.thrust_and_torque(omega);
     let gravity = Vector3::new(0.0, 0.0, -v.gravity);
     let drag = v.drag_matrix() * velocity;
-    let linear = gravity + rotation_e3 * (thrust / v.mass) - drag / v.mass;
+    let mut linear = gravity + rotation_e3 * (thrust / v.mass) - drag / v.mass;
+    let quadratic = v.quadratic_drag_coefficient();
+    if quadratic != 0.0 {
+        linear -= velocity * (quadratic * velocity.norm() / v.mass);
+    }
     let i = v.inertia_matrix();
     let gyroscopic = rate.cross(&(i * rate));
     let angular = Vector3::new(
@@ -124,9 +107,9 @@ fn accelerations(
 // ANCHOR_END: newton_euler
 
 /// R(Θ) e3 (the thrust direction) and Θ̇ = W(Θ)⁻¹ ω, sharing one set of sines and cosines.
-/// The same expressions as [`zyx_matrix`](super::attitude::zyx_matrix) (third column) and
-/// [`euler_rate_matrix_inverse`](super::attitude::euler_rate_matrix_inverse)
-/// (a test checks them against those).
+/// The same expressions as [`zyx_matrix`](crate::rotation::euler::zyx_matrix) (third column)
+/// and [`euler_rate_matrix_inverse`](crate::rotation::euler::euler_rate_matrix_inverse), fused
+/// so one evaluation takes one set of sines and cosines (a test checks them against those).
 pub fn thrust_direction_and_euler_rates(
     euler: &Vector3<f64>,
     rate: &Vector3<f64>,
@@ -144,20 +127,22 @@ pub fn thrust_direction_and_euler_rates(
     (direction, euler_rate)
 }
 
-/// The Euler-angle form, rotor speeds held constant.
-#[derive(Debug, Clone)]
+fn speeds(u: &RotorSpeeds) -> [f64; 4] {
+    [u[0], u[1], u[2], u[3]]
+}
+
+/// The Euler-angle form: 12 states [p, ṗ, Θ, ω], input the rotor speeds.
+#[derive(Debug, Clone, Copy)]
 pub struct EulerModel<'a> {
     pub vehicle: &'a Vehicle,
-    pub rotor_speeds: [f64; 4],
 }
 
 // ANCHOR: euler_model
-impl Model<12> for EulerModel<'_> {
-    fn derivative(&self, x: &EulerState) -> EulerState {
+impl Dynamics<12, 4> for EulerModel<'_> {
+    fn derivative(&self, _t: f64, x: &EulerState, u: &RotorSpeeds) -> EulerState {
         let (velocity, euler, rate) = (vec3(x, 3), vec3(x, 6), vec3(x, 9));
         let (thrust_direction, euler_rate) = thrust_direction_and_euler_rates(&euler, &rate);
-        let (accel, angular) =
-            accelerations(self.vehicle, &thrust_direction, &velocity, &rate, &self.rotor_speeds);
+        let (accel, angular) = accelerations(self.vehicle, &thrust_direction, &velocity, &rate, &speeds(u));
         let mut dx = EulerState::zeros();
         dx.fixed_rows_mut::<3>(0).copy_from(&velocity);
         dx.fixed_rows_mut::<3>(3).copy_from(&accel);
@@ -168,26 +153,19 @@ impl Model<12> for EulerModel<'_> {
     // ANCHOR_END: euler_model
 
     fn check(&self, x: &EulerState) -> Result<(), StopReason> {
-        if !x.iter().all(|v| v.is_finite() && v.abs() <= DIVERGENCE_BOUND) {
-            return Err(StopReason::Diverged);
-        }
+        require_bounded(x)?;
         if x[7].abs() > EULER_PITCH_LIMIT {
             return Err(StopReason::GimbalLock);
         }
         Ok(())
     }
 
-    fn sample(&self, t: f64, x: &EulerState) -> Sample {
-        let euler = vec3(x, 6);
-        let q = quat_from_zyx(&euler);
-        Sample {
-            t,
-            position: vec3(x, 0).into(),
-            velocity: vec3(x, 3).into(),
-            euler: euler.into(),
-            quaternion: q.into(),
-            body_rate: vec3(x, 9).into(),
-        }
+    fn state_names(&self) -> [&'static str; 12] {
+        EULER_STATE_NAMES
+    }
+
+    fn input_names(&self) -> [&'static str; 4] {
+        ROTOR_NAMES
     }
 
     fn name(&self) -> &'static str {
@@ -195,34 +173,57 @@ impl Model<12> for EulerModel<'_> {
     }
 }
 
-/// The quaternion form, rotor speeds held constant.
-#[derive(Debug, Clone)]
+impl Model<12> for EulerModel<'_> {
+    fn sample(&self, t: f64, x: &EulerState) -> Sample {
+        let euler = vec3(x, 6);
+        Sample {
+            t,
+            position: vec3(x, 0).into(),
+            velocity: vec3(x, 3).into(),
+            euler: euler.into(),
+            quaternion: zyx_quaternion_unchecked(&euler).components(),
+            body_rate: vec3(x, 9).into(),
+        }
+    }
+}
+
+/// The quaternion of ZYX angles the state holds (finite: the state check comes first).
+fn zyx_quaternion_unchecked(euler: &Vector3<f64>) -> Quat<f64> {
+    zyx_quaternion(euler.x, euler.y, euler.z).unwrap_or(Quat::IDENTITY)
+}
+
+fn quat_of(v: &Vector4<f64>) -> Quat<f64> {
+    Quat { w: v[0], x: v[1], y: v[2], z: v[3] }
+}
+
+/// The quaternion form: 13 states [p, ṗ, q, ω], input the rotor speeds.
+#[derive(Debug, Clone, Copy)]
 pub struct QuaternionModel<'a> {
     pub vehicle: &'a Vehicle,
-    pub rotor_speeds: [f64; 4],
 }
 
 impl QuaternionModel<'_> {
-    /// The 13-state vector of an attitude given as ZYX angles, at rest at the origin.
+    /// The 13-state vector of an attitude given as ZYX angles, at rest at `position`.
     pub fn state_from(position: [f64; 3], euler: [f64; 3]) -> QuaternionState {
         let mut x = QuaternionState::zeros();
         x.fixed_rows_mut::<3>(0).copy_from(&Vector3::from(position));
-        x.fixed_rows_mut::<4>(6).copy_from(&quat_from_zyx(&Vector3::from(euler)));
+        let q = zyx_quaternion_unchecked(&Vector3::from(euler));
+        x.fixed_rows_mut::<4>(6).copy_from(&Vector4::from(q.components()));
         x
     }
 }
 
 // ANCHOR: quaternion_model
-impl Model<13> for QuaternionModel<'_> {
-    fn derivative(&self, x: &QuaternionState) -> QuaternionState {
+impl Dynamics<13, 4> for QuaternionModel<'_> {
+    fn derivative(&self, _t: f64, x: &QuaternionState, u: &RotorSpeeds) -> QuaternionState {
         let (velocity, rate) = (vec3(x, 3), vec3(x, 10));
         let q = Vector4::new(x[6], x[7], x[8], x[9]);
         let unit = q / q.norm();
-        let thrust_direction = quat_matrix(&unit).column(2).into_owned();
-        let (accel, angular) =
-            accelerations(self.vehicle, &thrust_direction, &velocity, &rate, &self.rotor_speeds);
-        let pure = Vector4::new(0.0, rate.x, rate.y, rate.z);
-        let q_dot = 0.5 * quat_mul(&q, &pure) + NORM_GAIN * rate.norm() * (1.0 - q.norm_squared()) * q;
+        let thrust_direction = quat_of(&unit).to_matrix().column(2).into_owned();
+        let (accel, angular) = accelerations(self.vehicle, &thrust_direction, &velocity, &rate, &speeds(u));
+        let pure = Quat { w: 0.0, x: rate.x, y: rate.y, z: rate.z };
+        let q_dot = 0.5 * Vector4::from(quat_of(&q).mul(&pure).components())
+            + NORM_GAIN * rate.norm() * (1.0 - q.norm_squared()) * q;
         let mut dx = QuaternionState::zeros();
         dx.fixed_rows_mut::<3>(0).copy_from(&velocity);
         dx.fixed_rows_mut::<3>(3).copy_from(&accel);
@@ -232,15 +233,29 @@ impl Model<13> for QuaternionModel<'_> {
     }
     // ANCHOR_END: quaternion_model
 
+    fn state_names(&self) -> [&'static str; 13] {
+        QUATERNION_STATE_NAMES
+    }
+
+    fn input_names(&self) -> [&'static str; 4] {
+        ROTOR_NAMES
+    }
+
+    fn name(&self) -> &'static str {
+        "quaternion (13 states)"
+    }
+}
+
+impl Model<13> for QuaternionModel<'_> {
     fn sample(&self, t: f64, x: &QuaternionState) -> Sample {
         let q = Vector4::new(x[6], x[7], x[8], x[9]);
         let unit = q / q.norm();
-        let euler = super::attitude::zyx_from_matrix(&quat_matrix(&unit));
+        let euler = zyx_angles(&quat_of(&unit).to_matrix());
         Sample {
             t,
             position: vec3(x, 0).into(),
             velocity: vec3(x, 3).into(),
-            euler: euler.into(),
+            euler,
             quaternion: unit.into(),
             body_rate: vec3(x, 10).into(),
         }
@@ -252,10 +267,6 @@ impl Model<13> for QuaternionModel<'_> {
 
     fn angles_are_wrapped(&self) -> bool {
         true
-    }
-
-    fn name(&self) -> &'static str {
-        "quaternion (13 states)"
     }
 }
 

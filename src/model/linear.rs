@@ -4,12 +4,13 @@
 //! Hover: p, ṗ, Θ, ω all zero (yaw ψ0 = 0) and every rotor at Ω0 = √(mg / 4k), so that the
 //! total thrust 4kΩ0² equals the weight. State order [p, ṗ, Θ, ω] as in the Euler form.
 
-use nalgebra::{SMatrix, SVector, Vector3};
+use nalgebra::SMatrix;
 use serde::Serialize;
 
-use super::attitude::quat_from_zyx;
-use super::dynamics::{EulerState, Model, Sample};
+use super::dynamics::{EULER_STATE_NAMES, EulerState, Model, ROTOR_NAMES, RotorSpeeds, Sample};
 use super::vehicle::Vehicle;
+use crate::rotation::quaternion::zyx_quaternion;
+use crate::sim::Dynamics;
 
 pub type StateMatrix = SMatrix<f64, 12, 12>;
 pub type InputMatrix = SMatrix<f64, 12, 4>;
@@ -68,39 +69,50 @@ impl HoverLinearization {
     }
 }
 
-/// The linear model driven by constant rotor speeds Ω: δΩ = Ω − Ω0 on every rotor.
+/// The linear model at hover, driven by the rotor speeds Ω: δẋ = A δx + B (Ω − Ω0).
 #[derive(Debug, Clone)]
 pub struct LinearModel {
     pub a: StateMatrix,
     pub b: InputMatrix,
-    pub delta_input: SVector<f64, 4>,
+    pub hover_speed: f64,
 }
 
 impl LinearModel {
-    pub fn new(v: &Vehicle, rotor_speeds: [f64; 4]) -> Self {
-        let (w0, a, b) = hover_matrices(v);
-        Self { a, b, delta_input: SVector::<f64, 4>::from(rotor_speeds).add_scalar(-w0) }
+    pub fn new(v: &Vehicle) -> Self {
+        let (hover_speed, a, b) = hover_matrices(v);
+        Self { a, b, hover_speed }
+    }
+}
+
+impl Dynamics<12, 4> for LinearModel {
+    fn derivative(&self, _t: f64, x: &EulerState, u: &RotorSpeeds) -> EulerState {
+        self.a * x + self.b * u.add_scalar(-self.hover_speed)
+    }
+
+    fn state_names(&self) -> [&'static str; 12] {
+        EULER_STATE_NAMES
+    }
+
+    fn input_names(&self) -> [&'static str; 4] {
+        ROTOR_NAMES
+    }
+
+    fn name(&self) -> &'static str {
+        "linear at hover (12 states)"
     }
 }
 
 impl Model<12> for LinearModel {
-    fn derivative(&self, x: &EulerState) -> EulerState {
-        self.a * x + self.b * self.delta_input
-    }
-
     fn sample(&self, t: f64, x: &EulerState) -> Sample {
         let at = |i: usize| [x[i], x[i + 1], x[i + 2]];
+        let [phi, theta, psi] = at(6);
         Sample {
             t,
             position: at(0),
             velocity: at(3),
             euler: at(6),
-            quaternion: quat_from_zyx(&Vector3::from(at(6))).into(),
+            quaternion: zyx_quaternion(phi, theta, psi).map(|q| q.components()).unwrap_or([1.0, 0.0, 0.0, 0.0]),
             body_rate: at(9),
         }
-    }
-
-    fn name(&self) -> &'static str {
-        "linear at hover (12 states)"
     }
 }

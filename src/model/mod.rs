@@ -1,24 +1,31 @@
 //! The quadrotor model (book chapter "Modelling", report Part II).
 //!
-//! - [`vehicle`]: the course vehicle's constants (`examples/data/vehicle.toml`), rotor
-//!   geometry, thrust and torques, hover speed.
+//! - [`vehicle`]: airframes as data (`examples/data/vehicle.toml`, `maze-vehicle.toml`,
+//!   `crazyflie.toml`): constants, rotor layout, limits, air drag; the mixing matrix and the
+//!   allocation of thrust and torques to rotor speeds.
 //! - [`dynamics`]: the Newton–Euler model in Euler-angle form (12 states) and quaternion form
 //!   (13 states), with the same physics.
-//! - [`simulate`]: Dormand–Prince and RK4 runs that stop with a reason when a run diverges or
-//!   leaves the model's valid range.
+//! - [`simulate`]: the model's runs on the sim core ([`crate::sim`]), read as samples of
+//!   position, velocity and attitude; they stop with a reason when a run diverges or leaves
+//!   the model's valid range.
 //! - [`linear`]: the hover point and the analytic A, B.
+//! - [`airframes`]: the bundled airframes side by side, each flying the hover hold.
+//! - [`hover_hold`]: a small altitude-and-heading hold, the first closed loop on the sim core.
 //! - [`open_loop`]: the report's open-loop runs and the linear-vs-nonlinear comparison.
-//! - [`attitude`]: the small ZYX and quaternion pieces the model needs.
 
-pub mod attitude;
+pub mod airframes;
 pub mod dynamics;
+pub mod hover_hold;
 pub mod linear;
 pub mod open_loop;
 pub mod simulate;
 pub mod vehicle;
 
-pub use dynamics::{EulerModel, EulerState, Model, QuaternionModel, QuaternionState, Sample, StopReason};
+pub use crate::sim::{Integrator, Outcome, SimulationError, StopReason};
+pub use dynamics::{EulerModel, EulerState, Model, QuaternionModel, QuaternionState, RotorSpeeds, Sample};
+pub use airframes::{AirframeReport, fly_airframes};
+pub use hover_hold::{HoverGains, HoverHold};
 pub use linear::{HoverLinearization, LinearModel, hover_matrices};
 pub use open_loop::{HoverStudy, OpenLoopSpec, OpenLoopStudy, closed_form};
-pub use simulate::{Integrator, Outcome, Run, SimulationError, simulate};
-pub use vehicle::Vehicle;
+pub use simulate::{Run, hold, simulate};
+pub use vehicle::{Allocation, Rotor, Spin, Vehicle};

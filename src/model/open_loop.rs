@@ -7,14 +7,15 @@
 use std::fmt;
 use std::path::Path;
 
-use nalgebra::{Matrix3, Vector3, Vector4};
+use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::attitude::{angle_between, quat_matrix};
 use super::dynamics::{EulerModel, EulerState, QuaternionModel, Sample};
 use super::linear::{HoverLinearization, LinearModel};
-use super::simulate::{Integrator, Outcome, Run, SimulationError, simulate};
+use super::simulate::{Run, hold, simulate};
 use super::vehicle::Vehicle;
+use crate::rotation::{Quat, orientation_distance};
+use crate::sim::{Integrator, Outcome, SimulationError};
 use crate::data::{DataError, DataFile, require_finite};
 use crate::fixed::fixed;
 
@@ -219,8 +220,10 @@ pub struct Difference {
     pub samples_compared: usize,
 }
 
-fn rotation(s: &Sample) -> Matrix3<f64> {
-    quat_matrix(&Vector4::from(s.quaternion))
+/// The attitude of a sample as a rotation matrix.
+pub fn rotation(s: &Sample) -> Matrix3<f64> {
+    let [w, x, y, z] = s.quaternion;
+    Quat { w, x, y, z }.to_matrix()
 }
 
 /// Compares two runs sample by sample (up to the shorter one).
@@ -235,7 +238,7 @@ pub fn difference(a: &Run, b: &Run) -> Difference {
     };
     for (x, y) in a.samples.iter().zip(&b.samples) {
         d.position = d.position.max((Vector3::from(x.position) - Vector3::from(y.position)).norm());
-        d.attitude = d.attitude.max(angle_between(&rotation(x), &rotation(y)));
+        d.attitude = d.attitude.max(orientation_distance(&rotation(x), &rotation(y)));
         d.body_rate = d.body_rate.max((Vector3::from(x.body_rate) - Vector3::from(y.body_rate)).norm());
         d.position_scale = d.position_scale.max(Vector3::from(x.position).norm());
         d.body_rate_scale = d.body_rate_scale.max(Vector3::from(x.body_rate).norm());
@@ -277,25 +280,21 @@ impl OpenLoopStudy {
     pub fn run(vehicle: &Vehicle, spec: &OpenLoopSpec) -> Result<Self, SimulationError> {
         let mut runs = Vec::new();
         for r in &spec.run {
-            let euler_model = EulerModel { vehicle, rotor_speeds: r.rotor_speeds };
-            let quaternion_model = QuaternionModel { vehicle, rotor_speeds: r.rotor_speeds };
+            let (euler_model, quaternion_model) = (EulerModel { vehicle }, QuaternionModel { vehicle });
+            let input = hold(r.rotor_speeds);
             let x0q = QuaternionModel::state_from([0.0; 3], [0.0; 3]);
-            let euler = simulate(&euler_model, rest_euler(), r.horizon, r.sample_step, spec.dopri5())?;
-            let quaternion = simulate(&quaternion_model, x0q, r.horizon, r.sample_step, spec.dopri5())?;
+            let euler = simulate(&euler_model, &input, rest_euler(), r.horizon, r.sample_step, spec.dopri5())?;
+            let quaternion = simulate(&quaternion_model, &input, x0q, r.horizon, r.sample_step, spec.dopri5())?;
             let quaternion_rk4 = simulate(
                 &quaternion_model,
+                &input,
                 x0q,
                 r.horizon,
                 r.sample_step,
                 Integrator::Rk4 { step: r.rk4_step },
             )?;
-            let linear = simulate(
-                &LinearModel::new(vehicle, r.rotor_speeds),
-                rest_euler(),
-                r.horizon,
-                r.sample_step,
-                spec.dopri5(),
-            )?;
+            let linear =
+                simulate(&LinearModel::new(vehicle), &input, rest_euler(), r.horizon, r.sample_step, spec.dopri5())?;
             let (thrust, torque) = vehicle.thrust_and_torque(&r.rotor_speeds);
             runs.push(RunResult {
                 spec: r.clone(),
@@ -514,20 +513,11 @@ impl HoverStudy {
         let mut comparisons = Vec::new();
         let mut runs = Vec::new();
         for r in &spec.run {
-            let nonlinear = simulate(
-                &EulerModel { vehicle, rotor_speeds: r.rotor_speeds },
-                rest_euler(),
-                r.horizon,
-                r.sample_step,
-                spec.dopri5(),
-            )?;
-            let linear = simulate(
-                &LinearModel::new(vehicle, r.rotor_speeds),
-                rest_euler(),
-                r.horizon,
-                r.sample_step,
-                spec.dopri5(),
-            )?;
+            let input = hold(r.rotor_speeds);
+            let nonlinear =
+                simulate(&EulerModel { vehicle }, &input, rest_euler(), r.horizon, r.sample_step, spec.dopri5())?;
+            let linear =
+                simulate(&LinearModel::new(vehicle), &input, rest_euler(), r.horizon, r.sample_step, spec.dopri5())?;
             let (thrust, torque) = vehicle.thrust_and_torque(&r.rotor_speeds);
             let d: Vec<f64> = r.rotor_speeds.iter().map(|w| w - w0).collect();
             let parts_at = nonlinear.samples.iter().zip(&linear.samples).find_map(|(n, l)| {
@@ -553,20 +543,9 @@ impl HoverStudy {
         }
         let s = &spec.small_input;
         let speeds: [f64; 4] = std::array::from_fn(|i| w0 + s.delta_rotor_speeds[i]);
-        let nonlinear = simulate(
-            &EulerModel { vehicle, rotor_speeds: speeds },
-            rest_euler(),
-            s.horizon,
-            s.sample_step,
-            spec.dopri5(),
-        )?;
-        let linear = simulate(
-            &LinearModel::new(vehicle, speeds),
-            rest_euler(),
-            s.horizon,
-            s.sample_step,
-            spec.dopri5(),
-        )?;
+        let input = hold(speeds);
+        let nonlinear = simulate(&EulerModel { vehicle }, &input, rest_euler(), s.horizon, s.sample_step, spec.dopri5())?;
+        let linear = simulate(&LinearModel::new(vehicle), &input, rest_euler(), s.horizon, s.sample_step, spec.dopri5())?;
         let difference = difference(&nonlinear, &linear);
         let small_input = SmallInputResult {
             delta_rotor_speeds: s.delta_rotor_speeds,

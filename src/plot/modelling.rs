@@ -1,10 +1,10 @@
 //! Figures of the Modelling chapter: open-loop runs (both model forms) and linear vs nonlinear.
 
-use nalgebra::{Vector3, Vector4};
+use nalgebra::Vector3;
 
 use super::{Series, TimeSeriesFigure};
-use crate::model::attitude::{angle_between, quat_matrix};
-use crate::model::open_loop::RunResult;
+use crate::model::open_loop::{RunResult, rotation};
+use crate::rotation::orientation_distance;
 use crate::model::{Run, Sample};
 
 /// A file-name form of a run's name: "rotors 1 and 3" → "rotors_1_and_3".
@@ -58,15 +58,7 @@ pub fn open_loop_figure(r: &RunResult) -> TimeSeriesFigure {
         .collect();
     let da: Vec<(f64, f64)> = pairs
         .iter()
-        .map(|(a, b)| {
-            (
-                a.t * k,
-                angle_between(
-                    &quat_matrix(&Vector4::from(a.quaternion)),
-                    &quat_matrix(&Vector4::from(b.quaternion)),
-                ),
-            )
-        })
+        .map(|(a, b)| (a.t * k, orientation_distance(&rotation(a), &rotation(b))))
         .collect();
     let (dp, dp_unit) = scaled(dp, "m");
     let (da, da_unit) = scaled(da, "rad");

@@ -249,3 +249,14 @@ pub fn euler_rate_matrix_inverse(phi: f64, theta: f64) -> Result<Matrix3<f64>, R
     Ok(Matrix3::new(1.0, sp * tt, cp * tt, 0.0, cp, -sp, 0.0, sp / ct, cp / ct))
 }
 // ANCHOR_END: zyx
+
+/// The ZYX angles [φ, θ, ψ] of a rotation matrix in closed form (θ in [−90°, 90°], φ and ψ in
+/// (−180°, 180°]): θ = −asin r31, φ = atan2(r32, r33), ψ = atan2(r21, r11). What the
+/// simulator reads off every quaternion sample; it agrees with [`EulerSequence::angles`] away
+/// from gimbal lock (a test checks), and unlike it needs no check that `m` is a rotation.
+pub fn zyx_angles(m: &Matrix3<f64>) -> [f64; 3] {
+    let theta = (-m[(2, 0)]).clamp(-1.0, 1.0).asin();
+    let phi = m[(2, 1)].atan2(m[(2, 2)]);
+    let psi = m[(1, 0)].atan2(m[(0, 0)]);
+    [phi, theta, psi]
+}

@@ -1106,16 +1106,7 @@ impl EulerQuaternionProblem {
     }
 }
 
-// ANCHOR: euler_to_quaternion
-/// Euler angles (φ, θ, ψ) → quaternion of R = Rz(ψ) Ry(θ) Rx(φ): q = q_ψ ⊗ q_θ ⊗ q_φ, the
-/// Hamilton product of the three axis quaternions in the order of the matrices.
-pub fn zyx_quaternion(phi: f64, theta: f64, psi: f64) -> Result<Quat<f64>, RotationError> {
-    let q_phi = Quat::from_axis_angle(&Vector3::x(), phi)?;
-    let q_theta = Quat::from_axis_angle(&Vector3::y(), theta)?;
-    let q_psi = Quat::from_axis_angle(&Vector3::z(), psi)?;
-    Ok(q_psi.mul(&q_theta).mul(&q_phi))
-}
-// ANCHOR_END: euler_to_quaternion
+pub use super::quaternion::zyx_quaternion;
 
 #[derive(Debug, Clone, Serialize)]
 pub struct EulerQuaternion {

@@ -1,0 +1,234 @@
+//! The closed-loop runner: a controller sampled at its own rate drives a dynamics through a
+//! zero-order hold, while the state is integrated with a stepper in between; a reference is a
+//! function of time; the log carries state, input, reference and error as named channels.
+//!
+//! ```text
+//!   t_k = k·T_c:  r = reference(t_k),  u = controller(t_k, x(t_k), r)   (held until t_k+1)
+//!   [t_k, t_k+1]: ẋ = f(t, x, u), integrated by the stepper, checked after every step
+//! ```
+
+use nalgebra::SVector;
+use serde::Serialize;
+
+use super::dynamics::{Dynamics, StopReason};
+use super::horizon::{MAX_SAMPLES, MAX_STEPS, SimulationError, check_horizon};
+use super::log::Log;
+use super::stepper::{Dopri5, Integrator, Rk4, StepStats, Stepper};
+
+/// A discrete-time controller with state (a PID integrator, a filter): called once per control
+/// period with the measured state and the reference; its output is held until the next call.
+///
+/// `R` is the number of tracked outputs: [`Controller::tracked`] says which quantities of the
+/// state the reference is compared with, so the log can show error = reference − tracked.
+pub trait Controller<const N: usize, const M: usize, const R: usize> {
+    /// The input to apply from time `t` for `dt` seconds.
+    fn update(&mut self, t: f64, x: &SVector<f64, N>, reference: &SVector<f64, R>, dt: f64) -> SVector<f64, M>;
+    /// The quantities of the state the reference asks for (e.g. z and ψ).
+    fn tracked(&self, x: &SVector<f64, N>) -> SVector<f64, R>;
+    /// Names of the tracked quantities, for the log's `reference …` and `error …` channels.
+    fn tracked_names(&self) -> [&'static str; R];
+}
+
+/// A reference: what the tracked quantities should be at time t.
+pub trait Reference<const R: usize> {
+    fn at(&self, t: f64) -> SVector<f64, R>;
+}
+
+impl<F: Fn(f64) -> SVector<f64, R>, const R: usize> Reference<R> for F {
+    fn at(&self, t: f64) -> SVector<f64, R> {
+        self(t)
+    }
+}
+
+/// A check run at every logged instant besides the model's own: a bound on a state, contact
+/// with an obstacle. Returning a reason stops the run there.
+pub trait Monitor<const N: usize> {
+    fn check(&mut self, t: f64, x: &SVector<f64, N>) -> Option<StopReason>;
+}
+
+/// Stops a run when state component `index` leaves [min, max].
+#[derive(Debug, Clone)]
+pub struct Bounds {
+    pub channel: String,
+    pub index: usize,
+    pub min: f64,
+    pub max: f64,
+}
+
+impl<const N: usize> Monitor<N> for Bounds {
+    fn check(&mut self, _t: f64, x: &SVector<f64, N>) -> Option<StopReason> {
+        let value = x[self.index];
+        (!(self.min..=self.max).contains(&value)).then(|| StopReason::LeftBounds {
+            channel: self.channel.clone(),
+            value,
+            min: self.min,
+            max: self.max,
+        })
+    }
+}
+
+/// How a closed loop runs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LoopSettings {
+    /// [s]
+    pub horizon: f64,
+    /// The controller's sample period T_c [s]; the input is held over it.
+    pub control_period: f64,
+    /// The integrator between control instants (an RK4 step is cut to fit the period).
+    pub integrator: Integrator,
+    /// Log every this many control periods (1: every one).
+    pub log_every: usize,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Outcome {
+    /// Reached the horizon.
+    Completed,
+    /// Stopped early: the last good logged instant is at `t`.
+    Stopped { t: f64, reason: StopReason },
+}
+
+/// A closed-loop run: its log (valid rows only), how it ended and what it cost.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClosedLoopRun {
+    pub log: Log,
+    pub outcome: Outcome,
+    pub stats: StepStats,
+    pub control_updates: u64,
+}
+
+impl ClosedLoopRun {
+    pub fn completed(&self) -> bool {
+        self.outcome == Outcome::Completed
+    }
+}
+
+fn channel_names<const N: usize, const M: usize, const R: usize>(
+    dynamics: &impl Dynamics<N, M>,
+    controller: &impl Controller<N, M, R>,
+) -> Vec<String> {
+    let mut names: Vec<String> = dynamics.state_names().iter().map(|s| s.to_string()).collect();
+    names.extend(dynamics.input_names().iter().map(|s| s.to_string()));
+    names.extend(controller.tracked_names().iter().map(|s| format!("reference {s}")));
+    names.extend(controller.tracked_names().iter().map(|s| format!("error {s}")));
+    names
+}
+
+// ANCHOR: run_closed_loop
+/// Runs `controller` on `dynamics` from `x0` for the horizon of `settings`.
+pub fn run_closed_loop<D, C, Ref, const N: usize, const M: usize, const R: usize>(
+    dynamics: &D,
+    controller: &mut C,
+    reference: &Ref,
+    x0: SVector<f64, N>,
+    settings: LoopSettings,
+    monitors: &mut [&mut dyn Monitor<N>],
+) -> Result<ClosedLoopRun, SimulationError>
+where
+    D: Dynamics<N, M>,
+    C: Controller<N, M, R>,
+    Ref: Reference<R>,
+{
+    let LoopSettings { horizon, control_period, integrator, log_every } = settings;
+    if !(horizon.is_finite() && horizon > 0.0) {
+        return Err(SimulationError::BadHorizon(horizon));
+    }
+    if !(control_period.is_finite() && control_period > 0.0 && control_period <= horizon * (1.0 + 1e-12)) {
+        return Err(SimulationError::BadControlPeriod { period: control_period, horizon });
+    }
+    let log_every = log_every.max(1);
+    check_horizon(horizon, control_period * log_every as f64)?;
+    let updates = (horizon / control_period * (1.0 - 1e-12)).ceil();
+    if updates > MAX_STEPS {
+        return Err(SimulationError::TooManySteps { steps: updates, limit: MAX_STEPS });
+    }
+    dynamics.check(&x0).map_err(SimulationError::BadInitialState)?;
+    match integrator {
+        Integrator::Rk4 { step } => {
+            if !(step.is_finite() && step > 0.0) {
+                return Err(SimulationError::BadStep { step, sample_step: control_period });
+            }
+            if (control_period / step).ceil() * updates > MAX_STEPS {
+                return Err(SimulationError::TooManySteps { steps: horizon / step, limit: MAX_STEPS });
+            }
+            let mut stepper = Rk4::new(step);
+            Ok(drive(dynamics, controller, reference, x0, settings, updates as u64, &mut stepper, monitors))
+        }
+        Integrator::Dopri5 { rtol, atol } => {
+            if !(rtol.is_finite() && atol.is_finite() && rtol > 0.0 && atol > 0.0) {
+                return Err(SimulationError::BadTolerance { rtol, atol });
+            }
+            let mut stepper = Dopri5::new(rtol, atol);
+            Ok(drive(dynamics, controller, reference, x0, settings, updates as u64, &mut stepper, monitors))
+        }
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn drive<D, C, Ref, S, const N: usize, const M: usize, const R: usize>(
+    dynamics: &D,
+    controller: &mut C,
+    reference: &Ref,
+    x0: SVector<f64, N>,
+    settings: LoopSettings,
+    updates: u64,
+    stepper: &mut S,
+    monitors: &mut [&mut dyn Monitor<N>],
+) -> ClosedLoopRun
+where
+    D: Dynamics<N, M>,
+    C: Controller<N, M, R>,
+    Ref: Reference<R>,
+    S: Stepper<N, M>,
+{
+    let LoopSettings { horizon, control_period, log_every, .. } = settings;
+    let log_every = log_every.max(1) as u64;
+    let mut log = Log::new(channel_names(dynamics, controller));
+    let rows = (updates / log_every + 2).min(MAX_SAMPLES as u64) as usize;
+    log.reserve(rows);
+    let mut x = x0;
+    let mut outcome = Outcome::Completed;
+    let mut last_good = 0.0;
+    let mut u = SVector::<f64, M>::zeros();
+    let mut k = 0;
+    let stopped = |t: f64, reason| Outcome::Stopped { t, reason };
+    loop {
+        // Times counted from 0 (not accumulated), so the horizon is met exactly.
+        let t = (k as f64 * control_period).min(horizon);
+        if let Some(reason) = monitors.iter_mut().find_map(|m| m.check(t, &x)) {
+            outcome = stopped(last_good, reason);
+            break;
+        }
+        let r = reference.at(t);
+        let at_end = k == updates;
+        if !at_end {
+            let dt = ((k + 1) as f64 * control_period).min(horizon) - t;
+            u = controller.update(t, &x, &r, dt);
+            if let Some(i) = u.iter().position(|v| !v.is_finite()) {
+                let reason = StopReason::ControllerNotFinite {
+                    channel: dynamics.input_names()[i].to_string(),
+                    value: u[i],
+                };
+                outcome = stopped(last_good, reason);
+                break;
+            }
+        }
+        if k % log_every == 0 || at_end {
+            let y = controller.tracked(&x);
+            log.push(t, x.iter().chain(u.iter()).chain(r.iter()).copied().chain((r - y).iter().copied()));
+        }
+        last_good = t;
+        if at_end {
+            break;
+        }
+        let t1 = ((k + 1) as f64 * control_period).min(horizon);
+        if let Err(reason) = stepper.advance(dynamics, t, t1, &mut x, &u) {
+            outcome = stopped(last_good, reason);
+            break;
+        }
+        k += 1;
+    }
+    ClosedLoopRun { log, outcome, stats: stepper.stats(), control_updates: k }
+}
+// ANCHOR_END: run_closed_loop

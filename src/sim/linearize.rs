@@ -1,0 +1,70 @@
+//! Numerical linearization of any dynamics (or closed loop written as one) at a point:
+//! Jacobians by central differences, and the eigenvalues of the state matrix.
+//!
+//! A = ∂f/∂x and B = ∂f/∂u at (t, x0, u0), column j from [f(x0 + h e_j) − f(x0 − h e_j)] / 2h
+//! with h = 1e-6 · max(1, |x0_j|): truncation error O(h²) ≈ 1e-12 against rounding
+//! O(ε/h) ≈ 1e-10 relative to the size of f.
+
+use nalgebra::{DMatrix, SVector};
+use serde::Serialize;
+
+use super::dynamics::Dynamics;
+
+/// δẋ = A δx + B δu about a point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Linearization {
+    pub a: DMatrix<f64>,
+    pub b: DMatrix<f64>,
+}
+
+/// One eigenvalue λ = re + i·im of a state matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Eigenvalue {
+    pub re: f64,
+    pub im: f64,
+}
+
+fn step(v: f64) -> f64 {
+    1e-6 * v.abs().max(1.0)
+}
+
+/// The Jacobian of any map g: ℝⁿ → ℝᵐ at `x0`, by central differences.
+pub fn jacobian<const N: usize, const P: usize>(
+    g: impl Fn(&SVector<f64, N>) -> SVector<f64, P>,
+    x0: &SVector<f64, N>,
+) -> DMatrix<f64> {
+    let mut j = DMatrix::zeros(P, N);
+    for col in 0..N {
+        let h = step(x0[col]);
+        let (mut plus, mut minus) = (*x0, *x0);
+        plus[col] += h;
+        minus[col] -= h;
+        let d = (g(&plus) - g(&minus)) / (2.0 * h);
+        j.column_mut(col).copy_from(&d);
+    }
+    j
+}
+
+// ANCHOR: linearize
+/// A and B of `dynamics` at (t, x0, u0).
+pub fn linearize<D: Dynamics<N, M>, const N: usize, const M: usize>(
+    dynamics: &D,
+    t: f64,
+    x0: &SVector<f64, N>,
+    u0: &SVector<f64, M>,
+) -> Linearization {
+    Linearization {
+        a: jacobian(|x| dynamics.derivative(t, x, u0), x0),
+        b: jacobian(|u| dynamics.derivative(t, x0, u), u0),
+    }
+}
+// ANCHOR_END: linearize
+
+/// The eigenvalues of a square matrix (real Schur form), sorted by real part, largest first,
+/// then by imaginary part: the first one decides stability.
+pub fn eigenvalues(a: &DMatrix<f64>) -> Vec<Eigenvalue> {
+    let mut values: Vec<Eigenvalue> =
+        a.complex_eigenvalues().iter().map(|c| Eigenvalue { re: c.re, im: c.im }).collect();
+    values.sort_by(|p, q| q.re.total_cmp(&p.re).then(q.im.total_cmp(&p.im)));
+    values
+}
