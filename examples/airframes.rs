@@ -39,12 +39,25 @@ fn main() -> ExitCode {
             report
                 .flights
                 .iter()
-                .filter_map(|f| Some(Series::line(f.vehicle.name.clone(), f.run.log.series(channel)?)))
+                .enumerate()
+                .filter_map(|(i, f)| Some(Series::line(f.vehicle.name.clone(), f.run.log.series(channel)?).coloured(i)))
                 .collect()
         };
+        // Rotor 1 over its hover speed: where the airframes differ (their limits clamp it).
+        let rotor: Vec<Series> = report
+            .flights
+            .iter()
+            .enumerate()
+            .filter_map(|(i, f)| {
+                let w0 = f.vehicle.hover_speed();
+                let points = f.run.log.series("Ω1")?.into_iter().map(|(t, w)| (t, w / w0)).collect();
+                Some(Series::line(f.vehicle.name.clone(), points).coloured(i))
+            })
+            .collect();
         let figure = TimeSeriesFigure::new("Hover hold on each airframe (sim core, controller at 500 Hz)", "t [s]")
             .panel("altitude z [m]", series("z"))
-            .panel("yaw ψ [rad]", series("ψ"));
+            .panel("yaw ψ [rad]", series("ψ"))
+            .panel("rotor 1 speed Ω1 / Ω0 [-]", rotor);
         let path = args.figures.join("airframes.svg");
         figure.write_svg(&path)?;
         cli::report_figure(&path);

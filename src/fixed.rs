@@ -34,6 +34,18 @@ impl fmt::Display for Fixed {
     }
 }
 
+/// `< 1e-7`: the smallest power of ten above a non-negative difference (`0` when exactly 0).
+/// Differences at the level of integration error are shown as bounds, not digits.
+pub fn bound(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if !v.is_finite() {
+        format!("{v}")
+    } else {
+        format!("< 1e{}", v.log10().floor() as i32 + 1)
+    }
+}
+
 /// Decimals kept in JSON snapshots: far below any tolerance a cross-check uses, far above the
 /// last-place noise of a different libm.
 pub const JSON_DECIMALS: i32 = 9;

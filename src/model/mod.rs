@@ -11,11 +11,15 @@
 //! - [`linear`]: the hover point and the analytic A, B.
 //! - [`airframes`]: the bundled airframes side by side, each flying the hover hold.
 //! - [`hover_hold`]: a small altitude-and-heading hold, the first closed loop on the sim core.
-//! - [`open_loop`]: the report's open-loop runs and the linear-vs-nonlinear comparison.
+//! - [`open_loop`]: the report's open-loop runs (§2.1.4, §2.2.3).
+//! - [`hover_study`]: the linear model against the nonlinear one (§2.3).
+//! - [`compare`]: how far apart two runs are.
 
 pub mod airframes;
+pub mod compare;
 pub mod dynamics;
 pub mod hover_hold;
+pub mod hover_study;
 pub mod linear;
 pub mod open_loop;
 pub mod simulate;
@@ -26,6 +30,7 @@ pub use dynamics::{EulerModel, EulerState, Model, QuaternionModel, QuaternionSta
 pub use airframes::{AirframeReport, fly_airframes};
 pub use hover_hold::{HoverGains, HoverHold};
 pub use linear::{HoverLinearization, LinearModel, hover_matrices};
-pub use open_loop::{HoverStudy, OpenLoopSpec, OpenLoopStudy, closed_form};
+pub use hover_study::HoverStudy;
+pub use open_loop::{OpenLoopSpec, OpenLoopStudy, closed_form};
 pub use simulate::{Run, hold, simulate};
 pub use vehicle::{Allocation, Rotor, Spin, Vehicle};

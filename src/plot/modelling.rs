@@ -3,7 +3,8 @@
 use nalgebra::Vector3;
 
 use super::{Series, TimeSeriesFigure};
-use crate::model::open_loop::{RunResult, rotation};
+use crate::model::compare::rotation;
+use crate::model::open_loop::RunResult;
 use crate::rotation::orientation_distance;
 use crate::model::{Run, Sample};
 

@@ -14,14 +14,21 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Drawn dashed-looking (as dots) instead of a line: for reference curves and samples.
     pub dotted: bool,
+    /// A palette index of its own, so that one subject keeps its colour in every panel; by
+    /// default series are coloured in the order they are drawn.
+    pub colour: Option<usize>,
 }
 
 impl Series {
     pub fn line(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Self { label: label.into(), points, dotted: false }
+        Self { label: label.into(), points, dotted: false, colour: None }
     }
     pub fn dots(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Self { label: label.into(), points, dotted: true }
+        Self { label: label.into(), points, dotted: true, colour: None }
+    }
+    /// The same series in palette colour `i`.
+    pub fn coloured(self, i: usize) -> Self {
+        Self { colour: Some(i), ..self }
     }
 }
 
@@ -96,7 +103,7 @@ impl TimeSeriesFigure {
                 .draw()
                 .map_err(|e| err(&e))?;
             for series in &panel.series {
-                let c = colour(index);
+                let c = colour(series.colour.unwrap_or(index));
                 index += 1;
                 if series.dotted {
                     chart

@@ -15,6 +15,7 @@ use super::horizon::{MAX_SAMPLES, MAX_STEPS, SimulationError, check_horizon};
 use super::log::Log;
 use super::stepper::{Dopri5, Integrator, Rk4, StepStats, Stepper};
 
+// ANCHOR: controller
 /// A discrete-time controller with state (a PID integrator, a filter): called once per control
 /// period with the measured state and the reference; its output is held until the next call.
 ///
@@ -28,6 +29,7 @@ pub trait Controller<const N: usize, const M: usize, const R: usize> {
     /// Names of the tracked quantities, for the log's `reference …` and `error …` channels.
     fn tracked_names(&self) -> [&'static str; R];
 }
+// ANCHOR_END: controller
 
 /// A reference: what the tracked quantities should be at time t.
 pub trait Reference<const R: usize> {

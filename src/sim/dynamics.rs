@@ -7,6 +7,7 @@ use serde::Serialize;
 /// A state component beyond this magnitude ends a run as diverged (well before overflow).
 pub const DIVERGENCE_BOUND: f64 = 1e15;
 
+// ANCHOR: dynamics
 /// ẋ = f(t, x, u) with N states and M inputs, plus the range of states the model is valid in.
 ///
 /// The input is an argument (not a field) so that one model serves an open-loop run (u held, or
@@ -30,6 +31,7 @@ pub trait Dynamics<const N: usize, const M: usize> {
     /// What the model is, for a printed run.
     fn name(&self) -> &'static str;
 }
+// ANCHOR_END: dynamics
 
 /// The default validity check: every component finite and within [`DIVERGENCE_BOUND`].
 pub fn require_bounded<const N: usize>(x: &SVector<f64, N>) -> Result<(), StopReason> {
