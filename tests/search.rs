@@ -127,6 +127,62 @@ fn astar_expands_s18_before_s15() {
 }
 
 /// The course heuristic is neither admissible nor consistent; s11 and s15 fail on certain values.
+/// A star around node 0: node i (1..) is reached over one edge with cost `g[i]` and has
+/// estimate `h[i]`; the goal is a node no edge reaches, so the search expands every leaf and the
+/// order it takes them in is decided by the frontier's key and its tie-break alone.
+struct Star {
+    g: Vec<f64>,
+    h: Vec<f64>,
+}
+
+impl uas::search::SearchSpace for Star {
+    fn node_count(&self) -> usize {
+        self.g.len() + 1
+    }
+    fn successors(&self, node: usize, mut visit: impl FnMut(usize, f64)) {
+        if node == 0 {
+            (1..self.g.len()).for_each(|i| visit(i, self.g[i]));
+        }
+    }
+    fn heuristic(&self, node: usize) -> f64 {
+        self.h.get(node).copied().unwrap_or(0.0)
+    }
+    fn name(&self, node: usize) -> String {
+        format!("n{node}")
+    }
+}
+
+fn expansion_order(space: &Star, frontier: &uas::search::Frontier) -> Vec<usize> {
+    use uas::search::SearchSpace;
+    let goal = space.node_count() - 1; // unreachable
+    let mut steps = Vec::new();
+    let r = uas::search::search(space, 0, goal, frontier, Some(&mut steps));
+    assert!(r.path.is_none());
+    steps.iter().map(|s| s.node).skip(1).collect()
+}
+
+/// The tie-break rule of the chapter's conventions, pinned on its own (the maze snapshots depend
+/// on it too, but only indirectly): equal keys, to 1e-9, go to the larger g first, then to the
+/// lower node number.
+#[test]
+fn priority_ties_go_to_the_larger_g_then_the_lower_node() {
+    use uas::search::Frontier;
+    // Greedy (key h). Nodes 1-4 tie at h = 5; 5 ties with them to within 1e-9; 6 does not.
+    let star = Star {
+        g: vec![0.0, 1.0, 2.0, 3.0, 3.0, 4.0, 9.0],
+        h: vec![0.0, 5.0, 5.0, 5.0, 5.0, 5.0 + 1e-12, 5.0 + 1e-6],
+    };
+    // 5 first (largest g among the ties), then 3 before 4 (same g: lower number), then 2, then 1;
+    // 6 last, whatever its g, because its key is larger.
+    assert_eq!(expansion_order(&star, &Frontier::greedy()), vec![5, 3, 4, 2, 1, 6]);
+    // A* (key g + h): 1, 2 and 3 all have f = 6; the deepest, 3, goes first.
+    let star = Star { g: vec![0.0, 1.0, 2.0, 4.0, 0.5], h: vec![0.0, 5.0, 4.0, 2.0, 7.0] };
+    assert_eq!(expansion_order(&star, &Frontier::astar()), vec![3, 2, 1, 4]);
+    // Dijkstra (key g): equal g, so only the node number is left to decide.
+    let star = Star { g: vec![0.0, 2.0, 1.0, 2.0, 1.0], h: vec![0.0; 5] };
+    assert_eq!(expansion_order(&star, &Frontier::dijkstra()), vec![2, 4, 1, 3]);
+}
+
 #[test]
 fn course_heuristic_is_not_admissible() {
     let g = course();
