@@ -86,16 +86,71 @@ def test_zyx_closed_form_matches_the_product(random_angles):
         assert np.abs(zyx_closed(*a) - evaluate(ZYX, a)).max() < PRODUCT_TOL
 
 
-def test_pinned_zxz_samples():
+def report_eq1_z(a):
+    """Report eq. (1a)/(1c), typed from the report: the passive z matrix at −a."""
+    c, s = np.cos(-a), np.sin(-a)
+    return np.array([[c, s, 0], [-s, c, 0], [0, 0, 1]])
+
+
+def report_eq1_x(a):
+    """Report eq. (1b), typed from the report: the passive x matrix at −a."""
+    c, s = np.cos(-a), np.sin(-a)
+    return np.array([[1, 0, 0], [0, c, s], [0, -s, c]])
+
+
+RZ = ca.Function("rz", [psi], [rz(psi)])
+RX = ca.Function("rx", [psi], [rx(psi)])
+
+
+def splitmix_angles(seed, n):
+    """The random triples of the Rust check: SplitMix64 from `seed`, uniform in [−π, π)."""
+    mask, state, out = (1 << 64) - 1, seed, []
+
+    def next_u64():
+        nonlocal state
+        state = (state + 0x9E3779B97F4A7C15) & mask
+        z = state
+        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & mask
+        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & mask
+        return z ^ (z >> 31)
+
+    for _ in range(n):
+        out.append([-np.pi + 2 * np.pi * ((next_u64() >> 11) / float(1 << 53)) for _ in range(3)])
+    return np.array(out)
+
+
+def test_pinned_zxz_error_tables_are_rebuilt_here():
+    """The pinned max errors of eq. (3) (per entry) and eq. (1a)–(1c) (per factor), recomputed
+    over the same random triples from the report's formulas typed here and the CasADi product,
+    not read from the Rust side."""
     pinned = snapshot_json("zxz_matrix")
     data = exercise_data("zxz_matrix.toml")
     assert pinned["random_samples"] == data["random_samples"]
-    assert np.max(pinned["eq3_max_error"]) < PINNED_TOL
+    assert pinned["seed"] == data["seed"]
+    triples = splitmix_angles(data["seed"], data["random_samples"])
+    eq3_worst, eq1_worst = np.zeros((3, 3)), np.zeros(3)
+    for p, t, f in triples:
+        eq3_worst = np.maximum(eq3_worst, np.abs(report_eq3(p, t, f) - evaluate(ZXZ, (p, t, f))))
+        eq1 = [
+            np.abs(report_eq1_z(p) - np.array(RZ(p))).max(),
+            np.abs(report_eq1_x(t) - np.array(RX(t))).max(),
+            np.abs(report_eq1_z(f) - np.array(RZ(f))).max(),
+        ]
+        eq1_worst = np.maximum(eq1_worst, eq1)
+    np.testing.assert_allclose(pinned["eq3_max_error"], eq3_worst, atol=PINNED_TOL)
+    np.testing.assert_allclose(pinned["eq1_max_error"], eq1_worst, atol=PINNED_TOL)
+
+
+def test_pinned_zxz_samples():
+    pinned = snapshot_json("zxz_matrix")
+    data = exercise_data("zxz_matrix.toml")
     assert len(pinned["samples"]) == len(data["samples_deg"])
     for s, deg in zip(pinned["samples"], data["samples_deg"]):
         angles = np.radians(deg)
         np.testing.assert_allclose(s["angles"], angles, atol=PINNED_TOL)
         np.testing.assert_allclose(s["product"], evaluate(ZXZ, angles), atol=PINNED_TOL)
+        # the report's eq. (3) as the Rust side typed it, against the one typed here
+        np.testing.assert_allclose(s["eq3"], report_eq3(*angles), atol=PINNED_TOL)
         # the recovered angles give the same matrix
         np.testing.assert_allclose(evaluate(ZXZ, s["recovered"]["angles"]), evaluate(ZXZ, angles), atol=1e-8)
 
