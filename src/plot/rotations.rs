@@ -1,5 +1,6 @@
-//! Figures of the Rotations chapter: one x–y chart with fixed axis ranges and the legend where
-//! it covers nothing (the shared time-series figure always puts it upper right).
+//! Figures of the Rotations chapter: one x–y chart of several series (lines or dots), with
+//! fixed axis ranges or ranges fitted to the data, and the legend where the example puts it
+//! ([`LegendAt`]: a corner the curves leave free, or a band below the chart).
 
 use std::path::Path;
 

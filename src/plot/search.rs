@@ -15,9 +15,9 @@ fn err(path: &Path) -> impl Fn(&dyn std::fmt::Display) -> PlotError + '_ {
     move |e| PlotError::new(path, e)
 }
 
-/// Draws the map once per trace (small multiples), each panel with that trace's path in colour.
-/// The map figure of one traced search: its path highlighted, titled by the algorithm.
-/// Returns false, writing nothing, when the map has no node positions to draw with.
+/// The map figure of one traced search: one panel, titled by the algorithm, with the path drawn
+/// thick and the expanded nodes shaded. Returns false, writing nothing, when the map has no node
+/// positions to draw with.
 pub fn draw_trace(
     graph: &Graph,
     algorithm: crate::search::Algorithm,
@@ -27,7 +27,9 @@ pub fn draw_trace(
     draw_graph_paths(graph, &[(algorithm.short(), traced)], algorithm.title(), path)
 }
 
-/// Returns `false` (and writes nothing) when the graph has no `[position]` table.
+/// Draws the map once per trace (small multiples, up to three a row), each panel with that
+/// trace's path in its own colour and its expanded nodes shaded. Returns `false` (and writes
+/// nothing) when the graph has no `[position]` table.
 pub fn draw_graph_paths(
     graph: &Graph,
     traces: &[(&str, &Trace)],

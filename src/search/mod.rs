@@ -5,6 +5,10 @@
 //!   course graph and the grid mazes share it.
 //! - [`graph`]: the 24-node course map, read from TOML with clear errors.
 //! - [`trace`]: step-by-step traces of §4.1–4.5 in the report's kind of table.
+//! - [`heuristic`]: is a map's heuristic admissible and consistent (§4.5–4.6)?
+//! - [`grid`]: grid mazes (2D 4-connected, 3D 6-connected) read from text, as a [`SearchSpace`].
+//! - [`maze`]: the planners of §4.7–4.8 on those grids, the report's list-based MATLAB planners
+//!   next to ours, and the scaling study.
 
 pub mod engine;
 pub mod graph;
