@@ -54,7 +54,34 @@ pub fn elementary(axis: Axis, angle: f64) -> Matrix3<f64> {
 }
 // ANCHOR_END: elementary
 
-/// An Euler sequence by its axis order, e.g. [`EulerSequence::ZXZ`].
+/// An Euler sequence by its axis order, e.g. [`EulerSequence::ZXZ`]. The chapter's entry points
+/// are [`EulerSequence::matrix`], angles to matrix, and [`EulerSequence::angles`], back:
+///
+/// ```
+/// use uas::rotation::EulerSequence;
+/// use uas::rotation::euler::{Axis, elementary};
+///
+/// let (psi, theta, phi) = (0.5, 0.8, -1.2);
+/// let r = EulerSequence::ZXZ.matrix([psi, theta, phi])?;
+/// // R_B^I = Rz(ψ) Rx(θ) Rz(φ), intrinsic, body to world
+/// let product = elementary(Axis::Z, psi) * elementary(Axis::X, theta) * elementary(Axis::Z, phi);
+/// assert!((r - product).abs().max() < 1e-15);
+/// // the report's eq. (3), entry (3, 3): cos θ
+/// assert!((r[(2, 2)] - theta.cos()).abs() < 1e-15);
+///
+/// // back to the angles: the same triple, and no gimbal lock at θ = 0.8 rad
+/// let back = EulerSequence::ZXZ.angles(&r)?;
+/// assert!(back.lock.is_none());
+/// for (a, b) in back.angles.iter().zip([psi, theta, phi]) {
+///     assert!((a - b).abs() < 1e-12);
+/// }
+///
+/// // at θ = 0 only ψ + φ is in the matrix, and the inverse says so
+/// let locked = EulerSequence::ZXZ.angles(&EulerSequence::ZXZ.matrix([0.3, 0.0, 0.4])?)?;
+/// assert!(locked.lock.is_some());
+/// assert!((locked.angles[0] - 0.7).abs() < 1e-12);
+/// # Ok::<(), uas::rotation::RotationError>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct EulerSequence {
     pub axes: [Axis; 3],

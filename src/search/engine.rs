@@ -224,6 +224,36 @@ impl Store {
 
 /// Searches `space` from `start` to `goal` with the given frontier policy. With `trace`, every
 /// step is recorded (the frontier is copied at each step: for small maps only).
+///
+/// Any [`SearchSpace`] will do: here a square 0–1–3, 0–2–3 where the way through 2 is cheaper,
+/// though its first edge looks worse.
+///
+/// ```
+/// use uas::search::{Frontier, SearchSpace, search};
+///
+/// struct Square;
+/// impl SearchSpace for Square {
+///     fn node_count(&self) -> usize { 4 }
+///     fn successors(&self, node: usize, mut visit: impl FnMut(usize, f64)) {
+///         let edges = [(0, 1, 1.0), (0, 2, 2.0), (1, 3, 5.0), (2, 3, 1.0)];
+///         for &(u, v, c) in &edges {
+///             if u == node { visit(v, c) }
+///             if v == node { visit(u, c) }
+///         }
+///     }
+///     fn heuristic(&self, node: usize) -> f64 { [3.0, 3.0, 1.0, 0.0][node] }
+///     fn name(&self, node: usize) -> String { format!("s{node}") }
+/// }
+///
+/// let r = search(&Square, 0, 3, &Frontier::astar(), None);
+/// assert_eq!(r.path, Some(vec![0, 2, 3]));
+/// assert_eq!(r.cost, 3.0);
+/// // breadth-first: the fewest edges, a tie here, broken by successor order
+/// let bfs: Frontier = Frontier::Queue;
+/// let r = search(&Square, 0, 3, &bfs, None);
+/// assert_eq!(r.path, Some(vec![0, 1, 3]));
+/// assert_eq!(r.cost, 6.0);
+/// ```
 pub fn search<S, K>(
     space: &S,
     start: usize,

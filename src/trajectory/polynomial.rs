@@ -135,6 +135,19 @@ pub fn constraint_matrix(conditions_per_end: usize, duration: f64) -> DMatrix<f6
 
 /// The polynomial with `start[j]` and `end[j]` as its j-th derivative at t = 0 and t = T.
 /// `start` and `end` list position first, then velocity, acceleration, … .
+///
+/// ```
+/// use uas::trajectory::boundary_value_polynomial;
+///
+/// // report §5.1: rest to rest, from 0 to 1 in T = 1 s: x(t) = 10t³ − 15t⁴ + 6t⁵
+/// let x = boundary_value_polynomial(&[0.0, 0.0, 0.0], &[1.0, 0.0, 0.0], 1.0)?;
+/// for (a, want) in x.coefficients.iter().zip([0.0, 0.0, 0.0, 10.0, -15.0, 6.0]) {
+///     assert!((a - want).abs() < 1e-9);
+/// }
+/// assert!((x.eval(0.5) - 0.5).abs() < 1e-12);
+/// assert!(x.derivative(1).eval(1.0).abs() < 1e-9);
+/// # Ok::<(), uas::trajectory::TrajectoryError>(())
+/// ```
 pub fn boundary_value_polynomial(
     start: &[f64],
     end: &[f64],
@@ -183,7 +196,8 @@ pub struct EndState {
 const DERIVATIVE_NAMES: [&str; 4] = ["position", "velocity", "acceleration", "jerk"];
 
 impl EndState {
-    /// The conditions in order [x, ẋ, ẍ, …], stopping at the first one not given.
+    /// All four conditions in order [x, ẋ, ẍ, x⃛], `None` where one is not given (the check of
+    /// [`PolynomialProblem::load`] refuses a condition given above a missing one).
     fn conditions(&self) -> Vec<Option<f64>> {
         vec![Some(self.position), self.velocity, self.acceleration, self.jerk]
     }
@@ -247,10 +261,12 @@ impl PolynomialProblem {
         Ok(())
     }
 
+    /// The start's conditions in order [x, ẋ, ẍ, …], stopping at the first one not given.
     pub fn start_conditions(&self) -> Vec<f64> {
         self.start.conditions().into_iter().map_while(|v| v).collect()
     }
 
+    /// The end's conditions in order [x, ẋ, ẍ, …], stopping at the first one not given.
     pub fn end_conditions(&self) -> Vec<f64> {
         self.end.conditions().into_iter().map_while(|v| v).collect()
     }
