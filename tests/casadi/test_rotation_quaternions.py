@@ -144,16 +144,26 @@ def count(expr_inputs, outputs):
         # CasADi stores 2·x (OP_TWICE) and x·x (OP_SQ) as instructions of their own
         "multiplications": c[ca.OP_MUL] + c[ca.OP_TWICE] + c[ca.OP_SQ],
         "additions": c[ca.OP_ADD] + c[ca.OP_SUB],
-        "divisions": c[ca.OP_DIV],
+        # 1/x is an instruction of its own too (OP_INV): a division
+        "divisions": c[ca.OP_DIV] + c[ca.OP_INV],
         "square_roots": c[ca.OP_SQRT],
     }
 
 
+def plus(*counts):
+    """The operations of steps done one after the other."""
+    return {k: sum(c[k] for c in counts) for k in counts[0]}
+
+
 def test_op_counts_match_casadi_instruction_counts():
+    """Each count is CasADi's own, of an expression built here; none is corrected afterwards.
+    Where CasADi would rewrite the computation (drop an output nobody asks for, turn c·(1/s) into
+    c/s), the expression asks for every output, or is counted step by step, as the code does it."""
     pinned = {r["operation"]: r["measured"] for r in snapshot_json("op_counts")["rows"]}
     a, b = ca.SX.sym("A", 3, 3), ca.SX.sym("B", 3, 3)
     v = ca.SX.sym("v", 3)
     q, p = ca.SX.sym("q", 4), ca.SX.sym("p", 4)
+    s = ca.SX.sym("s")  # a number computed by an earlier step
     ql, pl, vl = [q[i] for i in range(4)], [p[i] for i in range(4)], [v[i] for i in range(3)]
 
     def two_cross(q, v):
@@ -172,26 +182,20 @@ def test_op_counts_match_casadi_instruction_counts():
         ]
 
     n2 = ql[0] * ql[0] + ql[1] * ql[1] + ql[2] * ql[2] + ql[3] * ql[3]
-    inv = 1 / ca.sqrt(n2)
     expected = {
         "compose two matrices  A B": count([a, b], [ca.mtimes(a, b)]),
         "compose two quaternions  p ⊗ q": count([p, q], [ca.vertcat(*hamilton(pl, ql))]),
         "rotate v by a matrix  R v": count([a, v], [ca.mtimes(a, v)]),
-        # v as a general quaternion p: two full products
-        "rotate v: q v q*, two full products": count([q, p], [ca.vertcat(*hamilton(hamilton(ql, pl), conj(ql))[1:])]),
+        # v as a general quaternion p: two full products, all four parts of each computed
+        # (ask for the scalar part too, or CasADi drops the work that only it needs)
+        "rotate v: q v q*, two full products": count([q, p], [ca.vertcat(*hamilton(hamilton(ql, pl), conj(ql)))]),
         # v as (0, v): CasADi drops the products with the zero itself
         "rotate v: q v q*, zeros skipped": count([q, v], [ca.vertcat(*hamilton(hamilton(ql, [0] + vl), conj(ql))[1:])]),
         "rotate v: v + w t + u × t": count([q, v], [two_cross(q, v)]),
-        "normalise  q / |q|": count([q], [ca.vertcat(*[c * inv for c in ql])]),
+        # two steps: s = 1/|q| once, then the four products q_i · s
+        "normalise  q / |q|": plus(count([q], [1 / ca.sqrt(n2)]), count([q, s], [ca.vertcat(*[c * s for c in ql])])),
         "quaternion → matrix": count([q], [ca.vertcat(*to_matrix(ql))]),
     }
     for name, want in expected.items():
         got = {k: pinned[name][k] for k in want}
-        if name == "rotate v: q v q*, two full products":
-            # CasADi drops the scalar part of the result we do not output (4 mul, 3 add)
-            got = dict(got, multiplications=got["multiplications"] - 4, additions=got["additions"] - 3)
-        if name == "normalise  q / |q|":
-            # CasADi rewrites c · (1/|q|) as c / |q|: our one division and four products
-            # become its four divisions
-            got = dict(got, multiplications=got["multiplications"] - 4, divisions=got["divisions"] + 3)
         assert got == want, name
