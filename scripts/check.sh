@@ -77,15 +77,17 @@ numbers_in_book() {
 }
 run_check "no number by hand in the book" numbers_in_book
 
-# 5. The book builds clean: no ERROR or WARN line (but mdbook-katex's harmless version notice),
-#    no broken link (linkcheck2), no empty code block.
+# 5. The book builds clean: no ERROR or WARN line (but mdbook-katex's harmless version notice, for
+#    exactly the pinned pair of versions: see How to use), no broken link (linkcheck2), no empty
+#    code block.
 book_build() {
   render_figures || return 1
   local log="$ROOT/target/mdbook-build.log"
   rm -rf "$ROOT/book/book"
   mdbook build "$ROOT/book" > "$log" 2>&1 || { cat "$log"; return 1; }
   local bad
-  bad=$(grep -E 'ERROR|WARN' "$log" | grep -v 'was built against mdbook' || true)
+  local notice="This mdbook-katex was built against mdbook v$MDBOOK_KATEX_BUILT_AGAINST, but we are being called from mdbook v$MDBOOK_VERSION."
+  bad=$(grep -E 'ERROR|WARN' "$log" | grep -vF "$notice" || true)
   if [ -n "$bad" ]; then echo "mdbook reported problems:"; echo "$bad"; return 1; fi
   # An include with a misspelled anchor leaves an empty code block and no message.
   local empty

@@ -8,6 +8,10 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 TOOLS="$ROOT/.tools"
 MDBOOK_VERSION=0.5.4
 MDBOOK_KATEX_VERSION=0.10.0
+# The mdBook version mdbook-katex 0.10.0 is built against (its lock file); it prints a harmless
+# notice when another mdBook calls it, which check.sh lets through for exactly this pair (see the
+# book's How to use page).
+MDBOOK_KATEX_BUILT_AGAINST=0.5.3
 MDBOOK_LINKCHECK2_VERSION=0.13.0
 mkdir -p "$TOOLS"
 export PATH="$TOOLS/bin:$PATH"
