@@ -407,3 +407,30 @@ fn gimbal_lock_figure_dots_lie_on_the_pinned_lines() {
         }
     }
 }
+
+#[test]
+fn euler_quaternion_figure_peaks_where_the_pinned_table_says() {
+    let svg = figure("euler_quaternion", "euler_quaternion.svg");
+    let (x, y) = chart_axes(&svg);
+    let curves = xy_series(&svg, false);
+    // "  roll only: (a, 0, 0)          126.870° at a = -180.0°", one line per curve
+    let body = common::snapshot_body("euler_quaternion");
+    let pinned: Vec<(f64, f64)> = body
+        .lines()
+        .skip_while(|l| !l.starts_with("Largest error"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .map(|l| {
+            let (head, at) = l.rsplit_once("° at a = ").unwrap();
+            let value = head.rsplit(' ').next().unwrap().parse().unwrap();
+            (at.trim_end_matches('°').parse().unwrap(), value)
+        })
+        .collect();
+    assert_eq!(curves.len(), pinned.len(), "one curve per line of the table");
+    for (curve, &(at, value)) in curves.iter().zip(&pinned) {
+        let peak =
+            curve.iter().copied().fold((0.0, f64::NEG_INFINITY), |b, p| if p.1 > b.1 + 1e-9 { p } else { b });
+        assert!((peak.1 - value).abs() <= 2.0 * y.per_pixel(), "peak {} drawn, {value} pinned", peak.1);
+        assert!((peak.0 - at).abs() <= 2.0 * x.per_pixel(), "peak at {} drawn, at {at} pinned", peak.0);
+    }
+}
