@@ -434,3 +434,93 @@ fn euler_quaternion_figure_peaks_where_the_pinned_table_says() {
         assert!((peak.0 - at).abs() <= 2.0 * x.per_pixel(), "peak at {} drawn, at {at} pinned", peak.0);
     }
 }
+
+#[test]
+fn maze_3d_figure_draws_the_pinned_routes_layer_by_layer() {
+    let svg = figure("maze_3d", "maze_3d.svg");
+    let body = common::snapshot_body("maze_3d");
+    let cell = |s: &str| -> [i64; 3] {
+        let v: Vec<i64> =
+            s.trim_matches(|c| c == '(' || c == ')').split(',').map(|x| x.parse().unwrap()).collect();
+        [v[0], v[1], v[2]]
+    };
+    // "maze 7 x 7 x 5, start (0,0,0), goal (6,6,4)"
+    let head = body.lines().next().unwrap();
+    let dims: Vec<i64> = head
+        .trim_start_matches("maze ")
+        .split(',')
+        .next()
+        .unwrap()
+        .split(" x ")
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let start = cell(head.split("start ").nth(1).unwrap().split(", goal").next().unwrap());
+    let goal = cell(head.split("goal ").nth(1).unwrap());
+    // One panel per layer, three to a row, below a 40-pixel title, all the same size.
+    let root = svg.iter().find(|e| e.tag == "svg").unwrap();
+    let cols = dims[2].min(3);
+    let rows = (dims[2] + cols - 1) / cols;
+    let (w, h) = (root.num("width") / cols as f64, (root.num("height") - 40.0) / rows as f64);
+    let panel_of = |z: i64| ((z % cols) as f64 * w, 40.0 + (z / cols) as f64 * h);
+    let mark = |colour: &str| {
+        svg.iter()
+            .find(|e| e.is("circle", &[("r", "7"), ("fill", colour)]))
+            .map(Element::centre)
+            .expect("S/G mark")
+    };
+    // S and G, each moved back into the first panel, give the pixel scale of a layer.
+    let (s_px, g_px) = (mark("#007800"), mark("#C80000"));
+    let (s_off, g_off) = (panel_of(start[2]), panel_of(goal[2]));
+    let s0 = (s_px.0 - s_off.0, s_px.1 - s_off.1 + 40.0);
+    let g0 = (g_px.0 - g_off.0, g_px.1 - g_off.1 + 40.0);
+    let scale = ((g0.0 - s0.0) / (goal[0] - start[0]) as f64, (g0.1 - s0.1) / (goal[1] - start[1]) as f64);
+    let to_cell = |p: (f64, f64)| -> [i64; 3] {
+        let (col, row) = ((p.0 / w).floor(), ((p.1 - 40.0) / h).floor());
+        let z = row as i64 * cols + col as i64;
+        let (x, y) = (p.0 - col * w, p.1 - row * h);
+        [
+            start[0] + ((x - s0.0) / scale.0).round() as i64,
+            start[1] + ((y - s0.1) / scale.1).round() as i64,
+            z,
+        ]
+    };
+    // Each planner's path is drawn one layer after the other, in its own colour; the legend's
+    // 20-pixel samples are not part of it.
+    let mut drawn: Vec<(String, Vec<[i64; 3]>)> = Vec::new();
+    for line in svg.iter().filter(|e| e.is("polyline", &[("stroke-width", "3")])) {
+        let pts = line.points();
+        if pts.len() == 2 && pts[0].1 == pts[1].1 && (pts[1].0 - pts[0].0 - 20.0).abs() < 0.5 {
+            continue;
+        }
+        let colour = line.attr("stroke").unwrap().to_string();
+        let cells = pts.into_iter().map(to_cell);
+        match drawn.iter_mut().find(|(c, _)| *c == colour) {
+            Some((_, path)) => path.extend(cells),
+            None => drawn.push((colour, cells.collect())),
+        }
+    }
+    let corners = |cells: &[[i64; 3]]| -> Vec<[i64; 3]> {
+        let step = |a: [i64; 3], b: [i64; 3]| [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let mut out = vec![cells[0]];
+        for k in 1..cells.len() - 1 {
+            if step(cells[k - 1], cells[k]) != step(cells[k], cells[k + 1]) {
+                out.push(cells[k]);
+            }
+        }
+        out.push(cells[cells.len() - 1]);
+        out
+    };
+    let pinned: Vec<Vec<[i64; 3]>> = body
+        .lines()
+        .filter(|l| l.contains(" corners: ") && !l.starts_with("report greedy_3d"))
+        .map(|l| l.split(" corners: ").nth(1).unwrap().split(" → ").map(cell).collect())
+        .collect();
+    assert_eq!(drawn.len(), pinned.len(), "one path per planner drawn");
+    for ((colour, cells), want) in drawn.iter().zip(&pinned) {
+        for pair in cells.windows(2) {
+            let d: i64 = (0..3).map(|i| (pair[0][i] - pair[1][i]).abs()).sum();
+            assert_eq!(d, 1, "{colour}: {:?} to {:?} is not one move", pair[0], pair[1]);
+        }
+        assert_eq!(&corners(cells), want, "the path drawn in {colour}");
+    }
+}
