@@ -22,9 +22,8 @@ struct Args {
     /// Vehicle files (mass, inertia, [[rotor]] layout, coefficients, limits); repeat for several.
     #[arg(long, value_name = "FILE", default_values_os_t = ["vehicle.toml", "maze-vehicle.toml", "crazyflie.toml"].map(cli::bundled_data))]
     vehicle: Vec<PathBuf>,
-    /// Folder for the figure airframes.svg.
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 fn main() -> ExitCode {
@@ -58,7 +57,7 @@ fn main() -> ExitCode {
             .panel("altitude z [m]", series("z"))
             .panel("yaw ψ [rad]", series("ψ"))
             .panel("rotor 1 speed Ω1 / Ω0 [-]", rotor);
-        let path = args.figures.join("airframes.svg");
+        let path = args.output.figures.join("airframes.svg");
         figure.write_svg(&path)?;
         cli::report_figure(&path);
         Ok(())

@@ -21,9 +21,8 @@ struct Args {
     /// and optionally `[position]` (see examples/data/course-graph.toml).
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("course-graph.toml"))]
     graph: PathBuf,
-    /// Folder for the figure astar_trace.svg.
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 fn main() -> ExitCode {
@@ -35,7 +34,7 @@ fn main() -> ExitCode {
         let traced = trace(&graph, algorithm);
         print!("{traced}");
         // ANCHOR_END: main
-        let path = args.figures.join("astar_trace.svg");
+        let path = args.output.figures.join("astar_trace.svg");
         if uas::plot::search::draw_trace(&graph, algorithm, &traced, &path)? {
             cli::report_figure(&path);
         }

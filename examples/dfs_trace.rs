@@ -25,9 +25,8 @@ struct Args {
     /// Which successor to stack on top: the lowest-numbered or the highest-numbered.
     #[arg(long, value_enum, default_value_t = Which::Lowest)]
     order: Which,
-    /// Folder for the figure dfs_trace.svg (both orders).
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -51,7 +50,7 @@ fn main() -> ExitCode {
         // The figure shows both orders side by side, whichever one was printed.
         let (low, high) = (trace(&graph, Algorithm::DfsLowest), trace(&graph, Algorithm::DfsHighest));
         let panels = [(Algorithm::DfsLowest.short(), &low), (Algorithm::DfsHighest.short(), &high)];
-        let path = args.figures.join("dfs_trace.svg");
+        let path = args.output.figures.join("dfs_trace.svg");
         if uas::plot::search::draw_graph_paths(
             &graph,
             &panels,

@@ -21,9 +21,8 @@ struct Args {
     /// Attitudes and the sweep of the figure: a TOML file like examples/data/euler_quaternion.toml.
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("euler_quaternion.toml"))]
     data: PathBuf,
-    /// Folder for the figure euler_quaternion.svg.
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 fn main() -> ExitCode {
@@ -55,7 +54,7 @@ fn main() -> ExitCode {
                 series,
             )
         };
-        let path = args.figures.join("euler_quaternion.svg");
+        let path = args.output.figures.join("euler_quaternion.svg");
         figure.write_svg(&path)?;
         cli::report_figure(&path);
         Ok(())

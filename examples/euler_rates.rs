@@ -23,9 +23,8 @@ struct Args {
     /// Attitudes, a body rate and a pitch sweep: a TOML file like examples/data/euler_rates.toml.
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("euler_rates.toml"))]
     data: PathBuf,
-    /// Folder for the figure euler_rates.svg.
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 fn main() -> ExitCode {
@@ -60,7 +59,7 @@ fn main() -> ExitCode {
             legend: LegendAt::UpperLeft,
             ..XyFigure::new(title, "pitch θ [°]", "Euler-angle rate [rad/s]", series)
         };
-        let path = args.figures.join("euler_rates.svg");
+        let path = args.output.figures.join("euler_rates.svg");
         figure.write_svg(&path)?;
         cli::report_figure(&path);
         Ok(())

@@ -23,9 +23,8 @@ struct Args {
     /// Locked attitudes: a TOML file like examples/data/gimbal_lock.toml.
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("gimbal_lock.toml"))]
     data: PathBuf,
-    /// Folder for the figure gimbal_lock.svg.
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 fn main() -> ExitCode {
@@ -64,7 +63,7 @@ fn main() -> ExitCode {
                 series,
             )
         };
-        let path = args.figures.join("gimbal_lock.svg");
+        let path = args.output.figures.join("gimbal_lock.svg");
         figure.write_svg(&path)?;
         cli::report_figure(&path);
         Ok(())

@@ -21,9 +21,8 @@ struct Args {
     /// The map (see examples/data/course-graph.toml).
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("course-graph.toml"))]
     graph: PathBuf,
-    /// Folder for the figure heuristic_check.svg (every algorithm's path on the map).
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 fn main() -> ExitCode {
@@ -35,7 +34,7 @@ fn main() -> ExitCode {
         // ANCHOR_END: main
         let traces: Vec<_> = Algorithm::ALL.iter().map(|&a| (a.short(), trace(&graph, a))).collect();
         let panels: Vec<(&str, &uas::search::Trace)> = traces.iter().map(|(n, t)| (*n, t)).collect();
-        let path = args.figures.join("heuristic_check.svg");
+        let path = args.output.figures.join("heuristic_check.svg");
         if uas::plot::search::draw_graph_paths(
             &graph,
             &panels,

@@ -24,9 +24,8 @@ struct Args {
     /// The vehicle constants (mass, k, L, b, D, I, g).
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("vehicle.toml"))]
     vehicle: PathBuf,
-    /// Folder for the figures hover_linear_<run>.svg.
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 fn main() -> ExitCode {
@@ -39,7 +38,7 @@ fn main() -> ExitCode {
         print!("{study}");
         // ANCHOR_END: main
         for (name, nonlinear, linear) in &study.runs {
-            let path = args.figures.join(format!("hover_linear_{}.svg", slug(name)));
+            let path = args.output.figures.join(format!("hover_linear_{}.svg", slug(name)));
             linear_figure(name, nonlinear, linear).write_svg(&path)?;
             cli::report_figure(&path);
         }

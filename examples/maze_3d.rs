@@ -27,9 +27,8 @@ struct Args {
     /// Goal cell x,y or x,y,z (default: the file's 'G').
     #[arg(long, value_name = "X,Y[,Z]", value_parser = parse_cell, allow_hyphen_values = true)]
     goal: Option<[i64; 3]>,
-    /// Folder for the figure maze_3d.svg.
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 fn main() -> ExitCode {
@@ -41,7 +40,7 @@ fn main() -> ExitCode {
         let comparison = compare_planners(&grid, start, goal)?;
         print!("{comparison}");
         // ANCHOR_END: main
-        let path = args.figures.join("maze_3d.svg");
+        let path = args.output.figures.join("maze_3d.svg");
         uas::plot::search::draw_maze_comparison(&grid, &comparison, &path)?;
         cli::report_figure(&path);
         Ok(())

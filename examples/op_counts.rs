@@ -5,7 +5,6 @@
 //! cargo run --example op_counts
 //! ```
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Parser;
@@ -15,14 +14,13 @@ use uas::rotation::exercises::op_counts;
 /// Measured operation counts of the rotation kernels (report §1.6).
 #[derive(Parser)]
 struct Args {
-    /// Folder for figures (this example draws none).
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let _ = &args.figures;
+    let _ = &args.output.figures;
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
         // ANCHOR: main
         print!("{}", op_counts());

@@ -25,9 +25,8 @@ struct Args {
     /// The vehicle constants (mass, k, L, b, D, I, g).
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("vehicle.toml"))]
     vehicle: PathBuf,
-    /// Folder for the figures open_loop_<run>.svg.
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 fn main() -> ExitCode {
@@ -40,7 +39,7 @@ fn main() -> ExitCode {
         print!("{study}");
         // ANCHOR_END: main
         for run in &study.runs {
-            let path = args.figures.join(format!("open_loop_{}.svg", slug(&run.spec.name)));
+            let path = args.output.figures.join(format!("open_loop_{}.svg", slug(&run.spec.name)));
             open_loop_figure(run).write_svg(&path)?;
             cli::report_figure(&path);
         }

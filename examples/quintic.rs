@@ -23,9 +23,8 @@ struct Args {
     /// (position, velocity, acceleration, optionally jerk).
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("quintic.toml"))]
     data: PathBuf,
-    /// Folder for the figure quintic.svg.
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 fn main() -> ExitCode {
@@ -46,7 +45,7 @@ fn main() -> ExitCode {
             .panel("position x [m]", vec![Series::line("x(t)", samples(x))])
             .panel("velocity ẋ [m/s]", vec![Series::line("ẋ(t)", samples(&v))])
             .panel("acceleration ẍ [m/s²]", vec![Series::line("ẍ(t)", samples(&a))]);
-        let path = args.figures.join("quintic.svg");
+        let path = args.output.figures.join("quintic.svg");
         figure.write_svg(&path)?;
         cli::report_figure(&path);
         Ok(())

@@ -7,7 +7,6 @@
 //! cargo run --release --example search_scaling
 //! ```
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -19,9 +18,8 @@ use uas::search::{Planner, Scaling, connected_random_grid, run_planner, scaling_
 #[derive(Parser)]
 #[command(long_about = None)]
 struct Args {
-    /// Folder for the figure search_scaling.svg.
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 const SIDES: [usize; 7] = [8, 16, 32, 64, 128, 256, 512];
@@ -80,7 +78,7 @@ fn main() -> ExitCode {
                 vec![("A* (ours)".to_string(), t_ours), ("report astar_3d (lists)".to_string(), t_report)],
             ),
         ];
-        let path = args.figures.join("search_scaling.svg");
+        let path = args.output.figures.join("search_scaling.svg");
         uas::plot::search::draw_loglog(
             "Grid search cost against grid size (30 % walls)",
             "cells in the grid",

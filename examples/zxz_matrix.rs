@@ -19,14 +19,13 @@ struct Args {
     /// Sample angles and the size of the random check: a TOML file like examples/data/zxz_matrix.toml.
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("zxz_matrix.toml"))]
     data: PathBuf,
-    /// Folder for figures (this example draws none).
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let _ = &args.figures;
+    let _ = &args.output.figures;
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
         // ANCHOR: main
         let problem = ZxzProblem::load(&args.data)?;

@@ -23,6 +23,23 @@ pub fn default_figure_dir() -> PathBuf {
     project_root().join("book").join("src").join("figures")
 }
 
+/// The argument every example shares: where its figures go. Flattened into each example's own
+/// arguments (`#[command(flatten)]`), so the option, its default and its help are written once.
+#[derive(Debug, Clone, clap::Args)]
+pub struct FigureArgs {
+    /// Folder for the figures this program draws, each named after the program (default: the
+    /// book's figure folder).
+    #[arg(long, value_name = "DIR", default_value_os_t = default_figure_dir())]
+    pub figures: PathBuf,
+}
+
+impl FigureArgs {
+    /// Where the figure `file` goes.
+    pub fn path(&self, file: &str) -> PathBuf {
+        self.figures.join(file)
+    }
+}
+
 /// Runs an example's body. An `Err` prints `error: …` and a hint, and exits with code 2.
 pub fn run<E: std::fmt::Display>(body: impl FnOnce() -> Result<(), E>) -> ExitCode {
     match body() {
