@@ -15,6 +15,7 @@ pub mod cli;
 pub mod data;
 pub mod fixed;
 pub mod plot;
+pub mod rng;
 
 pub mod model;
 pub mod rotation;

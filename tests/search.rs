@@ -621,12 +621,9 @@ proptest! {
 
 fn random_grid(dims: [usize; 3], seed: u64, wall_percent: u64) -> Grid {
     let mut g = Grid::open(dims[0], dims[1], dims[2]);
-    let mut s = seed | 1;
+    let mut rng = uas::rng::XorShift::new(seed);
     for w in g.walls.iter_mut() {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        *w = s % 100 < wall_percent;
+        *w = rng.next_u64() % 100 < wall_percent;
     }
     let last = g.walls.len() - 1;
     g.walls[0] = false;

@@ -74,28 +74,7 @@ fn axis_angle_text(aa: &AxisAngle) -> String {
     }
 }
 
-/// A small deterministic generator (SplitMix64) for the random-angle checks: the same angles on
-/// every run and every machine.
-#[derive(Debug, Clone)]
-pub struct SplitMix(pub u64);
-
-impl SplitMix {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-    pub fn angles(&mut self) -> [f64; 3] {
-        let pi = std::f64::consts::PI;
-        [self.uniform(-pi, pi), self.uniform(-pi, pi), self.uniform(-pi, pi)]
-    }
-}
+pub use crate::rng::SplitMix;
 
 fn angles_field(file: &DataFile, field: &str, a: &[f64]) -> Result<[f64; 3], DataError> {
     if a.len() != 3 {

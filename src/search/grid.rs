@@ -56,16 +56,13 @@ impl Grid {
         Grid { nx, ny, nz, walls: vec![false; nx * ny * nz], start: None, goal: None }
     }
 
-    /// A grid with about `wall_percent` % walls, placed by a fixed xorshift generator from
+    /// A grid with about `wall_percent` % walls, placed by the xorshift generator of [`crate::rng`] from
     /// `seed` (the same grid on every machine); the corners (0,0,0) and the opposite one are kept free.
     pub fn random(dims: [usize; 3], wall_percent: u64, seed: u64) -> Self {
         let mut g = Grid::open(dims[0], dims[1], dims[2]);
-        let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        let mut rng = crate::rng::XorShift::new(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15));
         for w in g.walls.iter_mut() {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            *w = s % 100 < wall_percent;
+            *w = rng.next_u64() % 100 < wall_percent;
         }
         let last = g.walls.len() - 1;
         g.walls[0] = false;
