@@ -12,7 +12,7 @@ use std::process::ExitCode;
 use clap::Parser;
 use uas::cli;
 use uas::plot::Series;
-use uas::plot::rotations::{LegendAt, XyFigure};
+use uas::plot::{LegendAt, XyFigure};
 use uas::rotation::exercises::EulerQuaternionProblem;
 
 /// Euler angles to a quaternion, the right way and the report's way (report §2.2.1).

@@ -13,7 +13,7 @@ use clap::Parser;
 use nalgebra::Vector3;
 use uas::cli;
 use uas::plot::Series;
-use uas::plot::rotations::{LegendAt, XyFigure};
+use uas::plot::{LegendAt, XyFigure};
 use uas::rotation::euler::euler_rate_matrix_inverse;
 use uas::rotation::exercises::EulerRatesProblem;
 

@@ -13,7 +13,7 @@ use std::process::ExitCode;
 use clap::Parser;
 use uas::cli;
 use uas::plot::Series;
-use uas::plot::rotations::{LegendAt, XyFigure};
+use uas::plot::{LegendAt, XyFigure};
 use uas::rotation::AxisAngleCase;
 use uas::rotation::exercises::{GimbalProblem, same_matrix_pairs};
 

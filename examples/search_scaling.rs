@@ -79,7 +79,7 @@ fn main() -> ExitCode {
             ),
         ];
         let path = args.output.figures.join("search_scaling.svg");
-        uas::plot::search::draw_loglog(
+        uas::plot::draw_loglog(
             "Grid search cost against grid size (30 % walls)",
             "cells in the grid",
             &panels,

@@ -1,13 +1,17 @@
 //! SVG figures for the book, drawn with plotters' SVG backend (no system fonts, byte-identical
-//! output run to run). Chapters own what they draw; this module holds the shared pieces:
-//! the palette, the error type and the common "quantities over time" figure.
+//! output run to run). The shared pieces: the palette, the error type, and the chart
+//! primitives every chapter composes (quantities over time, x–y, log–log); a chapter's own
+//! file (`modelling`, `search`) only composes them and its maps.
 
+mod loglog;
 pub mod modelling;
-pub mod rotations;
 pub mod search;
 mod time_series;
+mod xy;
 
+pub use loglog::{LogPanel, draw_loglog};
 pub use time_series::{Panel, Series, TimeSeriesFigure};
+pub use xy::{LegendAt, XyFigure};
 
 use std::fmt;
 use std::path::{Path, PathBuf};

@@ -1,4 +1,4 @@
-//! Figures of the Rotations chapter: one x–y chart of several series (lines or dots), with
+//! The x–y chart primitive (the Rotations chapter's figures use it): one chart of several series (lines or dots), with
 //! fixed axis ranges or ranges fitted to the data, and the legend where the example puts it
 //! ([`LegendAt`]: a corner the curves leave free, or a band below the chart).
 
