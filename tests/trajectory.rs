@@ -3,6 +3,14 @@
 mod common;
 use common::{pin_json, pin_text};
 
+// §5.2, §5.3 and minimum snap, one file each under tests/trajectory/.
+#[path = "trajectory/bspline.rs"]
+mod bspline;
+#[path = "trajectory/flatness.rs"]
+mod flatness;
+#[path = "trajectory/min_snap.rs"]
+mod min_snap;
+
 use approx::assert_abs_diff_eq;
 use proptest::prelude::*;
 use uas::data::DataFile;

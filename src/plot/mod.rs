@@ -5,6 +5,7 @@
 pub mod modelling;
 pub mod rotations;
 pub mod search;
+pub mod trajectories;
 mod time_series;
 
 pub use time_series::{Panel, Series, TimeSeriesFigure};

@@ -29,6 +29,9 @@ pub struct XyFigure {
     pub y_range: Option<(f64, f64)>,
     pub legend: LegendAt,
     pub size: (u32, u32),
+    /// Rectangles drawn under the series, ((x0, y0), (x1, y1)), each with a label at its corner
+    /// (the trajectories chapter draws corridors this way).
+    pub boxes: Vec<((f64, f64), (f64, f64), String)>,
 }
 
 impl XyFigure {
@@ -47,6 +50,7 @@ impl XyFigure {
             y_range: None,
             legend: LegendAt::UpperRight,
             size: (720, 480),
+            boxes: Vec::new(),
         }
     }
 
@@ -59,8 +63,9 @@ impl XyFigure {
         root.fill(&WHITE).map_err(|e| err(&e))?;
         let root = root.titled(&self.title, ("sans-serif", 20)).map_err(|e| err(&e))?;
         let (chart_area, legend_area) = root.split_vertically(self.size.1 - 40);
-        let xs = self.series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
-        let ys = self.series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
+        let corners = self.boxes.iter().flat_map(|b| [b.0, b.1]);
+        let xs = self.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)).chain(corners.clone().map(|p| p.0));
+        let ys = self.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)).chain(corners.map(|p| p.1));
         let (x0, x1) = self.x_range.unwrap_or_else(|| padded_range(xs, 0.0));
         let (y0, y1) = self.y_range.unwrap_or_else(|| padded_range(ys, 0.08));
         let mut chart = ChartBuilder::on(&chart_area)
@@ -77,6 +82,15 @@ impl XyFigure {
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(|e| err(&e))?;
+        for (a, b, label) in &self.boxes {
+            let grey = RGBColor(150, 150, 150);
+            chart.draw_series([Rectangle::new([*a, *b], grey.mix(0.25).filled())]).map_err(|e| err(&e))?;
+            chart.draw_series([Rectangle::new([*a, *b], grey.stroke_width(1))]).map_err(|e| err(&e))?;
+            let at = (a.0.min(b.0), a.1.max(b.1));
+            chart
+                .draw_series([Text::new(label.clone(), at, ("sans-serif", 12).into_font().color(&BLACK))])
+                .map_err(|e| err(&e))?;
+        }
         for (i, series) in self.series.iter().enumerate() {
             let c = colour(i);
             let inside =

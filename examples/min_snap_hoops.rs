@@ -1,0 +1,58 @@
+//! Report §7.3: the hoop trajectory at the report's degree 20 and at a sensible degree, with the
+//! conditioning of the cost and what each solution looks like.
+//!
+//! ```text
+//! cargo run --example min_snap_hoops                        # degree 20 against degree 7
+//! cargo run --example min_snap_hoops -- --compare 7 --compare 9
+//! ```
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Parser;
+use uas::cli;
+use uas::plot::trajectories::{derivatives_figure, path_figure};
+use uas::trajectory::{MinSnapFile, degree_study};
+
+/// The hoop trajectory of report §7.3 at several degrees.
+#[derive(Parser)]
+#[command(long_about = None)]
+struct Args {
+    /// Waypoints and corridors, in the layout of min_snap's data file.
+    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("min_snap_hoops.toml"))]
+    data: PathBuf,
+    /// Degrees to compare with the file's own (repeat the flag for more).
+    #[arg(long, value_name = "DEGREE", default_values_t = [7, 9, 12])]
+    compare: Vec<usize>,
+    /// Folder for the figures min_snap_hoops.svg and min_snap_hoops_derivatives.svg.
+    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
+    figures: PathBuf,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
+        // ANCHOR: main
+        let file = MinSnapFile::load(&args.data)?;
+        let mut degrees = vec![file.problem.degree];
+        degrees.extend(&args.compare);
+        let study = degree_study(&file, &degrees);
+        print!("{study}");
+        // ANCHOR_END: main
+
+        let paths: Vec<(String, &uas::trajectory::PiecewiseTrajectory)> =
+            study.trajectories.iter().map(|(d, t)| (format!("degree {d}"), t)).collect();
+        let figure = path_figure(&study.title, &file.problem, &paths);
+        let out = args.figures.join("min_snap_hoops.svg");
+        figure.write_svg(&out)?;
+        cli::report_figure(&out);
+        // The derivatives of the lowest degree that solved: the sensible choice.
+        if let Some((d, t)) = study.trajectories.iter().min_by_key(|(d, _)| *d) {
+            let title = format!("Derivatives of the hoop path at degree {d}");
+            let out = args.figures.join("min_snap_hoops_derivatives.svg");
+            derivatives_figure(&title, t).write_svg(&out)?;
+            cli::report_figure(&out);
+        }
+        Ok(())
+    })
+}

@@ -1,0 +1,148 @@
+//! The waypoints-and-corridors file an instructor edits (`examples/data/min_snap*.toml`), in the
+//! report's own layout: `corridors.times`, `corridors.x_lower` … `corridors.z_upper`, one value
+//! per corridor. Every mistake, and a corridor the solver cannot meet, is reported as
+//! `file:line: field: …` pointing at the field to change.
+
+use std::path::Path;
+
+use serde::Deserialize;
+
+use super::min_snap::{AXES, Corridor, MinSnapError, MinSnapProblem, PiecewiseTrajectory, SolveInfo, Waypoint, check_problem, min_snap};
+use crate::data::{DataError, DataFile};
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WaypointEntry {
+    time: f64,
+    position: Option<[f64; 3]>,
+    velocity: Option<[f64; 3]>,
+    acceleration: Option<[f64; 3]>,
+    jerk: Option<[f64; 3]>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CorridorTable {
+    times: Vec<f64>,
+    x_lower: Vec<f64>,
+    x_upper: Vec<f64>,
+    y_lower: Vec<f64>,
+    y_upper: Vec<f64>,
+    z_lower: Vec<f64>,
+    z_upper: Vec<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileLayout {
+    title: String,
+    degree: usize,
+    minimise: usize,
+    continuity: usize,
+    knots: Vec<f64>,
+    #[serde(default)]
+    waypoint: Vec<WaypointEntry>,
+    corridors: Option<CorridorTable>,
+}
+
+/// A loaded problem with its file, so that solve-time errors can point at a line too.
+#[derive(Debug, Clone)]
+pub struct MinSnapFile {
+    pub title: String,
+    pub problem: MinSnapProblem,
+    file: DataFile,
+}
+
+impl MinSnapFile {
+    /// Reads and checks a waypoints-and-corridors file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
+        let file = DataFile::read(path)?;
+        let layout: FileLayout = file.parse()?;
+        let mut corridors = Vec::new();
+        if let Some(c) = &layout.corridors {
+            let columns = [
+                ("x_lower", &c.x_lower),
+                ("x_upper", &c.x_upper),
+                ("y_lower", &c.y_lower),
+                ("y_upper", &c.y_upper),
+                ("z_lower", &c.z_lower),
+                ("z_upper", &c.z_upper),
+            ];
+            for (name, values) in columns {
+                if values.len() != c.times.len() {
+                    return Err(file.error(
+                        &format!("corridors.{name}"),
+                        format!(
+                            "expected {} values (one per entry of corridors.times), found {}",
+                            c.times.len(),
+                            values.len()
+                        ),
+                    ));
+                }
+            }
+            for (i, &time) in c.times.iter().enumerate() {
+                let lower = [c.x_lower[i], c.y_lower[i], c.z_lower[i]];
+                let upper = [c.x_upper[i], c.y_upper[i], c.z_upper[i]];
+                corridors.push(Corridor { time, lower, upper });
+            }
+        }
+        let waypoints = layout
+            .waypoint
+            .iter()
+            .map(|w| Waypoint { time: w.time, fixed: vec![w.position, w.velocity, w.acceleration, w.jerk] })
+            .collect();
+        let problem = MinSnapProblem {
+            degree: layout.degree,
+            minimise: layout.minimise,
+            continuity: layout.continuity,
+            knots: layout.knots,
+            waypoints,
+            corridors,
+        };
+        let loaded = Self { title: layout.title, problem, file };
+        check_problem(&loaded.problem).map_err(|e| loaded.locate(&e))?;
+        Ok(loaded)
+    }
+
+    /// The field of the file an error is about, with a message saying what was expected.
+    pub fn locate(&self, e: &MinSnapError) -> DataError {
+        let (field, message) = match e {
+            MinSnapError::TooFewKnots(_) => ("knots".to_string(), format!("expected at least two times; {e}")),
+            MinSnapError::KnotsNotIncreasing { .. } => ("knots".into(), format!("expected increasing times; {e}")),
+            MinSnapError::NotFinite(_) => ("knots".into(), format!("expected finite numbers; {e}")),
+            MinSnapError::DegreeTooLow { .. } => ("degree".into(), format!("expected a higher degree; {e}")),
+            MinSnapError::CorridorTimesNotIncreasing { .. } => {
+                ("corridors.times".into(), format!("expected increasing times; {e}"))
+            }
+            MinSnapError::CorridorOutsideTime { .. } => {
+                ("corridors.times".into(), format!("expected a time between the first and last knot; {e}"))
+            }
+            MinSnapError::EmptyBox { axis, .. } => {
+                (format!("corridors.{axis}_lower"), format!("expected {axis}_lower ≤ {axis}_upper; {e}"))
+            }
+            MinSnapError::WaypointNotAtKnot { waypoint, .. } => {
+                (format!("waypoint[{}].time", waypoint - 1), format!("expected one of the knots; {e}"))
+            }
+            MinSnapError::InfeasibleCorridor { .. } => (
+                "corridors.times".into(),
+                format!("expected corridors the trajectory can meet; {e} (widen or move its box, or change its time)"),
+            ),
+            MinSnapError::InfeasibleWaypoints { .. } => (
+                "waypoint".into(),
+                format!("expected waypoint values that do not contradict each other; {e}"),
+            ),
+            MinSnapError::Solver(_) => ("degree".into(), format!("expected a problem the solver can finish; {e}")),
+        };
+        self.file.error(&field, message)
+    }
+
+    /// Solves the problem; a corridor the solver cannot meet comes back at its line.
+    pub fn solve(&self) -> Result<(PiecewiseTrajectory, SolveInfo), DataError> {
+        min_snap(&self.problem).map_err(|e| self.locate(&e))
+    }
+}
+
+/// `x`, `y`, `z` for axis 0, 1, 2.
+pub fn axis_name(axis: usize) -> &'static str {
+    AXES[axis]
+}

@@ -1,0 +1,382 @@
+//! Minimum-snap trajectories through waypoints and timed corridors (report §6.4, §7.3), solved
+//! as one quadratic programme with clarabel.
+//!
+//! Segment s runs over [t_s, t_{s+1}], length T_s, with x(t) = Σ c_i τ^i and τ = (t − t_s)/T_s
+//! in [0, 1] (time scaling: every unknown is a position in metres, whatever T_s, so degree 7–9
+//! stays well conditioned). The cost is Σ_s ∫ ‖x^(k)(t)‖² dt = Σ_s T_s^(1−2k) ∫₀¹ ‖d^k x/dτ^k‖² dτ,
+//! k = 4 for snap. Constraints: waypoint values (position and any derivatives) at knots,
+//! continuity of derivatives 0..=`continuity` at inner knots, and for each corridor
+//! lower ≤ x(t_c) ≤ upper per axis, at its time t_c only.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use serde::Serialize;
+
+/// Three axes, x y z.
+pub const AXES: [&str; 3] = ["x", "y", "z"];
+
+/// A box the trajectory must be in at one instant.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Corridor {
+    pub time: f64,
+    pub lower: [f64; 3],
+    pub upper: [f64; 3],
+}
+
+/// Values the trajectory must take at a knot: each derivative order given or free.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Waypoint {
+    pub time: f64,
+    /// `fixed[d]` is the d-th derivative (0 position, 1 velocity, …) if it is pinned.
+    pub fixed: Vec<Option<[f64; 3]>>,
+}
+
+/// A minimum-snap problem: polynomial degree, the derivative whose square is integrated, how
+/// many derivatives are continuous at the knots, and the constraints.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MinSnapProblem {
+    pub degree: usize,
+    /// k: the cost is ∫ ‖x^(k)‖² dt (4 = snap).
+    pub minimise: usize,
+    /// Derivatives 0..=continuity are continuous at every inner knot.
+    pub continuity: usize,
+    pub knots: Vec<f64>,
+    pub waypoints: Vec<Waypoint>,
+    pub corridors: Vec<Corridor>,
+}
+
+/// Why a problem has no trajectory. Corridors and waypoints are numbered from 1, as a person
+/// counts them in the data file.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MinSnapError {
+    #[error("need at least two knots (one segment), got {0}")]
+    TooFewKnots(usize),
+    #[error("knot {index} (t = {value} s) is not after the previous one (t = {previous} s): times must increase")]
+    KnotsNotIncreasing { index: usize, value: f64, previous: f64 },
+    #[error("a number is not finite: {0}")]
+    NotFinite(String),
+    #[error("degree {degree} cannot carry continuity up to derivative {continuity} and a cost on derivative {minimise}: need degree ≥ both")]
+    DegreeTooLow { degree: usize, continuity: usize, minimise: usize },
+    #[error("corridor {corridor} (t = {time} s) is not after corridor {previous}: corridor times must increase")]
+    CorridorTimesNotIncreasing { corridor: usize, previous: usize, time: f64 },
+    #[error("corridor {corridor} is at t = {time} s, outside the trajectory's time [{start}, {end}] s")]
+    CorridorOutsideTime { corridor: usize, time: f64, start: f64, end: f64 },
+    #[error("corridor {corridor} (t = {time} s) is an empty box: {axis}_lower = {lower} is above {axis}_upper = {upper}")]
+    EmptyBox { corridor: usize, time: f64, axis: &'static str, lower: f64, upper: f64 },
+    #[error("waypoint {waypoint} is at t = {time} s, which is not one of the knots")]
+    WaypointNotAtKnot { waypoint: usize, time: f64 },
+    #[error("corridor {corridor} (t = {time} s) cannot be met together with the waypoints and the corridors before it")]
+    InfeasibleCorridor { corridor: usize, time: f64 },
+    #[error("the waypoints and continuity conditions contradict each other at degree {degree} (no corridor involved)")]
+    InfeasibleWaypoints { degree: usize },
+    #[error("the QP solver stopped with status {0}")]
+    Solver(String),
+}
+
+/// i (i−1) … (i−r+1): d^r/dτ^r τ^i = falling(i, r) τ^(i−r).
+pub fn falling(i: usize, r: usize) -> f64 {
+    if r > i { 0.0 } else { (0..r).map(|j| (i - j) as f64).product() }
+}
+
+/// Row of d^r/dτ^r [1, τ, …, τ^n] at τ.
+fn derivative_row(n: usize, r: usize, tau: f64) -> Vec<f64> {
+    (0..=n).map(|i| if i < r { 0.0 } else { falling(i, r) * tau.powi((i - r) as i32) }).collect()
+}
+
+// ANCHOR: cost_matrix
+/// ∫₀¹ (d^k/dτ^k Σ c_i τ^i)² dτ = cᵀ H c, H_ij = falling(i,k) falling(j,k) / (i + j − 2k + 1).
+pub fn cost_matrix(degree: usize, k: usize) -> Vec<Vec<f64>> {
+    (0..=degree)
+        .map(|i| {
+            (0..=degree)
+                .map(|j| {
+                    if i < k || j < k { 0.0 } else { falling(i, k) * falling(j, k) / (i + j + 1 - 2 * k) as f64 }
+                })
+                .collect()
+        })
+        .collect()
+}
+// ANCHOR_END: cost_matrix
+
+/// The solved trajectory: `coefficients[s][axis][i]` multiplies τ^i on segment s.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PiecewiseTrajectory {
+    pub knots: Vec<f64>,
+    pub degree: usize,
+    pub coefficients: Vec<[Vec<f64>; 3]>,
+}
+
+impl PiecewiseTrajectory {
+    /// The segment holding t (the last one holds its right end) and τ there.
+    pub fn locate(&self, t: f64) -> (usize, f64) {
+        let m = self.knots.len() - 1;
+        let s = (0..m).rev().find(|&s| t >= self.knots[s]).unwrap_or(0);
+        let length = self.knots[s + 1] - self.knots[s];
+        (s, (t - self.knots[s]) / length)
+    }
+
+    /// The `order`-th time derivative of one axis at t.
+    pub fn eval(&self, axis: usize, order: usize, t: f64) -> f64 {
+        let (s, tau) = self.locate(t);
+        let length = self.knots[s + 1] - self.knots[s];
+        let c = &self.coefficients[s][axis];
+        let row = derivative_row(self.degree, order, tau);
+        row.iter().zip(c).map(|(r, c)| r * c).sum::<f64>() / length.powi(order as i32)
+    }
+
+    pub fn point(&self, order: usize, t: f64) -> [f64; 3] {
+        [0, 1, 2].map(|a| self.eval(a, order, t))
+    }
+
+    pub fn duration(&self) -> (f64, f64) {
+        (self.knots[0], self.knots[self.knots.len() - 1])
+    }
+
+    /// Σ_s ∫ ‖x^(k)‖² dt, from the coefficients.
+    pub fn cost(&self, k: usize) -> f64 {
+        let h = cost_matrix(self.degree, k);
+        let mut total = 0.0;
+        for (s, axes) in self.coefficients.iter().enumerate() {
+            let length = self.knots[s + 1] - self.knots[s];
+            for c in axes {
+                let q: f64 = (0..=self.degree).map(|i| (0..=self.degree).map(|j| c[i] * h[i][j] * c[j]).sum::<f64>()).sum();
+                total += q * length.powi(1 - 2 * k as i32);
+            }
+        }
+        total
+    }
+}
+
+/// What the solver reported.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SolveInfo {
+    pub status: String,
+    pub iterations: u32,
+    pub variables: usize,
+    pub equalities: usize,
+    pub inequalities: usize,
+}
+
+/// Checks a problem's data before any solve; errors name the knot, corridor or waypoint.
+pub fn check_problem(p: &MinSnapProblem) -> Result<(), MinSnapError> {
+    if p.knots.len() < 2 {
+        return Err(MinSnapError::TooFewKnots(p.knots.len()));
+    }
+    let mut numbers: Vec<(String, f64)> = p.knots.iter().enumerate().map(|(i, v)| (format!("knot {}", i + 1), *v)).collect();
+    for (i, c) in p.corridors.iter().enumerate() {
+        numbers.push((format!("corridor {} time", i + 1), c.time));
+        numbers.extend(c.lower.iter().chain(&c.upper).map(|v| (format!("corridor {} bound", i + 1), *v)));
+    }
+    for (i, w) in p.waypoints.iter().enumerate() {
+        numbers.push((format!("waypoint {} time", i + 1), w.time));
+        numbers.extend(w.fixed.iter().flatten().flatten().map(|v| (format!("waypoint {} value", i + 1), *v)));
+    }
+    if let Some((what, v)) = numbers.iter().find(|(_, v)| !v.is_finite()) {
+        return Err(MinSnapError::NotFinite(format!("{what} = {v}")));
+    }
+    for i in 1..p.knots.len() {
+        if p.knots[i] <= p.knots[i - 1] {
+            return Err(MinSnapError::KnotsNotIncreasing { index: i + 1, value: p.knots[i], previous: p.knots[i - 1] });
+        }
+    }
+    if p.degree < p.continuity || p.degree < p.minimise {
+        return Err(MinSnapError::DegreeTooLow { degree: p.degree, continuity: p.continuity, minimise: p.minimise });
+    }
+    let (start, end) = (p.knots[0], p.knots[p.knots.len() - 1]);
+    for (i, c) in p.corridors.iter().enumerate() {
+        if i > 0 && c.time <= p.corridors[i - 1].time {
+            return Err(MinSnapError::CorridorTimesNotIncreasing { corridor: i + 1, previous: i, time: c.time });
+        }
+        if c.time < start || c.time > end {
+            return Err(MinSnapError::CorridorOutsideTime { corridor: i + 1, time: c.time, start, end });
+        }
+        for a in 0..3 {
+            if c.lower[a] > c.upper[a] {
+                return Err(MinSnapError::EmptyBox {
+                    corridor: i + 1,
+                    time: c.time,
+                    axis: AXES[a],
+                    lower: c.lower[a],
+                    upper: c.upper[a],
+                });
+            }
+        }
+    }
+    for (i, w) in p.waypoints.iter().enumerate() {
+        if !p.knots.iter().any(|k| (k - w.time).abs() <= 1e-9 * (1.0 + k.abs())) {
+            return Err(MinSnapError::WaypointNotAtKnot { waypoint: i + 1, time: w.time });
+        }
+    }
+    Ok(())
+}
+
+/// Sparse matrix from (row, col, value) triplets; duplicates are summed.
+fn csc(rows: usize, cols: usize, mut triplets: Vec<(usize, usize, f64)>) -> CscMatrix<f64> {
+    triplets.retain(|t| t.2 != 0.0);
+    triplets.sort_by(|a, b| (a.1, a.0).cmp(&(b.1, b.0)));
+    let mut colptr = vec![0usize; cols + 1];
+    let (mut rowval, mut nzval): (Vec<usize>, Vec<f64>) = (Vec::new(), Vec::new());
+    let mut last: Option<(usize, usize)> = None;
+    for (r, c, v) in triplets {
+        if last == Some((r, c)) {
+            *nzval.last_mut().expect("a previous entry") += v;
+            continue;
+        }
+        rowval.push(r);
+        nzval.push(v);
+        colptr[c + 1] += 1;
+        last = Some((r, c));
+    }
+    for c in 0..cols {
+        colptr[c + 1] += colptr[c];
+    }
+    CscMatrix::new(rows, cols, colptr, rowval, nzval)
+}
+
+/// The QP in clarabel's form: min ½ xᵀPx s.t. A x + s = b, s in {0}^eq × R₊^ineq.
+struct Qp {
+    p: CscMatrix<f64>,
+    a: CscMatrix<f64>,
+    b: Vec<f64>,
+    equalities: usize,
+    inequalities: usize,
+    variables: usize,
+}
+
+// ANCHOR: build
+fn build_qp(p: &MinSnapProblem, corridors: &[Corridor]) -> Qp {
+    let n = p.degree;
+    let m = p.knots.len() - 1;
+    let width = n + 1;
+    let var = |axis: usize, s: usize, i: usize| (axis * m + s) * width + i;
+    let length = |s: usize| p.knots[s + 1] - p.knots[s];
+    let h = cost_matrix(n, p.minimise);
+    let mut pt = Vec::new();
+    for axis in 0..3 {
+        for s in 0..m {
+            let w = 2.0 * length(s).powi(1 - 2 * p.minimise as i32);
+            for i in 0..width {
+                for j in i..width {
+                    pt.push((var(axis, s, i), var(axis, s, j), w * h[i][j]));
+                }
+            }
+        }
+    }
+    let (mut eq, mut ineq): (Vec<(Vec<(usize, f64)>, f64)>, Vec<(Vec<(usize, f64)>, f64)>) = (Vec::new(), Vec::new());
+    // Waypoints: derivative d at a knot, scaled by T^d so every row is in metres.
+    for w in &p.waypoints {
+        let knot = p.knots.iter().position(|k| (k - w.time).abs() <= 1e-9 * (1.0 + k.abs())).unwrap_or(0);
+        let (s, tau) = if knot == m { (m - 1, 1.0) } else { (knot, 0.0) };
+        for (d, value) in w.fixed.iter().enumerate() {
+            let Some(value) = value else { continue };
+            let row = derivative_row(n, d, tau);
+            for axis in 0..3 {
+                let entries = (0..width).map(|i| (var(axis, s, i), row[i])).collect();
+                eq.push((entries, value[axis] * length(s).powi(d as i32)));
+            }
+        }
+    }
+    // Continuity: T_s^d x^(d) of segment s−1 at τ = 1 equals that of segment s at τ = 0, scaled
+    // by T_{s−1}^d so the rows stay O(1).
+    for s in 1..m {
+        for d in 0..=p.continuity {
+            let ratio = (length(s - 1) / length(s)).powi(d as i32);
+            let (end, start) = (derivative_row(n, d, 1.0), derivative_row(n, d, 0.0));
+            for axis in 0..3 {
+                let mut entries: Vec<(usize, f64)> = (0..width).map(|i| (var(axis, s - 1, i), end[i])).collect();
+                entries.extend((0..width).map(|i| (var(axis, s, i), -ratio * start[i])));
+                eq.push((entries, 0.0));
+            }
+        }
+    }
+    // Corridors: lower ≤ x(t_c) ≤ upper, as x ≤ upper and −x ≤ −lower; a flat side is an equality.
+    let traj = PiecewiseTrajectory { knots: p.knots.clone(), degree: n, coefficients: Vec::new() };
+    for c in corridors {
+        let (s, tau) = traj.locate(c.time);
+        let row = derivative_row(n, 0, tau);
+        for axis in 0..3 {
+            let entries: Vec<(usize, f64)> = (0..width).map(|i| (var(axis, s, i), row[i])).collect();
+            if c.lower[axis] == c.upper[axis] {
+                eq.push((entries, c.upper[axis]));
+            } else {
+                ineq.push((entries.clone(), c.upper[axis]));
+                ineq.push((entries.iter().map(|&(j, v)| (j, -v)).collect(), -c.lower[axis]));
+            }
+        }
+    }
+    let variables = 3 * m * width;
+    let (equalities, inequalities) = (eq.len(), ineq.len());
+    let mut at = Vec::new();
+    let mut b = Vec::new();
+    for (r, (entries, rhs)) in eq.into_iter().chain(ineq).enumerate() {
+        at.extend(entries.into_iter().map(|(j, v)| (r, j, v)));
+        b.push(rhs);
+    }
+    Qp {
+        p: csc(variables, variables, pt),
+        a: csc(equalities + inequalities, variables, at),
+        b,
+        equalities,
+        inequalities,
+        variables,
+    }
+}
+// ANCHOR_END: build
+
+fn run(p: &MinSnapProblem, corridors: &[Corridor]) -> (SolverStatus, Vec<f64>, SolveInfo) {
+    let qp = build_qp(p, corridors);
+    let q = vec![0.0; qp.variables];
+    let cones = [SupportedConeT::ZeroConeT(qp.equalities), SupportedConeT::NonnegativeConeT(qp.inequalities)];
+    let settings = DefaultSettings { verbose: false, ..DefaultSettings::default() };
+    let info = |status: SolverStatus, iterations| SolveInfo {
+        status: format!("{status:?}"),
+        iterations,
+        variables: qp.variables,
+        equalities: qp.equalities,
+        inequalities: qp.inequalities,
+    };
+    match DefaultSolver::new(&qp.p, &q, &qp.a, &qp.b, &cones, settings) {
+        Ok(mut solver) => {
+            solver.solve();
+            let status = solver.solution.status;
+            (status, solver.solution.x.clone(), info(status, solver.solution.iterations))
+        }
+        Err(e) => {
+            let mut i = info(SolverStatus::Unsolved, 0);
+            i.status = format!("setup failed ({e})");
+            (SolverStatus::Unsolved, Vec::new(), i)
+        }
+    }
+}
+
+fn infeasible(status: SolverStatus) -> bool {
+    matches!(status, SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible)
+}
+
+// ANCHOR: entry
+/// Solves a minimum-snap problem: the coefficients of every segment and what the solver said.
+/// An infeasible problem is traced to the first corridor (in time) that cannot be added.
+pub fn min_snap(p: &MinSnapProblem) -> Result<(PiecewiseTrajectory, SolveInfo), MinSnapError> {
+    check_problem(p)?;
+    let (status, x, info) = run(p, &p.corridors);
+    if infeasible(status) {
+        for j in 0..=p.corridors.len() {
+            if infeasible(run(p, &p.corridors[..j]).0) {
+                return Err(match j {
+                    0 => MinSnapError::InfeasibleWaypoints { degree: p.degree },
+                    _ => MinSnapError::InfeasibleCorridor { corridor: j, time: p.corridors[j - 1].time },
+                });
+            }
+        }
+    }
+    if !matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+        return Err(MinSnapError::Solver(info.status));
+    }
+    let m = p.knots.len() - 1;
+    let width = p.degree + 1;
+    let coefficients = (0..m)
+        .map(|s| [0, 1, 2].map(|axis| x[(axis * m + s) * width..(axis * m + s + 1) * width].to_vec()))
+        .collect();
+    Ok((PiecewiseTrajectory { knots: p.knots.clone(), degree: p.degree, coefficients }, info))
+}
+// ANCHOR_END: entry

@@ -1,0 +1,435 @@
+//! What the minimum-snap pages show about a solved trajectory: the cost, where it is at each
+//! corridor time, where it leaves each corridor between those times (a corridor binds only at
+//! its instant), the peak derivatives, and, for §7.3, the same problem at several degrees.
+
+use std::fmt;
+
+use nalgebra::DMatrix;
+use serde::Serialize;
+
+use super::corridors::MinSnapFile;
+use super::min_snap::{AXES, MinSnapProblem, PiecewiseTrajectory, SolveInfo, cost_matrix, min_snap};
+use super::polynomial::derivative_symbol;
+use crate::data::DataError;
+use crate::fixed::fixed;
+
+/// "Inside" allows this much [m]: a corridor that binds puts the path on its face, which an
+/// interior-point solver meets to about 1e-8.
+pub const INSIDE_TOL: f64 = 1e-6;
+/// Time step of the dense scans [s]; crossings are then refined by bisection.
+pub const SCAN_STEP: f64 = 1e-3;
+
+/// Distance from p to the box [lower, upper] (0 inside).
+fn outside(p: &[f64; 3], lower: &[f64; 3], upper: &[f64; 3]) -> f64 {
+    (0..3).map(|a| (lower[a] - p[a]).max(p[a] - upper[a]).max(0.0).powi(2)).sum::<f64>().sqrt()
+}
+
+/// A corridor at its time, and the time window around it in which the path is inside its box.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CorridorVisit {
+    pub corridor: usize,
+    pub time: f64,
+    pub position: [f64; 3],
+    /// Distance outside the box at its time (0: the constraint holds).
+    pub violation: f64,
+    /// The path is in the box from `inside_from` to `inside_to`, an interval around `time`.
+    pub inside_from: f64,
+    pub inside_to: f64,
+}
+
+/// The furthest the path gets from the smallest box holding two consecutive corridors.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Excursion {
+    pub from: usize,
+    pub to: usize,
+    pub distance: f64,
+    pub time: f64,
+    pub position: [f64; 3],
+}
+
+/// max ‖x^(d)(t)‖ over a dense scan, and where.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Peak {
+    pub derivative: usize,
+    pub value: f64,
+    pub time: f64,
+}
+
+/// Everything the §6.4 page prints.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MinSnapReport {
+    pub title: String,
+    pub problem: MinSnapProblem,
+    pub trajectory: PiecewiseTrajectory,
+    pub info: SolveInfo,
+    /// Σ ∫ ‖x^(k)‖² dt [m²/s^(2k−1)].
+    pub cost: f64,
+    pub visits: Vec<CorridorVisit>,
+    pub excursions: Vec<Excursion>,
+    pub peaks: Vec<Peak>,
+}
+
+fn bisect(f: impl Fn(f64) -> bool, mut inside: f64, mut out: f64) -> f64 {
+    for _ in 0..60 {
+        let m = 0.5 * (inside + out);
+        if f(m) { inside = m } else { out = m }
+    }
+    inside
+}
+
+/// Scans from the corridor's time outwards to where the path leaves its box.
+fn visit(traj: &PiecewiseTrajectory, index: usize, c: &super::min_snap::Corridor) -> CorridorVisit {
+    let (start, end) = traj.duration();
+    let inside = |t: f64| outside(&traj.point(0, t), &c.lower, &c.upper) <= INSIDE_TOL;
+    let mut window = [c.time, c.time];
+    for (side, dir) in [(0usize, -1.0), (1, 1.0)] {
+        let mut t = c.time;
+        loop {
+            let next = (t + dir * SCAN_STEP).clamp(start, end);
+            if next == t {
+                break;
+            }
+            if !inside(next) {
+                t = bisect(inside, t, next);
+                break;
+            }
+            t = next;
+        }
+        window[side] = t;
+    }
+    let position = traj.point(0, c.time);
+    CorridorVisit {
+        corridor: index + 1,
+        time: c.time,
+        violation: outside(&position, &c.lower, &c.upper),
+        position,
+        inside_from: window[0],
+        inside_to: window[1],
+    }
+}
+
+fn scan(t0: f64, t1: f64) -> impl Iterator<Item = f64> {
+    let n = ((t1 - t0) / SCAN_STEP).ceil().max(1.0) as usize;
+    (0..=n).map(move |i| t0 + (t1 - t0) * i as f64 / n as f64)
+}
+
+fn norm(v: [f64; 3]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// The peaks of velocity, acceleration, jerk and snap.
+pub fn peaks(traj: &PiecewiseTrajectory) -> Vec<Peak> {
+    let (start, end) = traj.duration();
+    (1..=4)
+        .map(|d| {
+            let mut best = Peak { derivative: d, value: -1.0, time: start };
+            for t in scan(start, end) {
+                let v = norm(traj.point(d, t));
+                if v > best.value {
+                    best = Peak { derivative: d, value: v, time: t };
+                }
+            }
+            best
+        })
+        .collect()
+}
+
+// ANCHOR: report
+/// Solves the file's problem with [`min_snap`] and checks the answer densely.
+pub fn min_snap_report(file: &MinSnapFile) -> Result<MinSnapReport, DataError> {
+    let (trajectory, info) = file.solve()?;
+    let p = &file.problem;
+    let visits = p.corridors.iter().enumerate().map(|(i, c)| visit(&trajectory, i, c)).collect();
+    let excursions = p
+        .corridors
+        .windows(2)
+        .enumerate()
+        .map(|(i, pair)| {
+            let lower = [0, 1, 2].map(|a| pair[0].lower[a].min(pair[1].lower[a]));
+            let upper = [0, 1, 2].map(|a| pair[0].upper[a].max(pair[1].upper[a]));
+            let mut worst = Excursion { from: i + 1, to: i + 2, distance: 0.0, time: pair[0].time, position: [0.0; 3] };
+            for t in scan(pair[0].time, pair[1].time) {
+                let position = trajectory.point(0, t);
+                let d = outside(&position, &lower, &upper);
+                if d > worst.distance {
+                    worst = Excursion { distance: d, time: t, position, ..worst };
+                }
+            }
+            worst.position = trajectory.point(0, worst.time);
+            worst
+        })
+        .collect();
+    Ok(MinSnapReport {
+        title: file.title.clone(),
+        cost: trajectory.cost(p.minimise),
+        peaks: peaks(&trajectory),
+        problem: p.clone(),
+        trajectory,
+        info,
+        visits,
+        excursions,
+    })
+}
+// ANCHOR_END: report
+
+/// λ_max / λ_min of the cost Hessian of one segment over the coefficients it weighs (i ≥ k):
+/// in the scaled basis (τ in [0, 1]) and in raw time over a segment of `length` seconds.
+/// `None` when λ_min is lost in rounding (below 1e-16 λ_max): the matrix is numerically singular.
+pub fn hessian_condition(degree: usize, k: usize, length: f64) -> (Option<f64>, Option<f64>) {
+    let h = cost_matrix(degree, k);
+    let size = degree + 1 - k;
+    let cond = |m: DMatrix<f64>| {
+        let e = m.symmetric_eigen().eigenvalues;
+        let (lo, hi) = (e.min(), e.max());
+        if lo > hi * 1e-16 { Some(hi / lo) } else { None }
+    };
+    let scaled = DMatrix::from_fn(size, size, |i, j| h[i + k][j + k]);
+    // Raw time: c_i = a_i T^i, so H_raw = D H D / T^(2k−1) with D = diag(T^i).
+    let raw = DMatrix::from_fn(size, size, |i, j| {
+        h[i + k][j + k] * length.powi((i + j + 2 * k) as i32) / length.powi(2 * k as i32 - 1)
+    });
+    (cond(scaled), cond(raw))
+}
+
+/// One degree of the §7.3 comparison.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DegreeRow {
+    pub degree: usize,
+    /// Coefficients per axis left free by the waypoints and continuity conditions.
+    pub free_coefficients: i64,
+    /// The solver's status, or why there is no solution at this degree.
+    pub status: String,
+    pub condition_scaled: Option<f64>,
+    pub condition_raw: Option<f64>,
+    pub solution: Option<DegreeSolution>,
+}
+
+/// What a solution at one degree looks like.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DegreeSolution {
+    pub iterations: u32,
+    pub cost: f64,
+    /// Largest distance outside a corridor at its own time [m].
+    pub corridor_violation: f64,
+    /// Largest jump of a derivative that should be continuous, at an inner knot.
+    pub continuity_jump: f64,
+    pub peaks: Vec<Peak>,
+}
+
+/// §7.3: the same corridors at several degrees, and how far apart the paths are.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DegreeStudy {
+    pub title: String,
+    pub corridors: usize,
+    pub longest_segment: f64,
+    pub rows: Vec<DegreeRow>,
+    /// (degree a, degree b, max over a dense scan of ‖x_a(t) − x_b(t)‖) for solved pairs.
+    pub path_difference: Vec<(usize, usize, f64)>,
+    /// The solved trajectories with their degrees.
+    pub trajectories: Vec<(usize, PiecewiseTrajectory)>,
+}
+
+fn continuity_jump(p: &MinSnapProblem, t: &PiecewiseTrajectory) -> f64 {
+    let mut worst: f64 = 0.0;
+    for s in 1..p.knots.len() - 1 {
+        let k = p.knots[s];
+        let left = PiecewiseTrajectory { coefficients: vec![t.coefficients[s - 1].clone()], knots: vec![p.knots[s - 1], k], degree: t.degree };
+        for d in 0..=p.continuity {
+            for a in 0..3 {
+                worst = worst.max((left.eval(a, d, k) - t.eval(a, d, k)).abs());
+            }
+        }
+    }
+    worst
+}
+
+// ANCHOR: degree_study
+/// Report §7.3: solves `file`'s problem at each of `degrees`. A degree without a solution
+/// (infeasible, or the solver fails) is a row that says why, not an error.
+pub fn degree_study(file: &MinSnapFile, degrees: &[usize]) -> DegreeStudy {
+    let longest = file.problem.knots.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
+    let mut rows = Vec::new();
+    let mut trajectories = Vec::new();
+    for &degree in degrees {
+        let p = MinSnapProblem { degree, ..file.problem.clone() };
+        let (condition_scaled, condition_raw) = hessian_condition(degree, p.minimise, longest);
+        let m = p.knots.len() as i64 - 1;
+        let pinned: i64 = p.waypoints.iter().map(|w| w.fixed.iter().flatten().count() as i64).sum();
+        let free_coefficients = (degree as i64 + 1) * m - pinned - (m - 1) * (p.continuity as i64 + 1);
+        let mut row =
+            DegreeRow { degree, free_coefficients, status: String::new(), condition_scaled, condition_raw, solution: None };
+        match min_snap(&p) {
+            Ok((traj, info)) => {
+                let violation =
+                    p.corridors.iter().map(|c| outside(&traj.point(0, c.time), &c.lower, &c.upper)).fold(0.0, f64::max);
+                row.status = info.status.clone();
+                row.solution = Some(DegreeSolution {
+                    iterations: info.iterations,
+                    cost: traj.cost(p.minimise),
+                    corridor_violation: violation,
+                    continuity_jump: continuity_jump(&p, &traj),
+                    peaks: peaks(&traj),
+                });
+                trajectories.push((degree, traj));
+            }
+            Err(e) => row.status = format!("no solution: {e}"),
+        }
+        rows.push(row);
+    }
+    let mut path_difference = Vec::new();
+    for (i, (da, a)) in trajectories.iter().enumerate() {
+        for (db, b) in &trajectories[i + 1..] {
+            let (start, end) = a.duration();
+            let d = scan(start, end)
+                .map(|t| {
+                    let (p, q) = (a.point(0, t), b.point(0, t));
+                    norm([p[0] - q[0], p[1] - q[1], p[2] - q[2]])
+                })
+                .fold(0.0, f64::max);
+            path_difference.push((*da, *db, d));
+        }
+    }
+    DegreeStudy { title: file.title.clone(), corridors: file.problem.corridors.len(), longest_segment: longest, rows, path_difference, trajectories }
+}
+// ANCHOR_END: degree_study
+
+fn p3(p: &[f64; 3]) -> String {
+    format!("({}, {}, {})", fixed(p[0], 4), fixed(p[1], 4), fixed(p[2], 4))
+}
+
+fn cond_text(c: Option<f64>) -> String {
+    match c {
+        Some(v) => format!("{v:.2e}"),
+        None => "> 1e16 (singular in double precision)".into(),
+    }
+}
+
+const DERIVATIVE_NAMES: [&str; 5] = ["position", "velocity", "acceleration", "jerk", "snap"];
+const UNITS: [&str; 5] = ["m", "m/s", "m/s²", "m/s³", "m/s⁴"];
+
+impl fmt::Display for MinSnapReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let p = &self.problem;
+        writeln!(f, "{}", self.title)?;
+        writeln!(
+            f,
+            "degree {}, minimising ∫‖{}‖² dt, continuous up to derivative {}, {} segments",
+            p.degree,
+            derivative_symbol(p.minimise),
+            p.continuity,
+            p.knots.len() - 1
+        )?;
+        let knots: Vec<String> = p.knots.iter().map(|k| fixed(*k, 2).to_string()).collect();
+        writeln!(f, "knots [{}] s", knots.join(", "))?;
+        let i = &self.info;
+        writeln!(
+            f,
+            "QP: {} unknowns, {} equalities, {} inequalities; clarabel: {} in {} iterations",
+            i.variables, i.equalities, i.inequalities, i.status, i.iterations
+        )?;
+        writeln!(f)?;
+        writeln!(f, "Coefficients c_i of x(t) = Σ c_i τ^i, τ = (t − t_s)/T_s [m]")?;
+        write!(f, "{:>9}", "")?;
+        for k in 0..=p.degree {
+            write!(f, "{:>11}", format!("c{k}"))?;
+        }
+        writeln!(f)?;
+        for (s, axes) in self.trajectory.coefficients.iter().enumerate() {
+            for (a, c) in axes.iter().enumerate() {
+                write!(f, "{:>9}", format!("s{} {}", s + 1, AXES[a]))?;
+                for v in c {
+                    write!(f, "{:>11}", fixed(*v, 5))?;
+                }
+                writeln!(f)?;
+            }
+        }
+        writeln!(f)?;
+        writeln!(f, "cost Σ∫‖{}‖² dt = {}", derivative_symbol(p.minimise), fixed(self.cost, 6))?;
+        writeln!(f)?;
+        writeln!(f, "At each corridor's time (the only instant it binds), and where the path is in its box")?;
+        for v in &self.visits {
+            writeln!(
+                f,
+                "  corridor {} at t = {} s: {} m, outside by {} m; inside from {} s to {} s",
+                v.corridor,
+                fixed(v.time, 2),
+                p3(&v.position),
+                fixed(v.violation, 6),
+                fixed(v.inside_from, 4),
+                fixed(v.inside_to, 4)
+            )?;
+        }
+        writeln!(f)?;
+        writeln!(f, "Between consecutive corridor times: furthest distance outside the box holding both")?;
+        for e in &self.excursions {
+            if e.distance <= INSIDE_TOL {
+                writeln!(f, "  corridors {}–{}: stays inside", e.from, e.to)?;
+                continue;
+            }
+            writeln!(
+                f,
+                "  corridors {}–{}: {} m at t = {} s, at {} m",
+                e.from,
+                e.to,
+                fixed(e.distance, 4),
+                fixed(e.time, 3),
+                p3(&e.position)
+            )?;
+        }
+        writeln!(f)?;
+        writeln!(f, "Peaks (scan every {} ms)", fixed(SCAN_STEP * 1e3, 0))?;
+        for pk in &self.peaks {
+            writeln!(
+                f,
+                "  max ‖{}‖ = {} {} at t = {} s",
+                DERIVATIVE_NAMES[pk.derivative],
+                fixed(pk.value, 4),
+                UNITS[pk.derivative],
+                fixed(pk.time, 3)
+            )?;
+        }
+        Ok(())
+    }
+}
+
+impl fmt::Display for DegreeStudy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "{}", self.title)?;
+        writeln!(f, "the same waypoints and corridors at each degree; longest segment {} s", fixed(self.longest_segment, 2))?;
+        for row in &self.rows {
+            writeln!(f)?;
+            writeln!(f, "degree {}", row.degree)?;
+            writeln!(
+                f,
+                "  coefficients per axis left free by waypoints and continuity: {} (corridors: {})",
+                row.free_coefficients, self.corridors
+            )?;
+            writeln!(f, "  condition number of one segment's cost Hessian (coefficients k..n):")?;
+            writeln!(f, "    scaled time τ in [0, 1]: {}", cond_text(row.condition_scaled))?;
+            writeln!(f, "    raw time t in [0, {} s]: {}", fixed(self.longest_segment, 2), cond_text(row.condition_raw))?;
+            writeln!(f, "  clarabel: {}", row.status)?;
+            let Some(s) = &row.solution else { continue };
+            writeln!(f, "  iterations: {}", s.iterations)?;
+            writeln!(f, "  cost Σ∫‖x⁽⁴⁾‖² dt = {}", fixed(s.cost, 6))?;
+            writeln!(f, "  largest distance outside a corridor at its time: {} m", fixed(s.corridor_violation, 6))?;
+            writeln!(f, "  largest jump of a continuous derivative at a knot: {}", fixed(s.continuity_jump, 6))?;
+            for pk in &s.peaks[..2] {
+                writeln!(
+                    f,
+                    "  max ‖{}‖ = {} {} at t = {} s",
+                    DERIVATIVE_NAMES[pk.derivative],
+                    fixed(pk.value, 4),
+                    UNITS[pk.derivative],
+                    fixed(pk.time, 3)
+                )?;
+            }
+        }
+        if !self.path_difference.is_empty() {
+            writeln!(f)?;
+        }
+        for (a, b, d) in &self.path_difference {
+            writeln!(f, "largest distance between the degree-{a} and degree-{b} paths: {} m", fixed(*d, 4))?;
+        }
+        Ok(())
+    }
+}
