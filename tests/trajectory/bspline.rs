@@ -125,3 +125,34 @@ fn bspline_rejects_bad_data() {
     );
     common::assert_bad_input("bspline", "nan.toml", &good.replace("[2.0, 2.0]]", "[nan, 2.0]]"), &["nan.toml:"]);
 }
+
+#[derive(serde::Serialize)]
+struct BasisTable {
+    degree: usize,
+    knots: Vec<f64>,
+    u: Vec<f64>,
+    /// values[i][k] = N_{k,p}(u[i]); derivatives[i][k] its first derivative.
+    values: Vec<Vec<f64>>,
+    derivatives: Vec<Vec<f64>>,
+}
+
+/// Basis tables of the figure's clamped cubic and a uniform quadratic, pinned for the CasADi
+/// check that evaluates the recursion symbolically.
+#[test]
+fn basis_tables_are_pinned() {
+    let (_, _, illustration) = BSplineFile::load(uas::cli::bundled_data("bspline.toml")).unwrap();
+    let uniform = (2usize, (0..8).map(|i| i as f64).collect::<Vec<f64>>());
+    let tables: Vec<BasisTable> = [(illustration.degree, illustration.knots.clone()), uniform]
+        .into_iter()
+        .map(|(degree, knots)| {
+            let count = knots.len() - degree - 1;
+            let (lo, hi) = (knots[0], knots[knots.len() - 1]);
+            let u: Vec<f64> = (0..=24).map(|i| lo + (hi - lo) * i as f64 / 24.0).collect();
+            let values = u.iter().map(|&x| (0..count).map(|k| basis(&knots, k, degree, x)).collect()).collect();
+            let derivatives =
+                u.iter().map(|&x| (0..count).map(|k| basis_derivative(&knots, k, degree, 1, x)).collect()).collect();
+            BasisTable { degree, knots, u, values, derivatives }
+        })
+        .collect();
+    pin_json!("bspline_basis", tables);
+}
