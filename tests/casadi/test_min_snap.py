@@ -19,8 +19,8 @@ COEFFICIENT_TOL = 1e-5  # |c_ours − c_casadi| ≤ tol · (1 + |c|), metres
 COST_TOL = 1e-6         # relative
 
 
-def problem_from_file(name):
-    data = exercise_data(name)
+def problem_from_file(name, data=None):
+    data = exercise_data(name) if data is None else data
     waypoints = []
     for w in data.get("waypoint", []):
         waypoints.append({"time": w["time"], "fixed": [w.get(k) for k in ("position", "velocity", "acceleration", "jerk")]})
@@ -43,7 +43,8 @@ def problem_from_file(name):
     }
 
 
-def solve_with_casadi(p):
+def build_qp(p):
+    """The QP's unknowns, cost and constraint rows with their bounds, all built by CasADi."""
     n, k, knots = p["degree"], p["minimise"], p["knots"]
     m = len(knots) - 1
     t = ca.SX.sym("t")
@@ -86,10 +87,14 @@ def solve_with_casadi(p):
             g.append(at(poly(a[axis][s]), c["time"] - knots[s]))
             lbg.append(c["lower"][axis]); ubg.append(c["upper"][axis])
     x = ca.vertcat(*[a[axis][s] for axis in range(3) for s in range(m)])
-    solver = ca.qpsol("S", "qpoases", {"x": x, "f": cost, "g": ca.vertcat(*g)}, {"printLevel": "none", "error_on_fail": True})
-    sol = solver(lbg=ca.DM(lbg), ubg=ca.DM(ubg))
-    flat = np.array(sol["x"]).ravel()
-    coefficients = []  # [segment][axis] in our scaled basis c_i = a_i T^i
+    return x, cost, ca.vertcat(*g), lbg, ubg
+
+
+def to_scaled(p, flat):
+    """Raw-time coefficients (the CasADi unknowns) as our [segment][axis] τ-basis ones."""
+    n, knots = p["degree"], p["knots"]
+    m = len(knots) - 1
+    coefficients = []
     for s in range(m):
         length = knots[s + 1] - knots[s]
         row = []
@@ -97,7 +102,14 @@ def solve_with_casadi(p):
             start = (axis * m + s) * (n + 1)
             row.append([flat[start + i] * length**i for i in range(n + 1)])
         coefficients.append(row)
-    return np.array(coefficients), float(sol["f"])
+    return np.array(coefficients)
+
+
+def solve_with_casadi(p):
+    x, cost, g, lbg, ubg = build_qp(p)
+    solver = ca.qpsol("S", "qpoases", {"x": x, "f": cost, "g": g}, {"printLevel": "none", "error_on_fail": True})
+    sol = solver(lbg=ca.DM(lbg), ubg=ca.DM(ubg))
+    return to_scaled(p, np.array(sol["x"]).ravel()), float(sol["f"])
 
 
 def assert_close(ours, theirs):

@@ -244,3 +244,14 @@ fn min_snap_rejects_bad_data() {
     bad("waypoint.toml", "time = 2.99", "time = 2.5", &["field `waypoint[1].time`", "not one of the knots"]);
     bad("degree.toml", "degree = 7 ", "degree = 3 ", &["field `degree`", "need degree"]);
 }
+
+/// The benchmark's 10-segment problem solves and meets its corridors (so the timing is of a
+/// real solve, not of an error path).
+#[test]
+fn benchmark_problem_solves() {
+    let file = MinSnapFile::load(uas::cli::project_root().join("benches").join("min_snap_ten.toml")).unwrap();
+    let report = min_snap_report(&file).unwrap();
+    assert_eq!(report.info.status, "Solved");
+    assert_eq!(report.trajectory.coefficients.len(), 10);
+    assert!(report.visits.iter().all(|v| v.violation < 1e-7));
+}
