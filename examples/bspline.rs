@@ -46,7 +46,8 @@ fn main() -> ExitCode {
         let path = args.figures.join("bspline_basis.svg");
         basis.write_svg(&path)?;
         cli::report_figure(&path);
-        let curve = curve_figure(&format!("Clamped B-spline of degree {} and its control polygon", s.degree), s);
+        let curve =
+            curve_figure(&format!("Clamped B-spline of degree {} and its control polygon", s.degree), s);
         let path = args.figures.join("bspline.svg");
         curve.write_svg(&path)?;
         cli::report_figure(&path);

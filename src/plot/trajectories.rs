@@ -38,17 +38,28 @@ pub fn curve_figure(title: &str, spline: &BSpline) -> XyFigure {
 }
 
 /// The x–y path of one or more trajectories over the corridors (boxes) and fixed waypoints.
-pub fn path_figure(title: &str, problem: &MinSnapProblem, paths: &[(String, &PiecewiseTrajectory)]) -> XyFigure {
+pub fn path_figure(
+    title: &str,
+    problem: &MinSnapProblem,
+    paths: &[(String, &PiecewiseTrajectory)],
+) -> XyFigure {
     let mut series: Vec<Series> = paths
         .iter()
         .map(|(label, t)| {
             let (t0, t1) = t.duration();
             let n = ((t1 - t0) / 0.005).ceil() as usize;
-            Series::line(label.clone(), grid(t0, t1, n).map(|s| t.point(0, s)).map(|p| (p[0], p[1])).collect())
+            Series::line(
+                label.clone(),
+                grid(t0, t1, n).map(|s| t.point(0, s)).map(|p| (p[0], p[1])).collect(),
+            )
         })
         .collect();
-    let fixed: Vec<(f64, f64)> =
-        problem.waypoints.iter().filter_map(|w| w.fixed.first().copied().flatten()).map(|p| (p[0], p[1])).collect();
+    let fixed: Vec<(f64, f64)> = problem
+        .waypoints
+        .iter()
+        .filter_map(|w| w.fixed.first().copied().flatten())
+        .map(|p| (p[0], p[1]))
+        .collect();
     if !fixed.is_empty() {
         series.push(Series::dots("waypoints", fixed));
     }
@@ -56,7 +67,9 @@ pub fn path_figure(title: &str, problem: &MinSnapProblem, paths: &[(String, &Pie
         .corridors
         .iter()
         .enumerate()
-        .map(|(i, c)| ((c.lower[0], c.lower[1]), (c.upper[0], c.upper[1]), format!("{}: {:.2} s", i + 1, c.time)))
+        .map(|(i, c)| {
+            ((c.lower[0], c.lower[1]), (c.upper[0], c.upper[1]), format!("{}: {:.2} s", i + 1, c.time))
+        })
         .collect();
     XyFigure {
         legend: LegendAt::Below,
@@ -77,7 +90,12 @@ pub fn derivatives_figure(title: &str, t: &PiecewiseTrajectory) -> TimeSeriesFig
         let series = ["x", "y", "z"]
             .iter()
             .enumerate()
-            .map(|(axis, a)| Series::line(format!("{sym}_{a}"), grid(t0, t1, n).map(|s| (s, t.eval(axis, d + 1, s))).collect()))
+            .map(|(axis, a)| {
+                Series::line(
+                    format!("{sym}_{a}"),
+                    grid(t0, t1, n).map(|s| (s, t.eval(axis, d + 1, s))).collect(),
+                )
+            })
             .collect();
         figure = figure.panel(*name, series);
     }

@@ -27,7 +27,9 @@ pub enum BSplineError {
     Decreasing { index: usize, value: f64, previous: f64 },
     #[error("degree {degree} with {points} control points needs {needed} knots, got {knots}")]
     KnotCount { degree: usize, points: usize, needed: usize, knots: usize },
-    #[error("control points must all have the same dimension, point {index} has {found}, expected {expected}")]
+    #[error(
+        "control points must all have the same dimension, point {index} has {found}, expected {expected}"
+    )]
     Dimension { index: usize, found: usize, expected: usize },
     #[error("control point {index} has a coordinate that is not a finite number ({value})")]
     PointNotFinite { index: usize, value: f64 },
@@ -204,7 +206,12 @@ fn write_tree(f: &mut fmt::Formatter<'_>, node: &RecursionNode, prefix: &str) ->
         let last = i + 1 == node.children.len();
         let (branch, more) = if last { ("╰─ ", "   ") } else { ("├─ ", "│  ") };
         let what = if child.order == 1 {
-            format!("{}(u) = 1 on [{}, {})", child.name(), fixed(child.support[0], 2), fixed(child.support[1], 2))
+            format!(
+                "{}(u) = 1 on [{}, {})",
+                child.name(),
+                fixed(child.support[0], 2),
+                fixed(child.support[1], 2)
+            )
         } else {
             format!("{}(u)", child.name())
         };
@@ -295,12 +302,23 @@ impl fmt::Display for BSplineExample {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let s = &self.spline;
         let knots: Vec<String> = s.knots.iter().map(|k| fixed(*k, 2).to_string()).collect();
-        writeln!(f, "B-spline of degree {} (order {}), {} control points", s.degree, s.degree + 1, s.control_points.len())?;
+        writeln!(
+            f,
+            "B-spline of degree {} (order {}), {} control points",
+            s.degree,
+            s.degree + 1,
+            s.control_points.len()
+        )?;
         writeln!(f, "knots [{}]", knots.join(", "))?;
         for (k, p) in s.control_points.iter().enumerate() {
             writeln!(f, "  p{k} = {}", point_text(p))?;
         }
-        writeln!(f, "valid range u in [{}, {}]", fixed(self.valid_range[0], 2), fixed(self.valid_range[1], 2))?;
+        writeln!(
+            f,
+            "valid range u in [{}, {}]",
+            fixed(self.valid_range[0], 2),
+            fixed(self.valid_range[1], 2)
+        )?;
         writeln!(f)?;
         writeln!(f, "Cox–de Boor recursion (report notation B_{{k,d}}, d = order = degree + 1)")?;
         for tree in &self.trees {

@@ -7,7 +7,10 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use super::min_snap::{AXES, Corridor, MinSnapError, MinSnapProblem, PiecewiseTrajectory, SolveInfo, Waypoint, check_problem, min_snap};
+use super::min_snap::{
+    AXES, Corridor, MinSnapError, MinSnapProblem, PiecewiseTrajectory, SolveInfo, Waypoint, check_problem,
+    min_snap,
+};
 use crate::data::{DataError, DataFile};
 
 #[derive(Debug, Clone, Deserialize)]
@@ -107,8 +110,12 @@ impl MinSnapFile {
     /// The field of the file an error is about, with a message saying what was expected.
     pub fn locate(&self, e: &MinSnapError) -> DataError {
         let (field, message) = match e {
-            MinSnapError::TooFewKnots(_) => ("knots".to_string(), format!("expected at least two times; {e}")),
-            MinSnapError::KnotsNotIncreasing { .. } => ("knots".into(), format!("expected increasing times; {e}")),
+            MinSnapError::TooFewKnots(_) => {
+                ("knots".to_string(), format!("expected at least two times; {e}"))
+            }
+            MinSnapError::KnotsNotIncreasing { .. } => {
+                ("knots".into(), format!("expected increasing times; {e}"))
+            }
             MinSnapError::NotFinite(_) => ("knots".into(), format!("expected finite numbers; {e}")),
             MinSnapError::DegreeTooLow { .. } => ("degree".into(), format!("expected a higher degree; {e}")),
             MinSnapError::CorridorTimesNotIncreasing { .. } => {
@@ -125,13 +132,17 @@ impl MinSnapFile {
             }
             MinSnapError::InfeasibleCorridor { .. } => (
                 "corridors.times".into(),
-                format!("expected corridors the trajectory can meet; {e} (widen or move its box, or change its time)"),
+                format!(
+                    "expected corridors the trajectory can meet; {e} (widen or move its box, or change its time)"
+                ),
             ),
             MinSnapError::InfeasibleWaypoints { .. } => (
                 "waypoint".into(),
                 format!("expected waypoint values that do not contradict each other; {e}"),
             ),
-            MinSnapError::Solver(_) => ("degree".into(), format!("expected a problem the solver can finish; {e}")),
+            MinSnapError::Solver(_) => {
+                ("degree".into(), format!("expected a problem the solver can finish; {e}"))
+            }
         };
         self.file.error(&field, message)
     }

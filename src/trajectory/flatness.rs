@@ -95,7 +95,13 @@ pub fn flat_attitude(a: [f64; 3], yaw: f64, mass: f64, gravity: f64) -> Result<F
     let round_trip = EulerSequence::ZXY.matrix([psi, phi, theta])?;
     let zyx = EulerSequence::ZYX.matrix([psi, theta, phi])?;
     // The report: r21 = y_B2, r01 = y_B0, r20 = x_B2, "etc." (r11 = y_B1, r22 = z_B2 for ψ, θ).
-    let named = [("r21", "y_B2", y_b.z), ("r01", "y_B0", y_b.x), ("r11", "y_B1", y_b.y), ("r20", "x_B2", x_b.z), ("r22", "z_B2", z_b.z)];
+    let named = [
+        ("r21", "y_B2", y_b.z),
+        ("r01", "y_B0", y_b.x),
+        ("r11", "y_B1", y_b.y),
+        ("r20", "x_B2", x_b.z),
+        ("r22", "z_B2", z_b.z),
+    ];
     let index_checks = named
         .iter()
         .map(|(entry, says, value)| {
@@ -234,7 +240,11 @@ impl fmt::Display for FlatAttitude {
                 fixed(lock.combination.to_degrees(), 6)
             )?;
         }
-        writeln!(f, "  round trip Rz(ψ) Rx(φ) Ry(θ) vs R_B: {}°", fixed(self.zxy_round_trip.to_degrees(), 9))?;
+        writeln!(
+            f,
+            "  round trip Rz(ψ) Rx(φ) Ry(θ) vs R_B: {}°",
+            fixed(self.zxy_round_trip.to_degrees(), 9)
+        )?;
         writeln!(f, "  report's index notation (R_B = [x_B y_B z_B], r_ij = row i, column j):")?;
         for c in &self.index_checks {
             writeln!(
@@ -254,7 +264,12 @@ impl fmt::Display for FlatAttitude {
 
 impl fmt::Display for FlatReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(f, "Attitude from flat outputs, m = {} kg, g = {} m/s²", fixed(self.mass, 3), fixed(self.gravity, 5))?;
+        writeln!(
+            f,
+            "Attitude from flat outputs, m = {} kg, g = {} m/s²",
+            fixed(self.mass, 3),
+            fixed(self.gravity, 5)
+        )?;
         for case in &self.cases {
             writeln!(f)?;
             writeln!(f, "{}", case.name)?;

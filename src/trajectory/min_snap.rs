@@ -51,23 +51,35 @@ pub struct MinSnapProblem {
 pub enum MinSnapError {
     #[error("need at least two knots (one segment), got {0}")]
     TooFewKnots(usize),
-    #[error("knot {index} (t = {value} s) is not after the previous one (t = {previous} s): times must increase")]
+    #[error(
+        "knot {index} (t = {value} s) is not after the previous one (t = {previous} s): times must increase"
+    )]
     KnotsNotIncreasing { index: usize, value: f64, previous: f64 },
     #[error("a number is not finite: {0}")]
     NotFinite(String),
-    #[error("degree {degree} cannot carry continuity up to derivative {continuity} and a cost on derivative {minimise}: need degree ≥ both")]
+    #[error(
+        "degree {degree} cannot carry continuity up to derivative {continuity} and a cost on derivative {minimise}: need degree ≥ both"
+    )]
     DegreeTooLow { degree: usize, continuity: usize, minimise: usize },
-    #[error("corridor {corridor} (t = {time} s) is not after corridor {previous}: corridor times must increase")]
+    #[error(
+        "corridor {corridor} (t = {time} s) is not after corridor {previous}: corridor times must increase"
+    )]
     CorridorTimesNotIncreasing { corridor: usize, previous: usize, time: f64 },
     #[error("corridor {corridor} is at t = {time} s, outside the trajectory's time [{start}, {end}] s")]
     CorridorOutsideTime { corridor: usize, time: f64, start: f64, end: f64 },
-    #[error("corridor {corridor} (t = {time} s) is an empty box: {axis}_lower = {lower} is above {axis}_upper = {upper}")]
+    #[error(
+        "corridor {corridor} (t = {time} s) is an empty box: {axis}_lower = {lower} is above {axis}_upper = {upper}"
+    )]
     EmptyBox { corridor: usize, time: f64, axis: &'static str, lower: f64, upper: f64 },
     #[error("waypoint {waypoint} is at t = {time} s, which is not one of the knots")]
     WaypointNotAtKnot { waypoint: usize, time: f64 },
-    #[error("corridor {corridor} (t = {time} s) cannot be met together with the waypoints and the corridors before it")]
+    #[error(
+        "corridor {corridor} (t = {time} s) cannot be met together with the waypoints and the corridors before it"
+    )]
     InfeasibleCorridor { corridor: usize, time: f64 },
-    #[error("the waypoints and continuity conditions contradict each other at degree {degree} (no corridor involved)")]
+    #[error(
+        "the waypoints and continuity conditions contradict each other at degree {degree} (no corridor involved)"
+    )]
     InfeasibleWaypoints { degree: usize },
     #[error("the QP solver stopped with status {0}")]
     Solver(String),
@@ -90,7 +102,11 @@ pub fn cost_matrix(degree: usize, k: usize) -> Vec<Vec<f64>> {
         .map(|i| {
             (0..=degree)
                 .map(|j| {
-                    if i < k || j < k { 0.0 } else { falling(i, k) * falling(j, k) / (i + j + 1 - 2 * k) as f64 }
+                    if i < k || j < k {
+                        0.0
+                    } else {
+                        falling(i, k) * falling(j, k) / (i + j + 1 - 2 * k) as f64
+                    }
                 })
                 .collect()
         })
@@ -139,7 +155,9 @@ impl PiecewiseTrajectory {
         for (s, axes) in self.coefficients.iter().enumerate() {
             let length = self.knots[s + 1] - self.knots[s];
             for c in axes {
-                let q: f64 = (0..=self.degree).map(|i| (0..=self.degree).map(|j| c[i] * h[i][j] * c[j]).sum::<f64>()).sum();
+                let q: f64 = (0..=self.degree)
+                    .map(|i| (0..=self.degree).map(|j| c[i] * h[i][j] * c[j]).sum::<f64>())
+                    .sum();
                 total += q * length.powi(1 - 2 * k as i32);
             }
         }
@@ -162,7 +180,8 @@ pub fn check_problem(p: &MinSnapProblem) -> Result<(), MinSnapError> {
     if p.knots.len() < 2 {
         return Err(MinSnapError::TooFewKnots(p.knots.len()));
     }
-    let mut numbers: Vec<(String, f64)> = p.knots.iter().enumerate().map(|(i, v)| (format!("knot {}", i + 1), *v)).collect();
+    let mut numbers: Vec<(String, f64)> =
+        p.knots.iter().enumerate().map(|(i, v)| (format!("knot {}", i + 1), *v)).collect();
     for (i, c) in p.corridors.iter().enumerate() {
         numbers.push((format!("corridor {} time", i + 1), c.time));
         numbers.extend(c.lower.iter().chain(&c.upper).map(|v| (format!("corridor {} bound", i + 1), *v)));
@@ -176,16 +195,28 @@ pub fn check_problem(p: &MinSnapProblem) -> Result<(), MinSnapError> {
     }
     for i in 1..p.knots.len() {
         if p.knots[i] <= p.knots[i - 1] {
-            return Err(MinSnapError::KnotsNotIncreasing { index: i + 1, value: p.knots[i], previous: p.knots[i - 1] });
+            return Err(MinSnapError::KnotsNotIncreasing {
+                index: i + 1,
+                value: p.knots[i],
+                previous: p.knots[i - 1],
+            });
         }
     }
     if p.degree < p.continuity || p.degree < p.minimise {
-        return Err(MinSnapError::DegreeTooLow { degree: p.degree, continuity: p.continuity, minimise: p.minimise });
+        return Err(MinSnapError::DegreeTooLow {
+            degree: p.degree,
+            continuity: p.continuity,
+            minimise: p.minimise,
+        });
     }
     let (start, end) = (p.knots[0], p.knots[p.knots.len() - 1]);
     for (i, c) in p.corridors.iter().enumerate() {
         if i > 0 && c.time <= p.corridors[i - 1].time {
-            return Err(MinSnapError::CorridorTimesNotIncreasing { corridor: i + 1, previous: i, time: c.time });
+            return Err(MinSnapError::CorridorTimesNotIncreasing {
+                corridor: i + 1,
+                previous: i,
+                time: c.time,
+            });
         }
         if c.time < start || c.time > end {
             return Err(MinSnapError::CorridorOutsideTime { corridor: i + 1, time: c.time, start, end });
@@ -262,7 +293,8 @@ fn build_qp(p: &MinSnapProblem, corridors: &[Corridor]) -> Qp {
             }
         }
     }
-    let (mut eq, mut ineq): (Vec<(Vec<(usize, f64)>, f64)>, Vec<(Vec<(usize, f64)>, f64)>) = (Vec::new(), Vec::new());
+    let (mut eq, mut ineq): (Vec<(Vec<(usize, f64)>, f64)>, Vec<(Vec<(usize, f64)>, f64)>) =
+        (Vec::new(), Vec::new());
     // Waypoints: derivative d at a knot, scaled by T^d so every row is in metres.
     for w in &p.waypoints {
         let knot = p.knots.iter().position(|k| (k - w.time).abs() <= 1e-9 * (1.0 + k.abs())).unwrap_or(0);
@@ -283,7 +315,8 @@ fn build_qp(p: &MinSnapProblem, corridors: &[Corridor]) -> Qp {
             let ratio = (length(s - 1) / length(s)).powi(d as i32);
             let (end, start) = (derivative_row(n, d, 1.0), derivative_row(n, d, 0.0));
             for axis in 0..3 {
-                let mut entries: Vec<(usize, f64)> = (0..width).map(|i| (var(axis, s - 1, i), end[i])).collect();
+                let mut entries: Vec<(usize, f64)> =
+                    (0..width).map(|i| (var(axis, s - 1, i), end[i])).collect();
                 entries.extend((0..width).map(|i| (var(axis, s, i), -ratio * start[i])));
                 eq.push((entries, 0.0));
             }

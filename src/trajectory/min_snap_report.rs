@@ -147,7 +147,8 @@ pub fn min_snap_report(file: &MinSnapFile) -> Result<MinSnapReport, DataError> {
         .map(|(i, pair)| {
             let lower = [0, 1, 2].map(|a| pair[0].lower[a].min(pair[1].lower[a]));
             let upper = [0, 1, 2].map(|a| pair[0].upper[a].max(pair[1].upper[a]));
-            let mut worst = Excursion { from: i + 1, to: i + 2, distance: 0.0, time: pair[0].time, position: [0.0; 3] };
+            let mut worst =
+                Excursion { from: i + 1, to: i + 2, distance: 0.0, time: pair[0].time, position: [0.0; 3] };
             for t in scan(pair[0].time, pair[1].time) {
                 let position = trajectory.point(0, t);
                 let d = outside(&position, &lower, &upper);
@@ -233,7 +234,11 @@ fn continuity_jump(p: &MinSnapProblem, t: &PiecewiseTrajectory) -> f64 {
     let mut worst: f64 = 0.0;
     for s in 1..p.knots.len() - 1 {
         let k = p.knots[s];
-        let left = PiecewiseTrajectory { coefficients: vec![t.coefficients[s - 1].clone()], knots: vec![p.knots[s - 1], k], degree: t.degree };
+        let left = PiecewiseTrajectory {
+            coefficients: vec![t.coefficients[s - 1].clone()],
+            knots: vec![p.knots[s - 1], k],
+            degree: t.degree,
+        };
         for d in 0..=p.continuity {
             for a in 0..3 {
                 worst = worst.max((left.eval(a, d, k) - t.eval(a, d, k)).abs());
@@ -256,12 +261,21 @@ pub fn degree_study(file: &MinSnapFile, degrees: &[usize]) -> DegreeStudy {
         let m = p.knots.len() as i64 - 1;
         let pinned: i64 = p.waypoints.iter().map(|w| w.fixed.iter().flatten().count() as i64).sum();
         let free_coefficients = (degree as i64 + 1) * m - pinned - (m - 1) * (p.continuity as i64 + 1);
-        let mut row =
-            DegreeRow { degree, free_coefficients, status: String::new(), condition_scaled, condition_raw, solution: None };
+        let mut row = DegreeRow {
+            degree,
+            free_coefficients,
+            status: String::new(),
+            condition_scaled,
+            condition_raw,
+            solution: None,
+        };
         match min_snap(&p) {
             Ok((traj, info)) => {
-                let violation =
-                    p.corridors.iter().map(|c| outside(&traj.point(0, c.time), &c.lower, &c.upper)).fold(0.0, f64::max);
+                let violation = p
+                    .corridors
+                    .iter()
+                    .map(|c| outside(&traj.point(0, c.time), &c.lower, &c.upper))
+                    .fold(0.0, f64::max);
                 row.status = info.status.clone();
                 row.solution = Some(DegreeSolution {
                     iterations: info.iterations,
@@ -289,7 +303,14 @@ pub fn degree_study(file: &MinSnapFile, degrees: &[usize]) -> DegreeStudy {
             path_difference.push((*da, *db, d));
         }
     }
-    DegreeStudy { title: file.title.clone(), corridors: file.problem.corridors.len(), longest_segment: longest, rows, path_difference, trajectories }
+    DegreeStudy {
+        title: file.title.clone(),
+        corridors: file.problem.corridors.len(),
+        longest_segment: longest,
+        rows,
+        path_difference,
+        trajectories,
+    }
 }
 // ANCHOR_END: degree_study
 
@@ -395,7 +416,11 @@ impl fmt::Display for MinSnapReport {
 impl fmt::Display for DegreeStudy {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(f, "{}", self.title)?;
-        writeln!(f, "the same waypoints and corridors at each degree; longest segment {} s", fixed(self.longest_segment, 2))?;
+        writeln!(
+            f,
+            "the same waypoints and corridors at each degree; longest segment {} s",
+            fixed(self.longest_segment, 2)
+        )?;
         for row in &self.rows {
             writeln!(f)?;
             writeln!(f, "degree {}", row.degree)?;
@@ -406,13 +431,26 @@ impl fmt::Display for DegreeStudy {
             )?;
             writeln!(f, "  condition number of one segment's cost Hessian (coefficients k..n):")?;
             writeln!(f, "    scaled time τ in [0, 1]: {}", cond_text(row.condition_scaled))?;
-            writeln!(f, "    raw time t in [0, {} s]: {}", fixed(self.longest_segment, 2), cond_text(row.condition_raw))?;
+            writeln!(
+                f,
+                "    raw time t in [0, {} s]: {}",
+                fixed(self.longest_segment, 2),
+                cond_text(row.condition_raw)
+            )?;
             writeln!(f, "  clarabel: {}", row.status)?;
             let Some(s) = &row.solution else { continue };
             writeln!(f, "  iterations: {}", s.iterations)?;
             writeln!(f, "  cost Σ∫‖x⁽⁴⁾‖² dt = {}", fixed(s.cost, 6))?;
-            writeln!(f, "  largest distance outside a corridor at its time: {} m", fixed(s.corridor_violation, 6))?;
-            writeln!(f, "  largest jump of a continuous derivative at a knot: {}", fixed(s.continuity_jump, 6))?;
+            writeln!(
+                f,
+                "  largest distance outside a corridor at its time: {} m",
+                fixed(s.corridor_violation, 6)
+            )?;
+            writeln!(
+                f,
+                "  largest jump of a continuous derivative at a knot: {}",
+                fixed(s.continuity_jump, 6)
+            )?;
             for pk in &s.peaks[..2] {
                 writeln!(
                     f,

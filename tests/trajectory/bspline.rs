@@ -4,7 +4,9 @@ use crate::common::{self, pin_json, pin_text};
 
 use approx::assert_abs_diff_eq;
 use proptest::prelude::*;
-use uas::trajectory::bspline::{BSpline, BSplineFile, basis, basis_derivative, bspline_example, recursion_tree};
+use uas::trajectory::bspline::{
+    BSpline, BSplineFile, basis, basis_derivative, bspline_example, recursion_tree,
+};
 
 fn report_example() -> uas::trajectory::BSplineExample {
     let (data, example, _) = BSplineFile::load(uas::cli::bundled_data("bspline.toml")).expect("bundled data");
@@ -59,7 +61,13 @@ fn bad_knots_are_rejected() {
 fn knot_vector(degree: usize, points: usize) -> impl Strategy<Value = Vec<f64>> {
     prop::collection::vec(prop_oneof![Just(0.0), 0.1f64..2.0], points + degree + 1).prop_map(|steps| {
         let mut t = 0.0;
-        steps.iter().map(|s| { t += s; t }).collect::<Vec<f64>>()
+        steps
+            .iter()
+            .map(|s| {
+                t += s;
+                t
+            })
+            .collect::<Vec<f64>>()
     })
 }
 
@@ -123,7 +131,12 @@ fn bspline_rejects_bad_data() {
         &good.replace("knots = [0.0, 1.0, 2.0, 3.0]", "knots = [0.0, 2.0, 1.0, 3.0]"),
         &[&format!("decreasing.toml:{line}: field `example.knots`"), "must not decrease"],
     );
-    common::assert_bad_input("bspline", "nan.toml", &good.replace("[2.0, 2.0]]", "[nan, 2.0]]"), &["nan.toml:"]);
+    common::assert_bad_input(
+        "bspline",
+        "nan.toml",
+        &good.replace("[2.0, 2.0]]", "[nan, 2.0]]"),
+        &["nan.toml:"],
+    );
 }
 
 #[derive(serde::Serialize)]
@@ -148,9 +161,12 @@ fn basis_tables_are_pinned() {
             let count = knots.len() - degree - 1;
             let (lo, hi) = (knots[0], knots[knots.len() - 1]);
             let u: Vec<f64> = (0..=24).map(|i| lo + (hi - lo) * i as f64 / 24.0).collect();
-            let values = u.iter().map(|&x| (0..count).map(|k| basis(&knots, k, degree, x)).collect()).collect();
-            let derivatives =
-                u.iter().map(|&x| (0..count).map(|k| basis_derivative(&knots, k, degree, 1, x)).collect()).collect();
+            let values =
+                u.iter().map(|&x| (0..count).map(|k| basis(&knots, k, degree, x)).collect()).collect();
+            let derivatives = u
+                .iter()
+                .map(|&x| (0..count).map(|k| basis_derivative(&knots, k, degree, 1, x)).collect())
+                .collect();
             BasisTable { degree, knots, u, values, derivatives }
         })
         .collect();

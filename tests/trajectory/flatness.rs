@@ -27,9 +27,15 @@ fn matrix(rows: &[[f64; 3]; 3]) -> Matrix3<f64> {
 fn report_zxy(x: f64, y: f64, z: f64) -> Matrix3<f64> {
     let (sx, cx, sy, cy, sz, cz) = (x.sin(), x.cos(), y.sin(), y.cos(), z.sin(), z.cos());
     Matrix3::new(
-        cy * cz - sx * sy * sz, -cx * sz, cz * sy + cy * sx * sz,
-        cz * sx * sy + cy * sz, cx * cz, -cy * cz * sx + sy * sz,
-        -cx * sy, sx, cx * cy,
+        cy * cz - sx * sy * sz,
+        -cx * sz,
+        cz * sy + cy * sx * sz,
+        cz * sx * sy + cy * sz,
+        cx * cz,
+        -cy * cz * sx + sy * sz,
+        -cx * sy,
+        sx,
+        cx * cy,
     )
 }
 
@@ -110,5 +116,10 @@ fn flat_attitude_rejects_bad_data() {
         &good.replacen("yaw_deg = 30.0", "yaw_deg = nan", 1),
         &["yaw.toml:", "field `case[0].yaw_deg`", "finite"],
     );
-    common::assert_bad_input("flat_attitude", "short.toml", &good.replacen("[2.0, -1.0, 0.5]", "[2.0, -1.0]", 1), &["short.toml:"]);
+    common::assert_bad_input(
+        "flat_attitude",
+        "short.toml",
+        &good.replacen("[2.0, -1.0, 0.5]", "[2.0, -1.0]", 1),
+        &["short.toml:"],
+    );
 }

@@ -69,7 +69,8 @@ fn maze_solution_meets_every_constraint() {
 /// solver) and compare with clarabel's answer through min_snap.
 #[test]
 fn equality_only_problem_matches_a_direct_kkt_solve() {
-    let rest = |t: f64, p: Option<[f64; 3]>| Waypoint { time: t, fixed: vec![p, Some([0.0; 3]), Some([0.0; 3])] };
+    let rest =
+        |t: f64, p: Option<[f64; 3]>| Waypoint { time: t, fixed: vec![p, Some([0.0; 3]), Some([0.0; 3])] };
     let p = MinSnapProblem {
         degree: 7,
         minimise: 4,
@@ -114,14 +115,18 @@ fn equality_only_problem_matches_a_direct_kkt_solve() {
             let (s, local) = if knot == m { (m - 1, p.knots[m] - p.knots[m - 1]) } else { (knot, 0.0) };
             for (d, v) in w.fixed.iter().enumerate() {
                 if let Some(v) = v {
-                    put(row(s, d, local).into_iter().enumerate().map(|(i, c)| (s * n + i, c)).collect(), v[axis]);
+                    put(
+                        row(s, d, local).into_iter().enumerate().map(|(i, c)| (s * n + i, c)).collect(),
+                        v[axis],
+                    );
                 }
             }
         }
         for s in 1..m {
             let len = p.knots[s] - p.knots[s - 1];
             for d in 0..=p.continuity {
-                let mut e: Vec<(usize, f64)> = row(s - 1, d, len).into_iter().enumerate().map(|(i, c)| ((s - 1) * n + i, c)).collect();
+                let mut e: Vec<(usize, f64)> =
+                    row(s - 1, d, len).into_iter().enumerate().map(|(i, c)| ((s - 1) * n + i, c)).collect();
                 e.extend(row(s, d, 0.0).into_iter().enumerate().map(|(i, c)| (s * n + i, -c)));
                 put(e, 0.0);
             }
@@ -142,7 +147,11 @@ fn equality_only_problem_matches_a_direct_kkt_solve() {
             let len = p.knots[s + 1] - p.knots[s];
             for i in 0..n {
                 let ours = t.coefficients[s][axis][i] / len.powi(i as i32);
-                assert!((ours - a[s * n + i]).abs() < 1e-5 * (1.0 + a[s * n + i].abs()), "axis {axis} s {s} a{i}: {ours} vs {}", a[s * n + i]);
+                assert!(
+                    (ours - a[s * n + i]).abs() < 1e-5 * (1.0 + a[s * n + i].abs()),
+                    "axis {axis} s {s} a{i}: {ours} vs {}",
+                    a[s * n + i]
+                );
             }
         }
     }
@@ -183,12 +192,14 @@ fn random_problems_are_pinned() {
         let end_time = knots[m];
         let start = [rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(0.5, 1.5)];
         let goal = [rng.range(3.0, 6.0), rng.range(-3.0, 3.0), rng.range(0.5, 1.5)];
-        let rest = |t: f64, p: [f64; 3]| Waypoint { time: t, fixed: vec![Some(p), Some([0.0; 3]), Some([0.0; 3])] };
+        let rest =
+            |t: f64, p: [f64; 3]| Waypoint { time: t, fixed: vec![Some(p), Some([0.0; 3]), Some([0.0; 3])] };
         let mut corridors = Vec::new();
         for s in 0..m {
             let t = rng.range(knots[s] + 0.2, knots[s + 1] - 0.2);
             let f = t / end_time;
-            let guess: Vec<f64> = (0..3).map(|a| start[a] + f * (goal[a] - start[a]) + rng.range(-0.5, 0.5)).collect();
+            let guess: Vec<f64> =
+                (0..3).map(|a| start[a] + f * (goal[a] - start[a]) + rng.range(-0.5, 0.5)).collect();
             let half = rng.range(0.05, 0.4);
             corridors.push(Corridor {
                 time: t,
@@ -232,15 +243,45 @@ fn line_of(prefix: &str) -> usize {
 #[test]
 fn min_snap_rejects_bad_data() {
     let l = line_of("x_lower");
-    bad("empty.toml", "7.65, 8.6]", "7.9, 8.6]", &[&format!("empty.toml:{l}: field `corridors.x_lower`"), "corridor 3", "empty box"]);
+    bad(
+        "empty.toml",
+        "7.65, 8.6]",
+        "7.9, 8.6]",
+        &[&format!("empty.toml:{l}: field `corridors.x_lower`"), "corridor 3", "empty box"],
+    );
     let l = line_of("times");
-    bad("order.toml", "times   = [0.0, 1.15, 1.84", "times   = [0.0, 1.84, 1.15", &[&format!("order.toml:{l}: field `corridors.times`"), "corridor 3", "must increase"]);
-    bad("late.toml", "1.84, 2.99]   # s", "1.84, 3.5]   # s", &[&format!("late.toml:{l}: field `corridors.times`"), "corridor 4", "outside"]);
-    bad("infeasible.toml", "x_lower = [-0.5,", "x_lower = [0.2,", &[&format!("infeasible.toml:{l}: field `corridors.times`"), "corridor 1 (t = 0 s) cannot be met"]);
+    bad(
+        "order.toml",
+        "times   = [0.0, 1.15, 1.84",
+        "times   = [0.0, 1.84, 1.15",
+        &[&format!("order.toml:{l}: field `corridors.times`"), "corridor 3", "must increase"],
+    );
+    bad(
+        "late.toml",
+        "1.84, 2.99]   # s",
+        "1.84, 3.5]   # s",
+        &[&format!("late.toml:{l}: field `corridors.times`"), "corridor 4", "outside"],
+    );
+    bad(
+        "infeasible.toml",
+        "x_lower = [-0.5,",
+        "x_lower = [0.2,",
+        &[&format!("infeasible.toml:{l}: field `corridors.times`"), "corridor 1 (t = 0 s) cannot be met"],
+    );
     let l = line_of("knots");
-    bad("knots.toml", "knots = [0.0, 1.15, 1.84, 2.99]", "knots = [0.0, 1.84, 1.15, 2.99]", &[&format!("knots.toml:{l}: field `knots`"), "increasing"]);
+    bad(
+        "knots.toml",
+        "knots = [0.0, 1.15, 1.84, 2.99]",
+        "knots = [0.0, 1.84, 1.15, 2.99]",
+        &[&format!("knots.toml:{l}: field `knots`"), "increasing"],
+    );
     let l = line_of("y_upper");
-    bad("short.toml", "y_upper = [0.5, -0.48, 0.9, 7.25]", "y_upper = [0.5, -0.48, 0.9]", &[&format!("short.toml:{l}: field `corridors.y_upper`"), "expected 4 values"]);
+    bad(
+        "short.toml",
+        "y_upper = [0.5, -0.48, 0.9, 7.25]",
+        "y_upper = [0.5, -0.48, 0.9]",
+        &[&format!("short.toml:{l}: field `corridors.y_upper`"), "expected 4 values"],
+    );
     bad("waypoint.toml", "time = 2.99", "time = 2.5", &["field `waypoint[1].time`", "not one of the knots"]);
     bad("degree.toml", "degree = 7 ", "degree = 3 ", &["field `degree`", "need degree"]);
 }
