@@ -7,7 +7,7 @@ minimum-snap page includes.
 
 The CasADi QP is the cross-check's (tests/casadi/test_min_snap.py), its matrices H, A evaluated
 once. "qpOASES with set-up" times creating the conic solver from H and A and one solve; "solve
-only" a call of an already created solver. Medians of 50 calls.
+only" a call of an already created solver. Medians of 3 calls.
 """
 
 import datetime
@@ -28,7 +28,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "casadi"))
 from test_min_snap import build_qp, problem_from_file  # noqa: E402
 
-REPEATS = 50
+REPEATS = 3  # qpOASES takes seconds on the 10-segment QP; a few calls give a stable median
 UNITS = {"ns": 1e-9, "µs": 1e-6, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 
 
@@ -91,7 +91,8 @@ def main():
     lines += [
         "",
         "ours: building the QP, clarabel's set-up and solve (divan median, release build).",
-        "ratio: qpOASES with set-up / ours (above 1: ours is faster). Medians of 50 calls for qpOASES.",
+        "ratio: qpOASES with set-up / ours (above 1: ours is faster). Medians of 3 calls for qpOASES.",
+        "solve only: a repeated call of one created solver, which qpOASES hot-starts from its last working set.",
     ]
     text = "\n".join(lines) + "\n"
     print(text, end="")
