@@ -6,6 +6,7 @@
 mod loglog;
 pub mod modelling;
 pub mod search;
+pub mod trajectories;
 mod time_series;
 mod xy;
 
