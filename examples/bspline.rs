@@ -22,9 +22,8 @@ struct Args {
     /// The splines: a TOML file with `samples`, `[example]` and `[illustration]`.
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("bspline.toml"))]
     data: PathBuf,
-    /// Folder for the figures bspline_basis.svg and bspline.svg.
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 fn main() -> ExitCode {
@@ -43,12 +42,12 @@ fn main() -> ExitCode {
             s.degree,
             s.control_points.len(),
         );
-        let path = args.figures.join("bspline_basis.svg");
+        let path = args.output.figures.join("bspline_basis.svg");
         basis.write_svg(&path)?;
         cli::report_figure(&path);
         let curve =
             curve_figure(&format!("Clamped B-spline of degree {} and its control polygon", s.degree), s);
-        let path = args.figures.join("bspline.svg");
+        let path = args.output.figures.join("bspline.svg");
         curve.write_svg(&path)?;
         cli::report_figure(&path);
         Ok(())

@@ -21,14 +21,13 @@ struct Args {
     /// Mass, gravity and [[case]]s of acceleration and yaw.
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("flat_attitude.toml"))]
     data: PathBuf,
-    /// Accepted for symmetry with the other examples; this one draws no figure.
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    /// Accepted like every example's (this one draws no figure).
+    #[command(flatten)]
+    _output: cli::FigureArgs,
 }
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let _ = &args.figures;
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
         // ANCHOR: main
         let problem = FlatProblem::load(&args.data)?;

@@ -23,9 +23,8 @@ struct Args {
     /// `[[waypoint]]`s and `[corridors]` (times, x_lower … z_upper).
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("min_snap.toml"))]
     data: PathBuf,
-    /// Folder for the figures min_snap.svg and min_snap_derivatives.svg.
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 fn main() -> ExitCode {
@@ -39,11 +38,11 @@ fn main() -> ExitCode {
 
         let label = format!("degree {}", report.problem.degree);
         let path = path_figure(&report.title, &report.problem, &[(label, &report.trajectory)]);
-        let out = args.figures.join("min_snap.svg");
+        let out = args.output.figures.join("min_snap.svg");
         path.write_svg(&out)?;
         cli::report_figure(&out);
         let derivatives = derivatives_figure("Derivatives of the minimum-snap path", &report.trajectory);
-        let out = args.figures.join("min_snap_derivatives.svg");
+        let out = args.output.figures.join("min_snap_derivatives.svg");
         derivatives.write_svg(&out)?;
         cli::report_figure(&out);
         Ok(())

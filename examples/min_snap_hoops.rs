@@ -24,9 +24,8 @@ struct Args {
     /// Degrees to compare with the file's own (repeat the flag for more).
     #[arg(long, value_name = "DEGREE", default_values_t = [7, 9, 12])]
     compare: Vec<usize>,
-    /// Folder for the figures min_snap_hoops.svg and min_snap_hoops_derivatives.svg.
-    #[arg(long, value_name = "DIR", default_value_os_t = cli::default_figure_dir())]
-    figures: PathBuf,
+    #[command(flatten)]
+    output: cli::FigureArgs,
 }
 
 fn main() -> ExitCode {
@@ -43,13 +42,13 @@ fn main() -> ExitCode {
         let paths: Vec<(String, &uas::trajectory::PiecewiseTrajectory)> =
             study.trajectories.iter().map(|(d, t)| (format!("degree {d}"), t)).collect();
         let figure = path_figure(&study.title, &file.problem, &paths);
-        let out = args.figures.join("min_snap_hoops.svg");
+        let out = args.output.figures.join("min_snap_hoops.svg");
         figure.write_svg(&out)?;
         cli::report_figure(&out);
         // The derivatives of the lowest degree that solved: the sensible choice.
         if let Some((d, t)) = study.trajectories.iter().min_by_key(|(d, _)| *d) {
             let title = format!("Derivatives of the hoop path at degree {d}");
-            let out = args.figures.join("min_snap_hoops_derivatives.svg");
+            let out = args.output.figures.join("min_snap_hoops_derivatives.svg");
             derivatives_figure(&title, t).write_svg(&out)?;
             cli::report_figure(&out);
         }

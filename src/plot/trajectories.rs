@@ -2,7 +2,7 @@
 //! functions, a curve with its control polygon, a minimum-snap path with its corridors drawn as
 //! boxes, and the derivatives of a path against time.
 
-use super::rotations::{LegendAt, XyFigure};
+use super::{LegendAt, XyFigure};
 use super::{Series, TimeSeriesFigure};
 use crate::trajectory::bspline::{BSpline, basis};
 use crate::trajectory::min_snap::{MinSnapProblem, PiecewiseTrajectory};
