@@ -12,7 +12,7 @@ Modelling chapter includes.
     .tools/venv/bin/python benches/model_vs_casadi.py
 
 The CasADi models are the cross-checks' (tests/casadi/), built once; only the call is timed,
-the median of 20 calls.
+the fastest of 20 calls.
 """
 
 import datetime
@@ -20,7 +20,6 @@ import os
 import pathlib
 import platform
 import re
-import statistics
 import subprocess
 import sys
 import time
@@ -42,7 +41,9 @@ def rust_medians():
     out = subprocess.run(["cargo", "bench", "--quiet", "--bench", "model"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
     medians = {}
     for line in out.splitlines():
-        m = re.match(r"^\W*(\w+)\s+[\d.]+\s*\S+\s*│\s*[\d.]+\s*\S+\s*│\s*([\d.]+)\s*(\S+)", line)
+        # The fastest of divan's samples: on a shared machine the least disturbed by other work
+        # (the CasADi side is timed the same way).
+        m = re.match(r"^\W*(\w+)\s+([\d.]+)\s*(\S+)\s*│", line)
         if m:
             medians[m.group(1)] = float(m.group(2)) * UNITS[m.group(3)]
     if len(medians) != 5:
@@ -50,13 +51,13 @@ def rust_medians():
     return medians
 
 
-def median_time(call):
+def fastest_time(call):
     times = []
     for _ in range(REPEATS):
         t0 = time.perf_counter()
         call()
         times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+    return min(times)
 
 
 def open_loop_medians(model, x0, speeds):
@@ -68,7 +69,7 @@ def open_loop_medians(model, x0, speeds):
     cv = ca.integrator("F", "cvodes", dae, 0.0, grid, {"reltol": 1e-10, "abstol": 1e-12, "max_num_steps": 1_000_000})
     step = ca.integrator("S", "rk", dae, 0.0, SAMPLE, {"number_of_finite_elements": 1})
     rk = ca.Function("rk", [x, u], [step(x0=x, p=u)["xf"]]).mapaccum(n)
-    return median_time(lambda: cv(x0=x0, p=speeds)), median_time(lambda: rk(x0, speeds))
+    return fastest_time(lambda: cv(x0=x0, p=speeds)), fastest_time(lambda: rk(x0, speeds))
 
 
 def closed_loop(vehicle, integrator_name, opts):
@@ -105,7 +106,7 @@ def main():
     loop_rk = closed_loop(vehicle, "rk", {"number_of_finite_elements": 2})
     loop_cv = closed_loop(vehicle, "cvodes", {"reltol": 1e-10, "abstol": 1e-12})
     x0 = np.zeros(13)
-    loop_times = (median_time(lambda: loop_rk(x0)), median_time(lambda: loop_cv(x0)))
+    loop_times = (fastest_time(lambda: loop_rk(x0)), fastest_time(lambda: loop_cv(x0)))
     end_rk = np.array(loop_rk(x0))[:, -1]
     end_cv = np.array(loop_cv(x0))[:, -1]
     lines = [
@@ -129,7 +130,8 @@ def main():
         f"end state, CasADi RK4 vs CVODES: largest difference {np.abs(end_rk - end_cv)[:12].max():.1e}",
         "",
         "Dopri5 and CVODES at rtol 1e-10, atol 1e-12; CasADi's 'rk' is its fixed-step RK4 at the same step;",
-        "Rust medians from divan (release), CasADi the median of 20 calls (each a whole run in one call).",
+        "The fastest of divan's 100 samples (release) and of CasADi's 20 calls (each a whole run in one call):",
+        "on a shared machine the least disturbed by other work.",
     ]
     text = "\n".join(lines) + "\n"
     print(text, end="")

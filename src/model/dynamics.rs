@@ -89,14 +89,14 @@ fn accelerations(
 ) -> (Vector3<f64>, Vector3<f64>) {
     let (thrust, torque) = v.thrust_and_torque(omega);
     let gravity = Vector3::new(0.0, 0.0, -v.gravity);
-    let drag = v.drag_matrix() * velocity;
+    // D and I are diagonal: component-wise products, the same numbers as the matrix products.
+    let drag = velocity.component_mul(&Vector3::from(v.linear_drag));
     let mut linear = gravity + rotation_e3 * (thrust / v.mass) - drag / v.mass;
     let quadratic = v.quadratic_drag_coefficient();
     if quadratic != 0.0 {
         linear -= velocity * (quadratic * velocity.norm() / v.mass);
     }
-    let i = v.inertia_matrix();
-    let gyroscopic = rate.cross(&(i * rate));
+    let gyroscopic = rate.cross(&rate.component_mul(&Vector3::from(v.inertia)));
     let angular = Vector3::new(
         (torque.x - gyroscopic.x) / v.inertia[0],
         (torque.y - gyroscopic.y) / v.inertia[1],

@@ -173,10 +173,11 @@ where
                 x = rk4_step(dynamics, t, &x, &input(t), step);
                 stats.accepted_steps += 1;
                 stats.evaluations += 4;
-                if (i + 1) % every == 0 || dynamics.check(&x).is_err() {
+                let invalid = dynamics.check(&x).is_err();
+                if (i + 1) % every == 0 || invalid {
                     times.push((i + 1) as f64 * step);
                     states.push(x);
-                    if dynamics.check(&x).is_err() {
+                    if invalid {
                         break;
                     }
                 }
