@@ -93,6 +93,10 @@ book_build() {
   local empty
   empty=$(grep -lE '<code[^>]*>\s*</code>' -r "$ROOT/book/book/html" --include='*.html' || true)
   if [ -n "$empty" ]; then echo "empty code blocks in: $empty"; return 1; fi
+  # A whole-file include shows the file's ANCHOR comment lines; an anchored include drops them.
+  local anchors
+  anchors=$(grep -lE 'ANCHOR(_END)?:' -r "$ROOT/book/book/html" --include='*.html' || true)
+  if [ -n "$anchors" ]; then echo "include anchor comments shown in: $anchors (include by anchor instead)"; return 1; fi
 }
 run_check "book builds without errors, warnings, broken links or empty code" book_build
 

@@ -656,3 +656,34 @@ fn x_layout_positions_are_exact() {
     assert_eq!(p[2], -p[0]);
     assert_abs_diff_eq!(p[0].x, 0.2 / 2f64.sqrt(), epsilon = 1e-16);
 }
+
+/// §2.1.3 / §2.2.2: every term at the stated states, pinned; the terms sum to what the model
+/// integrates (both forms), so the printed terms are the model's, not a second copy of it.
+#[test]
+fn model_terms_answer_is_pinned() {
+    let v = vehicle();
+    let problem = TermsProblem::load(uas::cli::bundled_data("model_terms.toml")).unwrap();
+    let terms = model_terms(&v, &problem);
+    pin_text!("model_terms", terms.to_string());
+    pin_json!("model_terms", terms);
+    for t in &terms.states {
+        let e = &t.euler_derivative;
+        let q = &t.quaternion_derivative;
+        for i in 0..3 {
+            assert_abs_diff_eq!(e[i], t.state.velocity[i], epsilon = 1e-15);
+            assert_abs_diff_eq!(e[3 + i], t.acceleration[i], epsilon = 1e-12);
+            assert_abs_diff_eq!(q[3 + i], t.acceleration[i], epsilon = 1e-12);
+            assert_abs_diff_eq!(e[6 + i], t.euler_rates[i], epsilon = 1e-12);
+            assert_abs_diff_eq!(e[9 + i], t.angular_acceleration[i], epsilon = 1e-9 * (1.0 + e[9 + i].abs()));
+        }
+        for i in 0..4 {
+            // On the unit sphere the norm correction vanishes: q̇ is ½ q ⊗ (0, ω) alone.
+            assert_abs_diff_eq!(q[6 + i], t.quaternion_rate[i], epsilon = 1e-12);
+        }
+    }
+    // Near hover the thrust carries the weight: p̈ ≈ 0 (the file types Ω0 to five digits).
+    let w = terms.states[0].state.rotor_speeds[0];
+    let expected = 4.0 * v.thrust_coefficient * w * w / v.mass - v.gravity;
+    assert_abs_diff_eq!(terms.states[0].acceleration[2], expected, epsilon = 1e-12);
+    assert!(expected.abs() < 1e-3);
+}

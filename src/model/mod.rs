@@ -14,6 +14,7 @@
 //! - [`open_loop`]: the report's open-loop runs (§2.1.4, §2.2.3).
 //! - [`hover_study`]: the linear model against the nonlinear one (§2.3).
 //! - [`compare`]: how far apart two runs are.
+//! - [`terms`]: every term of the equations at stated states (§2.1.3, §2.2.2).
 
 pub mod airframes;
 pub mod compare;
@@ -23,6 +24,7 @@ pub mod hover_study;
 pub mod linear;
 pub mod open_loop;
 pub mod simulate;
+pub mod terms;
 pub mod vehicle;
 
 pub use crate::sim::{Integrator, Outcome, SimulationError, StopReason};
@@ -33,4 +35,5 @@ pub use linear::{HoverLinearization, LinearModel, hover_matrices};
 pub use hover_study::HoverStudy;
 pub use open_loop::{OpenLoopSpec, OpenLoopStudy, closed_form};
 pub use simulate::{Run, hold, simulate};
+pub use terms::{ModelTerms, TermsProblem, model_terms};
 pub use vehicle::{Allocation, Rotor, Spin, Vehicle};

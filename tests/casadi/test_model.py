@@ -224,3 +224,27 @@ def test_small_input_error_is_what_cvodes_finds(vehicle, jacobians):
     dp = np.max(np.linalg.norm(nonlinear[0:3, :] - linear[0:3, :], axis=0))
     assert pinned["difference"]["position"] == pytest.approx(dp, abs=1e-8)
     assert pinned["relative_position_error"] == pytest.approx(dp / np.max(np.linalg.norm(nonlinear[0:3, :], axis=0)), abs=1e-8)
+
+
+def test_model_terms_match_casadi(vehicle):
+    """§2.1.3 / §2.2.2: at each pinned state (its inputs: attitude, velocity, body rate, rotor
+    speeds), CasADi's own right-hand sides give the pinned derivatives of both forms."""
+    pinned = snapshot_json("model_terms")
+    xe, ue, rhs_e = euler_model(vehicle)
+    xq, uq, rhs_q = quaternion_model(vehicle)
+    fe = ca.Function("fe", [xe, ue], [rhs_e])
+    fq = ca.Function("fq", [xq, uq], [rhs_q])
+    for t in pinned["states"]:
+        s = t["state"]
+        phi, theta, psi = np.radians(s["attitude_deg"])
+        x = np.concatenate([np.zeros(3), s["velocity"], [phi, theta, psi], s["body_rate"]])
+        got = np.array(fe(x, s["rotor_speeds"])).ravel()
+        assert np.allclose(got, t["euler_derivative"], rtol=1e-9, atol=2e-9), s["name"]
+        # The quaternion of Rz(ψ) Ry(θ) Rx(φ), built here from half angles.
+        c, sn = np.cos(np.array([phi, theta, psi]) / 2), np.sin(np.array([phi, theta, psi]) / 2)
+        q = [c[2] * c[1] * c[0] + sn[2] * sn[1] * sn[0], c[2] * c[1] * sn[0] - sn[2] * sn[1] * c[0],
+             c[2] * sn[1] * c[0] + sn[2] * c[1] * sn[0], sn[2] * c[1] * c[0] - c[2] * sn[1] * sn[0]]
+        assert np.allclose(q, t["quaternion"], atol=2e-9), s["name"]
+        xqv = np.concatenate([np.zeros(3), s["velocity"], q, s["body_rate"]])
+        got = np.array(fq(xqv, s["rotor_speeds"])).ravel()
+        assert np.allclose(got, t["quaternion_derivative"], rtol=1e-9, atol=2e-9), s["name"]
