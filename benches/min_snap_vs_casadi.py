@@ -14,9 +14,7 @@ import datetime
 import os
 import pathlib
 import platform
-import re
 import statistics
-import subprocess
 import sys
 import time
 import tomllib
@@ -28,20 +26,14 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "casadi"))
 from test_min_snap import build_qp, problem_from_file  # noqa: E402
 
+sys.path.insert(0, str(ROOT / "benches"))
+from divan_times import divan_times  # noqa: E402
+
 REPEATS = 3  # qpOASES takes seconds on the 10-segment QP; a few calls give a stable median
-UNITS = {"ns": 1e-9, "µs": 1e-6, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 
 
 def rust_medians():
-    out = subprocess.run(["cargo", "bench", "--quiet", "--bench", "trajectory"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
-    medians = {}
-    for line in out.splitlines():
-        m = re.match(r"^\W*(\w+)\s+[\d.]+\s*\S+\s*│\s*[\d.]+\s*\S+\s*│\s*([\d.]+)\s*(\S+)", line)
-        if m:
-            medians[m.group(1)] = float(m.group(2)) * UNITS[m.group(3)]
-    if len(medians) != 2:
-        raise SystemExit(f"could not read the divan table:\n{out}")
-    return medians
+    return divan_times("trajectory", 2, "median")
 
 
 def qpoases_medians(p):

@@ -19,8 +19,6 @@ import datetime
 import os
 import pathlib
 import platform
-import re
-import subprocess
 import sys
 import time
 
@@ -33,22 +31,16 @@ from pinned import exercise_data  # noqa: E402
 from test_model import euler_model, hover_speed, quaternion_model  # noqa: E402
 from test_sim import mixing  # noqa: E402
 
+sys.path.insert(0, str(ROOT / "benches"))
+from divan_times import divan_times  # noqa: E402
+
 HORIZON, SAMPLE, REPEATS = 10.0, 1e-3, 20
-UNITS = {"ns": 1e-9, "µs": 1e-6, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 
 
 def rust_medians():
-    out = subprocess.run(["cargo", "bench", "--quiet", "--bench", "model"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
-    medians = {}
-    for line in out.splitlines():
-        # The fastest of divan's samples: on a shared machine the least disturbed by other work
-        # (the CasADi side is timed the same way).
-        m = re.match(r"^\W*(\w+)\s+([\d.]+)\s*(\S+)\s*│", line)
-        if m:
-            medians[m.group(1)] = float(m.group(2)) * UNITS[m.group(3)]
-    if len(medians) != 5:
-        raise SystemExit(f"could not read the divan table:\n{out}")
-    return medians
+    # The fastest of divan's samples: on a shared machine the least disturbed by other work
+    # (the CasADi side is timed the same way).
+    return divan_times("model", 5, "fastest")
 
 
 def fastest_time(call):
