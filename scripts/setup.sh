@@ -25,7 +25,8 @@ install_crate() {
     return
   fi
   step "installing $crate $version into .tools/ (a few minutes, once)"
-  cargo install --quiet --locked --root "$TOOLS" "$crate" --version "$version"
+  # One build folder for all the tools: the dependencies they share are compiled once.
+  CARGO_TARGET_DIR="$TOOLS/build" cargo install --quiet --locked --root "$TOOLS" "$crate" --version "$version"
   echo "$version" > "$TOOLS/$crate.version"
 }
 
@@ -33,6 +34,7 @@ setup_book_tools() {
   install_crate mdbook "$MDBOOK_VERSION" mdbook
   install_crate mdbook-katex "$MDBOOK_KATEX_VERSION" mdbook-katex
   install_crate mdbook-linkcheck2 "$MDBOOK_LINKCHECK2_VERSION" mdbook-linkcheck2
+  rm -rf "$TOOLS/build"  # the installed binaries are all that is kept
   setup_node
   # KaTeX CSS and fonts are served from the book itself, so the built book needs no network.
   local katex_src="$ROOT/tests/browser/node_modules/katex/dist" katex_dst="$ROOT/book/src/katex"
