@@ -524,3 +524,38 @@ fn maze_3d_figure_draws_the_pinned_routes_layer_by_layer() {
         assert_eq!(&corners(cells), want, "the path drawn in {colour}");
     }
 }
+
+/// Runs `draw` on its own thread and fails if it has not returned within 10 s: a chart primitive
+/// handed an overflowing range must refuse it, not loop (issue 16, defect 2).
+fn returns_promptly<T: Send + 'static>(what: &str, draw: impl FnOnce() -> T + Send + 'static) -> T {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || tx.send(draw()).ok());
+    rx.recv_timeout(std::time::Duration::from_secs(10)).unwrap_or_else(|_| panic!("{what}: still drawing after 10 s"))
+}
+
+#[test]
+fn chart_primitives_refuse_ranges_they_cannot_draw() {
+    use uas::plot::{Series, TimeSeriesFigure, XyFigure, draw_loglog};
+    let dir = common::scratch_dir("undrawable_ranges");
+    for (name, points) in [
+        ("overflow", vec![(0.0, -1e308), (1.0, 1e308)]),
+        ("huge", vec![(0.0, 1e300), (1.0, 2e300)]),
+        ("x_overflow", vec![(-1e308, 0.0), (1e308, 1.0)]),
+    ] {
+        let path = dir.join(format!("xy_{name}.svg"));
+        let figure = XyFigure::new("t", "x", "y", vec![Series::line("s", points.clone())]);
+        let shown = path.display().to_string();
+        let result = returns_promptly(name, move || figure.write_svg(&path));
+        let e = result.expect_err("an undrawable range is an error");
+        assert!(e.to_string().contains(&shown) && e.to_string().contains("axis"), "{e}");
+        let path = dir.join(format!("ts_{name}.svg"));
+        let figure = TimeSeriesFigure::new("t", "t [s]").panel("y", vec![Series::line("s", points.clone())]);
+        assert!(returns_promptly(name, move || figure.write_svg(&path)).is_err());
+        let path = dir.join(format!("log_{name}.svg"));
+        let panels = vec![("y".to_string(), vec![("s".to_string(), points.iter().map(|p| (p.0.abs() + 1.0, p.1.abs())).collect())])];
+        assert!(returns_promptly(name, move || draw_loglog("t", "x", &panels, &path)).is_err());
+    }
+    // A figure with ordinary values still draws.
+    let path = dir.join("fine.svg");
+    XyFigure::new("t", "x", "y", vec![Series::line("s", vec![(0.0, 1.0), (1.0, 2.0)])]).write_svg(&path).unwrap();
+}

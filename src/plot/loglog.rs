@@ -24,11 +24,16 @@ pub fn draw_loglog(title: &str, x_label: &str, panels: &[LogPanel], path: &Path)
         let (x0, x1) = xs.fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
         let (y0, y1) =
             ys.filter(|v| *v > 0.0).fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
+        let (x0, x1) = super::drawable_range(path, x_label, (x0 * 0.8, x1 * 1.25))?;
+        let (y0, y1) = super::drawable_range(path, y_label, (y0 * 0.5, y1 * 2.0))?;
+        if x0 <= 0.0 || y0 <= 0.0 {
+            return Err(PlotError::new(path, format!("a log axis needs values above 0 ({x_label}, {y_label})")));
+        }
         let mut chart = ChartBuilder::on(area)
             .margin(10)
             .x_label_area_size(40)
             .y_label_area_size(64)
-            .build_cartesian_2d((x0 * 0.8..x1 * 1.25).log_scale(), (y0 * 0.5..y1 * 2.0).log_scale())
+            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
             .map_err(|x| e(&x))?;
         chart
             .configure_mesh()

@@ -77,8 +77,42 @@ pub fn padded_range(values: impl IntoIterator<Item = f64>, margin: f64) -> (f64,
         return (-1.0, 1.0);
     }
     let span = hi - lo;
-    let pad = if span > 1e-12 { span * margin } else { lo.abs().max(1.0) * 0.1 };
+    // A span that overflows (values near ±f64::MAX) gets no padding: `drawable_range` refuses it.
+    let pad = if !span.is_finite() {
+        0.0
+    } else if span > 1e-12 {
+        span * margin
+    } else {
+        lo.abs().max(1.0) * 0.1
+    };
     (lo - pad, hi + pad)
+}
+
+/// The largest magnitude an axis may reach. Beyond it the tick computation of plotters
+/// overflows (on an infinite range it never ends), and no figure of the workbook needs it.
+pub const MAX_AXIS_MAGNITUDE: f64 = 1e100;
+
+/// Checks an axis range before any chart is drawn on it: both ends finite and within
+/// [`MAX_AXIS_MAGNITUDE`], the lower below the upper, and a span not lost in rounding. Every
+/// chart primitive calls it, so no input can make plotting loop or draw an empty chart.
+pub fn drawable_range(path: &Path, axis: &str, (lo, hi): (f64, f64)) -> Result<(f64, f64), PlotError> {
+    let largest = lo.abs().max(hi.abs());
+    let ok = lo.is_finite()
+        && hi.is_finite()
+        && largest <= MAX_AXIS_MAGNITUDE
+        && lo < hi
+        && (hi - lo) > largest * 1e-12;
+    if ok {
+        Ok((lo, hi))
+    } else {
+        Err(PlotError::new(
+            path,
+            format!(
+                "the {axis} axis would run from {lo:e} to {hi:e}; expected finite values within ±{MAX_AXIS_MAGNITUDE:e} \
+                 that differ (check the input for huge values)"
+            ),
+        ))
+    }
 }
 
 /// A tick label for an axis spanning `lo..hi`: enough decimals to tell ten ticks apart, and no

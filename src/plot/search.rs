@@ -48,6 +48,8 @@ pub fn draw_graph_paths(
     let areas = root.split_evenly((rows, cols));
     let (x0, x1) = padded_range(pos.iter().map(|p| p.0), 0.06);
     let (y0, y1) = padded_range(pos.iter().map(|p| p.1), 0.06);
+    let (x0, x1) = super::drawable_range(path, "x", (x0, x1))?;
+    let (y0, y1) = super::drawable_range(path, "y", (y0, y1))?;
     for (i, ((label, trace), area)) in traces.iter().zip(areas.iter()).enumerate() {
         draw_map_panel(graph, pos, trace, label, i, area, (x0, x1), (y0, y1), cols == 1)
             .map_err(|x| e(&x))?;

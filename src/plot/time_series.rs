@@ -81,9 +81,11 @@ impl TimeSeriesFigure {
             self.panels.iter().flat_map(|p| p.series.iter()).flat_map(|s| s.points.iter().map(|p| p.0)),
             0.0,
         );
+        let (t0, t1) = super::drawable_range(path, "time", (t0, t1))?;
         let mut index = 0;
         for (panel, area) in self.panels.iter().zip(areas.iter()) {
             let (y0, y1) = padded_range(panel.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)), 0.08);
+            let (y0, y1) = super::drawable_range(path, &panel.y_label, (y0, y1))?;
             let mut chart = ChartBuilder::on(area)
                 .margin(8)
                 .margin_right(20)

@@ -69,6 +69,8 @@ impl XyFigure {
         let ys = self.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)).chain(corners.map(|p| p.1));
         let (x0, x1) = self.x_range.unwrap_or_else(|| padded_range(xs, 0.0));
         let (y0, y1) = self.y_range.unwrap_or_else(|| padded_range(ys, 0.08));
+        let (x0, x1) = super::drawable_range(path, &self.x_label, (x0, x1))?;
+        let (y0, y1) = super::drawable_range(path, &self.y_label, (y0, y1))?;
         let mut chart = ChartBuilder::on(&chart_area)
             .margin(10)
             .margin_right(24)
