@@ -58,7 +58,10 @@ impl DataFile {
     pub fn read(path: impl AsRef<Path>) -> Result<Self, DataError> {
         let path = path.as_ref().to_path_buf();
         match std::fs::read_to_string(&path) {
-            Ok(text) => Ok(Self { path, text }),
+            // A byte-order mark (some editors write one) is not part of the data.
+            Ok(text) => {
+                Ok(Self { path, text: text.strip_prefix('\u{feff}').map(String::from).unwrap_or(text) })
+            }
             Err(e) => Err(DataError {
                 file: path,
                 line: None,
@@ -194,13 +197,32 @@ fn walk_value(value: &Spanned<DeValue>, offset: usize, path: &mut Vec<String>) -
     }
 }
 
-/// Reads a finite number or reports where it is not one: the shared check for every float a
-/// data file holds (TOML allows `nan` and `inf`, which no exercise can use).
+/// A number as an error message shows it: short (1e300, not three hundred digits).
+pub fn shown(value: f64) -> String {
+    let a = value.abs();
+    if a.is_finite() && (a >= 1e6 || (a != 0.0 && a < 1e-4)) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}
+
+/// The largest magnitude a number in a data file may have. Nothing the exercises model comes
+/// near it (the largest bundled value is about 1e4), while values like 1e300 overflow to inf or
+/// NaN inside any formula that squares or sums them.
+pub const MAX_DATA_MAGNITUDE: f64 = 1e12;
+
+/// Reads a usable number or reports where it is not one: the shared check for every float a
+/// data file holds. TOML allows `nan` and `inf`, which no exercise can use, and huge values
+/// (beyond [`MAX_DATA_MAGNITUDE`]) overflow in the computations that follow.
 pub fn require_finite(file: &DataFile, field_path: &str, value: f64) -> Result<f64, DataError> {
-    if value.is_finite() {
+    if value.is_finite() && value.abs() <= MAX_DATA_MAGNITUDE {
         Ok(value)
     } else {
-        Err(file.error(field_path, format!("expected a finite number, found {value}")))
+        Err(file.error(
+            field_path,
+            format!("expected a finite number between -{MAX_DATA_MAGNITUDE:e} and {MAX_DATA_MAGNITUDE:e}, found {}", shown(value)),
+        ))
     }
 }
 

@@ -60,3 +60,48 @@ fn quintic_reports_a_missing_file() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/file.toml: cannot read"));
 }
+
+/// Huge values are refused where they are read, with their line, before any formula squares
+/// them into inf or NaN (issue 16, defects 1 and 5: a panic for k = 1e300, `z = NaN m` for
+/// m = 1e300). The bound is one rule for every number of every data file.
+#[test]
+fn huge_values_are_refused_with_their_line() {
+    let good = std::fs::read_to_string(uas::cli::bundled_data("vehicle.toml")).unwrap();
+    for (key, example) in
+        [("mass", "open_loop"), ("thrust_coefficient", "open_loop"), ("thrust_coefficient", "hover_linear")]
+    {
+        let line = good.lines().position(|l| l.starts_with(key)).unwrap() + 1;
+        let bad: String = good
+            .lines()
+            .map(|l| if l.starts_with(key) { format!("{key} = 1e300") } else { l.to_string() })
+            .collect::<Vec<_>>()
+            .join("\n");
+        common::assert_bad_input_with(
+            example,
+            "--vehicle",
+            &format!("{key}.toml"),
+            &bad,
+            &[&format!("{key}.toml:{line}: field `{key}`"), "found 1e300"],
+        );
+    }
+}
+
+/// A byte-order mark, which some editors write, is not part of the data (issue 16, defect 6).
+#[test]
+fn a_byte_order_mark_is_ignored() {
+    let dir = common::scratch_dir("bom");
+    for (example, flag, file) in
+        [("quintic", "--data", "quintic.toml"), ("maze_2d", "--maze", "maze-route.txt")]
+    {
+        let good = std::fs::read_to_string(uas::cli::bundled_data(file)).unwrap();
+        let path = dir.join(file);
+        std::fs::write(&path, format!("\u{feff}{good}")).unwrap();
+        let out =
+            common::run_example(example, &[flag, path.to_str().unwrap(), "--figures", dir.to_str().unwrap()]);
+        assert!(out.status.success(), "{example}: {}", String::from_utf8_lossy(&out.stderr));
+        assert_eq!(
+            String::from_utf8(out.stdout).unwrap().trim_end(),
+            common::snapshot_body(example).trim_end()
+        );
+    }
+}
