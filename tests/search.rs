@@ -288,6 +288,38 @@ fn misspelled_key_and_self_loop_are_reported() {
     assert_eq!(e.field.as_deref(), Some("edge[0].between"), "{e}");
 }
 
+/// Nonsense a graph file could slip through before (issue 16, defects 2, 4 and 5): empty node
+/// names, positions near ±f64::MAX (the map figure looped forever), costs whose sum overflows,
+/// and graphs too big for a printed trace. Each is refused with its line.
+#[test]
+fn nonsense_graphs_are_refused() {
+    let e = bad(&GOOD.replace("[\"a\", \"b\", \"c\"]", "[\"a\", \"\", \"b\", \"c\"]"));
+    assert_eq!((e.line, e.field.as_deref()), (Some(1), Some("nodes[1]")), "{e}");
+    assert!(e.message.contains("empty string"), "{e}");
+    let e = bad(&format!("{GOOD}[position]\na = [0, 1e308]\nb = [0, -1e308]\nc = [1, 1]\n"));
+    assert_eq!(e.field.as_deref(), Some("position.a[1]"), "{e}");
+    let e = bad(&GOOD.replacen("cost = 1.0", "cost = 1e308", 1));
+    assert_eq!((e.line, e.field.as_deref()), (Some(10), Some("edge[0].cost")), "{e}");
+    let nodes: Vec<String> = (0..=10_000).map(|i| format!("\"n{i}\"")).collect();
+    let e = bad(&format!("nodes = [{}]\nstart = \"n0\"\ngoal = \"n1\"\n", nodes.join(", ")));
+    assert_eq!((e.line, e.field.as_deref()), (Some(1), Some("nodes")), "{e}");
+    assert!(e.message.contains("expected at most 10000 nodes"), "{e}");
+}
+
+/// A maze beyond 128 × 128 cells is refused at once, not searched for minutes (defect 4).
+#[test]
+fn oversized_mazes_are_refused() {
+    let err = |t: &str| Grid::parse(&DataFile::from_text("big.txt", t)).err().expect("the maze is refused");
+    let row = ".".repeat(2000);
+    let e = err(&format!("; big\n{}", vec![row.as_str(); 2000].join("\n")));
+    assert_eq!(e.line, Some(2), "{e}");
+    assert!(e.message.contains("2000 × 2000 × 1") && e.message.contains("at most 16384"), "{e}");
+    let layers = vec!["...\n...\n..."; 100_000].join("\n---\n");
+    assert!(err(&layers).message.contains("3 × 3 × 100000"));
+    let fits = vec![".".repeat(128); 128].join("\n");
+    assert!(Grid::parse(&DataFile::from_text("fits.txt", fits)).is_ok());
+}
+
 /// Unreachable goal: the trace says so, no panic.
 #[test]
 fn unreachable_goal_is_a_result() {

@@ -56,6 +56,13 @@ struct RawEdge {
     note: Option<String>,
 }
 
+/// The largest graph a file may describe: every search prints each step of its trace, so a
+/// bigger map gives no readable answer. With each cost at most
+/// [`MAX_DATA_MAGNITUDE`](crate::data::MAX_DATA_MAGNITUDE), no path cost can overflow.
+pub const MAX_NODES: usize = 10_000;
+/// See [`MAX_NODES`].
+pub const MAX_EDGES: usize = 100_000;
+
 impl Graph {
     /// Reads and checks a graph file (see `examples/data/course-graph.toml` for the format).
     pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
@@ -69,8 +76,22 @@ impl Graph {
         if raw.nodes.is_empty() {
             return Err(file.error("nodes", "expected a list of at least one node name, found an empty list"));
         }
+        if raw.nodes.len() > MAX_NODES || raw.edge.len() > MAX_EDGES {
+            return Err(file.error(
+                if raw.nodes.len() > MAX_NODES { "nodes" } else { "edge" },
+                format!(
+                    "expected at most {MAX_NODES} nodes and {MAX_EDGES} edges (the traces print every step), \
+                     found {} nodes and {} edges",
+                    raw.nodes.len(),
+                    raw.edge.len()
+                ),
+            ));
+        }
         let mut index = HashMap::new();
         for (i, name) in raw.nodes.iter().enumerate() {
+            if name.trim().is_empty() {
+                return Err(file.error(&format!("nodes[{i}]"), "expected a node name, found an empty string"));
+            }
             if index.insert(name.clone(), i).is_some() {
                 return Err(file.error(
                     &format!("nodes[{i}]"),
@@ -175,11 +196,13 @@ impl Graph {
                 for (name, xy) in &table {
                     let field = format!("position.{name}");
                     let i = known(&field, name)?;
-                    if xy.len() != 2 || xy.iter().any(|v| !v.is_finite()) {
+                    if xy.len() != 2 {
                         return Err(
                             file.error(&field, format!("expected [x, y], two finite numbers, found {xy:?}"))
                         );
                     }
+                    require_finite(file, &format!("{field}[0]"), xy[0])?;
+                    require_finite(file, &format!("{field}[1]"), xy[1])?;
                     p[i] = Some((xy[0], xy[1]));
                 }
                 if let Some(i) = p.iter().position(Option::is_none) {

@@ -19,6 +19,10 @@ use super::SearchSpace;
 /// A cell: (x, y, z), z = 0 in 2D.
 pub type Cell = [usize; 3];
 
+/// The largest maze a file may hold (cells over all layers): the size up to which the
+/// scaling study runs the report's own planner.
+pub const MAX_CELLS: usize = 128 * 128;
+
 /// A maze: which cells are walls, and where the start and goal are if the file marks them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
@@ -107,6 +111,16 @@ impl Grid {
         let nx = first_row.chars().count();
         let ny = layers[0].len();
         let nz = layers.len();
+        let cells = nx.saturating_mul(ny).saturating_mul(nz);
+        if cells > MAX_CELLS {
+            return Err(error(
+                first_line,
+                format!(
+                    "a maze of {nx} × {ny} × {nz} = {cells} cells; expected at most {MAX_CELLS} \
+                     (128 × 128: beyond it the report's list-scanning planner runs for minutes)"
+                ),
+            ));
+        }
         let mut grid = Grid { nx, ny, nz, walls: vec![false; nx * ny * nz], start: None, goal: None };
         for (z, layer) in layers.iter().enumerate() {
             if layer.len() != ny {
