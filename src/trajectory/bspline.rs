@@ -391,8 +391,11 @@ impl BSplineFile {
     pub fn load(path: impl AsRef<Path>) -> Result<(Self, BSpline, BSpline), DataError> {
         let file = DataFile::read(path)?;
         let data: BSplineFile = file.parse()?;
-        if data.samples == 0 {
-            return Err(file.error("samples", "expected at least 1 interval for the table of P(u), found 0"));
+        if !(1..=10_000).contains(&data.samples) {
+            return Err(file.error(
+                "samples",
+                format!("expected between 1 and 10000 intervals for the table of P(u), found {}", data.samples),
+            ));
         }
         let example = data.example.check(&file, "example")?;
         let illustration = data.illustration.check(&file, "illustration")?;
