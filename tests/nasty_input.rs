@@ -1,0 +1,496 @@
+//! Nasty input, as a new user would give it (issue 16): every data reader and every example,
+//! fed a bundled file with one value replaced by a nasty one (NaN, ±inf, 1e308, 0, -1, a
+//! string, an array, …) or a whole-file nasty (empty, BOM, non-UTF-8, truncated).
+//!
+//! A reader must never panic, and must return either data or a [`DataError`] that starts with
+//! the file's path; where it returns data, its entry point must print no NaN and no inf. An
+//! example must end within a time bound with exit code 0 or 2, never panic, and print no NaN or
+//! inf. The case budget is fixed (proptest, no regression files written), so the check command
+//! runs it every time; a new chapter joins by adding its reader to [`readers`] and its example
+//! to [`EXAMPLES`].
+
+mod common;
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngSeed, TestRunner};
+
+use uas::cli::bundled_data;
+use uas::data::DataError;
+
+/// Values that replace one number of a bundled file.
+const NASTY: &[&str] = &[
+    "nan",
+    "inf",
+    "-inf",
+    "1e308",
+    "-1e308",
+    "1e300",
+    "1e-308",
+    "0",
+    "0.0",
+    "-0.0",
+    "-1",
+    "9223372036854775807",
+    "-9223372036854775808",
+    "99999999999999999999",
+    "\"\"",
+    "\"seven\"",
+    "[1.0, 2.0]",
+];
+
+/// Cases per reader: small and fixed, so the check command stays fast.
+const CASES: u32 = 32;
+
+/// A fixed seed, so the check command is reproducible; `NASTY_SEED=N` tries other cases, and
+/// `NASTY_SCALE=K` runs K times the budget (for a longer hunt by hand).
+fn config(cases: u32) -> Config {
+    let env = |name: &str, default: u64| std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default);
+    Config {
+        cases: cases * env("NASTY_SCALE", 1) as u32,
+        failure_persistence: None,
+        max_shrink_iters: 64,
+        rng_seed: RngSeed::Fixed(env("NASTY_SEED", 16)),
+        ..Config::default()
+    }
+}
+
+/// Byte ranges of the numbers in a TOML text: values after `=`, `[` or `,`, outside comments
+/// and strings.
+fn numbers(text: &str) -> Vec<std::ops::Range<usize>> {
+    let mut found = Vec::new();
+    let mut offset = 0;
+    for line in text.split_inclusive('\n') {
+        let bytes = line.as_bytes();
+        let mut in_string = false;
+        let mut prev_sig = b'\n';
+        let mut i = 0;
+        while i < bytes.len() {
+            let b = bytes[i];
+            if in_string {
+                if b == b'"' {
+                    in_string = false;
+                    prev_sig = b'"';
+                }
+                i += 1;
+                continue;
+            }
+            match b {
+                b'"' => in_string = true,
+                b'#' => break,
+                b'0'..=b'9' | b'-' | b'+' if matches!(prev_sig, b'=' | b'[' | b',') => {
+                    let start = i;
+                    while i < bytes.len()
+                        && matches!(bytes[i], b'0'..=b'9' | b'-' | b'+' | b'.' | b'e' | b'E' | b'_')
+                    {
+                        i += 1;
+                    }
+                    if bytes[start..i].iter().any(u8::is_ascii_digit) {
+                        found.push(offset + start..offset + i);
+                    }
+                    prev_sig = b'0';
+                    continue;
+                }
+                b' ' | b'\t' | b'\r' | b'\n' => {}
+                _ => prev_sig = b,
+            }
+            i += 1;
+        }
+        offset += line.len();
+    }
+    found
+}
+
+/// What a case feeds a reader.
+#[derive(Debug, Clone)]
+enum Nasty {
+    /// Number `index` (modulo how many there are) replaced by `NASTY[value]`.
+    Value {
+        index: usize,
+        value: usize,
+    },
+    Empty,
+    Bom,
+    /// A byte that is not UTF-8, inserted at a fraction of the file.
+    NotUtf8 {
+        at: usize,
+    },
+    /// The file cut at a fraction of its length.
+    Truncated {
+        at: usize,
+    },
+}
+
+fn nasty_strategy() -> impl Strategy<Value = Nasty> {
+    prop_oneof![
+        8 => (0..10_000usize, 0..NASTY.len()).prop_map(|(index, value)| Nasty::Value { index, value }),
+        1 => Just(Nasty::Empty),
+        1 => Just(Nasty::Bom),
+        1 => (0..10_000usize).prop_map(|at| Nasty::NotUtf8 { at }),
+        1 => (0..10_000usize).prop_map(|at| Nasty::Truncated { at }),
+    ]
+}
+
+fn apply(original: &str, nasty: &Nasty) -> Vec<u8> {
+    let at = |fraction: usize| fraction * original.len() / 10_000;
+    match nasty {
+        Nasty::Value { index, value } => {
+            let spots = numbers(original);
+            assert!(!spots.is_empty(), "no number found in the bundled file");
+            let r = spots[index % spots.len()].clone();
+            format!("{}{}{}", &original[..r.start], NASTY[*value], &original[r.end..]).into_bytes()
+        }
+        Nasty::Empty => Vec::new(),
+        Nasty::Bom => [b"\xEF\xBB\xBF".as_slice(), original.as_bytes()].concat(),
+        Nasty::NotUtf8 { at: f } => {
+            let mut bytes = original.as_bytes().to_vec();
+            bytes.insert(at(*f), 0xFF);
+            bytes
+        }
+        Nasty::Truncated { at: f } => original.as_bytes()[..at(*f)].to_vec(),
+    }
+}
+
+/// Maze text nasties: one cell replaced by a nasty character, or a line cut or doubled.
+fn apply_maze(original: &str, nasty: &Nasty) -> Vec<u8> {
+    match nasty {
+        Nasty::Value { index, value } => {
+            let cells: Vec<usize> = original
+                .lines()
+                .scan(0, |off, l| {
+                    let start = *off;
+                    *off += l.len() + 1;
+                    Some((start, l))
+                })
+                .filter(|(_, l)| !l.starts_with(';') && !l.starts_with("---"))
+                .flat_map(|(s, l)| (0..l.len()).map(move |i| s + i))
+                .collect();
+            let at = cells[index % cells.len()];
+            let with = [
+                "x", "", " ", "\t", "S", "G", "#", ".", "---", "\n", "\n---\n", "é", "SS", ";", "..", "\r",
+                "0",
+            ][*value % 17];
+            format!("{}{}{}", &original[..at], with, &original[at + 1..]).into_bytes()
+        }
+        other => apply(original, other),
+    }
+}
+
+type Reader = fn(&Path) -> Result<Result<String, String>, DataError>;
+
+/// Every data reader, with the bundled file it is tried on and the entry point whose printed
+/// answer must stay finite. `Ok(Err(_))` is a refusal by the entry point (fine: no panic, no NaN).
+fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
+    use uas::model::{HoverStudy, OpenLoopSpec, OpenLoopStudy, TermsProblem, Vehicle, model_terms};
+    use uas::rotation::exercises::*;
+    use uas::search::{Algorithm, Graph, Grid, check_heuristic, compare_planners, endpoints, trace};
+    use uas::trajectory::bspline::BSplineFile;
+    use uas::trajectory::{FlatProblem, MinSnapFile, PolynomialProblem, bspline_example, min_snap_report};
+
+    fn shown<T: std::fmt::Display, E: std::fmt::Display>(r: Result<T, E>) -> Result<String, String> {
+        r.map(|t| t.to_string()).map_err(|e| e.to_string())
+    }
+    fn vehicle() -> Vehicle {
+        Vehicle::load(bundled_data("vehicle.toml")).unwrap()
+    }
+    vec![
+        (
+            "vehicle",
+            "vehicle.toml",
+            |p| {
+                let v = Vehicle::load(p)?;
+                let problem = TermsProblem::load(bundled_data("model_terms.toml")).unwrap();
+                Ok(Ok(model_terms(&v, &problem).to_string()))
+            },
+            CASES,
+        ),
+        ("airframe", "crazyflie.toml", |p| Ok(shown(uas::model::fly_airframes(&[Vehicle::load(p)?]))), 8),
+        (
+            "open loop",
+            "open_loop.toml",
+            |p| {
+                let spec = OpenLoopSpec::load(p)?;
+                Ok(shown(OpenLoopStudy::run(&vehicle(), &spec)))
+            },
+            8,
+        ),
+        (
+            "hover linear",
+            "open_loop.toml",
+            |p| {
+                let spec = OpenLoopSpec::load(p)?;
+                Ok(shown(HoverStudy::run(&vehicle(), &spec)))
+            },
+            8,
+        ),
+        (
+            "model terms",
+            "model_terms.toml",
+            |p| Ok(Ok(model_terms(&vehicle(), &TermsProblem::load(p)?).to_string())),
+            CASES,
+        ),
+        ("quintic", "quintic.toml", |p| Ok(shown(PolynomialProblem::load(p)?.solve())), CASES),
+        ("flat attitude", "flat_attitude.toml", |p| Ok(Ok(FlatProblem::load(p)?.solve().to_string())), CASES),
+        ("min snap", "min_snap.toml", |p| Ok(shown(min_snap_report(&MinSnapFile::load(p)?))), 16),
+        (
+            "bspline",
+            "bspline.toml",
+            |p| {
+                let (data, example, _) = BSplineFile::load(p)?;
+                Ok(shown(bspline_example(
+                    example.degree,
+                    example.knots,
+                    example.control_points,
+                    data.samples,
+                )))
+            },
+            CASES,
+        ),
+        (
+            "course graph",
+            "course-graph.toml",
+            |p| {
+                let g = Graph::load(p)?;
+                let mut out: String = Algorithm::ALL.iter().map(|&a| trace(&g, a).to_string()).collect();
+                out += &check_heuristic(&g).to_string();
+                Ok(Ok(out))
+            },
+            CASES,
+        ),
+        (
+            "maze",
+            "maze-route.txt",
+            |p| {
+                let g = Grid::load(p)?;
+                Ok(endpoints(&g, None, None)
+                    .map_err(|e| e.to_string())
+                    .and_then(|(s, t)| shown(compare_planners(&g, s, t))))
+            },
+            CASES,
+        ),
+        (
+            "maze 3d",
+            "maze-3d.txt",
+            |p| {
+                let g = Grid::load(p)?;
+                Ok(endpoints(&g, None, None)
+                    .map_err(|e| e.to_string())
+                    .and_then(|(s, t)| shown(compare_planners(&g, s, t))))
+            },
+            CASES,
+        ),
+        ("zxz", "zxz_matrix.toml", |p| Ok(shown(ZxzProblem::load(p)?.solve())), CASES),
+        ("vector pair", "vector_to_vector.toml", |p| Ok(shown(VectorPairProblem::load(p)?.solve())), CASES),
+        ("compose", "quaternion_compose.toml", |p| Ok(shown(ComposeProblem::load(p)?.solve())), CASES),
+        ("euler rates", "euler_rates.toml", |p| Ok(shown(EulerRatesProblem::load(p)?.solve())), CASES),
+        (
+            "euler quaternion",
+            "euler_quaternion.toml",
+            |p| Ok(shown(EulerQuaternionProblem::load(p)?.solve())),
+            CASES,
+        ),
+        ("gimbal", "gimbal_lock.toml", |p| Ok(shown(GimbalProblem::load(p)?.solve())), CASES),
+    ]
+}
+
+fn finite_text(text: &str) -> bool {
+    !text.contains("NaN") && !text.contains("inf")
+}
+
+fn check_reader(name: &str, file: &str, reader: Reader, cases: u32) -> Result<(), String> {
+    let dir = common::scratch_dir(&format!("nasty_{}", name.replace(' ', "_")));
+    let original = std::fs::read_to_string(bundled_data(file)).unwrap();
+    let maze = file.ends_with(".txt");
+    let mut runner = TestRunner::new(config(cases));
+    let n = std::cell::Cell::new(0);
+    let result = runner.run(&nasty_strategy(), |nasty| {
+        n.set(n.get() + 1);
+        let path: PathBuf = dir.join(format!("case{}.{}", n.get(), if maze { "txt" } else { "toml" }));
+        let bytes = if maze { apply_maze(&original, &nasty) } else { apply(&original, &nasty) };
+        std::fs::write(&path, &bytes).unwrap();
+        let outcome = catch_unwind(AssertUnwindSafe(|| reader(&path)));
+        let shown = String::from_utf8_lossy(&bytes);
+        let outcome =
+            outcome.map_err(|_| TestCaseError::fail(format!("{name}: panicked on {nasty:?}:\n{shown}")))?;
+        match outcome {
+            Err(e) => prop_assert!(
+                e.to_string().starts_with(&path.display().to_string()),
+                "{name}: the error does not start with the file's path: {e}"
+            ),
+            Ok(Ok(answer)) => prop_assert!(
+                finite_text(&answer),
+                "{name}: prints NaN or inf for {nasty:?}:\n{answer}\nfile:\n{shown}"
+            ),
+            Ok(Err(refusal)) => prop_assert!(finite_text(&refusal) || !refusal.is_empty()),
+        }
+        Ok(())
+    });
+    result.map_err(|e| format!("{name} ({file}): {e}"))
+}
+
+#[test]
+fn every_reader_survives_nasty_values() {
+    let t0 = Instant::now();
+    // Panics are caught and reported as failures; keep stderr readable.
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let failures: Vec<String> = readers()
+        .into_iter()
+        .filter_map(|(name, file, reader, cases)| check_reader(name, file, reader, cases).err())
+        .collect();
+    std::panic::set_hook(hook);
+    assert!(failures.is_empty(), "{} readers fail:\n{}", failures.len(), failures.join("\n\n"));
+    eprintln!("readers: {:.1} s", t0.elapsed().as_secs_f64());
+}
+
+/// Every example and the flag its data file goes through (`None`: it reads no file).
+const EXAMPLES: &[(&str, Option<(&str, &str)>)] = &[
+    ("airframes", Some(("--vehicle", "crazyflie.toml"))),
+    ("astar_trace", Some(("--graph", "course-graph.toml"))),
+    ("bfs_trace", Some(("--graph", "course-graph.toml"))),
+    ("bspline", Some(("--data", "bspline.toml"))),
+    ("dfs_trace", Some(("--graph", "course-graph.toml"))),
+    ("dijkstra_trace", Some(("--graph", "course-graph.toml"))),
+    ("euler_quaternion", Some(("--data", "euler_quaternion.toml"))),
+    ("euler_rates", Some(("--data", "euler_rates.toml"))),
+    ("flat_attitude", Some(("--data", "flat_attitude.toml"))),
+    ("gimbal_lock", Some(("--data", "gimbal_lock.toml"))),
+    ("greedy_trace", Some(("--graph", "course-graph.toml"))),
+    ("heuristic_check", Some(("--graph", "course-graph.toml"))),
+    ("hover_linear", Some(("--data", "open_loop.toml"))),
+    ("maze_2d", Some(("--maze", "maze-route.txt"))),
+    ("maze_3d", Some(("--maze", "maze-3d.txt"))),
+    ("min_snap", Some(("--data", "min_snap.toml"))),
+    ("min_snap_hoops", Some(("--data", "min_snap_hoops.toml"))),
+    ("model_terms", Some(("--data", "model_terms.toml"))),
+    ("op_counts", None),
+    ("open_loop", Some(("--vehicle", "vehicle.toml"))),
+    ("quaternion_compose", Some(("--data", "quaternion_compose.toml"))),
+    ("quintic", Some(("--data", "quintic.toml"))),
+    ("search_scaling", None),
+    ("vector_to_vector", Some(("--data", "vector_to_vector.toml"))),
+    ("zxz_matrix", Some(("--data", "zxz_matrix.toml"))),
+];
+
+/// An example's run may take this long; past it, it is a hang.
+const TIME_BOUND: Duration = Duration::from_secs(20);
+
+/// Runs a built example binary, killing it past [`TIME_BOUND`]. `None` means it hung.
+fn run_bounded(binary: &Path, args: &[&str]) -> Option<(Option<i32>, String, String)> {
+    let mut child = Command::new(binary)
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("example starts");
+    let (mut out, mut err) = (child.stdout.take().unwrap(), child.stderr.take().unwrap());
+    let read_out = std::thread::spawn(move || {
+        let mut s = Vec::new();
+        std::io::Read::read_to_end(&mut out, &mut s).ok();
+        s
+    });
+    let read_err = std::thread::spawn(move || {
+        let mut s = Vec::new();
+        std::io::Read::read_to_end(&mut err, &mut s).ok();
+        s
+    });
+    let t0 = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            let out = String::from_utf8_lossy(&read_out.join().unwrap()).into_owned();
+            let err = String::from_utf8_lossy(&read_err.join().unwrap()).into_owned();
+            return Some((status.code(), out, err));
+        }
+        if t0.elapsed() > TIME_BOUND {
+            child.kill().ok();
+            child.wait().ok();
+            return None;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// The fixed nasty files every example is run on: the whole-file nasties and, at the first,
+/// the middle and the last number of its bundled file, NaN, 1e308 and -1e308.
+fn example_cases(original: &str) -> Vec<(String, Vec<u8>)> {
+    let mut cases = vec![
+        ("empty".to_string(), apply(original, &Nasty::Empty)),
+        ("bom".to_string(), apply(original, &Nasty::Bom)),
+        ("not_utf8".to_string(), apply(original, &Nasty::NotUtf8 { at: 5_000 })),
+        ("truncated".to_string(), apply(original, &Nasty::Truncated { at: 5_000 })),
+    ];
+    let n = numbers(original).len();
+    for index in [0, n / 2, n.saturating_sub(1)] {
+        for value in ["nan", "1e308", "-1e308"] {
+            let value_index = NASTY.iter().position(|v| *v == value).unwrap();
+            let nasty = Nasty::Value { index, value: value_index };
+            cases.push((format!("{value}_at_{index}"), apply(original, &nasty)));
+        }
+    }
+    cases
+}
+
+#[test]
+fn every_example_survives_nasty_files() {
+    let t0 = Instant::now();
+    let mut failures = Vec::new();
+    for (example, data) in EXAMPLES {
+        let binary = common::example_binary(example);
+        let dir = common::scratch_dir(&format!("nasty_example_{example}"));
+        let figures = dir.join("figures");
+        let figures = figures.to_str().unwrap();
+        let cases = match data {
+            None => vec![(String::from("defaults"), None)],
+            Some((flag, file)) => {
+                let original = std::fs::read_to_string(bundled_data(file)).unwrap();
+                let maze = file.ends_with(".txt");
+                let mut cases: Vec<(String, Option<Vec<u8>>)> = if maze {
+                    (0..6)
+                        .map(|i| {
+                            let nasty = Nasty::Value { index: i * 37, value: i * 3 };
+                            (format!("cell_{i}"), Some(apply_maze(&original, &nasty)))
+                        })
+                        .collect()
+                } else {
+                    example_cases(&original).into_iter().map(|(n, b)| (n, Some(b))).collect()
+                };
+                if maze {
+                    cases.push(("empty".into(), Some(Vec::new())));
+                    cases.push(("bom".into(), Some(apply(&original, &Nasty::Bom))));
+                }
+                let _ = flag;
+                cases
+            }
+        };
+        for (case, bytes) in cases {
+            let mut args = vec!["--figures", figures];
+            let path =
+                dir.join(format!("{case}.{}", data.map_or("toml", |d| d.1.rsplit('.').next().unwrap())));
+            let path_text = path.to_str().unwrap().to_string();
+            if let (Some((flag, _)), Some(bytes)) = (data, &bytes) {
+                std::fs::write(&path, bytes).unwrap();
+                args.extend([*flag, path_text.as_str()]);
+            }
+            match run_bounded(&binary, &args) {
+                None => failures.push(format!("{example} {case}: no answer within {TIME_BOUND:?}")),
+                Some((code, out, err)) => {
+                    if err.contains("panicked") {
+                        failures.push(format!("{example} {case}: panicked:\n{err}"));
+                    } else if code != Some(0) && code != Some(2) {
+                        failures.push(format!("{example} {case}: exit code {code:?}:\n{err}"));
+                    } else if code == Some(0) && !finite_text(&out) {
+                        failures.push(format!("{example} {case}: printed NaN or inf:\n{out}"));
+                    } else if code == Some(2) && !err.contains("error: ") {
+                        failures.push(format!("{example} {case}: exit 2 without a message:\n{err}"));
+                    }
+                }
+            }
+        }
+    }
+    eprintln!("examples: {:.1} s", t0.elapsed().as_secs_f64());
+    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n\n"));
+}
