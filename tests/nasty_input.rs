@@ -197,6 +197,11 @@ fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
     fn vehicle() -> Vehicle {
         Vehicle::load(bundled_data("vehicle.toml")).unwrap()
     }
+    /// Both maze readers' entry point: the planners compared between the maze's endpoints.
+    fn maze_answer(p: &Path) -> Result<Result<String, String>, DataError> {
+        let g = Grid::load(p)?;
+        Ok(endpoints(&g, None, None).map_err(|e| e.to_string()).and_then(|(s, t)| shown(compare_planners(&g, s, t))))
+    }
     vec![
         (
             "vehicle",
@@ -264,23 +269,13 @@ fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
         (
             "maze",
             "maze-route.txt",
-            |p| {
-                let g = Grid::load(p)?;
-                Ok(endpoints(&g, None, None)
-                    .map_err(|e| e.to_string())
-                    .and_then(|(s, t)| shown(compare_planners(&g, s, t))))
-            },
+            maze_answer,
             CASES,
         ),
         (
             "maze 3d",
             "maze-3d.txt",
-            |p| {
-                let g = Grid::load(p)?;
-                Ok(endpoints(&g, None, None)
-                    .map_err(|e| e.to_string())
-                    .and_then(|(s, t)| shown(compare_planners(&g, s, t))))
-            },
+            maze_answer,
             CASES,
         ),
         ("zxz", "zxz_matrix.toml", |p| Ok(shown(ZxzProblem::load(p)?.solve())), CASES),

@@ -400,17 +400,22 @@ impl fmt::Display for MinSnapReport {
         writeln!(f)?;
         writeln!(f, "Peaks (scan every {} ms)", fixed(SCAN_STEP * 1e3, 0))?;
         for pk in &self.peaks {
-            writeln!(
-                f,
-                "  max ‖{}‖ = {} {} at t = {} s",
-                DERIVATIVE_NAMES[pk.derivative],
-                fixed(pk.value, 4),
-                UNITS[pk.derivative],
-                fixed(pk.time, 3)
-            )?;
+            write_peak(f, pk)?;
         }
         Ok(())
     }
+}
+
+/// One peak line, as both reports print it.
+fn write_peak(f: &mut fmt::Formatter<'_>, pk: &Peak) -> fmt::Result {
+    writeln!(
+        f,
+        "  max ‖{}‖ = {} {} at t = {} s",
+        DERIVATIVE_NAMES[pk.derivative],
+        fixed(pk.value, 4),
+        UNITS[pk.derivative],
+        fixed(pk.time, 3)
+    )
 }
 
 impl fmt::Display for DegreeStudy {
@@ -452,14 +457,7 @@ impl fmt::Display for DegreeStudy {
                 fixed(s.continuity_jump, 6)
             )?;
             for pk in &s.peaks[..2] {
-                writeln!(
-                    f,
-                    "  max ‖{}‖ = {} {} at t = {} s",
-                    DERIVATIVE_NAMES[pk.derivative],
-                    fixed(pk.value, 4),
-                    UNITS[pk.derivative],
-                    fixed(pk.time, 3)
-                )?;
+                write_peak(f, pk)?;
             }
         }
         if !self.path_difference.is_empty() {
