@@ -12,6 +12,7 @@
 //! - Euler sequences named by their axis order (ZXZ, ZYX, ZXY), intrinsic, body → world.
 
 pub mod cli;
+pub mod control;
 pub mod data;
 pub mod fixed;
 pub mod plot;

@@ -238,6 +238,18 @@ fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
             |p| Ok(Ok(model_terms(&vehicle(), &TermsProblem::load(p)?).to_string())),
             CASES,
         ),
+        (
+            "attitude step",
+            "attitude_step.toml",
+            |p| Ok(shown(uas::control::attitude_steps(&vehicle(), &uas::control::AttitudeStepProblem::load(p)?))),
+            8,
+        ),
+        (
+            "ziegler nichols",
+            "ziegler_nichols.toml",
+            |p| Ok(shown(uas::control::ziegler_nichols_tuning(&vehicle(), &uas::control::TuningProblem::load(p)?))),
+            8,
+        ),
         ("quintic", "quintic.toml", |p| Ok(shown(PolynomialProblem::load(p)?.solve())), CASES),
         ("flat attitude", "flat_attitude.toml", |p| Ok(Ok(FlatProblem::load(p)?.solve().to_string())), CASES),
         ("min snap", "min_snap.toml", |p| Ok(shown(min_snap_report(&MinSnapFile::load(p)?))), 16),
@@ -345,6 +357,7 @@ fn every_reader_survives_nasty_values() {
 /// Every example and the flag its data file goes through (`None`: it reads no file).
 const EXAMPLES: &[(&str, Option<(&str, &str)>)] = &[
     ("airframes", Some(("--vehicle", "crazyflie.toml"))),
+    ("attitude_step", Some(("--data", "attitude_step.toml"))),
     ("astar_trace", Some(("--graph", "course-graph.toml"))),
     ("bfs_trace", Some(("--graph", "course-graph.toml"))),
     ("bspline", Some(("--data", "bspline.toml"))),
@@ -368,6 +381,7 @@ const EXAMPLES: &[(&str, Option<(&str, &str)>)] = &[
     ("quintic", Some(("--data", "quintic.toml"))),
     ("search_scaling", None),
     ("vector_to_vector", Some(("--data", "vector_to_vector.toml"))),
+    ("ziegler_nichols", Some(("--data", "ziegler_nichols.toml"))),
     ("zxz_matrix", Some(("--data", "zxz_matrix.toml"))),
 ];
 

@@ -28,7 +28,7 @@ pub mod terms;
 pub mod vehicle;
 
 pub use crate::sim::{Integrator, Outcome, SimulationError, StopReason};
-pub use dynamics::{EulerModel, EulerState, Model, QuaternionModel, QuaternionState, RotorSpeeds, Sample};
+pub use dynamics::{EulerModel, EulerState, Model, QuaternionModel, QuaternionState, RotorSpeeds, Sample, thrust_direction_and_euler_rates};
 pub use airframes::{AirframeReport, fly_airframes};
 pub use hover_hold::{HoverGains, HoverHold};
 pub use linear::{HoverLinearization, LinearModel, hover_matrices};

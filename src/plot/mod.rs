@@ -4,6 +4,7 @@
 //! file (`modelling`, `search`) only composes them and its maps.
 
 mod loglog;
+pub mod control;
 pub mod modelling;
 pub mod search;
 pub mod trajectories;

@@ -1,0 +1,82 @@
+//! The report's attitude and altitude controller (§3.1, drivers §8.2.1): the errors of roll,
+//! pitch, yaw and altitude through four PIDs whose outputs are accelerations, turned into the
+//! thrust and torques that give them, and allocated to rotor speeds by the airframe.
+//!
+//! ```text
+//! a_φ, a_θ, a_ψ = PID(Θ* − Θ; Θ̇),   a_z = PID(z* − z; ż)
+//! T = m (g + a_z) / (cos φ cos θ)     the weight, and the tilt that takes thrust off z
+//! τ = diag(I) (a_φ, a_θ, a_ψ)         the report's I_tf: torque per angular acceleration
+//! Ω = allocate(T, τ)                  Ω² through the inverse mixing matrix, clamped at 0 (and Ω_max)
+//! ```
+
+use nalgebra::{SVector, Vector3};
+use serde::Serialize;
+
+use super::pid::{Pid, PidSettings};
+use crate::model::{EulerState, RotorSpeeds, Vehicle, thrust_direction_and_euler_rates};
+use crate::sim::Controller;
+
+/// The reference of the attitude loop: (φ*, θ*, ψ*) [rad] and z* [m].
+pub type AttitudeReference = SVector<f64, 4>;
+
+/// Below this |cos φ cos θ| the tilt compensation is held at it: the thrust asked for stays
+/// finite (about 84° of tilt).
+const MIN_TILT_COSINE: f64 = 0.1;
+
+/// The four loops' settings: roll, pitch and yaw (angles in rad, outputs in rad/s²) and
+/// altitude (m, m/s²).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AttitudeSettings {
+    pub roll: PidSettings,
+    pub pitch: PidSettings,
+    pub yaw: PidSettings,
+    pub altitude: PidSettings,
+}
+
+// ANCHOR: attitude_controller
+/// The attitude + altitude controller with its four PIDs' state.
+#[derive(Debug, Clone)]
+pub struct AttitudeController<'a> {
+    pub vehicle: &'a Vehicle,
+    pids: [Pid; 4],
+    /// Whether the last allocation clamped a rotor (at 0 or at the airframe's maximum).
+    pub clamped: bool,
+}
+
+impl<'a> AttitudeController<'a> {
+    pub fn new(vehicle: &'a Vehicle, settings: AttitudeSettings) -> Self {
+        let pids = [settings.roll, settings.pitch, settings.yaw, settings.altitude].map(Pid::new);
+        Self { vehicle, pids, clamped: false }
+    }
+
+    /// The rotor speeds for reference `r` = (φ*, θ*, ψ*, z*) in state `x`, held for `dt`.
+    pub fn rotor_speeds(&mut self, x: &EulerState, r: &AttitudeReference, dt: f64) -> RotorSpeeds {
+        let v = self.vehicle;
+        let euler = Vector3::new(x[6], x[7], x[8]);
+        let (_, euler_rates) = thrust_direction_and_euler_rates(&euler, &Vector3::new(x[9], x[10], x[11]));
+        let mut accel = [0.0; 4];
+        for i in 0..3 {
+            accel[i] = self.pids[i].update(r[i] - euler[i], euler_rates[i], dt);
+        }
+        accel[3] = self.pids[3].update(r[3] - x[2], x[5], dt);
+        let tilt = (x[6].cos() * x[7].cos()).max(MIN_TILT_COSINE);
+        let thrust = v.mass * (v.gravity + accel[3]) / tilt;
+        let torque = Vector3::new(v.inertia[0] * accel[0], v.inertia[1] * accel[1], v.inertia[2] * accel[2]);
+        let allocation = v.allocate(thrust, &torque);
+        self.clamped = allocation.clamped.iter().any(|&c| c);
+        RotorSpeeds::from(allocation.rotor_speeds)
+    }
+}
+// ANCHOR_END: attitude_controller
+
+impl Controller<12, 4, 4> for AttitudeController<'_> {
+    fn update(&mut self, _t: f64, x: &EulerState, r: &AttitudeReference, dt: f64) -> RotorSpeeds {
+        self.rotor_speeds(x, r, dt)
+    }
+    fn tracked(&self, x: &EulerState) -> SVector<f64, 4> {
+        SVector::<f64, 4>::new(x[6], x[7], x[8], x[2])
+    }
+    fn tracked_names(&self) -> [&'static str; 4] {
+        ["φ", "θ", "ψ", "z"]
+    }
+}

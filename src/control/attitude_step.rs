@@ -1,0 +1,288 @@
+//! Exercises 3.1 and 3.2: steps of roll, pitch, yaw (10°) and altitude (1 m) from hover, with
+//! the attitude + altitude controller, on the linear model (§3.1) and the nonlinear one (§3.2).
+//! Runs, gains and loop settings come from `examples/data/attitude_step.toml`.
+
+use std::fmt;
+use std::path::Path;
+
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+use super::attitude::{AttitudeController, AttitudeSettings};
+use super::flight::{ModelKind, fly, step_reference};
+use super::metrics::{StepMetrics, step_metrics};
+use super::poles::{ContinuousLoop, Poles, closed_loop_poles};
+use super::spec::{LoopSpec, PidSpec, check_names};
+use crate::data::{DataError, DataFile, require_finite};
+use crate::fixed::{bound, fixed};
+use crate::model::{EulerState, Vehicle};
+use crate::sim::{ClosedLoopRun, Outcome, SimulationError};
+
+/// One step as the data file gives it: the references, angles in degrees; missing ones are 0.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct AttitudeStepSpec {
+    pub name: String,
+    #[serde(default)]
+    pub roll: f64,
+    #[serde(default)]
+    pub pitch: f64,
+    #[serde(default)]
+    pub yaw: f64,
+    #[serde(default)]
+    pub z: f64,
+}
+
+impl AttitudeStepSpec {
+    /// (φ*, θ*, ψ*, z*) in rad and m.
+    pub fn reference(&self) -> SVector<f64, 4> {
+        SVector::<f64, 4>::new(self.roll.to_radians(), self.pitch.to_radians(), self.yaw.to_radians(), self.z)
+    }
+}
+
+/// `examples/data/attitude_step.toml`.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct AttitudeStepProblem {
+    #[serde(rename = "loop")]
+    pub flight: LoopSpec,
+    /// Roll, pitch and yaw share these gains (the report's one PID block for the angles).
+    pub attitude: PidSpec,
+    pub altitude: PidSpec,
+    pub step: Vec<AttitudeStepSpec>,
+}
+
+/// The largest reference a step may ask for: 45° of tilt or heading, 100 m of altitude.
+const MAX_ANGLE_STEP: f64 = 45.0;
+const MAX_ALTITUDE_STEP: f64 = 100.0;
+
+impl AttitudeStepProblem {
+    pub fn bundled() -> Result<Self, DataError> {
+        Self::load(crate::cli::bundled_data("attitude_step.toml"))
+    }
+
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
+        let file = DataFile::read(path)?;
+        let problem: Self = file.parse()?;
+        problem.check(&file)?;
+        Ok(problem)
+    }
+
+    fn check(&self, file: &DataFile) -> Result<(), DataError> {
+        self.flight.check(file)?;
+        self.attitude.check(file, "attitude")?;
+        self.altitude.check(file, "altitude")?;
+        if self.step.is_empty() {
+            return Err(file.error("step", "expected at least one [[step]]"));
+        }
+        check_names(file, "step", self.step.iter().map(|s| s.name.as_str()))?;
+        for (i, s) in self.step.iter().enumerate() {
+            for (name, value, limit) in
+                [("roll", s.roll, MAX_ANGLE_STEP), ("pitch", s.pitch, MAX_ANGLE_STEP), ("yaw", s.yaw, MAX_ANGLE_STEP), ("z", s.z, MAX_ALTITUDE_STEP)]
+            {
+                let field = format!("step[{i}].{name}");
+                require_finite(file, &field, value)?;
+                if value.abs() > limit {
+                    return Err(file.error(&field, format!("expected a reference within ±{limit}, found {value}")));
+                }
+            }
+            if s.reference() == SVector::<f64, 4>::zeros() {
+                return Err(file.error(&format!("step[{i}]"), "expected a step: at least one of roll, pitch, yaw, z not 0"));
+            }
+        }
+        Ok(())
+    }
+
+    pub fn settings(&self) -> AttitudeSettings {
+        let angles = self.attitude.settings();
+        AttitudeSettings { roll: angles, pitch: angles, yaw: angles, altitude: self.altitude.settings() }
+    }
+}
+
+/// The channels of the attitude reference, their log names and how a table shows them.
+const CHANNELS: [(&str, &str, f64); 4] = [("roll φ", "φ", 180.0 / std::f64::consts::PI), ("pitch θ", "θ", 180.0 / std::f64::consts::PI), ("yaw ψ", "ψ", 180.0 / std::f64::consts::PI), ("altitude z", "z", 1.0)];
+
+/// The metrics of one stepped channel of a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ChannelMetrics {
+    /// Log channel ("φ", "θ", "ψ", "z").
+    pub channel: String,
+    pub reference: f64,
+    /// `None` when the run stopped before it had two samples.
+    pub metrics: Option<StepMetrics>,
+}
+
+/// One step on one model.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AttitudeStepRun {
+    pub step: AttitudeStepSpec,
+    pub model: ModelKind,
+    pub run: ClosedLoopRun,
+    pub metrics: Vec<ChannelMetrics>,
+}
+
+impl AttitudeStepRun {
+    /// The last logged value of a channel.
+    pub fn last(&self, channel: &str) -> f64 {
+        self.run.log.channel(channel).and_then(|v| v.last().copied()).unwrap_or(f64::NAN)
+    }
+
+    /// The largest |value| of a channel over the run.
+    pub fn largest(&self, channel: &str) -> f64 {
+        self.run.log.channel(channel).map(|v| v.iter().fold(0.0, |m, x| f64::max(m, x.abs()))).unwrap_or(f64::NAN)
+    }
+}
+
+/// Every step on both models.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AttitudeStepStudy {
+    pub vehicle: String,
+    pub problem: AttitudeStepProblem,
+    pub runs: Vec<AttitudeStepRun>,
+    /// The continuous closed loop's poles at hover, on each model.
+    pub poles: Vec<Poles>,
+}
+
+/// The metrics of every channel a step asks to move.
+pub fn stepped_metrics(run: &ClosedLoopRun, reference: &SVector<f64, 4>) -> Vec<ChannelMetrics> {
+    CHANNELS
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| reference[*i] != 0.0)
+        .map(|(i, (_, channel, _))| {
+            let values = run.log.channel(channel).unwrap_or_default();
+            ChannelMetrics {
+                channel: channel.to_string(),
+                reference: reference[i],
+                metrics: step_metrics(&run.log.times, &values, reference[i]).ok(),
+            }
+        })
+        .collect()
+}
+
+// ANCHOR: attitude_steps
+/// Exercises 3.1 and 3.2: every step of `problem`, from hover, on the linear and the nonlinear
+/// model of `vehicle`, with the attitude + altitude controller; the metrics of each stepped channel.
+pub fn attitude_steps(vehicle: &Vehicle, problem: &AttitudeStepProblem) -> Result<AttitudeStepStudy, SimulationError> {
+    let mut runs = Vec::new();
+    for step in &problem.step {
+        for model in ModelKind::BOTH {
+            let reference = step.reference();
+            let mut controller = AttitudeController::new(vehicle, problem.settings());
+            let run = fly(model, vehicle, &mut controller, &step_reference(reference), EulerState::zeros(), problem.flight.settings())?;
+            let metrics = stepped_metrics(&run, &reference);
+            runs.push(AttitudeStepRun { step: step.clone(), model, run, metrics });
+        }
+    }
+    let poles = ModelKind::BOTH
+        .map(|model| closed_loop_poles(&ContinuousLoop { vehicle, model, attitude: problem.settings(), horizontal: None }))
+        .to_vec();
+    Ok(AttitudeStepStudy { vehicle: vehicle.name.clone(), problem: problem.clone(), runs, poles })
+}
+// ANCHOR_END: attitude_steps
+
+/// Shows a channel's value in its table unit (degrees for angles).
+fn scale_of(channel: &str) -> (f64, &'static str) {
+    if matches!(channel, "φ" | "θ" | "ψ") { (CHANNELS[0].2, "°") } else { (1.0, "m") }
+}
+
+fn optional(value: Option<f64>, decimals: usize) -> String {
+    value.map(|v| fixed(v, decimals).to_string()).unwrap_or_else(|| "never".to_string())
+}
+
+/// One row of the metrics table.
+pub fn write_metrics_row(f: &mut fmt::Formatter<'_>, label: &str, model: ModelKind, c: &ChannelMetrics) -> fmt::Result {
+    let (scale, unit) = scale_of(&c.channel);
+    let channel = format!("{} [{unit}]", c.channel);
+    match &c.metrics {
+        Some(m) => writeln!(
+            f,
+            "{label:<24} {model:<9} {channel:<7} {:>8} {:>9} {:>9} {:>8} {:>9} {:>10}",
+            optional(m.rise_time, 2),
+            fixed(m.overshoot, 1),
+            fixed(m.peak * scale, 3),
+            fixed(m.peak_time, 2),
+            optional(m.settling_time, 2),
+            fixed(m.steady_state_error * scale, 4),
+        ),
+        None => writeln!(f, "{label:<24} {model:<9} {channel:<7} (no samples)"),
+    }
+}
+
+pub const METRICS_HEADER: &str = "step                     model     channel  rise [s] overshoot      peak  peak at  settling   ss error\n                                                              [%]              [s]       [s]";
+
+pub fn write_outcome(f: &mut fmt::Formatter<'_>, label: &str, model: ModelKind, run: &ClosedLoopRun) -> fmt::Result {
+    if let Outcome::Stopped { t, reason } = &run.outcome {
+        writeln!(f, "  {label} ({model}): stopped at t = {} s: {reason}", fixed(*t, 2))?;
+    }
+    Ok(())
+}
+
+impl fmt::Display for AttitudeStepStudy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let p = &self.problem;
+        let g = |s: &PidSpec| format!("K_p = {}, K_i = {}, K_d = {}", fixed(s.kp, 3), fixed(s.ki, 3), fixed(s.kd, 3));
+        writeln!(f, "Attitude and altitude steps from hover (report §3.1 linear model, §3.2 nonlinear)")?;
+        writeln!(f, "vehicle: {}", self.vehicle)?;
+        writeln!(f, "roll, pitch, yaw PIDs: {}", g(&p.attitude))?;
+        writeln!(f, "altitude PID:          {}", g(&p.altitude))?;
+        writeln!(
+            f,
+            "controller every {} s (held in between), RK4 step {} s, logged every {} s, {} s per run",
+            fixed(p.flight.control_period, 3),
+            fixed(p.flight.integrator_step, 3),
+            fixed(p.flight.log_step, 3),
+            fixed(p.flight.horizon, 1)
+        )?;
+        writeln!(f)?;
+        writeln!(f, "{METRICS_HEADER}")?;
+        for r in &self.runs {
+            for c in &r.metrics {
+                write_metrics_row(f, &r.step.name, r.model, c)?;
+            }
+        }
+        writeln!(f)?;
+        writeln!(f, "What else moved: x, y, z at the end of each run [m], the largest |angle| [°] (for ψ where")?;
+        writeln!(f, "it was not stepped: in rad, as a power of ten above it)")?;
+        writeln!(f, "step             model           x          y          z    max|φ|    max|θ|    max|ψ|")?;
+        let deg = CHANNELS[0].2;
+        for r in &self.runs {
+            writeln!(
+                f,
+                "{:<16} {:<9} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9}",
+                r.step.name,
+                r.model,
+                fixed(r.last("x"), 3),
+                fixed(r.last("y"), 3),
+                fixed(r.last("z"), 4),
+                fixed(r.largest("φ") * deg, 3),
+                fixed(r.largest("θ") * deg, 3),
+                if r.step.yaw == 0.0 { bound(r.largest("ψ")) } else { fixed(r.largest("ψ") * deg, 3).to_string() },
+            )?;
+        }
+        for r in &self.runs {
+            write_outcome(f, &r.step.name, r.model, &r.run)?;
+        }
+        writeln!(f)?;
+        write_poles(f, &self.poles)
+    }
+}
+
+/// The poles of each model's closed loop side by side, one per line.
+pub fn write_poles(f: &mut fmt::Formatter<'_>, poles: &[Poles]) -> fmt::Result {
+    writeln!(f, "Poles of the closed loop at hover (continuous time: no sampling), 1/s:")?;
+    let header: Vec<String> = poles.iter().map(|p| format!("{:>22}", format!("{} model", p.model))).collect();
+    writeln!(f, "{}", header.join(""))?;
+    let rows = poles.iter().map(|p| p.poles.len()).max().unwrap_or(0);
+    for i in 0..rows {
+        let cells: Vec<String> = poles
+            .iter()
+            .map(|p| match p.poles.get(i) {
+                Some(e) => format!("{:>22}", format!("{} {} {}i", fixed(e.re, 4), if e.im < 0.0 { "-" } else { "+" }, fixed(e.im.abs(), 4))),
+                None => format!("{:>22}", ""),
+            })
+            .collect();
+        writeln!(f, "{}", cells.join(""))?;
+    }
+    Ok(())
+}

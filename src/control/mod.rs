@@ -1,0 +1,25 @@
+//! The Control chapter (report Part III): a PID, the attitude + altitude controller, the
+//! cascaded position loop, step-response metrics and the automated Ziegler–Nichols search, all
+//! flown on the course quadrotor through the sim core's closed-loop runner.
+
+pub mod attitude;
+pub mod attitude_step;
+pub mod flight;
+pub mod metrics;
+pub mod pid;
+pub mod poles;
+pub mod position;
+pub mod spec;
+pub mod tuning;
+pub mod ziegler_nichols;
+
+pub use attitude::{AttitudeController, AttitudeSettings};
+pub use attitude_step::{AttitudeStepProblem, AttitudeStepStudy, attitude_steps};
+pub use flight::{ModelKind, fly};
+pub use metrics::{MetricsError, StepMetrics, step_metrics};
+pub use pid::{Pid, PidGains, PidSettings};
+pub use position::PositionController;
+pub use spec::{LoopSpec, PidSpec};
+pub use tuning::{TuningProblem, TuningStudy, ziegler_nichols_tuning};
+pub use ziegler_nichols::{UltimateGain, classic_rule, report_rule, ultimate_gain};
+pub use poles::{ContinuousLoop, Poles, closed_loop_poles};

@@ -1,0 +1,162 @@
+//! The PID every loop of the Control chapter is built from: parallel form, the derivative taken
+//! on the measurement (so a step in the reference gives no derivative kick), optionally
+//! low-pass filtered, with output limits and an integrator that stops winding up while the
+//! output is saturated.
+//!
+//! ```text
+//! u = K_p e + K_i ∫e dt − K_d ẏ_f,      e = r − y,   ẏ_f: ẏ through a first-order filter T_f
+//! ```
+//!
+//! The measured rate ẏ is passed in (on a quadrotor it comes from the gyroscope and the
+//! velocity estimate), so no difference quotient of a sampled signal is needed.
+
+use serde::{Deserialize, Serialize};
+
+// ANCHOR: gains
+/// The three gains of a PID in parallel form.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PidGains {
+    /// K_p: output per unit error.
+    pub kp: f64,
+    /// K_i: output per unit error and second.
+    pub ki: f64,
+    /// K_d: output per unit rate of the measurement.
+    pub kd: f64,
+}
+// ANCHOR_END: gains
+
+impl PidGains {
+    pub const fn new(kp: f64, ki: f64, kd: f64) -> Self {
+        Self { kp, ki, kd }
+    }
+
+    /// A proportional controller alone (K_i = K_d = 0), as Ziegler–Nichols starts.
+    pub const fn proportional(kp: f64) -> Self {
+        Self { kp, ki: 0.0, kd: 0.0 }
+    }
+}
+
+/// Everything about a PID but its state.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PidSettings {
+    pub gains: PidGains,
+    /// The output is clamped to [−limit, limit]; `None`: no limit.
+    pub output_limit: Option<f64>,
+    /// T_f [s] of the first-order filter on the measured rate; 0: unfiltered.
+    pub derivative_filter: f64,
+}
+
+impl PidSettings {
+    pub const fn plain(gains: PidGains) -> Self {
+        Self { gains, output_limit: None, derivative_filter: 0.0 }
+    }
+}
+
+// ANCHOR: pid
+/// A PID with its state: the error's integral and the filtered rate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pid {
+    pub settings: PidSettings,
+    integral: f64,
+    filtered_rate: Option<f64>,
+    saturated: bool,
+}
+
+impl Pid {
+    pub fn new(settings: PidSettings) -> Self {
+        Self { settings, integral: 0.0, filtered_rate: None, saturated: false }
+    }
+
+    /// One update: the output for error `error = r − y` and measured rate `rate = ẏ`, to be held
+    /// for `dt` seconds; the integral then advances by `error · dt` unless the output is
+    /// saturated and the error would drive it further out (conditional integration).
+    pub fn update(&mut self, error: f64, rate: f64, dt: f64) -> f64 {
+        let PidSettings { gains, output_limit, derivative_filter } = self.settings;
+        // Backward Euler of T_f ẏ_f + ẏ_f = ẏ; the first sample starts the filter at ẏ.
+        let rate = match self.filtered_rate {
+            Some(previous) if derivative_filter > 0.0 => {
+                let alpha = dt / (derivative_filter + dt);
+                previous + alpha * (rate - previous)
+            }
+            _ => rate,
+        };
+        self.filtered_rate = Some(rate);
+        let unlimited = gains.kp * error + gains.ki * self.integral - gains.kd * rate;
+        let output = match output_limit {
+            Some(limit) => unlimited.clamp(-limit, limit),
+            None => unlimited,
+        };
+        self.saturated = output != unlimited;
+        let winding_up = self.saturated && error * unlimited > 0.0;
+        if !winding_up {
+            self.integral += error * dt;
+        }
+        output
+    }
+    // ANCHOR_END: pid
+
+    /// ∫e dt so far.
+    pub fn integral(&self) -> f64 {
+        self.integral
+    }
+
+    /// Whether the last output was clamped at the limit.
+    pub fn saturated(&self) -> bool {
+        self.saturated
+    }
+
+    /// Back to the state of a new controller.
+    pub fn reset(&mut self) {
+        *self = Self::new(self.settings);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pid(kp: f64, ki: f64, kd: f64) -> Pid {
+        Pid::new(PidSettings::plain(PidGains::new(kp, ki, kd)))
+    }
+
+    #[test]
+    fn the_three_terms_add() {
+        let mut c = pid(2.0, 3.0, 5.0);
+        // First update: no integral yet; derivative acts on the measured rate with a minus sign.
+        assert_eq!(c.update(1.0, 0.5, 0.1), 2.0 * 1.0 + 0.0 - 5.0 * 0.5);
+        assert!((c.integral() - 0.1).abs() < 1e-15);
+        assert_eq!(c.update(1.0, 0.0, 0.1), 2.0 + 3.0 * 0.1);
+    }
+
+    #[test]
+    fn a_reference_step_gives_no_derivative_kick() {
+        // The derivative reads the measurement's rate only: a jump in the error changes only
+        // the proportional term.
+        let mut c = pid(1.0, 0.0, 10.0);
+        assert_eq!(c.update(0.0, 0.0, 0.01), 0.0);
+        assert_eq!(c.update(1.0, 0.0, 0.01), 1.0);
+    }
+
+    #[test]
+    fn the_output_is_clamped_and_the_integral_does_not_wind_up() {
+        let mut c = Pid::new(PidSettings { output_limit: Some(1.0), ..PidSettings::plain(PidGains::new(10.0, 1.0, 0.0)) });
+        for _ in 0..100 {
+            assert_eq!(c.update(1.0, 0.0, 0.1), 1.0);
+        }
+        assert!(c.saturated());
+        assert_eq!(c.integral(), 0.0, "no integration while saturated in the error's direction");
+        // An error of the other sign integrates at once.
+        c.update(-0.01, 0.0, 0.1);
+        assert!(c.integral() < 0.0);
+    }
+
+    #[test]
+    fn the_filter_lags_the_rate() {
+        let mut c = Pid::new(PidSettings { derivative_filter: 0.09, ..PidSettings::plain(PidGains::new(0.0, 0.0, 1.0)) });
+        assert_eq!(c.update(0.0, 0.0, 0.01), 0.0);
+        // α = 0.01 / (0.09 + 0.01) = 0.1 of the way to the new rate.
+        assert!((c.update(0.0, 1.0, 0.01) + 0.1).abs() < 1e-15);
+        assert!((c.update(0.0, 1.0, 0.01) + 0.19).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,60 @@
+//! The cascaded position loop (report §3.3): x and y errors through PIDs whose outputs are
+//! tilt references, rotated by the yaw into the body frame, feeding the attitude loop.
+//!
+//! ```text
+//! (u_x, u_y) = PID(p* − p; ṗ)                         world frame [rad]
+//! u_b = R_z(ψ)ᵀ (u_x, u_y)                            the same demand in the body frame
+//! θ* = u_b,x,   φ* = −u_b,y                            pitch moves along +x, roll along −y
+//! ```
+//!
+//! The signs follow the hover linearization: ẍ = g θ and ÿ = −g φ (the report's relation matrix
+//! [0 −1 0; 1 0 0] of §8.2.1).
+
+use nalgebra::SVector;
+
+use super::attitude::{AttitudeController, AttitudeReference, AttitudeSettings};
+use super::pid::{Pid, PidSettings};
+use crate::model::{EulerState, RotorSpeeds, Vehicle};
+use crate::sim::Controller;
+
+/// The reference of the position loop: x*, y*, z* [m] and ψ* [rad].
+pub type PositionReference = SVector<f64, 4>;
+
+// ANCHOR: position_controller
+/// The position loop around the attitude loop, with both loops' state.
+#[derive(Debug, Clone)]
+pub struct PositionController<'a> {
+    pub attitude: AttitudeController<'a>,
+    pids: [Pid; 2],
+}
+
+impl<'a> PositionController<'a> {
+    /// `horizontal` is the x and y loops' PID (output: a tilt in rad per metre of error).
+    pub fn new(vehicle: &'a Vehicle, horizontal: PidSettings, attitude: AttitudeSettings) -> Self {
+        Self { attitude: AttitudeController::new(vehicle, attitude), pids: [Pid::new(horizontal), Pid::new(horizontal)] }
+    }
+
+    /// The attitude reference (φ*, θ*, ψ*, z*) for position reference `r` in state `x`.
+    pub fn attitude_reference(&mut self, x: &EulerState, r: &PositionReference, dt: f64) -> AttitudeReference {
+        let ux = self.pids[0].update(r[0] - x[0], x[3], dt);
+        let uy = self.pids[1].update(r[1] - x[1], x[4], dt);
+        let (s, c) = x[8].sin_cos();
+        let forward = c * ux + s * uy;
+        let left = -s * ux + c * uy;
+        AttitudeReference::new(-left, forward, r[3], r[2])
+    }
+}
+// ANCHOR_END: position_controller
+
+impl Controller<12, 4, 4> for PositionController<'_> {
+    fn update(&mut self, _t: f64, x: &EulerState, r: &PositionReference, dt: f64) -> RotorSpeeds {
+        let attitude_reference = self.attitude_reference(x, r, dt);
+        self.attitude.rotor_speeds(x, &attitude_reference, dt)
+    }
+    fn tracked(&self, x: &EulerState) -> SVector<f64, 4> {
+        SVector::<f64, 4>::new(x[0], x[1], x[2], x[8])
+    }
+    fn tracked_names(&self) -> [&'static str; 4] {
+        ["x", "y", "z", "ψ"]
+    }
+}

@@ -1,0 +1,154 @@
+//! What the Control chapter's data files share: a PID's gains and limits, and how a loop is
+//! run (horizon, controller period, integrator step, log step). Read with serde, then checked
+//! with the file and line of any value that makes no sense.
+
+use serde::{Deserialize, Serialize};
+
+use super::pid::{PidGains, PidSettings};
+use crate::data::{DataError, DataFile, require_finite};
+use crate::sim::{Integrator, LoopSettings};
+
+// ANCHOR: pid_spec
+/// A PID as a data file gives it: `kp`, `ki`, `kd`, and optionally `output_limit` and
+/// `derivative_filter` [s].
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PidSpec {
+    pub kp: f64,
+    pub ki: f64,
+    pub kd: f64,
+    pub output_limit: Option<f64>,
+    pub derivative_filter: Option<f64>,
+}
+// ANCHOR_END: pid_spec
+
+impl PidSpec {
+    pub fn settings(&self) -> PidSettings {
+        PidSettings {
+            gains: PidGains::new(self.kp, self.ki, self.kd),
+            output_limit: self.output_limit,
+            derivative_filter: self.derivative_filter.unwrap_or(0.0),
+        }
+    }
+
+    /// Gains finite and at least 0, a limit above 0, a filter time constant at least 0.
+    pub fn check(&self, file: &DataFile, table: &str) -> Result<(), DataError> {
+        for (name, value) in [("kp", self.kp), ("ki", self.ki), ("kd", self.kd)] {
+            at_least_zero(file, &format!("{table}.{name}"), value, "a gain")?;
+        }
+        if let Some(limit) = self.output_limit {
+            let field = format!("{table}.output_limit");
+            require_finite(file, &field, limit)?;
+            if limit <= 0.0 {
+                return Err(file.error(&field, format!("expected an output limit greater than 0, found {limit}")));
+            }
+        }
+        if let Some(filter) = self.derivative_filter {
+            at_least_zero(file, &format!("{table}.derivative_filter"), filter, "a filter time constant in s")?;
+        }
+        Ok(())
+    }
+}
+
+fn at_least_zero(file: &DataFile, field: &str, value: f64, what: &str) -> Result<f64, DataError> {
+    require_finite(file, field, value)?;
+    if value < 0.0 {
+        return Err(file.error(field, format!("expected {what} of at least 0, found {value}")));
+    }
+    Ok(value)
+}
+
+/// The most logged samples a run may ask for (the sim core's own cap is larger).
+const MAX_LOGGED: f64 = 100_000.0;
+/// The most controller updates a run may ask for (200 s at 1 kHz): a run of the chapter takes
+/// well under a second at this size; a file asking for more is a slip, not an exercise.
+pub const MAX_UPDATES: f64 = 200_000.0;
+/// The most runs (steps, searches, report entries) a file may list.
+pub const MAX_RUNS: usize = 20;
+
+// ANCHOR: loop_spec
+/// How every run of a file is flown: `[loop]`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoopSpec {
+    /// [s] of each run.
+    pub horizon: f64,
+    /// [s] between controller updates (its output is held in between).
+    pub control_period: f64,
+    /// [s] of the RK4 step; at most the control period.
+    pub integrator_step: f64,
+    /// [s] between logged samples; a whole number of control periods.
+    pub log_step: f64,
+}
+// ANCHOR_END: loop_spec
+
+impl LoopSpec {
+    pub fn settings(&self) -> LoopSettings {
+        LoopSettings {
+            horizon: self.horizon,
+            control_period: self.control_period,
+            integrator: Integrator::Rk4 { step: self.integrator_step },
+            log_every: (self.log_step / self.control_period).round() as usize,
+        }
+    }
+
+    /// Every duration positive, steps that fit in one another, and a run of bounded size.
+    pub fn check(&self, file: &DataFile) -> Result<(), DataError> {
+        let positive = |field: &str, value: f64, what: &str| -> Result<(), DataError> {
+            require_finite(file, field, value)?;
+            if value > 0.0 { Ok(()) } else { Err(file.error(field, format!("expected {what} greater than 0 s, found {value}"))) }
+        };
+        positive("loop.horizon", self.horizon, "a horizon")?;
+        positive("loop.control_period", self.control_period, "a control period")?;
+        positive("loop.integrator_step", self.integrator_step, "an integrator step")?;
+        positive("loop.log_step", self.log_step, "a log step")?;
+        if self.control_period > self.horizon {
+            return Err(file.error(
+                "loop.control_period",
+                format!("expected a control period of at most the horizon {} s, found {}", self.horizon, self.control_period),
+            ));
+        }
+        if self.horizon / self.control_period > MAX_UPDATES {
+            return Err(file.error(
+                "loop.control_period",
+                format!("expected at most {MAX_UPDATES} controller updates per run (horizon / control period); make the period longer or the horizon shorter"),
+            ));
+        }
+        if self.integrator_step > self.control_period {
+            return Err(file.error(
+                "loop.integrator_step",
+                format!("expected an integrator step of at most the control period {} s, found {}", self.control_period, self.integrator_step),
+            ));
+        }
+        let per = self.log_step / self.control_period;
+        if per.round() < 1.0 || (per - per.round()).abs() > 1e-9 * per {
+            return Err(file.error(
+                "loop.log_step",
+                format!("expected a whole number of control periods ({} s), found {}", self.control_period, self.log_step),
+            ));
+        }
+        if self.horizon / self.log_step > MAX_LOGGED {
+            return Err(file.error("loop.log_step", format!("expected at most {MAX_LOGGED:e} logged samples per run; make the log step larger")));
+        }
+        Ok(())
+    }
+}
+
+/// A name for a run: not empty, and not used twice (figures and tables are keyed by it).
+pub fn check_names<'a>(file: &DataFile, table: &str, names: impl IntoIterator<Item = &'a str>) -> Result<(), DataError> {
+    let mut seen: Vec<&str> = Vec::new();
+    for (i, name) in names.into_iter().enumerate() {
+        if i == MAX_RUNS {
+            return Err(file.error(&format!("{table}[{i}]"), format!("expected at most {MAX_RUNS} [[{table}]] tables")));
+        }
+        let field = format!("{table}[{i}].name");
+        if name.trim().is_empty() {
+            return Err(file.error(&field, "expected a name, found an empty one"));
+        }
+        if seen.contains(&name) {
+            return Err(file.error(&field, format!("expected a name used once, found '{name}' a second time")));
+        }
+        seen.push(name);
+    }
+    Ok(())
+}

@@ -1,0 +1,277 @@
+//! The tuning exercise of §3.1 and §3.3: the automated Ziegler–Nichols search on each loop the
+//! data file names, the gains both rules give from what it finds, those gains flown, and the
+//! report's own K_c and T_c (text and driver listing) put through both rules and flown too.
+//! Everything comes from `examples/data/ziegler_nichols.toml`.
+
+use std::fmt;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::attitude::AttitudeSettings;
+use super::attitude_step::{ChannelMetrics, METRICS_HEADER, write_metrics_row, write_outcome};
+use super::flight::ModelKind;
+use super::metrics::step_metrics;
+use super::pid::PidGains;
+use super::spec::{LoopSpec, PidSpec, check_names};
+use super::ziegler_nichols::{LoopUnderTest, TunedLoop, UltimateGain, classic_rule, fly_with, report_rule, ultimate_gain};
+use crate::data::{DataError, DataFile, require_finite};
+use crate::fixed::fixed;
+use crate::model::Vehicle;
+use crate::sim::{ClosedLoopRun, SimulationError};
+
+/// One search as the data file gives it.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SearchSpec {
+    pub name: String,
+    #[serde(rename = "loop")]
+    pub tuned: TunedLoop,
+    /// The step: degrees for roll, metres otherwise.
+    pub step: f64,
+    pub lowest_gain: f64,
+    pub highest_gain: f64,
+    /// [s] of each run of this search (several periods of the slowest oscillation).
+    pub horizon: f64,
+}
+
+/// K_c and T_c as the report states them, and the gains it derived (quotes).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReportedTuning {
+    pub source: String,
+    #[serde(rename = "loop")]
+    pub tuned: TunedLoop,
+    pub step: f64,
+    pub horizon: f64,
+    pub ultimate_gain: f64,
+    pub ultimate_period: f64,
+    /// K_p, K_i, K_d as the report gives them.
+    pub stated: [f64; 3],
+}
+
+/// `examples/data/ziegler_nichols.toml`.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TuningProblem {
+    /// Horizon here is a default; each search and report entry sets its own.
+    #[serde(rename = "loop")]
+    pub flight: LoopSpec,
+    pub attitude: PidSpec,
+    pub altitude: PidSpec,
+    pub search: Vec<SearchSpec>,
+    #[serde(default)]
+    pub report: Vec<ReportedTuning>,
+}
+
+impl TuningProblem {
+    pub fn bundled() -> Result<Self, DataError> {
+        Self::load(crate::cli::bundled_data("ziegler_nichols.toml"))
+    }
+
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
+        let file = DataFile::read(path)?;
+        let problem: Self = file.parse()?;
+        problem.check(&file)?;
+        Ok(problem)
+    }
+
+    fn check(&self, file: &DataFile) -> Result<(), DataError> {
+        self.flight.check(file)?;
+        self.attitude.check(file, "attitude")?;
+        self.altitude.check(file, "altitude")?;
+        if self.search.is_empty() {
+            return Err(file.error("search", "expected at least one [[search]]"));
+        }
+        check_names(file, "search", self.search.iter().map(|s| s.name.as_str()))?;
+        let positive = |field: &str, value: f64, what: &str| -> Result<(), DataError> {
+            require_finite(file, field, value)?;
+            if value > 0.0 { Ok(()) } else { Err(file.error(field, format!("expected {what} greater than 0, found {value}"))) }
+        };
+        let horizon = |field: &str, value: f64| -> Result<(), DataError> {
+            positive(field, value, "a horizon in s")?;
+            LoopSpec { horizon: value, ..self.flight }.check(file).map_err(|e| file.error(field, e.message))
+        };
+        for (i, s) in self.search.iter().enumerate() {
+            positive(&format!("search[{i}].step"), s.step, "a step size")?;
+            positive(&format!("search[{i}].lowest_gain"), s.lowest_gain, "a gain")?;
+            positive(&format!("search[{i}].highest_gain"), s.highest_gain, "a gain")?;
+            if s.highest_gain <= s.lowest_gain {
+                return Err(file.error(
+                    &format!("search[{i}].highest_gain"),
+                    format!("expected a gain above lowest_gain = {}, found {}", s.lowest_gain, s.highest_gain),
+                ));
+            }
+            horizon(&format!("search[{i}].horizon"), s.horizon)?;
+        }
+        if self.report.len() > super::spec::MAX_RUNS {
+            return Err(file.error("report", format!("expected at most {} [[report]] tables", super::spec::MAX_RUNS)));
+        }
+        for (i, r) in self.report.iter().enumerate() {
+            positive(&format!("report[{i}].step"), r.step, "a step size")?;
+            positive(&format!("report[{i}].ultimate_gain"), r.ultimate_gain, "a gain")?;
+            positive(&format!("report[{i}].ultimate_period"), r.ultimate_period, "a period in s")?;
+            horizon(&format!("report[{i}].horizon"), r.horizon)?;
+            for (j, &g) in r.stated.iter().enumerate() {
+                require_finite(file, &format!("report[{i}].stated[{j}]"), g)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn attitude_settings(&self) -> AttitudeSettings {
+        let angles = self.attitude.settings();
+        AttitudeSettings { roll: angles, pitch: angles, yaw: angles, altitude: self.altitude.settings() }
+    }
+
+    fn loop_under_test(&self, tuned: TunedLoop, step: f64, horizon: f64) -> LoopUnderTest {
+        let step = if tuned == TunedLoop::Roll { step.to_radians() } else { step };
+        LoopUnderTest { tuned, step, attitude: self.attitude_settings(), settings: LoopSpec { horizon, ..self.flight }.settings() }
+    }
+}
+
+/// A gain set flown on its loop's step.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RuleFlight {
+    pub rule: &'static str,
+    pub gains: PidGains,
+    pub run: ClosedLoopRun,
+    pub metrics: ChannelMetrics,
+}
+
+fn fly_rule(vehicle: &Vehicle, test: &LoopUnderTest, rule: &'static str, gains: PidGains) -> Result<RuleFlight, SimulationError> {
+    let run = fly_with(vehicle, test, gains)?;
+    let channel = test.tuned.channel();
+    let values = run.log.channel(channel).unwrap_or_default();
+    let metrics = ChannelMetrics {
+        channel: channel.to_string(),
+        reference: test.step,
+        metrics: step_metrics(&run.log.times, &values, test.step).ok(),
+    };
+    Ok(RuleFlight { rule, gains, run, metrics })
+}
+
+/// One search and, when it found K_u, both rules' gains flown.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SearchResult {
+    pub spec: SearchSpec,
+    pub found: UltimateGain,
+    pub flights: Vec<RuleFlight>,
+}
+
+/// The report's K_c and T_c through both rules, flown.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReportCheck {
+    pub reported: ReportedTuning,
+    pub flights: Vec<RuleFlight>,
+}
+
+/// The whole tuning exercise.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TuningStudy {
+    pub vehicle: String,
+    pub problem: TuningProblem,
+    pub searches: Vec<SearchResult>,
+    pub report: Vec<ReportCheck>,
+}
+
+// ANCHOR: ziegler_nichols_tuning
+/// §3.1 and §3.3: every search of `problem` on the linear model of `vehicle`, each rule's gains
+/// from what it found flown on the same step, and the report's stated values checked the same way.
+pub fn ziegler_nichols_tuning(vehicle: &Vehicle, problem: &TuningProblem) -> Result<TuningStudy, SimulationError> {
+    let mut searches = Vec::new();
+    for spec in &problem.search {
+        let test = problem.loop_under_test(spec.tuned, spec.step, spec.horizon);
+        let found = ultimate_gain(vehicle, &test, spec.lowest_gain, spec.highest_gain)?;
+        let mut flights = Vec::new();
+        if let UltimateGain::Found { gain, period, .. } = found {
+            flights.push(fly_rule(vehicle, &test, "classic", classic_rule(gain, period))?);
+            flights.push(fly_rule(vehicle, &test, "report's", report_rule(gain, period))?);
+        }
+        searches.push(SearchResult { spec: spec.clone(), found, flights });
+    }
+    let mut report = Vec::new();
+    for reported in &problem.report {
+        let test = problem.loop_under_test(reported.tuned, reported.step, reported.horizon);
+        let (kc, tc) = (reported.ultimate_gain, reported.ultimate_period);
+        let [kp, ki, kd] = reported.stated;
+        let flights = vec![
+            fly_rule(vehicle, &test, "as stated", PidGains::new(kp, ki, kd))?,
+            fly_rule(vehicle, &test, "classic", classic_rule(kc, tc))?,
+        ];
+        report.push(ReportCheck { reported: reported.clone(), flights });
+    }
+    Ok(TuningStudy { vehicle: vehicle.name.clone(), problem: problem.clone(), searches, report })
+}
+// ANCHOR_END: ziegler_nichols_tuning
+
+fn gains_row(f: &mut fmt::Formatter<'_>, label: &str, rule: &str, g: &PidGains) -> fmt::Result {
+    writeln!(f, "{label:<22} {rule:<10} {:>10} {:>10} {:>10}", fixed(g.kp, 5), fixed(g.ki, 5), fixed(g.kd, 5))
+}
+
+impl fmt::Display for TuningStudy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let p = &self.problem;
+        writeln!(f, "Ziegler–Nichols, automated (report §3.1, §3.3)")?;
+        writeln!(f, "vehicle: {}, linear model at hover", self.vehicle)?;
+        writeln!(
+            f,
+            "the loop under test P only (K_i = K_d = 0); the others: angles K_p = {}, K_i = {}, K_d = {}, altitude K_p = {}, K_i = {}, K_d = {}",
+            fixed(p.attitude.kp, 3), fixed(p.attitude.ki, 3), fixed(p.attitude.kd, 3),
+            fixed(p.altitude.kp, 3), fixed(p.altitude.ki, 3), fixed(p.altitude.kd, 3)
+        )?;
+        writeln!(f, "controller every {} s, {} bisection steps on log K_p", fixed(p.flight.control_period, 3), super::ziegler_nichols::BISECTION_STEPS)?;
+        writeln!(f)?;
+        writeln!(f, "search         loop  K_p range             result")?;
+        for s in &self.searches {
+            let range = format!("{} … {}", s.spec.lowest_gain, s.spec.highest_gain);
+            let result = match &s.found {
+                UltimateGain::Found { gain, period, .. } => format!("K_u = {}, T_u = {} s", fixed(*gain, 5), fixed(*period, 2)),
+                UltimateGain::GrowsAtEveryGain { lowest, oscillation } => match oscillation {
+                    Some(o) => format!("no K_u: grows already at K_p = {lowest} (×{} per cycle of {} s)", fixed(o.ratio_per_cycle, 4), fixed(o.period, 2)),
+                    None => format!("no K_u: unstable already at K_p = {lowest}"),
+                },
+                UltimateGain::DecaysAtEveryGain { highest, .. } => format!("no K_u: still decays at K_p = {highest}"),
+            };
+            writeln!(f, "{:<14} {:<5} {range:<21} {result}", s.spec.name, s.spec.tuned.channel())?;
+        }
+        writeln!(f)?;
+        writeln!(f, "Gains from K_u and T_u, and from the report's K_c and T_c:")?;
+        writeln!(f, "from                   rule              K_p        K_i        K_d")?;
+        for s in &self.searches {
+            for fl in &s.flights {
+                gains_row(f, &format!("search: {}", s.spec.name), fl.rule, &fl.gains)?;
+            }
+        }
+        for r in &self.report {
+            let label = format!("{} (K_c {}, T_c {})", r.reported.source, r.reported.ultimate_gain, r.reported.ultimate_period);
+            writeln!(f, "{label}")?;
+            for fl in &r.flights {
+                gains_row(f, "", fl.rule, &fl.gains)?;
+            }
+            gains_row(f, "", "report's", &report_rule(r.reported.ultimate_gain, r.reported.ultimate_period))?;
+        }
+        writeln!(f)?;
+        writeln!(f, "Each gain set flown on its loop's step (linear model):")?;
+        writeln!(f, "{METRICS_HEADER}")?;
+        let mut outcomes = Vec::new();
+        for s in &self.searches {
+            for fl in &s.flights {
+                let label = format!("{} {}", s.spec.name, fl.rule);
+                write_metrics_row(f, &label, ModelKind::Linear, &fl.metrics)?;
+                outcomes.push((label, &fl.run));
+            }
+        }
+        for r in &self.report {
+            for fl in &r.flights {
+                let label = format!("{} {}", r.reported.source, fl.rule);
+                write_metrics_row(f, &label, ModelKind::Linear, &fl.metrics)?;
+                outcomes.push((label, &fl.run));
+            }
+        }
+        for (label, run) in outcomes {
+            write_outcome(f, &label, ModelKind::Linear, run)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,214 @@
+//! Answer key for the Control chapter (report Part III).
+
+mod common;
+use common::{assert_bad_input_with, pin_json, pin_text};
+
+use uas::control::attitude_step::AttitudeStepStudy;
+use uas::control::ziegler_nichols::{LoopUnderTest, TunedLoop, fly_with, oscillation};
+use uas::control::*;
+use uas::model::Vehicle;
+use uas::sim::Eigenvalue;
+
+use std::sync::OnceLock;
+
+fn vehicle() -> Vehicle {
+    Vehicle::course().expect("bundled vehicle is valid")
+}
+
+/// Flown once per test binary, shared by the tests that read it.
+fn attitude_study() -> &'static AttitudeStepStudy {
+    static STUDY: OnceLock<AttitudeStepStudy> = OnceLock::new();
+    STUDY.get_or_init(|| attitude_steps(&vehicle(), &AttitudeStepProblem::bundled().unwrap()).unwrap())
+}
+
+/// Roots of the monic cubic s³ + a s² + b s + c, as the eigenvalues of its companion matrix.
+fn cubic_roots(a: f64, b: f64, c: f64) -> Vec<Eigenvalue> {
+    let m = nalgebra::DMatrix::from_row_slice(3, 3, &[-a, -b, -c, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+    uas::sim::eigenvalues(&m)
+}
+
+fn contains_pole(poles: &[Eigenvalue], p: &Eigenvalue, tolerance: f64) -> bool {
+    poles.iter().any(|q| (q.re - p.re).hypot(q.im - p.im) < tolerance)
+}
+
+/// §3.1 and §3.2: every step on both models, pinned as the book shows it and as JSON.
+#[test]
+fn attitude_step_answer_is_pinned() {
+    let study = attitude_study();
+    pin_text!("attitude_step", study.to_string());
+    pin_json!("attitude_step", &study.poles);
+    for r in &study.runs {
+        assert!(r.run.completed(), "{} ({}): {:?}", r.step.name, r.model, r.run.outcome);
+        let m = r.metrics[0].metrics.expect("a step has metrics");
+        assert!(m.settling_time.is_some(), "{} ({}) settles within the run", r.step.name, r.model);
+    }
+}
+
+/// The roll loop on paper: φ̈ = a_φ = K_p e + K_i ∫e − K_d φ̇, so the closed loop's poles are the
+/// roots of s³ + K_d s² + K_p s + K_i; the altitude loop adds the drag D/m to K_d.
+#[test]
+fn the_poles_are_the_loops_on_paper() {
+    let study = attitude_study();
+    let (a, z) = (study.problem.attitude, study.problem.altitude);
+    let v = vehicle();
+    let angle_poles = cubic_roots(a.kd, a.kp, a.ki);
+    let altitude_poles = cubic_roots(z.kd + v.linear_drag[2] / v.mass, z.kp, z.ki);
+    for poles in &study.poles {
+        assert_eq!(poles.poles.len(), 12, "3 per loop, 4 loops");
+        for p in angle_poles.iter().chain(&altitude_poles) {
+            assert!(contains_pole(&poles.poles, p, 1e-4), "{} model lacks the pole {p:?}: {:?}", poles.model, poles.poles);
+        }
+    }
+}
+
+/// Signs: a positive roll tilts the thrust towards −y, a positive pitch towards +x (ÿ = −g φ,
+/// ẍ = g θ at hover), and neither moves the heading; the yaw step moves nothing else. "Nothing"
+/// is round-off: the four rotor speeds come out of a square root, so a rotor pair meant to be equal
+/// can differ in the last bit (x reaches about 1e-8 m in 30 s).
+#[test]
+fn tilting_steps_drift_the_right_way() {
+    let study = attitude_study();
+    for r in &study.runs {
+        match r.step.name.as_str() {
+            "roll 10°" => assert!(r.last("y") < -100.0 && r.last("x").abs() < 1e-6, "{} {}: x = {}", r.step.name, r.model, r.last("x")),
+            "pitch 10°" => assert!(r.last("x") > 100.0 && r.last("y").abs() < 1e-6),
+            "yaw 10°" => assert!(r.largest("x") < 1e-6 && r.largest("y") < 1e-6 && r.largest("φ") < 1e-9),
+            _ => {}
+        }
+        if r.step.yaw == 0.0 {
+            // The linear model's yaw torque is linear in Ω, the allocation's Ω² = ... is not, so a
+            // roll or pitch torque leaves a second-order yaw torque the yaw PID then removes.
+            assert!(r.largest("ψ") < 1e-7, "{}: ψ moved by {}", r.step.name, r.largest("ψ"));
+        }
+    }
+}
+
+fn tuning() -> &'static TuningStudy {
+    static STUDY: OnceLock<TuningStudy> = OnceLock::new();
+    STUDY.get_or_init(|| ziegler_nichols_tuning(&vehicle(), &TuningProblem::bundled().unwrap()).unwrap())
+}
+
+/// §3.1, §3.3: the automated search, both rules, and the report's values flown.
+#[test]
+fn ziegler_nichols_answer_is_pinned() {
+    let study = tuning();
+    pin_text!("ziegler_nichols", study.to_string());
+    let found: Vec<_> = study.searches.iter().map(|s| (s.spec.name.clone(), s.found.clone())).collect();
+    pin_json!("ziegler_nichols", found);
+}
+
+/// What the search found is marginal: a little below K_u the oscillation decays, a little above it
+/// grows; and the roll loop (a double integrator under a held input) grows at every gain.
+#[test]
+fn the_ultimate_gain_is_marginal() {
+    let problem = TuningProblem::bundled().unwrap();
+    let study = tuning();
+    let v = vehicle();
+    for s in &study.searches {
+        let test = LoopUnderTest {
+            tuned: s.spec.tuned,
+            step: if s.spec.tuned == TunedLoop::Roll { s.spec.step.to_radians() } else { s.spec.step },
+            attitude: AttitudeSettings {
+                roll: problem.attitude.settings(),
+                pitch: problem.attitude.settings(),
+                yaw: problem.attitude.settings(),
+                altitude: problem.altitude.settings(),
+            },
+            settings: LoopSpec { horizon: s.spec.horizon, ..problem.flight }.settings(),
+        };
+        let ratio = |kp: f64| oscillation(&fly_with(&v, &test, PidGains::proportional(kp)).unwrap(), s.spec.tuned.channel()).unwrap().ratio_per_cycle;
+        match s.found {
+            UltimateGain::Found { gain, .. } => {
+                assert!(ratio(0.95 * gain) < 1.0, "{}: decays below K_u", s.spec.name);
+                assert!(ratio(1.05 * gain) > 1.0, "{}: grows above K_u", s.spec.name);
+            }
+            UltimateGain::GrowsAtEveryGain { lowest, .. } => {
+                assert_eq!(s.spec.tuned, TunedLoop::Roll, "only the roll loop has no K_u");
+                assert!(ratio(lowest) > 1.0 && ratio(0.5 * lowest) > 1.0);
+            }
+            UltimateGain::DecaysAtEveryGain { .. } => panic!("{}: no search of the bundled file should decay everywhere", s.spec.name),
+        }
+    }
+}
+
+/// The altitude loop under P control is z̈ = K_p e − (D/m) ż: stable at every gain in continuous
+/// time. Sampled with period h and held, it loses about ω h / 2 of phase, which the drag's
+/// (D/m) / ω makes up until K_u ≈ 2 (D/m) / h: the search finds the sample-and-hold.
+#[test]
+fn the_altitude_ultimate_gain_is_the_sample_and_hold() {
+    let problem = TuningProblem::bundled().unwrap();
+    let study = tuning();
+    let v = vehicle();
+    let altitude = study.searches.iter().find(|s| s.spec.tuned == TunedLoop::Altitude).unwrap();
+    let UltimateGain::Found { gain, period, .. } = altitude.found else { panic!("{:?}", altitude.found) };
+    let predicted = 2.0 * v.linear_drag[2] / v.mass / problem.flight.control_period;
+    assert!((gain / predicted - 1.0).abs() < 0.02, "K_u = {gain}, predicted {predicted}");
+    let omega = gain.sqrt();
+    assert!((period - 2.0 * std::f64::consts::PI / omega).abs() < 0.02, "T_u = {period}");
+}
+
+#[test]
+fn the_rules_are_the_textbook_ones() {
+    assert_eq!(classic_rule(2.0, 4.0), PidGains::new(1.2, 0.6, 0.6));
+    // The report's K_i = 2/T_c and K_d = T_c/8 are the classic rule's gains divided by K_p.
+    let (classic, report) = (classic_rule(3.0, 5.0), report_rule(3.0, 5.0));
+    assert!((classic.ki / classic.kp - report.ki).abs() < 1e-12);
+    assert!((classic.kd / classic.kp - report.kd).abs() < 1e-12);
+}
+
+// ---- bad input ----
+
+const STEPS: &str = "[loop]\nhorizon = 2.0\ncontrol_period = 0.01\nintegrator_step = 0.01\nlog_step = 0.01\n\n[attitude]\nkp = 1.5\nki = 0.1\nkd = 0.8\n\n[altitude]\nkp = 1.5\nki = 0.1\nkd = 0.8\n\n[[step]]\nname = \"roll\"\nroll = 10.0\n";
+
+fn broken_steps(from: &str, to: &str) -> String {
+    assert!(STEPS.contains(from), "the test's own file has {from:?}");
+    STEPS.replacen(from, to, 1)
+}
+
+#[test]
+fn a_minimal_step_file_runs() {
+    let dir = common::scratch_dir("minimal_attitude_step");
+    let path = dir.join("steps.toml");
+    std::fs::write(&path, STEPS).unwrap();
+    let out = common::run_example("attitude_step", &["--data", path.to_str().unwrap(), "--figures", dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn nonsense_gains_and_loops_are_refused() {
+    let cases: [(&str, &str, &[&str]); 9] = [
+        ("kp = 1.5\nki = 0.1\nkd = 0.8\n\n[altitude]", "kp = -1.5\nki = 0.1\nkd = 0.8\n\n[altitude]", &[":8: field `attitude.kp`", "a gain of at least 0"]),
+        ("ki = 0.1\nkd = 0.8\n\n[altitude]", "ki = nan\nkd = 0.8\n\n[altitude]", &[":9: field `attitude.ki`", "finite number"]),
+        ("kd = 0.8\n\n[[step]]", "kd = 0.8\noutput_limit = 0.0\n\n[[step]]", &["field `altitude.output_limit`", "greater than 0"]),
+        ("control_period = 0.01", "control_period = 5.0", &[":3: field `loop.control_period`", "at most the horizon"]),
+        ("integrator_step = 0.01", "integrator_step = 0.02", &["field `loop.integrator_step`", "at most the control period"]),
+        ("log_step = 0.01", "log_step = 0.015", &["field `loop.log_step`", "whole number of control periods"]),
+        ("horizon = 2.0", "horizon = 1e9", &["field `loop.control_period`", "controller updates"]),
+        ("roll = 10.0", "roll = 90.0", &["field `step[0].roll`", "within ±45"]),
+        ("name = \"roll\"", "name = \"\"", &["field `step[0].name`", "empty"]),
+    ];
+    for (from, to, expect) in cases {
+        assert_bad_input_with("attitude_step", "--data", "steps.toml", &broken_steps(from, to), expect);
+    }
+    let twice = format!("{STEPS}\n[[step]]\nname = \"roll\"\npitch = 5.0\n");
+    assert_bad_input_with("attitude_step", "--data", "steps.toml", &twice, &["field `step[1].name`", "used once"]);
+    assert_bad_input_with("attitude_step", "--data", "steps.toml", &broken_steps("roll = 10.0", "roll = 0.0"), &["field `step[0]`", "at least one of"]);
+}
+
+#[test]
+fn nonsense_searches_are_refused() {
+    let base = std::fs::read_to_string(uas::cli::bundled_data("ziegler_nichols.toml")).unwrap();
+    let first_search = base.find("[[search]]").unwrap();
+    let head = &base[..first_search];
+    let search = "[[search]]\nname = \"roll\"\nloop = \"roll\"\nstep = 10.0\nlowest_gain = 0.1\nhighest_gain = 100.0\nhorizon = 20.0\n";
+    let cases: [(&str, &str, &[&str]); 4] = [
+        ("highest_gain = 100.0", "highest_gain = 0.01", &["field `search[0].highest_gain`", "above lowest_gain"]),
+        ("loop = \"roll\"", "loop = \"pitch\"", &["field `search[0].loop`", "unknown variant"]),
+        ("horizon = 20.0", "horizon = -1.0", &["field `search[0].horizon`", "greater than 0"]),
+        ("lowest_gain = 0.1", "lowest_gain = inf", &["field `search[0].lowest_gain`", "finite"]),
+    ];
+    for (from, to, expect) in cases {
+        let text = format!("{head}{}", search.replacen(from, to, 1));
+        assert_bad_input_with("ziegler_nichols", "--data", "tuning.toml", &text, expect);
+    }
+}
