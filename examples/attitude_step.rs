@@ -4,7 +4,8 @@
 //!
 //! ```text
 //! cargo run --example attitude_step                                # the bundled steps and gains
-//! cargo run --example attitude_step -- --data my_steps.toml       # yours
+//! cargo run --example attitude_step -- --data my_steps.toml        # yours
+//! cargo run --example attitude_step -- --responses runs.json       # and the sampled responses
 //! ```
 
 use std::path::PathBuf;
@@ -25,6 +26,10 @@ struct Args {
     /// The vehicle.
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("vehicle.toml"))]
     vehicle: PathBuf,
+    /// Also write every run's sampled response of its stepped channel, with its metrics, as JSON
+    /// (what the python-control cross-check measures again).
+    #[arg(long, value_name = "FILE")]
+    responses: Option<PathBuf>,
     #[command(flatten)]
     output: cli::FigureArgs,
 }
@@ -38,6 +43,10 @@ fn main() -> ExitCode {
         let study = attitude_steps(&vehicle, &problem)?;
         print!("{study}");
         // ANCHOR_END: main
+        if let Some(path) = &args.responses {
+            std::fs::write(path, serde_json::to_string(&study.responses())?)
+                .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        }
         let path = args.output.path("attitude_step.svg");
         uas::plot::control::attitude_step_figure(&study).write_svg(&path)?;
         cli::report_figure(&path);

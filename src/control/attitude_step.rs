@@ -143,6 +143,38 @@ pub struct AttitudeStepStudy {
     pub poles: Vec<Poles>,
 }
 
+/// One run's stepped channel as sampled, with the metrics computed from it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SampledResponse {
+    pub step: String,
+    pub model: ModelKind,
+    pub channel: String,
+    pub reference: f64,
+    pub times: Vec<f64>,
+    pub values: Vec<f64>,
+    pub metrics: Option<StepMetrics>,
+}
+
+impl AttitudeStepStudy {
+    /// Every run's stepped channels, sampled: what an independent tool can measure again.
+    pub fn responses(&self) -> Vec<SampledResponse> {
+        self.runs
+            .iter()
+            .flat_map(|r| {
+                r.metrics.iter().map(move |c| SampledResponse {
+                    step: r.step.name.clone(),
+                    model: r.model,
+                    channel: c.channel.clone(),
+                    reference: c.reference,
+                    times: r.run.log.times.clone(),
+                    values: r.run.log.channel(&c.channel).unwrap_or_default(),
+                    metrics: c.metrics,
+                })
+            })
+            .collect()
+    }
+}
+
 /// The metrics of every channel a step asks to move.
 pub fn stepped_metrics(run: &ClosedLoopRun, reference: &SVector<f64, 4>) -> Vec<ChannelMetrics> {
     CHANNELS
