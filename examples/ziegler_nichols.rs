@@ -39,9 +39,11 @@ fn main() -> ExitCode {
         let study = ziegler_nichols_tuning(&vehicle, &problem)?;
         print!("{study}");
         // ANCHOR_END: main
-        let path = args.output.path("ziegler_nichols.svg");
-        uas::plot::control::tuning_figure(&study).write_svg(&path)?;
-        cli::report_figure(&path);
+        for (file, figure) in uas::plot::control::tuning_figures(&study) {
+            let path = args.output.path(&file);
+            figure.write_svg(&path)?;
+            cli::report_figure(&path);
+        }
         Ok(())
     })
 }

@@ -32,11 +32,13 @@ impl fmt::Display for ModelKind {
     }
 }
 
+// ANCHOR: bounds
 /// A run stops when a position leaves ±this [m] (far beyond the drift of a held 10° tilt over
 /// the longest run, 200 s) ...
 pub const POSITION_BOUND: f64 = 1e6;
 /// ... or roll or pitch leave ±this [rad] (60°: far outside every step of the chapter).
 pub const TILT_BOUND: f64 = std::f64::consts::FRAC_PI_3;
+// ANCHOR_END: bounds
 
 fn flight_bounds() -> Vec<Bounds> {
     let bound = |channel: &str, index: usize, limit: f64| Bounds { channel: channel.to_string(), index, min: -limit, max: limit };

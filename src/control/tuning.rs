@@ -250,6 +250,12 @@ impl fmt::Display for TuningStudy {
                 gains_row(f, "", fl.rule, &fl.gains)?;
             }
             gains_row(f, "", "report's", &report_rule(r.reported.ultimate_gain, r.reported.ultimate_period))?;
+            if r.reported.tuned == TunedLoop::Roll {
+                // The roll loop under P control alone is φ̈ = K_p (φ* − φ): a standing wave at
+                // ω = √K_p for every gain, so a K_c fixes its period.
+                let period = 2.0 * std::f64::consts::PI / r.reported.ultimate_gain.sqrt();
+                writeln!(f, "{:<22} on paper, φ̈ = K_c (φ* − φ) oscillates with period 2π/√K_c = {} s", "", fixed(period, 3))?;
+            }
         }
         writeln!(f)?;
         writeln!(f, "Each gain set flown on its loop's step (linear model):")?;

@@ -70,32 +70,39 @@ pub fn attitude_step_figure(study: &AttitudeStepStudy) -> TimeSeriesFigure {
     figure
 }
 
-/// One panel per loop: the step responses of every gain set flown on it, with the reference.
-pub fn tuning_figure(study: &crate::control::TuningStudy) -> TimeSeriesFigure {
-    let mut figure = TimeSeriesFigure::new("Ziegler–Nichols gain sets flown on their loop's step (linear model)", "t [s]");
-    let mut panels: Vec<(String, Vec<Series>)> = Vec::new();
-    let mut add = |title: String, label: String, run: &ClosedLoopRun, channel: &str| {
-        let i = panels.iter().position(|(t, _)| *t == title).unwrap_or_else(|| {
-            panels.push((title.clone(), reference_series(run, channel)));
-            panels.len() - 1
-        });
-        let n = panels[i].1.len() - 1;
-        panels[i].1.extend(channel_series(label, run, channel).into_iter().map(|s| s.coloured(n)));
-    };
-    for s in &study.searches {
-        for fl in &s.flights {
-            let c = &fl.metrics.channel;
-            add(format!("{c} step [{}]", scale(c).1), format!("{} rule from the search", fl.rule), &fl.run, c);
+/// The Ziegler–Nichols figures, each with its own time axis: one per search that found K_u (both
+/// rules' gains flown), `ziegler_nichols_<search>.svg`, and one of the report's values,
+/// `ziegler_nichols_report.svg` (one panel per loop). Returned as (file name, figure).
+pub fn tuning_figures(study: &crate::control::TuningStudy) -> Vec<(String, TimeSeriesFigure)> {
+    let mut figures = Vec::new();
+    for s in study.searches.iter().filter(|s| !s.flights.is_empty()) {
+        let c = &s.flights[0].metrics.channel;
+        let mut series = reference_series(&s.flights[0].run, c);
+        for (i, fl) in s.flights.iter().enumerate() {
+            series.extend(channel_series(format!("{} rule", fl.rule), &fl.run, c).into_iter().map(|x| x.coloured(i)));
         }
+        let title = format!("Ziegler–Nichols on the {} loop: both rules' gains from the search (linear model)", s.spec.name);
+        let figure = TimeSeriesFigure::new(title, "t [s]").panel(format!("{c} [{}]", scale(c).1), series);
+        figures.push((format!("ziegler_nichols_{}.svg", super::modelling::slug(&s.spec.name)), figure));
     }
-    for r in &study.report {
-        for fl in &r.flights {
-            let c = &fl.metrics.channel;
-            add(format!("{c} step [{}]", scale(c).1), format!("{}, {}", r.reported.source, fl.rule), &fl.run, c);
+    let mut report = TimeSeriesFigure::new("The report's K_c and T_c flown: as stated, and by the classic rule (linear model)", "t [s]");
+    let mut channels: Vec<&str> = study.report.iter().filter_map(|r| r.flights.first()).map(|f| f.metrics.channel.as_str()).collect();
+    channels.dedup();
+    for c in channels {
+        let mut series = Vec::new();
+        for r in study.report.iter().filter(|r| r.flights.first().is_some_and(|f| f.metrics.channel == c)) {
+            if series.is_empty() {
+                series.extend(reference_series(&r.flights[0].run, c));
+            }
+            for fl in &r.flights {
+                let n = series.len() - 1;
+                series.extend(channel_series(format!("{}, {}", r.reported.source, fl.rule), &fl.run, c).into_iter().map(|x| x.coloured(n)));
+            }
         }
+        report = report.panel(format!("{c} [{}]", scale(c).1), series);
     }
-    for (title, series) in panels {
-        figure = figure.panel(title, series);
+    if !study.report.is_empty() {
+        figures.push(("ziegler_nichols_report.svg".to_string(), report));
     }
-    figure
+    figures
 }
