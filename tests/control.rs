@@ -4,6 +4,7 @@ mod common;
 use common::{assert_bad_input_with, pin_json, pin_text};
 
 use uas::control::attitude_step::AttitudeStepStudy;
+use uas::control::position_step::PositionStepStudy;
 use uas::control::ziegler_nichols::{LoopUnderTest, TunedLoop, fly_with, oscillation};
 use uas::control::*;
 use uas::model::Vehicle;
@@ -210,5 +211,49 @@ fn nonsense_searches_are_refused() {
     for (from, to, expect) in cases {
         let text = format!("{head}{}", search.replacen(from, to, 1));
         assert_bad_input_with("ziegler_nichols", "--data", "tuning.toml", &text, expect);
+    }
+}
+
+// ---- §3.3 position steps ----
+
+fn position_study(file: &str) -> PositionStepStudy {
+    position_steps(&vehicle(), &PositionStepProblem::load(uas::cli::bundled_data(file)).unwrap()).unwrap()
+}
+
+/// §3.3 with the attitude derivative on the error (Simulink's PID block), pinned, and the same
+/// gains with it on the measured rate, pinned beside it.
+#[test]
+fn position_step_answer_is_pinned() {
+    let study = position_study("position_step.toml");
+    pin_text!("position_step", study.to_string());
+    for r in &study.runs {
+        assert!(r.run.completed(), "{} ({}, {}): {:?}", r.step.name, r.model, r.start, r.run.outcome);
+        for c in &r.metrics {
+            let m = c.metrics.expect("metrics");
+            assert!(m.settling_time.is_some() && m.overshoot < 5.0, "{} {}: {m:?}", r.step.name, c.channel);
+        }
+    }
+    let measured = position_study("position_step_measured_rate.toml");
+    pin_text!("position_step_measured_rate", measured.to_string());
+    // On the measured rate the same gains give a growing oscillation: no run settles, and most
+    // leave the ±60° tilt bound within the 40 s.
+    for r in &measured.runs {
+        let settled = r.metrics.iter().any(|c| c.metrics.is_some_and(|m| m.settling_time.is_some()));
+        assert!(!settled, "{} ({}, {}) settled on the measured rate", r.step.name, r.model, r.start);
+    }
+    assert!(measured.runs.iter().filter(|r| !r.run.completed()).count() > measured.runs.len() / 2);
+}
+
+/// The dip the report attributes to not starting from hover: from hover the altitude hardly
+/// moves (the tilt is compensated); dropped, it falls by metres before the loop catches it.
+#[test]
+fn the_dip_in_z_comes_from_the_drop() {
+    use uas::control::position_step::Start;
+    let study = position_study("position_step.toml");
+    for r in &study.runs {
+        match (r.start, r.model) {
+            (Start::Hover, _) => assert!(r.lowest_z() > -0.01, "{}: {}", r.step.name, r.lowest_z()),
+            (Start::Dropped, _) => assert!(r.lowest_z() < -1.0, "{}: {}", r.step.name, r.lowest_z()),
+        }
     }
 }

@@ -245,6 +245,12 @@ fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
             8,
         ),
         (
+            "position step",
+            "position_step.toml",
+            |p| Ok(shown(uas::control::position_steps(&vehicle(), &uas::control::PositionStepProblem::load(p)?))),
+            8,
+        ),
+        (
             "ziegler nichols",
             "ziegler_nichols.toml",
             |p| Ok(shown(uas::control::ziegler_nichols_tuning(&vehicle(), &uas::control::TuningProblem::load(p)?))),
@@ -377,6 +383,7 @@ const EXAMPLES: &[(&str, Option<(&str, &str)>)] = &[
     ("model_terms", Some(("--data", "model_terms.toml"))),
     ("op_counts", None),
     ("open_loop", Some(("--vehicle", "vehicle.toml"))),
+    ("position_step", Some(("--data", "position_step.toml"))),
     ("quaternion_compose", Some(("--data", "quaternion_compose.toml"))),
     ("quintic", Some(("--data", "quintic.toml"))),
     ("search_scaling", None),

@@ -1,14 +1,17 @@
 //! The PID every loop of the Control chapter is built from: parallel form, the derivative taken
-//! on the measurement (so a step in the reference gives no derivative kick), optionally
-//! low-pass filtered, with output limits and an integrator that stops winding up while the
-//! output is saturated.
+//! on the measurement (so a step in the reference gives no derivative kick) or, as Simulink's PID
+//! block does, on the error; optionally low-pass filtered; with output limits and an integrator
+//! that stops winding up while the output is saturated.
 //!
 //! ```text
-//! u = K_p e + K_i ∫e dt − K_d ẏ_f,      e = r − y,   ẏ_f: ẏ through a first-order filter T_f
+//! on the measurement:  u = K_p e + K_i ∫e dt − K_d ẏ_f      e = r − y, ẏ the measured rate
+//! on the error:        u = K_p e + K_i ∫e dt + K_d ė_f      ė = (e_k − e_k−1) / dt
 //! ```
 //!
-//! The measured rate ẏ is passed in (on a quadrotor it comes from the gyroscope and the
-//! velocity estimate), so no difference quotient of a sampled signal is needed.
+//! (_f: through a first-order filter T_f.) The measured rate ẏ is passed in (on a quadrotor it
+//! comes from the gyroscope and the velocity estimate), so no difference quotient is needed; the
+//! error's derivative is one, and it passes on the rate of a moving reference, which a cascade's
+//! inner loop may need to keep up.
 
 use serde::{Deserialize, Serialize};
 
@@ -37,10 +40,22 @@ impl PidGains {
     }
 }
 
+/// What the derivative term differentiates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DerivativeOf {
+    /// −K_d ẏ: no kick when the reference steps; blind to the reference's own rate.
+    #[default]
+    Measurement,
+    /// K_d ė: follows a moving reference; a step in it gives a one-sample kick.
+    Error,
+}
+
 /// Everything about a PID but its state.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PidSettings {
     pub gains: PidGains,
+    pub derivative_of: DerivativeOf,
     /// The output is clamped to [−limit, limit]; `None`: no limit.
     pub output_limit: Option<f64>,
     /// T_f [s] of the first-order filter on the measured rate; 0: unfiltered.
@@ -49,7 +64,7 @@ pub struct PidSettings {
 
 impl PidSettings {
     pub const fn plain(gains: PidGains) -> Self {
-        Self { gains, output_limit: None, derivative_filter: 0.0 }
+        Self { gains, derivative_of: DerivativeOf::Measurement, output_limit: None, derivative_filter: 0.0 }
     }
 }
 
@@ -60,19 +75,26 @@ pub struct Pid {
     pub settings: PidSettings,
     integral: f64,
     filtered_rate: Option<f64>,
+    previous_error: Option<f64>,
     saturated: bool,
 }
 
 impl Pid {
     pub fn new(settings: PidSettings) -> Self {
-        Self { settings, integral: 0.0, filtered_rate: None, saturated: false }
+        Self { settings, integral: 0.0, filtered_rate: None, previous_error: None, saturated: false }
     }
 
     /// One update: the output for error `error = r − y` and measured rate `rate = ẏ`, to be held
     /// for `dt` seconds; the integral then advances by `error · dt` unless the output is
     /// saturated and the error would drive it further out (conditional integration).
     pub fn update(&mut self, error: f64, rate: f64, dt: f64) -> f64 {
-        let PidSettings { gains, output_limit, derivative_filter } = self.settings;
+        let PidSettings { gains, derivative_of, output_limit, derivative_filter } = self.settings;
+        // The rate the derivative term opposes: ẏ, or −ė (so both read "− K_d · rate").
+        let rate = match derivative_of {
+            DerivativeOf::Measurement => rate,
+            DerivativeOf::Error => -self.previous_error.map_or(0.0, |previous| (error - previous) / dt),
+        };
+        self.previous_error = Some(error);
         // Backward Euler of T_f ẏ_f + ẏ_f = ẏ; the first sample starts the filter at ẏ.
         let rate = match self.filtered_rate {
             Some(previous) if derivative_filter > 0.0 => {
@@ -149,6 +171,15 @@ mod tests {
         // An error of the other sign integrates at once.
         c.update(-0.01, 0.0, 0.1);
         assert!(c.integral() < 0.0);
+    }
+
+    #[test]
+    fn on_the_error_the_derivative_follows_the_reference() {
+        let mut c = Pid::new(PidSettings { derivative_of: DerivativeOf::Error, ..PidSettings::plain(PidGains::new(0.0, 0.0, 2.0)) });
+        assert_eq!(c.update(0.0, 123.0, 0.1), 0.0, "the measured rate is not used");
+        // The error ramps by 0.5 per 0.1 s: ė = 5, u = K_d ė = 10.
+        assert!((c.update(0.5, 0.0, 0.1) - 10.0).abs() < 1e-12);
+        assert!((c.update(1.0, 0.0, 0.1) - 10.0).abs() < 1e-12);
     }
 
     #[test]

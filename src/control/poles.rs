@@ -20,6 +20,9 @@ use crate::sim::{Dynamics, Eigenvalue, eigenvalues, linearize};
 const STATES: usize = 18;
 
 /// The closed loop of §3.1 (attitude + altitude), or §3.3 with `horizontal` set, at reference 0.
+/// Every derivative is taken on the measured rate: for the attitude loop alone that is also the
+/// derivative on the error (its reference is constant); with the position loop, an attitude
+/// derivative on the error would need the tilt reference's rate, which this loop leaves out.
 #[derive(Debug, Clone)]
 pub struct ContinuousLoop<'a> {
     pub vehicle: &'a Vehicle,
@@ -33,17 +36,21 @@ fn pid(s: &PidSettings, measured: f64, integral: f64, rate: f64) -> f64 {
     s.gains.kp * -measured + s.gains.ki * integral - s.gains.kd * rate
 }
 
+/// (φ*, θ*) of the position loop (as in [`PositionController`](super::PositionController)).
+fn tilt_references(h: &PidSettings, x: &SVector<f64, STATES>, g: f64) -> (f64, f64) {
+    let ax = pid(h, x[0], x[16], x[3]);
+    let ay = pid(h, x[1], x[17], x[4]);
+    let (s, c) = x[8].sin_cos();
+    (-(-s * ax + c * ay) / g, (c * ax + s * ay) / g)
+}
+
 impl ContinuousLoop<'_> {
     fn rotor_speeds(&self, x: &SVector<f64, STATES>) -> RotorSpeeds {
         let v = self.vehicle;
         let a = &self.attitude;
         let (mut roll_ref, mut pitch_ref) = (0.0, 0.0);
         if let Some(h) = &self.horizontal {
-            let ux = pid(h, x[0], x[16], x[3]);
-            let uy = pid(h, x[1], x[17], x[4]);
-            let (s, c) = x[8].sin_cos();
-            pitch_ref = c * ux + s * uy;
-            roll_ref = -(-s * ux + c * uy);
+            (roll_ref, pitch_ref) = tilt_references(h, x, v.gravity);
         }
         let euler = Vector3::new(x[6], x[7], x[8]);
         let (_, rates) = thrust_direction_and_euler_rates(&euler, &Vector3::new(x[9], x[10], x[11]));
@@ -61,11 +68,7 @@ impl ContinuousLoop<'_> {
     fn errors(&self, x: &SVector<f64, STATES>) -> [f64; 6] {
         let (mut roll_ref, mut pitch_ref, mut ex, mut ey) = (0.0, 0.0, 0.0, 0.0);
         if let Some(h) = &self.horizontal {
-            let ux = pid(h, x[0], x[16], x[3]);
-            let uy = pid(h, x[1], x[17], x[4]);
-            let (s, c) = x[8].sin_cos();
-            pitch_ref = c * ux + s * uy;
-            roll_ref = -(-s * ux + c * uy);
+            (roll_ref, pitch_ref) = tilt_references(h, x, self.vehicle.gravity);
             (ex, ey) = (-x[0], -x[1]);
         }
         [roll_ref - x[6], pitch_ref - x[7], -x[8], -x[2], ex, ey]

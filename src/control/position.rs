@@ -1,14 +1,15 @@
 //! The cascaded position loop (report §3.3): x and y errors through PIDs whose outputs are
-//! tilt references, rotated by the yaw into the body frame, feeding the attitude loop.
+//! horizontal accelerations, rotated by the yaw into the body frame and turned into tilt
+//! references by the hover relation, feeding the attitude loop.
 //!
 //! ```text
-//! (u_x, u_y) = PID(p* − p; ṗ)                         world frame [rad]
-//! u_b = R_z(ψ)ᵀ (u_x, u_y)                            the same demand in the body frame
-//! θ* = u_b,x,   φ* = −u_b,y                            pitch moves along +x, roll along −y
+//! (a_x, a_y) = PID(p* − p; ṗ)                         world frame [m/s²]
+//! a_b = R_z(ψ)ᵀ (a_x, a_y)                            the same demand in the body frame
+//! θ* = a_b,x / g,   φ* = −a_b,y / g                    at hover ẍ = g θ and ÿ = −g φ
 //! ```
 //!
-//! The signs follow the hover linearization: ẍ = g θ and ÿ = −g φ (the report's relation matrix
-//! [0 −1 0; 1 0 0] of §8.2.1).
+//! The signs are the report's relation matrix [0 −1 0; 1 0 0] of §8.2.1. Its listing shows no
+//! 1/g; the chapter explains why the report's gains only make sense as accelerations.
 
 use nalgebra::SVector;
 
@@ -29,18 +30,19 @@ pub struct PositionController<'a> {
 }
 
 impl<'a> PositionController<'a> {
-    /// `horizontal` is the x and y loops' PID (output: a tilt in rad per metre of error).
+    /// `horizontal` is the x and y loops' PID (output: an acceleration in m/s² per metre).
     pub fn new(vehicle: &'a Vehicle, horizontal: PidSettings, attitude: AttitudeSettings) -> Self {
         Self { attitude: AttitudeController::new(vehicle, attitude), pids: [Pid::new(horizontal), Pid::new(horizontal)] }
     }
 
     /// The attitude reference (φ*, θ*, ψ*, z*) for position reference `r` in state `x`.
     pub fn attitude_reference(&mut self, x: &EulerState, r: &PositionReference, dt: f64) -> AttitudeReference {
-        let ux = self.pids[0].update(r[0] - x[0], x[3], dt);
-        let uy = self.pids[1].update(r[1] - x[1], x[4], dt);
+        let ax = self.pids[0].update(r[0] - x[0], x[3], dt);
+        let ay = self.pids[1].update(r[1] - x[1], x[4], dt);
         let (s, c) = x[8].sin_cos();
-        let forward = c * ux + s * uy;
-        let left = -s * ux + c * uy;
+        let g = self.attitude.vehicle.gravity;
+        let forward = (c * ax + s * ay) / g;
+        let left = (-s * ax + c * ay) / g;
         AttitudeReference::new(-left, forward, r[3], r[2])
     }
 }

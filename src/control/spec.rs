@@ -4,19 +4,21 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::pid::{PidGains, PidSettings};
+use super::pid::{DerivativeOf, PidGains, PidSettings};
 use crate::data::{DataError, DataFile, require_finite};
 use crate::sim::{Integrator, LoopSettings};
 
 // ANCHOR: pid_spec
-/// A PID as a data file gives it: `kp`, `ki`, `kd`, and optionally `output_limit` and
-/// `derivative_filter` [s].
+/// A PID as a data file gives it: `kp`, `ki`, `kd`, and optionally `derivative_of`
+/// ("measurement", the default, or "error"), `output_limit` and `derivative_filter` [s].
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PidSpec {
     pub kp: f64,
     pub ki: f64,
     pub kd: f64,
+    #[serde(default)]
+    pub derivative_of: DerivativeOf,
     pub output_limit: Option<f64>,
     pub derivative_filter: Option<f64>,
 }
@@ -26,6 +28,7 @@ impl PidSpec {
     pub fn settings(&self) -> PidSettings {
         PidSettings {
             gains: PidGains::new(self.kp, self.ki, self.kd),
+            derivative_of: self.derivative_of,
             output_limit: self.output_limit,
             derivative_filter: self.derivative_filter.unwrap_or(0.0),
         }

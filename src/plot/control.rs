@@ -106,3 +106,28 @@ pub fn tuning_figures(study: &crate::control::TuningStudy) -> Vec<(String, TimeS
     }
     figures
 }
+
+/// x, y and z of every step on both models from hover, with their references; then z of the
+/// dropped runs, where the dip is.
+pub fn position_step_figure(study: &crate::control::PositionStepStudy) -> TimeSeriesFigure {
+    use crate::control::position_step::Start;
+    let mut figure = TimeSeriesFigure::new("Position steps, cascaded controller (report §3.3)", "t [s]");
+    for step in &study.problem.step {
+        let mut series = Vec::new();
+        for r in study.runs.iter().filter(|r| r.step.name == step.name && r.start == Start::Hover) {
+            for (k, c) in ["x", "y"].iter().enumerate() {
+                let label = format!("{c}, {} model", r.model);
+                series.extend(channel_series(label, &r.run, c).into_iter().map(|s| s.coloured(2 * k + model_colour(r.model))));
+            }
+        }
+        if let Some(r) = study.runs.iter().find(|r| r.step.name == step.name) {
+            series.extend(reference_series(&r.run, if step.x != 0.0 { "x" } else { "y" }));
+        }
+        figure = figure.panel(format!("{} from hover: x, y [m]", step.name), series);
+    }
+    let mut z = Vec::new();
+    for (i, r) in study.runs.iter().filter(|r| r.model == ModelKind::Nonlinear).enumerate() {
+        z.extend(channel_series(format!("{} ({})", r.step.name, r.start), &r.run, "z").into_iter().map(|s| s.coloured(i)));
+    }
+    figure.panel("z, nonlinear model [m]", z)
+}

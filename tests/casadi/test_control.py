@@ -12,8 +12,8 @@ is the pinned text). Everything compared against is rebuilt here:
 - the controller, written out from its formulas (src/control/*.rs documents them):
   a_i = K_p e_i + K_i ∫e_i − K_d (measured rate), e = r − y; the angles' measured rates are the
   Euler-angle rates W⁻¹(Θ) ω, altitude's is ż; T = m (g + a_z) / (cos φ cos θ); τ = diag(I) a;
-  Ω² = M⁻¹ [T, τ] clamped at 0, Ω = √Ω²; the position loop u = PID(p* − p; ṗ),
-  u_b = R_z(ψ)ᵀ u, θ* = u_b,x, φ* = −u_b,y. The Rust controller's tilt clamp
+  Ω² = M⁻¹ [T, τ] clamped at 0, Ω = √Ω²; the position loop a = PID(p* − p; ṗ) (horizontal
+  accelerations), a_b = R_z(ψ)ᵀ a, θ* = a_b,x / g, φ* = −a_b,y / g. The Rust controller's tilt clamp
   (cos φ cos θ ≥ 0.1) is left out: no run here tilts past 21°.
 
 1. python-control's step_info on our sampled responses, against our metrics.
@@ -121,7 +121,7 @@ def make_controller(v, position_loop):
         ex, ey = ref[0] - p[0], ref[1] - p[1]
         ux, uy = pid("x", ex, p[3]), pid("y", ey, p[4])
         c, s = ca.cos(psi), ca.sin(psi)
-        theta_ref, phi_ref = c * ux + s * uy, -(-s * ux + c * uy)
+        theta_ref, phi_ref = (c * ux + s * uy) / v["gravity"], -(-s * ux + c * uy) / v["gravity"]
     else:
         ex = ey = ca.SX(0)
         phi_ref, theta_ref = ref[3], ref[4]

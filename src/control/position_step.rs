@@ -1,0 +1,245 @@
+//! Exercise 3.3: the cascaded position loop steps x and y to 2 m (together and alone), on the
+//! linear and the nonlinear model, from hover and from a drop (the rotors stopped for a moment
+//! first: the report's "non-actuated system being dropped"). Runs, gains and loop settings come
+//! from `examples/data/position_step.toml`.
+
+use std::fmt;
+use std::path::Path;
+
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+use super::attitude::AttitudeSettings;
+use super::attitude_step::{ChannelMetrics, METRICS_HEADER, write_metrics_row, write_outcome};
+use super::flight::{ModelKind, fly, step_reference};
+use super::metrics::step_metrics;
+use super::position::PositionController;
+use super::spec::{LoopSpec, PidSpec, check_names};
+use crate::data::{DataError, DataFile, require_finite};
+use crate::fixed::fixed;
+use crate::model::{EulerState, RotorSpeeds, Vehicle};
+use crate::sim::{ClosedLoopRun, Controller, SimulationError};
+
+/// One step: x*, y* [m] (missing ones are 0).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PositionStepSpec {
+    pub name: String,
+    #[serde(default)]
+    pub x: f64,
+    #[serde(default)]
+    pub y: f64,
+}
+
+/// How a run starts: hovering, or dropped with the rotors stopped for `free_fall` seconds.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct StartSpec {
+    /// [s] with the rotors stopped before the controller takes over; 0: from hover.
+    pub free_fall: f64,
+}
+
+/// `examples/data/position_step.toml`.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PositionStepProblem {
+    #[serde(rename = "loop")]
+    pub flight: LoopSpec,
+    /// The x and y loops (output: a tilt reference in rad).
+    pub position: PidSpec,
+    pub attitude: PidSpec,
+    pub altitude: PidSpec,
+    pub dropped: StartSpec,
+    pub step: Vec<PositionStepSpec>,
+}
+
+/// The largest position step: 100 m.
+const MAX_POSITION_STEP: f64 = 100.0;
+
+impl PositionStepProblem {
+    pub fn bundled() -> Result<Self, DataError> {
+        Self::load(crate::cli::bundled_data("position_step.toml"))
+    }
+
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
+        let file = DataFile::read(path)?;
+        let problem: Self = file.parse()?;
+        problem.check(&file)?;
+        Ok(problem)
+    }
+
+    fn check(&self, file: &DataFile) -> Result<(), DataError> {
+        self.flight.check(file)?;
+        self.position.check(file, "position")?;
+        self.attitude.check(file, "attitude")?;
+        self.altitude.check(file, "altitude")?;
+        let fall = require_finite(file, "dropped.free_fall", self.dropped.free_fall)?;
+        if !(0.0..self.flight.horizon).contains(&fall) {
+            return Err(file.error("dropped.free_fall", format!("expected a time from 0 s to below the horizon {} s, found {fall}", self.flight.horizon)));
+        }
+        if self.step.is_empty() {
+            return Err(file.error("step", "expected at least one [[step]]"));
+        }
+        check_names(file, "step", self.step.iter().map(|s| s.name.as_str()))?;
+        for (i, s) in self.step.iter().enumerate() {
+            for (name, value) in [("x", s.x), ("y", s.y)] {
+                let field = format!("step[{i}].{name}");
+                require_finite(file, &field, value)?;
+                if value.abs() > MAX_POSITION_STEP {
+                    return Err(file.error(&field, format!("expected a reference within ±{MAX_POSITION_STEP} m, found {value}")));
+                }
+            }
+            if s.x == 0.0 && s.y == 0.0 {
+                return Err(file.error(&format!("step[{i}]"), "expected a step: x or y not 0"));
+            }
+        }
+        Ok(())
+    }
+
+    pub fn attitude_settings(&self) -> AttitudeSettings {
+        let angles = self.attitude.settings();
+        AttitudeSettings { roll: angles, pitch: angles, yaw: angles, altitude: self.altitude.settings() }
+    }
+}
+
+/// A controller that leaves the rotors stopped until `until`, then hands over: a drop.
+struct Dropped<C> {
+    inner: C,
+    until: f64,
+}
+
+impl<C: Controller<12, 4, 4>> Controller<12, 4, 4> for Dropped<C> {
+    fn update(&mut self, t: f64, x: &EulerState, r: &SVector<f64, 4>, dt: f64) -> RotorSpeeds {
+        if t < self.until { RotorSpeeds::zeros() } else { self.inner.update(t, x, r, dt) }
+    }
+    fn tracked(&self, x: &EulerState) -> SVector<f64, 4> {
+        self.inner.tracked(x)
+    }
+    fn tracked_names(&self) -> [&'static str; 4] {
+        self.inner.tracked_names()
+    }
+}
+
+/// How a run started.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Start {
+    Hover,
+    Dropped,
+}
+
+impl fmt::Display for Start {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.pad(match self {
+            Start::Hover => "hover",
+            Start::Dropped => "dropped",
+        })
+    }
+}
+
+/// One step on one model from one start.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PositionStepRun {
+    pub step: PositionStepSpec,
+    pub model: ModelKind,
+    pub start: Start,
+    pub run: ClosedLoopRun,
+    pub metrics: Vec<ChannelMetrics>,
+}
+
+impl PositionStepRun {
+    fn z(&self) -> Vec<f64> {
+        self.run.log.channel("z").unwrap_or_default()
+    }
+    /// The lowest altitude of the run [m]: the dip.
+    pub fn lowest_z(&self) -> f64 {
+        self.z().iter().copied().fold(f64::INFINITY, f64::min)
+    }
+    /// The highest altitude of the run [m].
+    pub fn highest_z(&self) -> f64 {
+        self.z().iter().copied().fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
+/// Every step, model and start.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PositionStepStudy {
+    pub vehicle: String,
+    pub problem: PositionStepProblem,
+    pub runs: Vec<PositionStepRun>,
+}
+
+// ANCHOR: position_steps
+/// Exercise 3.3: every step of `problem` on both models of `vehicle`, from hover and dropped, with
+/// the cascaded position controller; the metrics of x and y where they are stepped.
+pub fn position_steps(vehicle: &Vehicle, problem: &PositionStepProblem) -> Result<PositionStepStudy, SimulationError> {
+    let mut runs = Vec::new();
+    for step in &problem.step {
+        let reference = SVector::<f64, 4>::new(step.x, step.y, 0.0, 0.0);
+        for start in [Start::Hover, Start::Dropped] {
+            for model in ModelKind::BOTH {
+                let controller = PositionController::new(vehicle, problem.position.settings(), problem.attitude_settings());
+                let until = if start == Start::Dropped { problem.dropped.free_fall } else { 0.0 };
+                let mut controller = Dropped { inner: controller, until };
+                let run = fly(model, vehicle, &mut controller, &step_reference(reference), EulerState::zeros(), problem.flight.settings())?;
+                let metrics = [("x", step.x), ("y", step.y)]
+                    .into_iter()
+                    .filter(|(_, r)| *r != 0.0)
+                    .map(|(channel, r)| ChannelMetrics {
+                        channel: channel.to_string(),
+                        reference: r,
+                        metrics: step_metrics(&run.log.times, &run.log.channel(channel).unwrap_or_default(), r).ok(),
+                    })
+                    .collect();
+                runs.push(PositionStepRun { step: step.clone(), model, start, run, metrics });
+            }
+        }
+    }
+    Ok(PositionStepStudy { vehicle: vehicle.name.clone(), problem: problem.clone(), runs })
+}
+// ANCHOR_END: position_steps
+
+impl fmt::Display for PositionStepStudy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let p = &self.problem;
+        let g = |s: &PidSpec| format!("K_p = {}, K_i = {}, K_d = {}", fixed(s.kp, 3), fixed(s.ki, 3), fixed(s.kd, 3));
+        writeln!(f, "Position steps with the cascaded controller (report §3.3)")?;
+        writeln!(f, "vehicle: {}", self.vehicle)?;
+        writeln!(f, "x, y PIDs (m/s² per metre): {}", g(&p.position))?;
+        writeln!(f, "roll, pitch, yaw PIDs:       {}", g(&p.attitude))?;
+        writeln!(f, "altitude PID:                {}", g(&p.altitude))?;
+        writeln!(
+            f,
+            "controller every {} s, RK4 step {} s, {} s per run; 'dropped': rotors stopped for the first {} s",
+            fixed(p.flight.control_period, 3),
+            fixed(p.flight.integrator_step, 3),
+            fixed(p.flight.horizon, 1),
+            fixed(p.dropped.free_fall, 2)
+        )?;
+        writeln!(f)?;
+        writeln!(f, "{METRICS_HEADER}")?;
+        for r in &self.runs {
+            for c in &r.metrics {
+                write_metrics_row(f, &format!("{} ({})", r.step.name, r.start), r.model, c)?;
+            }
+        }
+        writeln!(f)?;
+        writeln!(f, "Altitude during each run [m] (the reference is 0):")?;
+        writeln!(f, "step                     model        lowest z   highest z   z at the end")?;
+        for r in &self.runs {
+            let end = r.z().last().copied().unwrap_or(f64::NAN);
+            writeln!(
+                f,
+                "{:<24} {:<9} {:>11} {:>11} {:>14}",
+                format!("{} ({})", r.step.name, r.start),
+                r.model,
+                fixed(r.lowest_z(), 4),
+                fixed(r.highest_z(), 4),
+                fixed(end, 4)
+            )?;
+        }
+        for r in &self.runs {
+            write_outcome(f, &format!("{} ({})", r.step.name, r.start), r.model, &r.run)?;
+        }
+        Ok(())
+    }
+}
