@@ -257,3 +257,22 @@ fn the_dip_in_z_comes_from_the_drop() {
         }
     }
 }
+
+#[test]
+fn nonsense_position_steps_are_refused() {
+    let base = std::fs::read_to_string(uas::cli::bundled_data("position_step.toml")).unwrap();
+    let head = &base[..base.find("[dropped]").unwrap()];
+    let tail = "[dropped]\nfree_fall = 0.5\n\n[[step]]\nname = \"x\"\nx = 2.0\n";
+    let cases: [(&str, &str, &[&str]); 4] = [
+        ("free_fall = 0.5", "free_fall = -0.5", &["field `dropped.free_fall`", "from 0 s"]),
+        ("free_fall = 0.5", "free_fall = 1e6", &["field `dropped.free_fall`", "below the horizon"]),
+        ("x = 2.0", "x = 0.0", &["field `step[0]`", "x or y not 0"]),
+        ("x = 2.0", "x = 1e5", &["field `step[0].x`", "within ±100"]),
+    ];
+    for (from, to, expect) in cases {
+        let text = format!("{head}{}", tail.replacen(from, to, 1));
+        assert_bad_input_with("position_step", "--data", "steps.toml", &text, expect);
+    }
+    let wrong_mode = format!("{}{tail}", head.replacen("derivative_of = \"error\"", "derivative_of = \"setpoint\"", 1));
+    assert_bad_input_with("position_step", "--data", "steps.toml", &wrong_mode, &["field `attitude.derivative_of`", "unknown variant"]);
+}
