@@ -90,11 +90,19 @@ impl DataFile {
     pub fn parse<T: DeserializeOwned>(&self) -> Result<T, DataError> {
         toml::from_str(&self.text).map_err(|e| {
             let span = e.span();
+            let message = e.message().trim().to_string();
+            // A field missing from the top level comes with an empty span at the start of the
+            // file (a table's own comes with its header): naming the key found there, and line
+            // 1, would blame a field that is fine.
+            let whole_file = span.as_ref().is_some_and(|s| s.start == 0 && s.end == 0);
+            if whole_file && message.starts_with("missing field") {
+                return DataError { file: self.path.clone(), line: None, field: None, message: format!("{message} at the top level of the file") };
+            }
             DataError {
                 file: self.path.clone(),
                 line: span.as_ref().map(|s| self.line_at(s.start)),
                 field: span.and_then(|s| self.field_at(s.start)),
-                message: e.message().trim().to_string(),
+                message,
             }
         })
     }
@@ -229,6 +237,21 @@ pub fn require_finite(file: &DataFile, field_path: &str, value: f64) -> Result<f
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[derive(serde::Deserialize, Debug)]
+    #[allow(dead_code)]
+    struct TwoTables {
+        first: std::collections::BTreeMap<String, f64>,
+        second: std::collections::BTreeMap<String, f64>,
+    }
+
+    #[test]
+    fn a_missing_top_level_field_is_not_blamed_on_the_first_key() {
+        let file = DataFile::from_text("two.toml", "[first]\na = 1.0\n");
+        let e = file.parse::<TwoTables>().unwrap_err();
+        assert_eq!((e.line, e.field.as_deref()), (None, None), "{e}");
+        assert_eq!(e.to_string(), "two.toml: missing field `second` at the top level of the file");
+    }
 
     #[derive(serde::Deserialize, Debug)]
     #[serde(deny_unknown_fields)]
