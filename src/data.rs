@@ -220,16 +220,26 @@ pub fn shown(value: f64) -> String {
 /// NaN inside any formula that squares or sums them.
 pub const MAX_DATA_MAGNITUDE: f64 = 1e12;
 
+/// The smallest magnitude a number other than 0 may have. The smallest bundled value is 1e-12 (an
+/// integrator tolerance); values like 1e-308 make 1/x overflow (a mass of 1e-308 printed NaN) or
+/// ask an integrator for steps it can never take.
+pub const MIN_DATA_MAGNITUDE: f64 = 1e-15;
+
 /// Reads a usable number or reports where it is not one: the shared check for every float a
-/// data file holds. TOML allows `nan` and `inf`, which no exercise can use, and huge values
-/// (beyond [`MAX_DATA_MAGNITUDE`]) overflow in the computations that follow.
+/// data file holds. TOML allows `nan` and `inf`, which no exercise can use; huge values (beyond
+/// [`MAX_DATA_MAGNITUDE`]) overflow in the computations that follow, and tiny ones (below
+/// [`MIN_DATA_MAGNITUDE`], but 0) overflow when divided by.
 pub fn require_finite(file: &DataFile, field_path: &str, value: f64) -> Result<f64, DataError> {
-    if value.is_finite() && value.abs() <= MAX_DATA_MAGNITUDE {
+    let a = value.abs();
+    if value.is_finite() && a <= MAX_DATA_MAGNITUDE && (a == 0.0 || a >= MIN_DATA_MAGNITUDE) {
         Ok(value)
     } else {
         Err(file.error(
             field_path,
-            format!("expected a finite number between -{MAX_DATA_MAGNITUDE:e} and {MAX_DATA_MAGNITUDE:e}, found {}", shown(value)),
+            format!(
+                "expected a finite number, 0 or of magnitude between {MIN_DATA_MAGNITUDE:e} and {MAX_DATA_MAGNITUDE:e}, found {}",
+                shown(value)
+            ),
         ))
     }
 }

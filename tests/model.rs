@@ -687,3 +687,18 @@ fn model_terms_answer_is_pinned() {
     assert_abs_diff_eq!(terms.states[0].acceleration[2], expected, epsilon = 1e-12);
     assert!(expected.abs() < 1e-3);
 }
+
+/// Tiny numbers are refused where they are read (issue 16): a mass of 1e-308 made the Modelling
+/// answers print NaN (1/m overflows); 1e-300 tolerances asked the integrator for steps it never
+/// finishes.
+#[test]
+fn tiny_values_are_refused() {
+    let vehicle = std::fs::read_to_string(uas::cli::bundled_data("vehicle.toml")).unwrap();
+    let tiny_mass = vehicle.replacen("mass = 0.5 ", "mass = 1e-308 ", 1);
+    assert_ne!(tiny_mass, vehicle, "the bundled vehicle states its mass as the test expects");
+    common::assert_bad_input_with("model_terms", "--vehicle", "vehicle.toml", &tiny_mass, &["vehicle.toml:", "field `mass`", "1e-15"]);
+    let runs = std::fs::read_to_string(uas::cli::bundled_data("open_loop.toml")).unwrap();
+    let tiny_tolerance = runs.replacen("rtol = 1e-10", "rtol = 1e-300", 1);
+    assert_ne!(tiny_tolerance, runs);
+    common::assert_bad_input_with("open_loop", "--data", "open_loop.toml", &tiny_tolerance, &["open_loop.toml:", "field `dopri5.rtol`", "1e-15"]);
+}
