@@ -244,6 +244,29 @@ pub fn require_finite(file: &DataFile, field_path: &str, value: f64) -> Result<f
     }
 }
 
+/// The most runs (steps, searches, report entries) a data file may list.
+pub const MAX_RUNS: usize = 20;
+
+/// The names of a file's runs (`[[table]]` entries): at most [`MAX_RUNS`], none empty, none used
+/// twice (figures and tables are keyed by them, so a second run of a name would overwrite the first).
+pub fn check_names<'a>(file: &DataFile, table: &str, names: impl IntoIterator<Item = &'a str>) -> Result<(), DataError> {
+    let mut seen: Vec<&str> = Vec::new();
+    for (i, name) in names.into_iter().enumerate() {
+        if i == MAX_RUNS {
+            return Err(file.error(&format!("{table}[{i}]"), format!("expected at most {MAX_RUNS} [[{table}]] tables")));
+        }
+        let field = format!("{table}[{i}].name");
+        if name.trim().is_empty() {
+            return Err(file.error(&field, "expected a name, found an empty one"));
+        }
+        if seen.contains(&name) {
+            return Err(file.error(&field, format!("expected a name used once, found '{name}' a second time")));
+        }
+        seen.push(name);
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

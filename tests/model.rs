@@ -702,3 +702,13 @@ fn tiny_values_are_refused() {
     assert_ne!(tiny_tolerance, runs);
     common::assert_bad_input_with("open_loop", "--data", "open_loop.toml", &tiny_tolerance, &["open_loop.toml:", "field `dopri5.rtol`", "1e-15"]);
 }
+
+/// Two open-loop runs of one name: the second one's figure overwrote the first's (issue 16,
+/// defect 5). Names are checked where the file is read, as in every chapter's data files.
+#[test]
+fn open_loop_run_names_are_unique_and_not_empty() {
+    let runs = std::fs::read_to_string(uas::cli::bundled_data("open_loop.toml")).unwrap();
+    let first = runs.find("[[run]]").expect("a [[run]]");
+    let twice = format!("{runs}\n{}", &runs[first..first + runs[first + 7..].find("[[run]]").map_or(runs.len() - first, |n| n + 7)]);
+    common::assert_bad_input_with("open_loop", "--data", "open_loop.toml", &twice, &["open_loop.toml:", "name`", "used once"]);
+}

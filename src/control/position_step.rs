@@ -14,8 +14,8 @@ use super::attitude_step::{ChannelMetrics, METRICS_HEADER, write_metrics_row, wr
 use super::flight::{ModelKind, fly, step_reference};
 use super::metrics::step_metrics;
 use super::position::PositionController;
-use super::spec::{LoopSpec, PidSpec, check_names};
-use crate::data::{DataError, DataFile, require_finite};
+use super::spec::{LoopSpec, PidSpec};
+use crate::data::{DataError, DataFile, check_names, require_finite};
 use crate::fixed::fixed;
 use crate::model::{EulerState, RotorSpeeds, Vehicle};
 use crate::sim::{ClosedLoopRun, Controller, SimulationError};

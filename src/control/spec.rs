@@ -66,8 +66,7 @@ const MAX_LOGGED: f64 = 100_000.0;
 /// The most controller updates a run may ask for (200 s at 1 kHz): a run of the chapter takes
 /// well under a second at this size; a file asking for more is a slip, not an exercise.
 pub const MAX_UPDATES: f64 = 200_000.0;
-/// The most runs (steps, searches, report entries) a file may list.
-pub const MAX_RUNS: usize = 20;
+
 
 // ANCHOR: loop_spec
 /// How every run of a file is flown: `[loop]`.
@@ -135,23 +134,4 @@ impl LoopSpec {
         }
         Ok(())
     }
-}
-
-/// A name for a run: not empty, and not used twice (figures and tables are keyed by it).
-pub fn check_names<'a>(file: &DataFile, table: &str, names: impl IntoIterator<Item = &'a str>) -> Result<(), DataError> {
-    let mut seen: Vec<&str> = Vec::new();
-    for (i, name) in names.into_iter().enumerate() {
-        if i == MAX_RUNS {
-            return Err(file.error(&format!("{table}[{i}]"), format!("expected at most {MAX_RUNS} [[{table}]] tables")));
-        }
-        let field = format!("{table}[{i}].name");
-        if name.trim().is_empty() {
-            return Err(file.error(&field, "expected a name, found an empty one"));
-        }
-        if seen.contains(&name) {
-            return Err(file.error(&field, format!("expected a name used once, found '{name}' a second time")));
-        }
-        seen.push(name);
-    }
-    Ok(())
 }

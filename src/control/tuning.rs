@@ -13,9 +13,9 @@ use super::attitude_step::{ChannelMetrics, METRICS_HEADER, write_metrics_row, wr
 use super::flight::ModelKind;
 use super::metrics::step_metrics;
 use super::pid::PidGains;
-use super::spec::{LoopSpec, PidSpec, check_names};
+use super::spec::{LoopSpec, PidSpec};
 use super::ziegler_nichols::{LoopUnderTest, TunedLoop, UltimateGain, classic_rule, fly_with, report_rule, ultimate_gain};
-use crate::data::{DataError, DataFile, require_finite};
+use crate::data::{DataError, DataFile, check_names, require_finite};
 use crate::fixed::fixed;
 use crate::model::Vehicle;
 use crate::sim::{ClosedLoopRun, SimulationError};
@@ -104,8 +104,8 @@ impl TuningProblem {
             }
             horizon(&format!("search[{i}].horizon"), s.horizon)?;
         }
-        if self.report.len() > super::spec::MAX_RUNS {
-            return Err(file.error("report", format!("expected at most {} [[report]] tables", super::spec::MAX_RUNS)));
+        if self.report.len() > crate::data::MAX_RUNS {
+            return Err(file.error("report", format!("expected at most {} [[report]] tables", crate::data::MAX_RUNS)));
         }
         for (i, r) in self.report.iter().enumerate() {
             positive(&format!("report[{i}].step"), r.step, "a step size")?;

@@ -14,7 +14,7 @@ use super::dynamics::{EulerModel, EulerState, QuaternionModel, Sample};
 use super::linear::LinearModel;
 use super::simulate::{Run, hold, simulate};
 use super::vehicle::Vehicle;
-use crate::data::{DataError, DataFile, require_finite};
+use crate::data::{DataError, DataFile, check_names, require_finite};
 use crate::fixed::{bound, fixed};
 use crate::sim::{Integrator, Outcome, SimulationError};
 
@@ -86,6 +86,7 @@ impl OpenLoopSpec {
         if self.run.is_empty() {
             return Err(file.error("run", "expected at least one [[run]]"));
         }
+        check_names(file, "run", self.run.iter().map(|r| r.name.as_str()))?;
         for (i, r) in self.run.iter().enumerate() {
             for (j, &w) in r.rotor_speeds.iter().enumerate() {
                 let field = format!("run[{i}].rotor_speeds[{j}]");
