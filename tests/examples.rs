@@ -5,8 +5,33 @@ mod common;
 
 use std::path::Path;
 
+/// The lines where `printed` and `pinned` differ, numbered as in the program's output, at most
+/// `limit` of them: what a student reads when their answer is not the pinned one (instead of two
+/// escaped strings thousands of characters long).
+fn line_diff(pinned: &str, printed: &str, limit: usize) -> String {
+    let (a, b): (Vec<&str>, Vec<&str>) = (pinned.lines().collect(), printed.lines().collect());
+    let mut out = Vec::new();
+    let mut differing = 0;
+    for i in 0..a.len().max(b.len()) {
+        let (expected, got) = (a.get(i).copied(), b.get(i).copied());
+        if expected == got {
+            continue;
+        }
+        differing += 1;
+        if out.len() < 2 * limit {
+            out.push(format!("  line {:>3} pinned : {}", i + 1, expected.unwrap_or("(no line)")));
+            out.push(format!("  line {:>3} printed: {}", i + 1, got.unwrap_or("(no line)")));
+        }
+    }
+    if differing > limit {
+        out.push(format!("  … and {} more differing lines", differing - limit));
+    }
+    out.join("\n")
+}
+
 /// Every example that has a snapshot of its own name prints that snapshot's body, byte for byte,
-/// so the book (which includes the snapshot) always shows what the program prints.
+/// so the book (which includes the snapshot) always shows what the program prints. Every example
+/// is tried; the failure lists each one that differs, and the lines where it differs.
 #[test]
 fn every_example_prints_its_pinned_answer() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -17,22 +42,40 @@ fn every_example_prints_its_pinned_answer() {
         .filter_map(|e| e.file_name().to_str()?.strip_suffix(".rs").map(String::from))
         .collect();
     examples.sort();
+    let mut failures = Vec::new();
     for name in examples {
         if !root.join("snapshots").join(format!("{name}.snap")).exists() {
             continue;
         }
         let figures = common::scratch_dir(&format!("figures_{name}"));
         let out = common::run_example(&name, &["--figures", figures.to_str().unwrap()]);
-        assert!(out.status.success(), "example {name} failed:\n{}", String::from_utf8_lossy(&out.stderr));
-        let printed = String::from_utf8(out.stdout).unwrap();
-        assert_eq!(
-            printed.trim_end(),
-            common::snapshot_body(&name).trim_end(),
-            "example {name} prints something other than snapshots/{name}.snap"
-        );
         checked += 1;
+        if !out.status.success() {
+            failures.push(format!("example {name} failed:\n{}", String::from_utf8_lossy(&out.stderr)));
+            continue;
+        }
+        let printed = String::from_utf8_lossy(&out.stdout).into_owned();
+        let pinned = common::snapshot_body(&name);
+        if printed.trim_end() != pinned.trim_end() {
+            failures.push(format!(
+                "`cargo run --example {name}` prints something other than its pinned answer, snapshots/{name}.snap:\n{}",
+                line_diff(pinned.trim_end(), printed.trim_end(), 8)
+            ));
+        }
     }
     assert!(checked >= 1, "no example has a pinned answer");
+    assert!(
+        failures.is_empty(),
+        "{} example(s) differ from the answer key:\n\n{}\n\nIf you are checking your own implementation: the pinned lines are the answer. If you changed an exercise's data on purpose, regenerate the answers (the book's \"For instructors\" page says how) and review the diff.",
+        failures.len(),
+        failures.join("\n\n")
+    );
+}
+
+#[test]
+fn the_line_diff_names_the_lines_that_differ() {
+    let d = line_diff("a\nb\nc", "a\nB\nc\nd", 8);
+    assert_eq!(d, "  line   2 pinned : b\n  line   2 printed: B\n  line   4 pinned : (no line)\n  line   4 printed: d");
 }
 
 #[test]
