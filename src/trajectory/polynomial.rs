@@ -153,14 +153,16 @@ pub fn boundary_value_polynomial(
     end: &[f64],
     duration: f64,
 ) -> Result<Polynomial, TrajectoryError> {
-    Ok(solve(start, end, duration)?.2)
+    let (c, b) = linear_system(start, end, duration)?;
+    let a = c.lu().solve(&b).ok_or(TrajectoryError::Singular(duration))?;
+    if a.iter().any(|v| !v.is_finite()) {
+        return Err(TrajectoryError::Singular(duration));
+    }
+    Ok(Polynomial { coefficients: a.iter().copied().collect() })
 }
 
-fn solve(
-    start: &[f64],
-    end: &[f64],
-    duration: f64,
-) -> Result<(DMatrix<f64>, DVector<f64>, Polynomial), TrajectoryError> {
+/// The checked conditions as the linear system C a = b that [`boundary_value_polynomial`] solves.
+fn linear_system(start: &[f64], end: &[f64], duration: f64) -> Result<(DMatrix<f64>, DVector<f64>), TrajectoryError> {
     if !(duration.is_finite() && duration > 0.0) {
         return Err(TrajectoryError::NonPositiveDuration(duration));
     }
@@ -175,11 +177,7 @@ fn solve(
     }
     let c = constraint_matrix(start.len(), duration);
     let b = DVector::from_iterator(2 * start.len(), start.iter().chain(end).copied());
-    let a = c.clone().lu().solve(&b).ok_or(TrajectoryError::Singular(duration))?;
-    if a.iter().any(|v| !v.is_finite()) {
-        return Err(TrajectoryError::Singular(duration));
-    }
-    Ok((c, b, Polynomial { coefficients: a.iter().copied().collect() }))
+    Ok((c, b))
 }
 
 /// Position and derivatives at one end of the interval, as an exercise file gives them.
@@ -271,10 +269,13 @@ impl PolynomialProblem {
         self.end.conditions().into_iter().map_while(|v| v).collect()
     }
 
-    /// Solves the problem and checks the answer against every condition.
+    /// Solves the problem through [`boundary_value_polynomial`] (the function the book names, so
+    /// a student's own version of it is what the answer key checks) and checks the answer
+    /// against every condition.
     pub fn solve(&self) -> Result<BoundaryValueSolution, TrajectoryError> {
         let (start, end) = (self.start_conditions(), self.end_conditions());
-        let (c, b, polynomial) = solve(&start, &end, self.duration)?;
+        let (c, b) = linear_system(&start, &end, self.duration)?;
+        let polynomial = boundary_value_polynomial(&start, &end, self.duration)?;
         let k = start.len();
         let boundary_check = (0..2 * k)
             .map(|row| {
