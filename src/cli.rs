@@ -40,8 +40,11 @@ impl FigureArgs {
     }
 }
 
-/// Runs an example's body. An `Err` prints `error: …` and a hint, and exits with code 2.
+/// Runs an example's body. An `Err` prints `error: …` and a hint, and exits with code 2. Output
+/// piped into a reader that stops early (`cargo run --example dfs_trace | head`) ends the program
+/// quietly, as `head` users expect, instead of a panic about a broken pipe.
 pub fn run<E: std::fmt::Display>(body: impl FnOnce() -> Result<(), E>) -> ExitCode {
+    quiet_on_broken_pipe();
     match body() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -56,4 +59,21 @@ pub fn run<E: std::fmt::Display>(body: impl FnOnce() -> Result<(), E>) -> ExitCo
 pub fn report_figure(path: &Path) {
     let shown = path.strip_prefix(project_root()).unwrap_or(path);
     eprintln!("figure written to {}", shown.display());
+}
+
+/// `print!` panics when stdout is a closed pipe; that is the reader's choice, not an error.
+fn quiet_on_broken_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let message = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if message.contains("failed printing to stdout") && message.contains("Broken pipe") {
+            std::process::exit(0);
+        }
+        default(info);
+    }));
 }

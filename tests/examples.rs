@@ -148,3 +148,23 @@ fn a_byte_order_mark_is_ignored() {
         );
     }
 }
+
+/// `cargo run --example dfs_trace | head`: the reader closes the pipe after a few lines; the
+/// example must end quietly (issue 13: it panicked with a broken pipe).
+#[test]
+fn an_example_piped_into_head_ends_quietly() {
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(common::example_binary("dfs_trace"))
+        .args(["--figures", common::scratch_dir("piped_dfs").to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("example starts");
+    // The reading end is closed before the example prints (it loads and searches first), as
+    // when `head` has already exited: its first print meets a closed pipe.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+}
