@@ -17,18 +17,20 @@ pub fn bundled_data(name: &str) -> PathBuf {
     project_root().join("examples").join("data").join(name)
 }
 
-/// Where figures go unless `--figures DIR` says otherwise: the book's figure folder, so that a
-/// re-run example shows up in `mdbook serve` at once.
+/// Where figures go unless `--figures DIR` says otherwise: `target/figures/`, so that running an
+/// example by hand, with data of your own, never puts a figure into the book beside an answer
+/// it does not show. The book's figures are drawn by `scripts/book.sh` (and the check command)
+/// from the bundled data, into `book/src/figures/`.
 pub fn default_figure_dir() -> PathBuf {
-    project_root().join("book").join("src").join("figures")
+    project_root().join("target").join("figures")
 }
 
 /// The argument every example shares: where its figures go. Flattened into each example's own
 /// arguments (`#[command(flatten)]`), so the option, its default and its help are written once.
 #[derive(Debug, Clone, clap::Args)]
 pub struct FigureArgs {
-    /// Folder for the figures this program draws, each named after the program (default: the
-    /// book's figure folder).
+    /// Folder for the figures this program draws, each named after the program (default:
+    /// target/figures/ in the project).
     #[arg(long, value_name = "DIR", default_value_os_t = default_figure_dir())]
     pub figures: PathBuf,
 }
