@@ -95,6 +95,7 @@ fn course_vehicle_is_report_8_2_1() {
 }
 
 proptest! {
+    #![proptest_config(common::property_config(256))]
     /// The geometry (rotor positions, spins) gives exactly the report's torque equations.
     #[test]
     fn geometry_gives_report_torques(w in prop::array::uniform4(0.0f64..2000.0)) {

@@ -293,6 +293,7 @@ fn angle() -> impl Strategy<Value = f64> {
 }
 
 proptest! {
+    #![proptest_config(common::property_config(256))]
     #[test]
     fn euler_round_trip_is_the_same_orientation(a in angle(), b in angle(), c in angle(), which in 0usize..3) {
         let seq = [EulerSequence::ZXZ, EulerSequence::ZYX, EulerSequence::ZXY][which];

@@ -587,7 +587,7 @@ fn path_cost_checked(g: &Graph, path: &[usize]) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(2000))]
+    #![proptest_config(common::property_config(2000))]
 
     /// Dijkstra and A* (consistent h, and admissible-but-inconsistent h) give the optimal cost
     /// that pathfinding's and petgraph's Dijkstra / A* give; every algorithm's path is a real
@@ -664,7 +664,7 @@ fn random_grid(dims: [usize; 3], seed: u64, wall_percent: u64) -> Grid {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(500))]
+    #![proptest_config(common::property_config(500))]
 
     /// On random 2D and 3D mazes (30 % walls) our A* finds as few moves as pathfinding's BFS and
     /// A*; greedy and the report's planners find a path exactly when one exists, never shorter.

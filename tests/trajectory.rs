@@ -68,6 +68,7 @@ fn quintic_scales_with_duration_and_distance() {
 }
 
 proptest! {
+    #![proptest_config(common::property_config(256))]
     /// Any boundary conditions and duration: the solved polynomial meets every one of them.
     #[test]
     fn solution_meets_every_condition(

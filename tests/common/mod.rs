@@ -88,3 +88,10 @@ pub fn assert_bad_input_with(example: &str, flag: &str, file_name: &str, text: &
     }
     assert!(out.stdout.is_empty(), "{example} printed an answer for bad input");
 }
+
+/// proptest's settings for every property test of the answer key: `cases` random cases, and no
+/// regression files (a failing case is printed, never written next to the tests, where it would
+/// be an untracked file in a student's checkout).
+pub fn property_config(cases: u32) -> proptest::test_runner::Config {
+    proptest::test_runner::Config { cases, failure_persistence: None, ..proptest::test_runner::Config::default() }
+}

@@ -72,6 +72,7 @@ fn knot_vector(degree: usize, points: usize) -> impl Strategy<Value = Vec<f64>> 
 }
 
 proptest! {
+    #![proptest_config(common::property_config(256))]
     #[test]
     fn basis_is_a_partition_of_unity_and_non_negative(
         (degree, knots, f) in (0usize..5).prop_flat_map(|d| (Just(d), knot_vector(d, 6), 0.0f64..=1.0)),

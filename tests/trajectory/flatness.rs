@@ -76,6 +76,7 @@ fn singular_cases_are_reported_not_nan() {
 }
 
 proptest! {
+    #![proptest_config(common::property_config(256))]
     /// Any acceleration and yaw away from the singular cases: R_B is a rotation, z_B is along
     /// a + g e3, the heading x_B lies in the plane of x_C and z_W, thrust is m‖a + g e3‖, and the
     /// Z-X-Y angles rebuild R_B and give back ψ.
