@@ -78,22 +78,26 @@ fn the_line_diff_names_the_lines_that_differ() {
     assert_eq!(d, "  line   2 pinned : b\n  line   2 printed: B\n  line   4 pinned : (no line)\n  line   4 printed: d");
 }
 
+/// The bundled quintic file with its `duration` line's value replaced by `value`: whatever the
+/// duration an instructor has set, the broken file differs from it in that one value.
+fn quintic_with_duration(value: &str) -> (String, usize) {
+    let good = std::fs::read_to_string(uas::cli::bundled_data("quintic.toml")).unwrap();
+    let index = good.lines().position(|l| l.trim_start().starts_with("duration")).expect("quintic.toml has a duration line");
+    let text: Vec<String> =
+        good.lines().enumerate().map(|(i, l)| if i == index { format!("duration = {value}") } else { l.to_string() }).collect();
+    (text.join("\n") + "\n", index + 1)
+}
+
 #[test]
 fn quintic_rejects_bad_data_with_file_line_and_field() {
-    let good = std::fs::read_to_string(uas::cli::bundled_data("quintic.toml")).unwrap();
-    let line = good.lines().position(|l| l.starts_with("duration")).unwrap() + 1;
+    let (negative, line) = quintic_with_duration("-2.0");
     common::assert_bad_input(
         "quintic",
         "negative.toml",
-        &good.replace("duration = 1.0", "duration = -2.0"),
+        &negative,
         &[&format!("negative.toml:{line}: field `duration`"), "greater than 0"],
     );
-    common::assert_bad_input(
-        "quintic",
-        "syntax.toml",
-        &good.replace("duration = 1.0", "duration = "),
-        &["syntax.toml:"],
-    );
+    common::assert_bad_input("quintic", "syntax.toml", &quintic_with_duration("").0, &["syntax.toml:"]);
     common::assert_bad_input("quintic", "missing.toml", "", &["missing field `duration`"]);
 }
 

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# For instructors: after changing exercise data (examples/data/) or code, write the new answers
+# into snapshots/ and the new figures into book/src/figures/, then check that everything agrees.
+# Needs nothing beyond the README's commands (no cargo-insta). Review what changed with
+#   git diff snapshots/          (the answers, like code)
+# and undo all of it with
+#   git checkout -- snapshots/
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
+source "$ROOT/scripts/figures.sh"
+cd "$ROOT"
+
+step "writing the new answers into snapshots/ (every answer test, run with INSTA_UPDATE=always)"
+# INSTA_FORCE_PASS: a changed answer is written, not reported as a failure, so that every test
+# runs and writes its answer in this one pass. The tests that are not snapshots still fail here
+# if the code is broken.
+# Its failures are not reported: some tests compare with answers being rewritten in the same
+# pass; the second pass below is the one that counts (its log: target/regenerate-write.log).
+mkdir -p target
+INSTA_UPDATE=always INSTA_FORCE_PASS=1 cargo test --quiet --all-targets --no-fail-fast > target/regenerate-write.log 2>&1 || true
+
+step "checking that every test passes with the new answers"
+set +e
+CI=true INSTA_UPDATE=no cargo test --quiet --all-targets --no-fail-fast 2>&1 | grep -vE '^(running [0-9]+ tests?|test result: ok\..*|)$'
+status=${PIPESTATUS[0]}
+set -e
+if [ "$status" != 0 ]; then
+  echo "Some tests fail with the new answers (above). A test that states a value of the report by hand"
+  echo "fails when the data no longer gives it: update that test, or keep the data if that is the point."
+  echo "Undo everything with: git checkout -- snapshots/"
+  exit "$status"
+fi
+
+render_figures
+step "what changed"
+git status --short -- snapshots/ examples/data/ || true
+cat <<'MSG'
+
+Review every changed answer with `git diff snapshots/` (the book shows these files as they are),
+then commit them with your change. To undo: `git checkout -- snapshots/`.
+MSG
