@@ -109,12 +109,7 @@ fn the_ultimate_gain_is_marginal() {
         let test = LoopUnderTest {
             tuned: s.spec.tuned,
             step: if s.spec.tuned == TunedLoop::Roll { s.spec.step.to_radians() } else { s.spec.step },
-            attitude: AttitudeSettings {
-                roll: problem.attitude.settings(),
-                pitch: problem.attitude.settings(),
-                yaw: problem.attitude.settings(),
-                altitude: problem.altitude.settings(),
-            },
+            attitude: problem.attitude_settings(),
             settings: LoopSpec { horizon: s.spec.horizon, ..problem.flight }.settings(),
         };
         let ratio = |kp: f64| oscillation(&fly_with(&v, &test, PidGains::proportional(kp)).unwrap(), s.spec.tuned.channel()).unwrap().ratio_per_cycle;

@@ -12,7 +12,7 @@ use super::attitude::{AttitudeController, AttitudeSettings};
 use super::flight::{ModelKind, fly, step_reference};
 use super::metrics::{StepMetrics, step_metrics};
 use super::poles::{ContinuousLoop, Poles, closed_loop_poles};
-use super::spec::{LoopSpec, PidSpec};
+use super::spec::{LoopSpec, PidSpec, attitude_settings};
 use crate::data::{DataError, DataFile, check_names, require_finite};
 use crate::fixed::{bound, fixed};
 use crate::model::{EulerState, Vehicle};
@@ -94,8 +94,7 @@ impl AttitudeStepProblem {
     }
 
     pub fn settings(&self) -> AttitudeSettings {
-        let angles = self.attitude.settings();
-        AttitudeSettings { roll: angles, pitch: angles, yaw: angles, altitude: self.altitude.settings() }
+        attitude_settings(&self.attitude, &self.altitude)
     }
 }
 
@@ -253,11 +252,10 @@ pub fn write_outcome(f: &mut fmt::Formatter<'_>, label: &str, model: ModelKind, 
 impl fmt::Display for AttitudeStepStudy {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let p = &self.problem;
-        let g = |s: &PidSpec| format!("K_p = {}, K_i = {}, K_d = {}", fixed(s.kp, 3), fixed(s.ki, 3), fixed(s.kd, 3));
         writeln!(f, "Attitude and altitude steps from hover (report §3.1 linear model, §3.2 nonlinear)")?;
         writeln!(f, "vehicle: {}", self.vehicle)?;
-        writeln!(f, "roll, pitch, yaw PIDs: {}", g(&p.attitude))?;
-        writeln!(f, "altitude PID:          {}", g(&p.altitude))?;
+        writeln!(f, "roll, pitch, yaw PIDs: {}", p.attitude)?;
+        writeln!(f, "altitude PID:          {}", p.altitude)?;
         writeln!(
             f,
             "controller every {} s (held in between), RK4 step {} s, logged every {} s, {} s per run",

@@ -14,7 +14,7 @@ use super::attitude_step::{ChannelMetrics, METRICS_HEADER, write_metrics_row, wr
 use super::flight::{ModelKind, fly, step_reference};
 use super::metrics::step_metrics;
 use super::position::PositionController;
-use super::spec::{LoopSpec, PidSpec};
+use super::spec::{LoopSpec, PidSpec, attitude_settings};
 use crate::data::{DataError, DataFile, check_names, require_finite};
 use crate::fixed::fixed;
 use crate::model::{EulerState, RotorSpeeds, Vehicle};
@@ -97,8 +97,7 @@ impl PositionStepProblem {
     }
 
     pub fn attitude_settings(&self) -> AttitudeSettings {
-        let angles = self.attitude.settings();
-        AttitudeSettings { roll: angles, pitch: angles, yaw: angles, altitude: self.altitude.settings() }
+        attitude_settings(&self.attitude, &self.altitude)
     }
 }
 
@@ -201,12 +200,11 @@ pub fn position_steps(vehicle: &Vehicle, problem: &PositionStepProblem) -> Resul
 impl fmt::Display for PositionStepStudy {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let p = &self.problem;
-        let g = |s: &PidSpec| format!("K_p = {}, K_i = {}, K_d = {}", fixed(s.kp, 3), fixed(s.ki, 3), fixed(s.kd, 3));
         writeln!(f, "Position steps with the cascaded controller (report §3.3)")?;
         writeln!(f, "vehicle: {}", self.vehicle)?;
-        writeln!(f, "x, y PIDs (m/s² per metre): {}", g(&p.position))?;
-        writeln!(f, "roll, pitch, yaw PIDs:       {}", g(&p.attitude))?;
-        writeln!(f, "altitude PID:                {}", g(&p.altitude))?;
+        writeln!(f, "x, y PIDs (m/s² per metre): {}", p.position)?;
+        writeln!(f, "roll, pitch, yaw PIDs:       {}", p.attitude)?;
+        writeln!(f, "altitude PID:                {}", p.altitude)?;
         writeln!(
             f,
             "controller every {} s, RK4 step {} s, {} s per run; 'dropped': rotors stopped for the first {} s",

@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::attitude::AttitudeSettings;
 use super::pid::{DerivativeOf, PidGains, PidSettings};
 use crate::data::{DataError, DataFile, require_finite};
 use crate::sim::{Integrator, LoopSettings};
@@ -23,6 +24,21 @@ pub struct PidSpec {
     pub derivative_filter: Option<f64>,
 }
 // ANCHOR_END: pid_spec
+
+/// `K_p = 1.500, K_i = 0.100, K_d = 0.800`: how every table of the chapter states a PID's gains.
+impl std::fmt::Display for PidSpec {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use crate::fixed::fixed;
+        write!(f, "K_p = {}, K_i = {}, K_d = {}", fixed(self.kp, 3), fixed(self.ki, 3), fixed(self.kd, 3))
+    }
+}
+
+/// The attitude loop as the chapter's data files give it: one `[attitude]` PID for roll, pitch
+/// and yaw (the report's one PID block for the angles) and one `[altitude]`.
+pub fn attitude_settings(angles: &PidSpec, altitude: &PidSpec) -> AttitudeSettings {
+    let angles = angles.settings();
+    AttitudeSettings { roll: angles, pitch: angles, yaw: angles, altitude: altitude.settings() }
+}
 
 impl PidSpec {
     pub fn settings(&self) -> PidSettings {

@@ -13,7 +13,7 @@ use super::attitude_step::{ChannelMetrics, METRICS_HEADER, write_metrics_row, wr
 use super::flight::ModelKind;
 use super::metrics::step_metrics;
 use super::pid::PidGains;
-use super::spec::{LoopSpec, PidSpec};
+use super::spec::{LoopSpec, PidSpec, attitude_settings};
 use super::ziegler_nichols::{LoopUnderTest, TunedLoop, UltimateGain, classic_rule, fly_with, report_rule, ultimate_gain};
 use crate::data::{DataError, DataFile, check_names, require_finite};
 use crate::fixed::fixed;
@@ -119,9 +119,9 @@ impl TuningProblem {
         Ok(())
     }
 
-    fn attitude_settings(&self) -> AttitudeSettings {
-        let angles = self.attitude.settings();
-        AttitudeSettings { roll: angles, pitch: angles, yaw: angles, altitude: self.altitude.settings() }
+    /// The loops not under test, as the file gives them.
+    pub fn attitude_settings(&self) -> AttitudeSettings {
+        attitude_settings(&self.attitude, &self.altitude)
     }
 
     fn loop_under_test(&self, tuned: TunedLoop, step: f64, horizon: f64) -> LoopUnderTest {
@@ -214,12 +214,7 @@ impl fmt::Display for TuningStudy {
         let p = &self.problem;
         writeln!(f, "Ziegler–Nichols, automated (report §3.1, §3.3)")?;
         writeln!(f, "vehicle: {}, linear model at hover", self.vehicle)?;
-        writeln!(
-            f,
-            "the loop under test P only (K_i = K_d = 0); the others: angles K_p = {}, K_i = {}, K_d = {}, altitude K_p = {}, K_i = {}, K_d = {}",
-            fixed(p.attitude.kp, 3), fixed(p.attitude.ki, 3), fixed(p.attitude.kd, 3),
-            fixed(p.altitude.kp, 3), fixed(p.altitude.ki, 3), fixed(p.altitude.kd, 3)
-        )?;
+        writeln!(f, "the loop under test P only (K_i = K_d = 0); the others: angles {}, altitude {}", p.attitude, p.altitude)?;
         writeln!(f, "controller every {} s, {} bisection steps on log K_p", fixed(p.flight.control_period, 3), super::ziegler_nichols::BISECTION_STEPS)?;
         writeln!(f)?;
         writeln!(f, "search         loop  K_p range             result")?;
