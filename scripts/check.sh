@@ -70,6 +70,19 @@ examples_in_book() {
 }
 run_check "examples and book agree" examples_in_book
 
+# 4a. Every page is in the table of contents: mdbook builds only what SUMMARY.md lists, so a page
+#     without its line would never reach a reader while every other check passes.
+pages_in_summary() {
+  local bad=0 page rel
+  while IFS= read -r page; do
+    rel=${page#$ROOT/book/src/}
+    [ "$rel" = "SUMMARY.md" ] && continue
+    grep -qF "($rel)" "$ROOT/book/src/SUMMARY.md" || { echo "book/src/$rel is not in book/src/SUMMARY.md, so the book never shows it"; bad=1; }
+  done < <(find "$ROOT/book/src" -name '*.md' -not -path '*/katex/*' | sort)
+  return $bad
+}
+run_check "every page is in SUMMARY.md" pages_in_summary
+
 # 4a. The book's own checkers and preprocessor pass their tests (tests/book/test_*.py): a number
 #     by hand, a broken link, a broken #anchor and bad TeX must each be caught.
 book_checkers() {
