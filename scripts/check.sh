@@ -24,8 +24,9 @@ run_check() {
 
 step "setting up the tools (first run only: a few minutes)"
 setup_book_tools
-setup_python
-setup_chromium
+timed "Python venv (CasADi, pytest)" setup_python
+timed "chromium (apt, skipped when installed)" setup_chromium
+setup_time=$(( $(date +%s) - start_all ))
 
 # 1. The Rust tests: unit tests, the answer key (snapshots, never updated here), examples built
 #    and run, property tests, doctests. Records which snapshots the tests use.
@@ -109,8 +110,8 @@ browser_check() {
 run_check "every page in headless Chromium" browser_check
 
 echo
-echo "Summary ($(( $(date +%s) - start_all ))s in all):"
-printf '  %s\n' "${timing[@]}"
+echo "Summary ($(( $(date +%s) - start_all ))s in all, of which setup ${setup_time}s):"
+printf '  %s\n' "${setup_timing[@]}" "${timing[@]}"
 passed=$(( ${#timing[@]} - ${#failures[@]} ))
 echo "checks: ${passed} passed, ${#failures[@]} failed"
 [ ${#failures[@]} -eq 0 ]

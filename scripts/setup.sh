@@ -18,6 +18,16 @@ export PATH="$TOOLS/bin:$PATH"
 
 step() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
 
+# timed NAME COMMAND...: runs one setup step and records its wall time in setup_timing, which
+# check.sh prints in its summary (a step that finds its tool already installed takes 0 s).
+setup_timing=()
+timed() {
+  local name=$1; shift
+  local t0; t0=$(date +%s)
+  "$@" || return
+  setup_timing+=("setup $(( $(date +%s) - t0 ))s  $name")
+}
+
 # cargo install <crate> <version> <binary>: skipped when the pinned version is already there.
 install_crate() {
   local crate=$1 version=$2 bin=$3
@@ -31,11 +41,11 @@ install_crate() {
 }
 
 setup_book_tools() {
-  install_crate mdbook "$MDBOOK_VERSION" mdbook
-  install_crate mdbook-katex "$MDBOOK_KATEX_VERSION" mdbook-katex
-  install_crate mdbook-linkcheck2 "$MDBOOK_LINKCHECK2_VERSION" mdbook-linkcheck2
+  timed "mdbook $MDBOOK_VERSION" install_crate mdbook "$MDBOOK_VERSION" mdbook
+  timed "mdbook-katex $MDBOOK_KATEX_VERSION" install_crate mdbook-katex "$MDBOOK_KATEX_VERSION" mdbook-katex
+  timed "mdbook-linkcheck2 $MDBOOK_LINKCHECK2_VERSION" install_crate mdbook-linkcheck2 "$MDBOOK_LINKCHECK2_VERSION" mdbook-linkcheck2
   rm -rf "$TOOLS/build"  # the installed binaries are all that is kept
-  setup_node
+  timed "node packages (npm ci)" setup_node
   # KaTeX CSS and fonts are served from the book itself, so the built book needs no network.
   local katex_src="$ROOT/tests/browser/node_modules/katex/dist" katex_dst="$ROOT/book/src/katex"
   if [ ! -f "$katex_dst/katex.min.css" ] || [ "$katex_src/katex.min.css" -nt "$katex_dst/katex.min.css" ]; then
