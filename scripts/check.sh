@@ -70,25 +70,30 @@ examples_in_book() {
 }
 run_check "examples and book agree" examples_in_book
 
+# 4a. The book's own checkers and preprocessor pass their tests (tests/book/test_*.py): a number
+#     by hand, a broken link, a broken #anchor and bad TeX must each be caught.
+book_checkers() {
+  (cd "$ROOT/tests/book" && "$TOOLS/venv/bin/python" -m pytest -q -p no:cacheprovider)
+}
+run_check "the book checkers' own tests (numbers, links, math)" book_checkers
+
 # 4b. No number by hand: every decimal a page states in prose is one of the answers it pins, or
-#     is declared as a quote of the report (tests/book/check_numbers.py, with its own tests).
+#     is declared as a quote of the report (tests/book/check_numbers.py).
 numbers_in_book() {
-  (cd "$ROOT/tests/book" && "$TOOLS/venv/bin/python" -m pytest -q -p no:cacheprovider) && \
   "$TOOLS/venv/bin/python" "$ROOT/tests/book/check_numbers.py" "$ROOT/book/src" "$ROOT/snapshots"
 }
 run_check "no number by hand in the book" numbers_in_book
 
-# 5. The book builds clean: no ERROR or WARN line (but mdbook-katex's harmless version notice, for
-#    exactly the pinned pair of versions: see How to use), no broken link (linkcheck2), no empty
-#    code block.
+# 5. The book builds clean: no ERROR or WARN line (a formula KaTeX cannot parse fails the build:
+#    book/katex.mjs), no empty code block, no include-anchor comment shown, and every link and
+#    #anchor of the built HTML resolves inside the book (tests/book/check_links.py).
 book_build() {
   render_figures || return 1
   local log="$ROOT/target/mdbook-build.log"
   rm -rf "$ROOT/book/book"
   mdbook build "$ROOT/book" > "$log" 2>&1 || { cat "$log"; return 1; }
   local bad
-  local notice="This mdbook-katex was built against mdbook v$MDBOOK_KATEX_BUILT_AGAINST, but we are being called from mdbook v$MDBOOK_VERSION."
-  bad=$(grep -E 'ERROR|WARN' "$log" | grep -vF "$notice" || true)
+  bad=$(grep -E 'ERROR|WARN' "$log" || true)
   if [ -n "$bad" ]; then echo "mdbook reported problems:"; echo "$bad"; return 1; fi
   # An include with a misspelled anchor leaves an empty code block and no message.
   local empty
@@ -98,6 +103,7 @@ book_build() {
   local anchors
   anchors=$(grep -lE 'ANCHOR(_END)?:' -r "$ROOT/book/book/html" --include='*.html' || true)
   if [ -n "$anchors" ]; then echo "include anchor comments shown in: $anchors (include by anchor instead)"; return 1; fi
+  "$TOOLS/venv/bin/python" "$ROOT/tests/book/check_links.py" "$ROOT/book/book/html"
 }
 run_check "book builds without errors, warnings, broken links or empty code" book_build
 

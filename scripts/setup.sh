@@ -6,13 +6,12 @@ set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 TOOLS="$ROOT/.tools"
+# The book tools. mdbook is the one crate built here; the math is rendered by our own
+# preprocessor book/katex.mjs with the KaTeX npm package, and the links of the built book are
+# checked by tests/book/check_links.py, so neither mdbook-katex nor mdbook-linkcheck2 is built.
 MDBOOK_VERSION=0.5.4
-MDBOOK_KATEX_VERSION=0.10.0
-# The mdBook version mdbook-katex 0.10.0 is built against (its lock file); it prints a harmless
-# notice when another mdBook calls it, which check.sh lets through for exactly this pair (see the
-# book's How to use page).
-MDBOOK_KATEX_BUILT_AGAINST=0.5.3
-MDBOOK_LINKCHECK2_VERSION=0.13.0
+# KaTeX (the renderer and the CSS and fonts the book serves) and playwright-core are pinned in
+# tests/browser/package-lock.json; CasADi, pytest and friends in tests/casadi/requirements.txt.
 mkdir -p "$TOOLS"
 export PATH="$TOOLS/bin:$PATH"
 
@@ -42,9 +41,7 @@ install_crate() {
 
 setup_book_tools() {
   timed "mdbook $MDBOOK_VERSION" install_crate mdbook "$MDBOOK_VERSION" mdbook
-  timed "mdbook-katex $MDBOOK_KATEX_VERSION" install_crate mdbook-katex "$MDBOOK_KATEX_VERSION" mdbook-katex
-  timed "mdbook-linkcheck2 $MDBOOK_LINKCHECK2_VERSION" install_crate mdbook-linkcheck2 "$MDBOOK_LINKCHECK2_VERSION" mdbook-linkcheck2
-  rm -rf "$TOOLS/build"  # the installed binaries are all that is kept
+  rm -rf "$TOOLS/build"  # the installed binary is all that is kept
   timed "node packages (npm ci)" setup_node
   # KaTeX CSS and fonts are served from the book itself, so the built book needs no network.
   local katex_src="$ROOT/tests/browser/node_modules/katex/dist" katex_dst="$ROOT/book/src/katex"
