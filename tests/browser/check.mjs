@@ -40,7 +40,7 @@ fs.mkdirSync(shotDir, { recursive: true });
 const problems = new Map();
 let mathPages = 0, images = 0;
 const all = pages(htmlDir);
-for (const file of all) {
+async function checkPage(file) {
   const rel = path.relative(htmlDir, file);
   const page = await context.newPage();
   const complain = (what) => problems.set(rel, [...(problems.get(rel) || []), what]);
@@ -86,9 +86,19 @@ for (const file of all) {
   }
   await page.close();
 }
+// A few pages at a time: each page waits on Chromium's other processes (layout, raster, the
+// screenshot encoder) much of the time, so two cores finish the book sooner this way. Every page
+// gets the same checks; the report below lists them in page order.
+const jobs = Math.max(1, Number(process.env.BROWSER_CHECK_JOBS) || 3);
+let next = 0;
+await Promise.all(Array.from({ length: Math.min(jobs, all.length) }, async () => {
+  while (next < all.length) await checkPage(all[next++]);
+}));
 await browser.close();
 
 console.log(`browser check: ${all.length} pages, ${mathPages} with math, ${images} images; screenshots in ${shotDir}`);
-for (const [rel, list] of problems) for (const p of list) console.log(`  - ${rel}: ${p}`);
+for (const rel of all.map((f) => path.relative(htmlDir, f))) {
+  for (const p of problems.get(rel) || []) console.log(`  - ${rel}: ${p}`);
+}
 console.log(`pages: ${all.length - problems.size} passed, ${problems.size} failed`);
 process.exit(problems.size ? 1 : 0);
