@@ -22,22 +22,74 @@ run_check() {
   fi
 }
 
+# background NAME COMMAND...: runs a setup step in the background, its output in
+# .tools/setup-NAME.log; wait_background waits for all of them and shows their logs.
+bg_jobs=()
+background() {
+  local name=$1; shift
+  ( "$@" ) > "$TOOLS/setup-$name.log" 2>&1 &
+  bg_jobs+=("$!:$name")
+}
+wait_background() {
+  local entry pid name failed=0
+  for entry in "${bg_jobs[@]}"; do
+    pid=${entry%%:*}; name=${entry#*:}
+    if wait "$pid"; then
+      cat "$TOOLS/setup-$name.log" >&2
+    else
+      echo "setup failed: $name (.tools/setup-$name.log):" >&2; cat "$TOOLS/setup-$name.log" >&2; failed=1
+    fi
+  done
+  bg_jobs=()
+  return $failed
+}
+# A check that stops early (a failed setup, Ctrl-C) stops the background setup with it.
+kill_tree() {
+  local p c
+  for p in "$@"; do
+    for c in $(ps -o pid= --ppid "$p" 2>/dev/null); do kill_tree "$c"; done
+    kill "$p" 2>/dev/null || true
+  done
+}
+trap 'for e in "${bg_jobs[@]}"; do kill_tree "${e%%:*}"; done' EXIT
+trap 'exit 130' INT TERM
+
 step "setting up the tools (first run only: a few minutes)"
-setup_book_tools
-timed "Python venv (CasADi, pytest)" setup_python
-timed "chromium (apt, skipped when installed)" setup_chromium
+SETUP_TIMING_FILE="$TOOLS/setup-timing.txt"
+: > "$SETUP_TIMING_FILE"
+timed "chromium (apt; skipped when installed)" setup_chromium
+# mdbook (built with cargo), the node packages and the Python environment are installed in the
+# background while the Rust tests build and run: on two cores, the crate's build and mdbook's
+# each leave a core idle much of the time, so together they take little longer than one.
+step "installing the book tools and the Python environment in the background (.tools/setup-*.log)"
+background book-tools setup_book_tools
+background python timed "Python venv (CasADi, pytest)" setup_python
 setup_time=$(( $(date +%s) - start_all ))
 
 # 1. The Rust tests: unit tests, the answer key (snapshots, never updated here), examples built
-#    and run, property tests, doctests. Records which snapshots the tests use.
+#    and run, property tests, benches run once as tests, doctests. Records which snapshots the
+#    tests use. The examples are built once, as the programs a student runs: the tests run those
+#    binaries (tests/common's example_binary) and figures.sh draws the book's figures with them.
+#    They hold no tests of their own; one that gets a #[test] or #[cfg(test)] is also built and
+#    run as a test here.
 refs="$ROOT/target/snapshot-references.txt"
 rust_tests() {
   mkdir -p "$ROOT/target"; rm -f "$refs"
+  local targets=(--lib --bins --tests --benches) f
+  for f in $(grep -lE '#\[(cfg\(test\)|test)\]' "$ROOT"/examples/*.rs || true); do
+    targets+=(--example "$(basename "$f" .rs)")
+  done
+  cargo build --examples && \
   env -u INSTA_FORCE_PASS CI=true INSTA_UPDATE=no INSTA_SNAPSHOT_REFERENCES_FILE="$refs" \
-    cargo test --all-targets --no-fail-fast && \
+    cargo test "${targets[@]}" --no-fail-fast && \
   CI=true INSTA_UPDATE=no cargo test --doc
 }
 run_check "cargo test (snapshots, examples, properties)" rust_tests
+
+t_wait=$(date +%s)
+if [ ${#bg_jobs[@]} -gt 0 ]; then step "waiting for the background setup"; fi
+wait_background || { echo "setting up the tools failed: no further check can run" >&2; exit 1; }
+waited=$(( $(date +%s) - t_wait ))
 
 # 2. Every file in snapshots/ is used by a test: a stale answer is not left for the book to show.
 stale_snapshots() {
@@ -116,8 +168,10 @@ browser_check() {
 run_check "every page in headless Chromium" browser_check
 
 echo
-echo "Summary ($(( $(date +%s) - start_all ))s in all, of which setup ${setup_time}s):"
-printf '  %s\n' "${setup_timing[@]}" "${timing[@]}"
+echo "Summary ($(( $(date +%s) - start_all ))s in all; setup: ${setup_time}s before the Rust tests," \
+  "the rest in the background during them, then ${waited}s waited for it):"
+while read -r line; do echo "  $line"; done < "$SETUP_TIMING_FILE"
+printf '  %s\n' "${timing[@]}"
 passed=$(( ${#timing[@]} - ${#failures[@]} ))
 echo "checks: ${passed} passed, ${#failures[@]} failed"
 [ ${#failures[@]} -eq 0 ]

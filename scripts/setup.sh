@@ -17,14 +17,15 @@ export PATH="$TOOLS/bin:$PATH"
 
 step() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
 
-# timed NAME COMMAND...: runs one setup step and records its wall time in setup_timing, which
-# check.sh prints in its summary (a step that finds its tool already installed takes 0 s).
-setup_timing=()
+# timed NAME COMMAND...: runs one setup step and appends its wall time to $SETUP_TIMING_FILE,
+# which check.sh prints in its summary (a step that finds its tool installed takes 0 s). Call it
+# as a plain command, so that `set -e` still stops the step at its first failing command.
+SETUP_TIMING_FILE=/dev/null
 timed() {
   local name=$1; shift
   local t0; t0=$(date +%s)
-  "$@" || return
-  setup_timing+=("setup $(( $(date +%s) - t0 ))s  $name")
+  "$@"
+  echo "setup $(( $(date +%s) - t0 ))s  $name" >> "$SETUP_TIMING_FILE"
 }
 
 # cargo install <crate> <version> <binary>: skipped when the pinned version is already there.
@@ -34,7 +35,6 @@ install_crate() {
     return
   fi
   step "installing $crate $version into .tools/ (a few minutes, once)"
-  # One build folder for all the tools: the dependencies they share are compiled once.
   CARGO_TARGET_DIR="$TOOLS/build" cargo install --quiet --locked --root "$TOOLS" "$crate" --version "$version"
   echo "$version" > "$TOOLS/$crate.version"
 }
