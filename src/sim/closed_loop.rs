@@ -33,6 +33,7 @@ pub trait Controller<const N: usize, const M: usize, const R: usize> {
 
 /// A reference: what the tracked quantities should be at time t.
 pub trait Reference<const R: usize> {
+    /// The reference at time `t` [s].
     fn at(&self, t: f64) -> SVector<f64, R>;
 }
 
@@ -45,15 +46,20 @@ impl<F: Fn(f64) -> SVector<f64, R>, const R: usize> Reference<R> for F {
 /// A check run at every logged instant besides the model's own: a bound on a state, contact
 /// with an obstacle. Returning a reason stops the run there.
 pub trait Monitor<const N: usize> {
+    /// `Some(reason)` to stop the run at time `t` [s] with state `x`; `None` to go on.
     fn check(&mut self, t: f64, x: &SVector<f64, N>) -> Option<StopReason>;
 }
 
 /// Stops a run when state component `index` leaves [min, max].
 #[derive(Debug, Clone)]
 pub struct Bounds {
+    /// The name the stop reason reports (as the log calls the state component).
     pub channel: String,
+    /// The index of the watched state component.
     pub index: usize,
+    /// The lower bound (same unit as the state component).
     pub min: f64,
+    /// The upper bound (same unit as the state component).
     pub max: f64,
 }
 
@@ -88,19 +94,29 @@ pub enum Outcome {
     /// Reached the horizon.
     Completed,
     /// Stopped early: the last good logged instant is at `t`.
-    Stopped { t: f64, reason: StopReason },
+    Stopped {
+        /// The time of the last good logged instant [s].
+        t: f64,
+        /// Why the run stopped.
+        reason: StopReason,
+    },
 }
 
 /// A closed-loop run: its log (valid rows only), how it ended and what it cost.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ClosedLoopRun {
+    /// The logged channels, valid rows only.
     pub log: Log,
+    /// Whether the run reached its horizon or why it stopped.
     pub outcome: Outcome,
+    /// The integrator's cost over the whole run.
     pub stats: StepStats,
+    /// How many times the controller was called.
     pub control_updates: u64,
 }
 
 impl ClosedLoopRun {
+    /// `true` when the run reached its horizon.
     pub fn completed(&self) -> bool {
         self.outcome == Outcome::Completed
     }

@@ -48,11 +48,30 @@ pub enum StopReason {
     /// The integrator could not continue (step size underflow, too many steps, stiffness).
     IntegratorGaveUp(String),
     /// A watched channel left the bounds a run set for it.
-    LeftBounds { channel: String, value: f64, min: f64, max: f64 },
+    LeftBounds {
+        /// The watched channel's name.
+        channel: String,
+        /// Its value when it left.
+        value: f64,
+        /// The lower bound.
+        min: f64,
+        /// The upper bound.
+        max: f64,
+    },
     /// The vehicle touched an obstacle (the simulation chapter's walls).
-    Contact { obstacle: String, position: [f64; 3] },
+    Contact {
+        /// The obstacle's name.
+        obstacle: String,
+        /// Where the vehicle was at contact (world frame) [m].
+        position: [f64; 3],
+    },
     /// The controller gave an output that is NaN or infinite.
-    ControllerNotFinite { channel: String, value: f64 },
+    ControllerNotFinite {
+        /// The input channel that is not finite.
+        channel: String,
+        /// Its value (NaN or ±∞).
+        value: f64,
+    },
 }
 
 impl std::fmt::Display for StopReason {

@@ -14,20 +14,47 @@ use super::stepper::{Integrator, StepStats, rk4_step};
 /// Why a run could not even start.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimulationError {
+    /// The horizon [s] is not finite or not positive.
     #[error("the horizon must be finite and greater than 0 s, got {0}")]
     BadHorizon(f64),
+    /// The sample step [s] is not finite, not positive or longer than the horizon.
     #[error("the sample step must be finite, greater than 0 and at most the horizon, got {0}")]
     BadSampleStep(f64),
+    /// A Dormand–Prince tolerance is not finite or not positive.
     #[error("tolerances must be finite and greater than 0, got rtol {rtol} and atol {atol}")]
-    BadTolerance { rtol: f64, atol: f64 },
+    BadTolerance {
+        /// Relative tolerance given.
+        rtol: f64,
+        /// Absolute tolerance given.
+        atol: f64,
+    },
+    /// The RK4 step is not positive or does not divide the sample step.
     #[error(
         "the RK4 step {step} s must be greater than 0 and divide the sample step {sample_step} s a whole number of times"
     )]
-    BadStep { step: f64, sample_step: f64 },
+    BadStep {
+        /// The RK4 step [s].
+        step: f64,
+        /// The sample step it must divide [s].
+        sample_step: f64,
+    },
+    /// The control period is not finite, not positive or longer than the horizon.
     #[error("the control period {period} s must be finite, greater than 0 and at most the horizon {horizon} s")]
-    BadControlPeriod { period: f64, horizon: f64 },
+    BadControlPeriod {
+        /// The control period given [s].
+        period: f64,
+        /// The run's horizon [s].
+        horizon: f64,
+    },
+    /// The run would take more steps or samples than this simulator allows.
     #[error("a run of {steps:e} steps or samples is more than the {limit:e} this simulator takes; make the step larger or the horizon shorter")]
-    TooManySteps { steps: f64, limit: f64 },
+    TooManySteps {
+        /// Steps or samples the run would take.
+        steps: f64,
+        /// The most this simulator takes ([`MAX_SAMPLES`] or [`MAX_STEPS`]).
+        limit: f64,
+    },
+    /// The initial state is outside the model's valid range, with the reason.
     #[error("the initial state is outside the model's valid range: {0}")]
     BadInitialState(StopReason),
 }
@@ -35,13 +62,17 @@ pub enum SimulationError {
 /// The most output samples one run keeps, and the most fixed steps it takes: a bound on the
 /// memory and time of any run, whatever a data file asks for.
 pub const MAX_SAMPLES: f64 = 1e6;
+/// The most fixed (RK4) steps one run takes.
 pub const MAX_STEPS: f64 = 1e8;
 
 /// The states of a run at its sample times, up to where it stopped.
 #[derive(Debug, Clone)]
 pub struct Integrated<const N: usize> {
+    /// The sample times [s], from 0.
     pub times: Vec<f64>,
+    /// The state at each sample time.
     pub states: Vec<SVector<f64, N>>,
+    /// The integrator's cost.
     pub stats: StepStats,
     /// The integrator's own message when it gave up.
     pub failure: Option<String>,

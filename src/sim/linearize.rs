@@ -13,14 +13,18 @@ use super::dynamics::Dynamics;
 /// δẋ = A δx + B δu about a point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Linearization {
+    /// State matrix A = ∂f/∂x (N × N).
     pub a: DMatrix<f64>,
+    /// Input matrix B = ∂f/∂u (N × M).
     pub b: DMatrix<f64>,
 }
 
 /// One eigenvalue λ = re + i·im of a state matrix.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Eigenvalue {
+    /// Real part [1/s].
     pub re: f64,
+    /// Imaginary part [rad/s].
     pub im: f64,
 }
 

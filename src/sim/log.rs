@@ -15,6 +15,7 @@ pub struct Log {
 }
 
 impl Log {
+    /// An empty log with these channels, in column order.
     pub fn new(channels: Vec<String>) -> Self {
         Self { channels, times: Vec::new(), values: Vec::new() }
     }
@@ -33,10 +34,12 @@ impl Log {
         self.values.reserve(rows * self.channels.len());
     }
 
+    /// The number of rows (logged instants).
     pub fn len(&self) -> usize {
         self.times.len()
     }
 
+    /// `true` when nothing has been logged yet.
     pub fn is_empty(&self) -> bool {
         self.times.is_empty()
     }

@@ -12,9 +12,17 @@ use super::dynamics::{Dynamics, StopReason};
 #[serde(deny_unknown_fields, rename_all = "snake_case")]
 pub enum Integrator {
     /// Adaptive Dormand–Prince 5(4) with relative and absolute tolerances.
-    Dopri5 { rtol: f64, atol: f64 },
+    Dopri5 {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance (in the states' units).
+        atol: f64,
+    },
     /// Classical RK4 with a fixed step [s].
-    Rk4 { step: f64 },
+    Rk4 {
+        /// The step [s].
+        step: f64,
+    },
 }
 
 impl std::fmt::Display for Integrator {
@@ -29,8 +37,11 @@ impl std::fmt::Display for Integrator {
 /// What integrating cost: accepted and rejected steps, derivative evaluations.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct StepStats {
+    /// Steps that met the tolerance (every RK4 step).
     pub accepted_steps: u32,
+    /// Steps rejected by the error control (always 0 for RK4).
     pub rejected_steps: u32,
+    /// Evaluations of the derivative f.
     pub evaluations: u32,
 }
 
@@ -53,6 +64,8 @@ pub fn rk4_step<D: Dynamics<N, M>, const N: usize, const M: usize>(
 /// A stepper: advances the state from t0 to t1 with the input held, checking the model's
 /// validity after every step.
 pub trait Stepper<const N: usize, const M: usize> {
+    /// Advances `x` from `t0` to `t1` [s] with input `u` held; `Err` when the model's check fails
+    /// or the integrator gives up (then `x` is the last state reached).
     fn advance<D: Dynamics<N, M>>(
         &mut self,
         dynamics: &D,
@@ -61,17 +74,20 @@ pub trait Stepper<const N: usize, const M: usize> {
         x: &mut SVector<f64, N>,
         u: &SVector<f64, M>,
     ) -> Result<(), StopReason>;
+    /// What the stepper has cost so far.
     fn stats(&self) -> StepStats;
 }
 
 /// Fixed-step RK4. An interval that is not a whole number of steps ends with one shorter step.
 #[derive(Debug, Clone)]
 pub struct Rk4 {
+    /// The step [s].
     pub step: f64,
     stats: StepStats,
 }
 
 impl Rk4 {
+    /// An RK4 stepper with this step [s].
     pub fn new(step: f64) -> Self {
         Self { step, stats: StepStats::default() }
     }
@@ -107,7 +123,9 @@ impl<const N: usize, const M: usize> Stepper<N, M> for Rk4 {
 /// carried from one interval to the next.
 #[derive(Debug, Clone)]
 pub struct Dopri5 {
+    /// Relative tolerance.
     pub rtol: f64,
+    /// Absolute tolerance (in the states' units).
     pub atol: f64,
     /// The most steps one interval may take before the run stops as given up.
     pub max_steps_per_interval: u32,
@@ -116,6 +134,7 @@ pub struct Dopri5 {
 }
 
 impl Dopri5 {
+    /// A stepper with these tolerances, at most 100 000 steps per interval.
     pub fn new(rtol: f64, atol: f64) -> Self {
         Self { rtol, atol, max_steps_per_interval: 100_000, h: None, stats: StepStats::default() }
     }
