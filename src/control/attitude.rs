@@ -27,9 +27,13 @@ const MIN_TILT_COSINE: f64 = 0.1;
 /// altitude (m, m/s²).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct AttitudeSettings {
+    /// Roll φ loop: error in rad, output an angular acceleration in rad/s².
     pub roll: PidSettings,
+    /// Pitch θ loop: error in rad, output in rad/s².
     pub pitch: PidSettings,
+    /// Yaw ψ loop: error in rad, output in rad/s².
     pub yaw: PidSettings,
+    /// Altitude z loop: error in m, output a vertical acceleration in m/s².
     pub altitude: PidSettings,
 }
 
@@ -37,6 +41,7 @@ pub struct AttitudeSettings {
 /// The attitude + altitude controller with its four PIDs' state.
 #[derive(Debug, Clone)]
 pub struct AttitudeController<'a> {
+    /// The vehicle whose rotor speeds the controller allocates.
     pub vehicle: &'a Vehicle,
     pids: [Pid; 4],
     /// Whether the last allocation clamped a rotor (at 0 or at the airframe's maximum).
@@ -44,6 +49,7 @@ pub struct AttitudeController<'a> {
 }
 
 impl<'a> AttitudeController<'a> {
+    /// A controller for `vehicle` with the four loops' settings, its state at zero.
     pub fn new(vehicle: &'a Vehicle, settings: AttitudeSettings) -> Self {
         let pids = [settings.roll, settings.pitch, settings.yaw, settings.altitude].map(Pid::new);
         Self { vehicle, pids, clamped: false }

@@ -22,13 +22,18 @@ use crate::sim::{ClosedLoopRun, Outcome, SimulationError};
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct AttitudeStepSpec {
+    /// The step's name, as the tables and figures show it.
     pub name: String,
+    /// φ* [°].
     #[serde(default)]
     pub roll: f64,
+    /// θ* [°].
     #[serde(default)]
     pub pitch: f64,
+    /// ψ* [°].
     #[serde(default)]
     pub yaw: f64,
+    /// z* [m].
     #[serde(default)]
     pub z: f64,
 }
@@ -44,11 +49,14 @@ impl AttitudeStepSpec {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct AttitudeStepProblem {
+    /// Horizon, control period, integrator step and log step (data file key `loop`).
     #[serde(rename = "loop")]
     pub flight: LoopSpec,
     /// Roll, pitch and yaw share these gains (the report's one PID block for the angles).
     pub attitude: PidSpec,
+    /// The altitude PID.
     pub altitude: PidSpec,
+    /// The steps, one per `[[step]]` table.
     pub step: Vec<AttitudeStepSpec>,
 }
 
@@ -57,10 +65,12 @@ const MAX_ANGLE_STEP: f64 = 45.0;
 const MAX_ALTITUDE_STEP: f64 = 100.0;
 
 impl AttitudeStepProblem {
+    /// The bundled `examples/data/attitude_step.toml`, read and checked.
     pub fn bundled() -> Result<Self, DataError> {
         Self::load(crate::cli::bundled_data("attitude_step.toml"))
     }
 
+    /// Reads and checks a step file; `Err` names the file and line of the first bad value.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
         let file = DataFile::read(path)?;
         let problem: Self = file.parse()?;
@@ -93,6 +103,7 @@ impl AttitudeStepProblem {
         Ok(())
     }
 
+    /// The four loops' settings: the attitude PID for roll, pitch and yaw, and the altitude PID.
     pub fn settings(&self) -> AttitudeSettings {
         attitude_settings(&self.attitude, &self.altitude)
     }
@@ -106,6 +117,7 @@ const CHANNELS: [(&str, &str, f64); 4] = [("roll φ", "φ", 180.0 / std::f64::co
 pub struct ChannelMetrics {
     /// Log channel ("φ", "θ", "ψ", "z").
     pub channel: String,
+    /// The step's reference (SI: rad for angles, m for z).
     pub reference: f64,
     /// `None` when the run stopped before it had two samples.
     pub metrics: Option<StepMetrics>,
@@ -114,9 +126,13 @@ pub struct ChannelMetrics {
 /// One step on one model.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AttitudeStepRun {
+    /// The step as the data file gave it.
     pub step: AttitudeStepSpec,
+    /// The model flown.
     pub model: ModelKind,
+    /// The closed-loop run.
     pub run: ClosedLoopRun,
+    /// The metrics of each stepped channel.
     pub metrics: Vec<ChannelMetrics>,
 }
 
@@ -135,8 +151,11 @@ impl AttitudeStepRun {
 /// Every step on both models.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AttitudeStepStudy {
+    /// The vehicle's name.
     pub vehicle: String,
+    /// The data the study ran.
     pub problem: AttitudeStepProblem,
+    /// Every step on both models, linear first.
     pub runs: Vec<AttitudeStepRun>,
     /// The continuous closed loop's poles at hover, on each model.
     pub poles: Vec<Poles>,
@@ -145,12 +164,19 @@ pub struct AttitudeStepStudy {
 /// One run's stepped channel as sampled, with the metrics computed from it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SampledResponse {
+    /// The step's name.
     pub step: String,
+    /// The model flown.
     pub model: ModelKind,
+    /// Log channel ("φ", "θ", "ψ", "z").
     pub channel: String,
+    /// The step's reference (rad for angles, m for z).
     pub reference: f64,
+    /// Sample times [s].
     pub times: Vec<f64>,
+    /// The channel's values at those times (rad or m).
     pub values: Vec<f64>,
+    /// The step metrics of these samples; `None` when there are too few.
     pub metrics: Option<StepMetrics>,
 }
 
@@ -240,8 +266,10 @@ pub fn write_metrics_row(f: &mut fmt::Formatter<'_>, label: &str, model: ModelKi
     }
 }
 
+/// The header of the step-metrics table the control chapter's answers share.
 pub const METRICS_HEADER: &str = "step                     model     channel  rise [s] overshoot      peak  peak at  settling   ss error\n                                                              [%]              [s]       [s]";
 
+/// Writes one line when `run` stopped early (when and why); nothing when it completed.
 pub fn write_outcome(f: &mut fmt::Formatter<'_>, label: &str, model: ModelKind, run: &ClosedLoopRun) -> fmt::Result {
     if let Outcome::Stopped { t, reason } = &run.outcome {
         writeln!(f, "  {label} ({model}): stopped at t = {} s: {reason}", fixed(*t, 2))?;

@@ -20,6 +20,7 @@ pub enum ModelKind {
 }
 
 impl ModelKind {
+    /// Both models, linear first.
     pub const BOTH: [ModelKind; 2] = [ModelKind::Linear, ModelKind::Nonlinear];
 }
 

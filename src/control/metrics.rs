@@ -26,6 +26,7 @@ pub struct StepMetrics {
     pub overshoot: f64,
     /// The response's extreme in the step's direction, and when.
     pub peak: f64,
+    /// When the peak occurs [s].
     pub peak_time: f64,
     /// [s]; `None`: still outside the 2 % band at the end of the run.
     pub settling_time: Option<f64>,
@@ -42,7 +43,10 @@ pub enum MetricsError {
     /// The step has no size (r = y0): there is nothing to rise to.
     NoStep,
     /// A sample is NaN or infinite.
-    NotFinite { index: usize },
+    NotFinite {
+        /// The index of the first sample that is not finite.
+        index: usize,
+    },
 }
 
 impl std::fmt::Display for MetricsError {

@@ -30,6 +30,7 @@ pub struct PidGains {
 // ANCHOR_END: gains
 
 impl PidGains {
+    /// The gains K_p, K_i, K_d.
     pub const fn new(kp: f64, ki: f64, kd: f64) -> Self {
         Self { kp, ki, kd }
     }
@@ -54,7 +55,9 @@ pub enum DerivativeOf {
 /// Everything about a PID but its state.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PidSettings {
+    /// K_p, K_i, K_d.
     pub gains: PidGains,
+    /// Whether the D term acts on the measured rate (the default) or on the error's rate.
     pub derivative_of: DerivativeOf,
     /// The output is clamped to [−limit, limit]; `None`: no limit.
     pub output_limit: Option<f64>,
@@ -63,6 +66,7 @@ pub struct PidSettings {
 }
 
 impl PidSettings {
+    /// These gains alone: derivative on the measurement, no output limit, no filter.
     pub const fn plain(gains: PidGains) -> Self {
         Self { gains, derivative_of: DerivativeOf::Measurement, output_limit: None, derivative_filter: 0.0 }
     }
@@ -72,6 +76,7 @@ impl PidSettings {
 /// A PID with its state: the error's integral and the filtered rate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Pid {
+    /// The gains and options this PID runs with.
     pub settings: PidSettings,
     integral: f64,
     filtered_rate: Option<f64>,
@@ -80,6 +85,7 @@ pub struct Pid {
 }
 
 impl Pid {
+    /// A PID with these settings and a zero state (no integral, no previous sample).
     pub fn new(settings: PidSettings) -> Self {
         Self { settings, integral: 0.0, filtered_rate: None, previous_error: None, saturated: false }
     }

@@ -25,9 +25,13 @@ const STATES: usize = 18;
 /// derivative on the error would need the tilt reference's rate, which this loop leaves out.
 #[derive(Debug, Clone)]
 pub struct ContinuousLoop<'a> {
+    /// The vehicle flown.
     pub vehicle: &'a Vehicle,
+    /// The plant: linear or nonlinear model at hover.
     pub model: ModelKind,
+    /// The attitude and altitude loops' settings.
     pub attitude: AttitudeSettings,
+    /// The x and y loops' settings (§3.3); `None`: the attitude loop alone (§3.1).
     pub horizontal: Option<PidSettings>,
 }
 
@@ -104,7 +108,9 @@ impl Dynamics<STATES, 0> for ContinuousLoop<'_> {
 /// The poles of a closed loop at hover.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Poles {
+    /// The plant the poles are of.
     pub model: ModelKind,
+    /// Whether the x and y loops are closed too (§3.3).
     pub with_position_loop: bool,
     /// Sorted by real part, largest first.
     pub poles: Vec<Eigenvalue>,

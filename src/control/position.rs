@@ -25,6 +25,7 @@ pub type PositionReference = SVector<f64, 4>;
 /// The position loop around the attitude loop, with both loops' state.
 #[derive(Debug, Clone)]
 pub struct PositionController<'a> {
+    /// The inner attitude + altitude loop, which receives the tilt references.
     pub attitude: AttitudeController<'a>,
     pids: [Pid; 2],
 }

@@ -24,9 +24,12 @@ use crate::sim::{ClosedLoopRun, Controller, SimulationError};
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PositionStepSpec {
+    /// The step's name, as the tables and figures show it.
     pub name: String,
+    /// x* [m].
     #[serde(default)]
     pub x: f64,
+    /// y* [m].
     #[serde(default)]
     pub y: f64,
 }
@@ -43,13 +46,18 @@ pub struct StartSpec {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PositionStepProblem {
+    /// Horizon, control period, integrator step and log step (data file key `loop`).
     #[serde(rename = "loop")]
     pub flight: LoopSpec,
     /// The x and y loops (output: a tilt reference in rad).
     pub position: PidSpec,
+    /// The roll, pitch and yaw PIDs.
     pub attitude: PidSpec,
+    /// The altitude PID.
     pub altitude: PidSpec,
+    /// The dropped start: how long the rotors stay stopped.
     pub dropped: StartSpec,
+    /// The steps, one per `[[step]]` table.
     pub step: Vec<PositionStepSpec>,
 }
 
@@ -57,10 +65,12 @@ pub struct PositionStepProblem {
 const MAX_POSITION_STEP: f64 = 100.0;
 
 impl PositionStepProblem {
+    /// The bundled `examples/data/position_step.toml`, read and checked.
     pub fn bundled() -> Result<Self, DataError> {
         Self::load(crate::cli::bundled_data("position_step.toml"))
     }
 
+    /// Reads and checks a step file; `Err` names the file and line of the first bad value.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
         let file = DataFile::read(path)?;
         let problem: Self = file.parse()?;
@@ -96,6 +106,7 @@ impl PositionStepProblem {
         Ok(())
     }
 
+    /// The inner loops' settings: the attitude PID for roll, pitch and yaw, and the altitude PID.
     pub fn attitude_settings(&self) -> AttitudeSettings {
         attitude_settings(&self.attitude, &self.altitude)
     }
@@ -122,7 +133,9 @@ impl<C: Controller<12, 4, 4>> Controller<12, 4, 4> for Dropped<C> {
 /// How a run started.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum Start {
+    /// From hover.
     Hover,
+    /// Dropped: rotors stopped for `dropped.free_fall` seconds first.
     Dropped,
 }
 
@@ -138,10 +151,15 @@ impl fmt::Display for Start {
 /// One step on one model from one start.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PositionStepRun {
+    /// The step as the data file gave it.
     pub step: PositionStepSpec,
+    /// The model flown.
     pub model: ModelKind,
+    /// How the run started.
     pub start: Start,
+    /// The closed-loop run.
     pub run: ClosedLoopRun,
+    /// The metrics of each stepped channel.
     pub metrics: Vec<ChannelMetrics>,
 }
 
@@ -162,8 +180,11 @@ impl PositionStepRun {
 /// Every step, model and start.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PositionStepStudy {
+    /// The vehicle's name.
     pub vehicle: String,
+    /// The data the study ran.
     pub problem: PositionStepProblem,
+    /// Every step on each model from each start.
     pub runs: Vec<PositionStepRun>,
 }
 

@@ -15,12 +15,18 @@ use crate::sim::{Integrator, LoopSettings};
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PidSpec {
+    /// K_p: output per unit error.
     pub kp: f64,
+    /// K_i: output per unit error and second.
     pub ki: f64,
+    /// K_d: output per unit rate.
     pub kd: f64,
+    /// What the D term differentiates: "measurement" (the default) or "error".
     #[serde(default)]
     pub derivative_of: DerivativeOf,
+    /// The output is clamped to [−limit, limit]; missing: no limit.
     pub output_limit: Option<f64>,
+    /// T_f [s] of the rate filter; missing: unfiltered.
     pub derivative_filter: Option<f64>,
 }
 // ANCHOR_END: pid_spec
@@ -41,6 +47,7 @@ pub fn attitude_settings(angles: &PidSpec, altitude: &PidSpec) -> AttitudeSettin
 }
 
 impl PidSpec {
+    /// The settings a [`Pid`](super::pid::Pid) runs with.
     pub fn settings(&self) -> PidSettings {
         PidSettings {
             gains: PidGains::new(self.kp, self.ki, self.kd),
@@ -101,6 +108,7 @@ pub struct LoopSpec {
 // ANCHOR_END: loop_spec
 
 impl LoopSpec {
+    /// The settings of the closed-loop runner: RK4 at `integrator_step`, logging every `log_step`.
     pub fn settings(&self) -> LoopSettings {
         LoopSettings {
             horizon: self.horizon,

@@ -24,12 +24,16 @@ use crate::sim::{ClosedLoopRun, SimulationError};
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SearchSpec {
+    /// The search's name, as the tables and figures show it.
     pub name: String,
+    /// The loop tuned (data file key `loop`): "roll", "altitude" or "x".
     #[serde(rename = "loop")]
     pub tuned: TunedLoop,
     /// The step: degrees for roll, metres otherwise.
     pub step: f64,
+    /// The lowest K_p of the search range.
     pub lowest_gain: f64,
+    /// The highest K_p of the search range.
     pub highest_gain: f64,
     /// [s] of each run of this search (several periods of the slowest oscillation).
     pub horizon: f64,
@@ -39,12 +43,18 @@ pub struct SearchSpec {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ReportedTuning {
+    /// Where in the report these values are stated.
     pub source: String,
+    /// The loop tuned (data file key `loop`).
     #[serde(rename = "loop")]
     pub tuned: TunedLoop,
+    /// The step: degrees for roll, metres otherwise.
     pub step: f64,
+    /// [s] of each run.
     pub horizon: f64,
+    /// K_c, the report's ultimate gain.
     pub ultimate_gain: f64,
+    /// T_c, the report's ultimate period [s].
     pub ultimate_period: f64,
     /// K_p, K_i, K_d as the report gives them.
     pub stated: [f64; 3],
@@ -57,18 +67,24 @@ pub struct TuningProblem {
     /// Horizon here is a default; each search and report entry sets its own.
     #[serde(rename = "loop")]
     pub flight: LoopSpec,
+    /// The roll, pitch and yaw PIDs the untuned loops keep.
     pub attitude: PidSpec,
+    /// The altitude PID, kept unless altitude is the loop tuned.
     pub altitude: PidSpec,
+    /// The searches for K_u, one per `[[search]]` table.
     pub search: Vec<SearchSpec>,
+    /// The report's K_c and T_c to check, one per `[[report]]` table (may be empty).
     #[serde(default)]
     pub report: Vec<ReportedTuning>,
 }
 
 impl TuningProblem {
+    /// The bundled `examples/data/ziegler_nichols.toml`, read and checked.
     pub fn bundled() -> Result<Self, DataError> {
         Self::load(crate::cli::bundled_data("ziegler_nichols.toml"))
     }
 
+    /// Reads and checks a tuning file; `Err` names the file and line of the first bad value.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
         let file = DataFile::read(path)?;
         let problem: Self = file.parse()?;
@@ -133,9 +149,13 @@ impl TuningProblem {
 /// A gain set flown on its loop's step.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RuleFlight {
+    /// Which gains: "classic", "report's" or "as stated".
     pub rule: &'static str,
+    /// The gains flown.
     pub gains: PidGains,
+    /// The run on the loop's step.
     pub run: ClosedLoopRun,
+    /// The tuned channel's step metrics.
     pub metrics: ChannelMetrics,
 }
 
@@ -154,24 +174,33 @@ fn fly_rule(vehicle: &Vehicle, test: &LoopUnderTest, rule: &'static str, gains: 
 /// One search and, when it found K_u, both rules' gains flown.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SearchResult {
+    /// The search as the data file gave it.
     pub spec: SearchSpec,
+    /// K_u and T_u, or why the range holds none.
     pub found: UltimateGain,
+    /// Both rules' gains flown (empty when no K_u was found).
     pub flights: Vec<RuleFlight>,
 }
 
 /// The report's K_c and T_c through both rules, flown.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ReportCheck {
+    /// The report's values as the data file gave them.
     pub reported: ReportedTuning,
+    /// The report's stated gains and both rules' gains from K_c, T_c, flown.
     pub flights: Vec<RuleFlight>,
 }
 
 /// The whole tuning exercise.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TuningStudy {
+    /// The vehicle's name.
     pub vehicle: String,
+    /// The data the study ran.
     pub problem: TuningProblem,
+    /// One result per search.
     pub searches: Vec<SearchResult>,
+    /// One check per report entry.
     pub report: Vec<ReportCheck>,
 }
 

@@ -57,11 +57,13 @@ impl TunedLoop {
 /// What a search needs besides the gain it varies.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LoopUnderTest {
+    /// The loop whose K_p is varied.
     pub tuned: TunedLoop,
     /// Step size: rad for roll, m for altitude and x.
     pub step: f64,
     /// The attitude and altitude loops' settings (the tuned one is replaced by the gains tried).
     pub attitude: AttitudeSettings,
+    /// Horizon, control period, integrator and log step of each run.
     pub settings: LoopSettings,
 }
 
@@ -131,11 +133,28 @@ pub const BISECTION_STEPS: usize = 16;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub enum UltimateGain {
     /// The oscillation neither grows nor decays at K_u (within the final bracket), period T_u.
-    Found { gain: f64, period: f64, bracket: (f64, f64) },
+    Found {
+        /// K_u, the ultimate gain.
+        gain: f64,
+        /// T_u, the period of the oscillation at K_u [s].
+        period: f64,
+        /// The final bracket (low, high) on K_p that holds K_u.
+        bracket: (f64, f64),
+    },
     /// The response grows at the lowest gain tried already: no gain of the range is stable.
-    GrowsAtEveryGain { lowest: f64, oscillation: Option<Oscillation> },
+    GrowsAtEveryGain {
+        /// The lowest gain tried.
+        lowest: f64,
+        /// The oscillation measured at it, if any.
+        oscillation: Option<Oscillation>,
+    },
     /// The response decays at the highest gain tried: no gain of the range is marginal.
-    DecaysAtEveryGain { highest: f64, oscillation: Option<Oscillation> },
+    DecaysAtEveryGain {
+        /// The highest gain tried.
+        highest: f64,
+        /// The oscillation measured at it, if any.
+        oscillation: Option<Oscillation>,
+    },
 }
 
 // ANCHOR: ultimate_gain
