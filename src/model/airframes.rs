@@ -24,15 +24,20 @@ pub const HOVER_SETTINGS: LoopSettings =
 /// One airframe and its flight.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AirframeFlight {
+    /// The airframe, as its file gives it.
     pub vehicle: Vehicle,
+    /// Its hover-hold flight.
     pub run: ClosedLoopRun,
 }
 
 /// Every airframe given, with its hover-hold flight.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AirframeReport {
+    /// The hover-hold gains every airframe is flown with.
     pub gains: HoverGains,
+    /// How every flight runs ([`HOVER_SETTINGS`]).
     pub settings: LoopSettings,
+    /// One flight per airframe, in the order given.
     pub flights: Vec<AirframeFlight>,
 }
 

@@ -19,7 +19,9 @@ pub struct Difference {
     pub body_rate: f64,
     /// The largest ‖p‖, ‖ω‖ over the first run: the scale the differences compare to.
     pub position_scale: f64,
+    /// The largest ‖ω‖ over the first run [rad/s].
     pub body_rate_scale: f64,
+    /// How many sample pairs were compared (the shorter run's length).
     pub samples_compared: usize,
 }
 

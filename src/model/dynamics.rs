@@ -20,7 +20,9 @@ use crate::rotation::euler::zyx_angles;
 use crate::rotation::quaternion::zyx_quaternion;
 use crate::sim::{Dynamics, StopReason, require_bounded};
 
+/// The Euler form's state, 12 components [p, ṗ, Θ, ω]: m, m/s, rad (ZYX φ, θ, ψ), rad/s.
 pub type EulerState = SVector<f64, 12>;
+/// The quaternion form's state, 13 components [p, ṗ, q, ω]: m, m/s, scalar-first q, rad/s.
 pub type QuaternionState = SVector<f64, 13>;
 /// The input of both forms: the four rotor speeds Ω1..Ω4 [rad/s].
 pub type RotorSpeeds = SVector<f64, 4>;
@@ -47,20 +49,25 @@ pub const QUATERNION_STATE_NAMES: [&str; 13] =
 /// quaternion, and the body angular velocity.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Sample {
+    /// Time [s].
     pub t: f64,
+    /// p [m], world frame.
     pub position: [f64; 3],
+    /// ṗ [m/s], world frame.
     pub velocity: [f64; 3],
     /// (φ, θ, ψ) [rad]; continuous along a run (the quaternion form's are unwrapped), so ψ can
     /// exceed 2π.
     pub euler: [f64; 3],
     /// Scalar-first unit quaternion.
     pub quaternion: [f64; 4],
+    /// ω [rad/s], body frame.
     pub body_rate: [f64; 3],
 }
 
 /// A form of the quadrotor model the sim core integrates (u = rotor speeds), with the
 /// quadrotor's view of its state: a [`Sample`], how far it is off its constraint.
 pub trait Model<const N: usize>: Dynamics<N, 4> {
+    /// The state `x` at time `t` as a [`Sample`].
     fn sample(&self, t: f64, x: &SVector<f64, N>) -> Sample;
     /// How far the state is off its constraint (|‖q‖ − 1| for quaternions; 0 otherwise).
     fn constraint_error(&self, _x: &SVector<f64, N>) -> f64 {
@@ -134,6 +141,7 @@ fn speeds(u: &RotorSpeeds) -> [f64; 4] {
 /// The Euler-angle form: 12 states [p, ṗ, Θ, ω], input the rotor speeds.
 #[derive(Debug, Clone, Copy)]
 pub struct EulerModel<'a> {
+    /// The vehicle's parameters.
     pub vehicle: &'a Vehicle,
 }
 
@@ -199,6 +207,7 @@ fn quat_of(v: &Vector4<f64>) -> Quat<f64> {
 /// The quaternion form: 13 states [p, ṗ, q, ω], input the rotor speeds.
 #[derive(Debug, Clone, Copy)]
 pub struct QuaternionModel<'a> {
+    /// The vehicle's parameters.
     pub vehicle: &'a Vehicle,
 }
 

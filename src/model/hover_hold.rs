@@ -22,10 +22,15 @@ use crate::sim::Controller;
 /// accelerations per radian (per radian per second).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct HoverGains {
+    /// Altitude: vertical acceleration per metre of error [1/s²].
     pub kp_z: f64,
+    /// Altitude: per m/s of vertical velocity [1/s].
     pub kd_z: f64,
+    /// Altitude: per metre-second of the error's integral [1/s³].
     pub ki_z: f64,
+    /// Attitude: angular acceleration per radian of error [1/s²].
     pub kp_attitude: f64,
+    /// Attitude: per rad/s of angular rate [1/s].
     pub kd_attitude: f64,
 }
 
@@ -40,7 +45,9 @@ impl HoverGains {
 /// integral as its state.
 #[derive(Debug, Clone)]
 pub struct HoverHold<'a> {
+    /// The vehicle held.
     pub vehicle: &'a Vehicle,
+    /// The gains.
     pub gains: HoverGains,
     /// m̂: the mass the controller believes (an error here is what the integral removes).
     pub mass_estimate: f64,
@@ -49,6 +56,7 @@ pub struct HoverHold<'a> {
 }
 
 impl<'a> HoverHold<'a> {
+    /// A hover hold for `vehicle` with these gains, knowing its mass exactly, integral at 0.
     pub fn new(vehicle: &'a Vehicle, gains: HoverGains) -> Self {
         Self { vehicle, gains, mass_estimate: vehicle.mass, integral: 0.0 }
     }

@@ -18,28 +18,44 @@ use crate::sim::SimulationError;
 /// Linear against nonlinear at the end of one run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LinearComparison {
+    /// The run's name, as the data file gives it.
     pub name: String,
+    /// Ω1..Ω4 [rad/s], held constant.
     pub rotor_speeds: [f64; 4],
+    /// [s]
     pub horizon: f64,
+    /// T [N] from the rotor speeds (nonlinear: k ΣΩi²).
     pub thrust: f64,
+    /// T [N] of the linearization: 4kΩ0² + 2kΩ0 ΣδΩi.
     pub linear_thrust: f64,
+    /// τz [N m] from the rotor speeds (nonlinear).
     pub yaw_torque: f64,
+    /// τz [N m] of the linearization: 2bΩ0 (δΩ1 − δΩ2 + δΩ3 − δΩ4).
     pub linear_yaw_torque: f64,
+    /// The nonlinear model's last sample.
     pub nonlinear_end: Sample,
+    /// The linear model's sample at the same time (where the nonlinear run ended).
     pub linear_end: Sample,
     /// The first sample time at which ‖Δp‖ exceeds 1% of ‖p‖ (and 1 µm), if any.
     pub parts_at: Option<f64>,
+    /// How far apart the two runs are.
     pub difference: Difference,
 }
 
 /// Linear model within its validity: small deviations from hover.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SmallInputResult {
+    /// δΩ1..δΩ4 [rad/s] from the hover speed Ω0.
     pub delta_rotor_speeds: [f64; 4],
+    /// Ω0 + δΩ [rad/s], held constant.
     pub rotor_speeds: [f64; 4],
+    /// [s]
     pub horizon: f64,
+    /// The nonlinear model's last sample.
     pub nonlinear_end: Sample,
+    /// The linear model's last sample.
     pub linear_end: Sample,
+    /// How far apart the two runs are.
     pub difference: Difference,
     /// max ‖Δp‖ / max ‖p‖ over the run.
     pub relative_position_error: f64,
@@ -48,15 +64,21 @@ pub struct SmallInputResult {
 /// §2.3: the hover linearization and how it compares with the nonlinear model.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HoverStudy {
+    /// Ω0, A and B.
     pub linearization: HoverLinearization,
+    /// One comparison per open-loop run of the data file.
     pub comparisons: Vec<LinearComparison>,
+    /// The small-input case.
     pub small_input: SmallInputResult,
+    /// (name, nonlinear run, linear run) for the figures; not in the printed answer.
     #[serde(skip)]
     pub runs: Vec<(String, Run, Run)>,
 }
 
 // ANCHOR: hover_study
 impl HoverStudy {
+    /// Runs every open-loop case and the small-input case on both models; `Err` when a run's settings
+    /// are invalid.
     pub fn run(vehicle: &Vehicle, spec: &OpenLoopSpec) -> Result<Self, SimulationError> {
         let linearization = HoverLinearization::of(vehicle);
         let w0 = linearization.hover_speed;

@@ -12,7 +12,9 @@ use super::vehicle::Vehicle;
 use crate::rotation::quaternion::zyx_quaternion;
 use crate::sim::Dynamics;
 
+/// A of the linear model: 12 × 12, state order [p, ṗ, Θ, ω].
 pub type StateMatrix = SMatrix<f64, 12, 12>;
+/// B of the linear model: 12 × 4, input the rotor speeds' deviation δΩ [rad/s].
 pub type InputMatrix = SMatrix<f64, 12, 4>;
 
 /// The linear model at hover.
@@ -59,6 +61,7 @@ pub fn hover_matrices(v: &Vehicle) -> (f64, StateMatrix, InputMatrix) {
 // ANCHOR_END: hover_ab
 
 impl HoverLinearization {
+    /// A, B and Ω0 of this vehicle at hover.
     pub fn of(v: &Vehicle) -> Self {
         let (hover_speed, a, b) = hover_matrices(v);
         Self {
@@ -72,12 +75,16 @@ impl HoverLinearization {
 /// The linear model at hover, driven by the rotor speeds Ω: δẋ = A δx + B (Ω − Ω0).
 #[derive(Debug, Clone)]
 pub struct LinearModel {
+    /// A, 12 × 12.
     pub a: StateMatrix,
+    /// B, 12 × 4, per rad/s of rotor speed deviation.
     pub b: InputMatrix,
+    /// Ω0 [rad/s]: the rotor speed at hover, the point the model is linear about.
     pub hover_speed: f64,
 }
 
 impl LinearModel {
+    /// The linear model of this vehicle at hover.
     pub fn new(v: &Vehicle) -> Self {
         let (hover_speed, a, b) = hover_matrices(v);
         Self { a, b, hover_speed }

@@ -22,7 +22,9 @@ use crate::sim::{Integrator, Outcome, SimulationError};
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Tolerances {
+    /// Relative tolerance.
     pub rtol: f64,
+    /// Absolute tolerance (in the states' units).
     pub atol: f64,
 }
 
@@ -30,6 +32,7 @@ pub struct Tolerances {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunSpec {
+    /// The run's name, as the tables and figures show it.
     pub name: String,
     /// Ω1..Ω4 [rad/s], held constant.
     pub rotor_speeds: [f64; 4],
@@ -45,8 +48,11 @@ pub struct RunSpec {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SmallInputSpec {
+    /// δΩ1..δΩ4 [rad/s] added to the hover speed Ω0.
     pub delta_rotor_speeds: [f64; 4],
+    /// [s]
     pub horizon: f64,
+    /// [s] between samples.
     pub sample_step: f64,
 }
 
@@ -54,12 +60,16 @@ pub struct SmallInputSpec {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct OpenLoopSpec {
+    /// The tolerances of every Dormand–Prince run.
     pub dopri5: Tolerances,
+    /// The runs, one per `[[run]]` table.
     pub run: Vec<RunSpec>,
+    /// The small-input case of §2.3.
     pub small_input: SmallInputSpec,
 }
 
 impl OpenLoopSpec {
+    /// The bundled `examples/data/open_loop.toml`, read and checked.
     pub fn bundled() -> Result<Self, DataError> {
         Self::load(crate::cli::bundled_data("open_loop.toml"))
     }
@@ -146,6 +156,7 @@ impl OpenLoopSpec {
         Ok(())
     }
 
+    /// The Dormand–Prince integrator with the file's tolerances.
     pub fn dopri5(&self) -> Integrator {
         Integrator::Dopri5 { rtol: self.dopri5.rtol, atol: self.dopri5.atol }
     }
@@ -155,9 +166,13 @@ impl OpenLoopSpec {
 /// z = v∞ (t − τ (1 − e^(−t/τ))) with τ = m / D_z and v∞ = (T/m − g) τ; ψ = ½ (τz / Izz) t².
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ClosedForm {
+    /// z [m] at time t.
     pub z: f64,
+    /// ż [m/s] at time t.
     pub vz: f64,
+    /// ψ [rad] at time t.
     pub psi: f64,
+    /// ψ̇ [rad/s] at time t.
     pub yaw_rate: f64,
     /// v∞ [m/s] (infinite without drag: then the last two are ±inf and not shown).
     pub terminal_velocity: f64,
@@ -208,23 +223,36 @@ pub fn closed_form(v: &Vehicle, rotor_speeds: &[f64; 4], t: f64) -> Option<Close
 /// Everything one open-loop run produced.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunResult {
+    /// The run as the data file gave it.
     pub spec: RunSpec,
+    /// T [N] from the rotor speeds.
     pub thrust: f64,
+    /// τ [N m], body frame, from the rotor speeds.
     pub torque: [f64; 3],
+    /// The Euler form, Dormand–Prince.
     pub euler: Run,
+    /// The quaternion form, Dormand–Prince.
     pub quaternion: Run,
+    /// The quaternion form, fixed-step RK4.
     pub quaternion_rk4: Run,
+    /// The linear model at hover, Dormand–Prince.
     pub linear: Run,
+    /// The exact z and ψ where the thrust stays vertical, at the Euler run's last time; `None` otherwise.
     pub closed_form: Option<ClosedForm>,
+    /// Euler form against quaternion form.
     pub euler_vs_quaternion: Difference,
+    /// Quaternion form: Dormand–Prince against RK4.
     pub dopri5_vs_rk4: Difference,
 }
 
 /// The three report runs (and any others in the file), with the vehicle they flew.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct OpenLoopStudy {
+    /// The vehicle flown.
     pub vehicle: Vehicle,
+    /// The Dormand–Prince tolerances used.
     pub tolerances: Tolerances,
+    /// One result per run of the data file.
     pub runs: Vec<RunResult>,
 }
 
@@ -235,6 +263,7 @@ pub fn rest_euler() -> EulerState {
 
 // ANCHOR: study
 impl OpenLoopStudy {
+    /// Runs every open-loop case on each form; `Err` when a run's settings are invalid.
     pub fn run(vehicle: &Vehicle, spec: &OpenLoopSpec) -> Result<Self, SimulationError> {
         let mut runs = Vec::new();
         for r in &spec.run {
@@ -414,15 +443,22 @@ impl fmt::Display for OpenLoopStudy {
 /// times (about 20, evenly spread), as plain state vectors.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct OpenLoopCheck {
+    /// Relative tolerance of the runs.
     pub rtol: f64,
+    /// Absolute tolerance of the runs.
     pub atol: f64,
+    /// One entry per run.
     pub runs: Vec<RunCheck>,
 }
 
+/// One run's states as the CasADi cross-check reads them.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunCheck {
+    /// The run's name.
     pub name: String,
+    /// Ω1..Ω4 [rad/s], held constant.
     pub rotor_speeds: [f64; 4],
+    /// [s]
     pub horizon: f64,
     /// Where the Euler form stopped early (gimbal lock), if it did.
     pub euler_stopped_at: Option<f64>,
@@ -444,6 +480,7 @@ fn thinned(samples: &[Sample], row: impl Fn(&Sample) -> Vec<f64>) -> Vec<Vec<f64
 }
 
 impl OpenLoopStudy {
+    /// The states the CasADi cross-check recomputes (see [`OpenLoopCheck`]).
     pub fn check_points(&self) -> OpenLoopCheck {
         let euler_row = |s: &Sample| {
             let mut v = vec![s.t];

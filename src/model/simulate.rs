@@ -14,12 +14,19 @@ use crate::sim::{Integrator, Outcome, SimulationError, StopReason, integrate};
 /// A run: its samples (only valid ones), how it ended and what it cost.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Run {
+    /// The form integrated (Euler or quaternion), as its `name()` says.
     pub model: String,
+    /// The integrator and its settings.
     pub integrator: Integrator,
+    /// The samples, from t = 0, up to the last valid one.
     pub samples: Vec<Sample>,
+    /// Whether the run reached its horizon or why it stopped.
     pub outcome: Outcome,
+    /// Steps that met the tolerance.
     pub accepted_steps: u32,
+    /// Steps rejected by the error control.
     pub rejected_steps: u32,
+    /// Evaluations of the derivative.
     pub evaluations: u32,
     /// The largest |‖q‖ − 1| over the samples (0 for the Euler form).
     pub max_constraint_error: f64,
@@ -31,6 +38,7 @@ impl Run {
     pub fn last(&self) -> &Sample {
         &self.samples[self.samples.len() - 1]
     }
+    /// `true` when the run reached its horizon.
     pub fn completed(&self) -> bool {
         self.outcome == Outcome::Completed
     }

@@ -20,6 +20,7 @@ use crate::sim::Dynamics;
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct StatedState {
+    /// The state's name, as the answer shows it.
     pub name: String,
     /// (φ, θ, ψ) [°]
     pub attitude_deg: [f64; 3],
@@ -35,6 +36,7 @@ pub struct StatedState {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct TermsProblem {
+    /// The states, one per `[[state]]` table.
     pub state: Vec<StatedState>,
 }
 
@@ -81,33 +83,44 @@ impl TermsProblem {
 /// Every term at one state.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StateTerms {
+    /// The state as the data file gave it.
     pub state: StatedState,
     /// T [N] and τ [N m] from the rotor speeds.
     pub thrust: f64,
+    /// τ [N m], body frame.
     pub torque: [f64; 3],
     /// R e3 T / m, −g e3, −D ṗ / m, −c|ṗ|ṗ/m (quadratic drag) [m/s²], and their sum p̈.
     pub thrust_acceleration: [f64; 3],
+    /// −g e3 [m/s²].
     pub gravity: [f64; 3],
+    /// Drag, linear and quadratic [m/s²].
     pub drag: [f64; 3],
+    /// p̈ [m/s²], the sum of the three.
     pub acceleration: [f64; 3],
     /// I⁻¹ τ and −I⁻¹ (ω × Iω) [rad/s²], and their sum ω̇.
     pub torque_term: [f64; 3],
+    /// −I⁻¹ (ω × Iω) [rad/s²].
     pub gyroscopic_term: [f64; 3],
+    /// ω̇ [rad/s²], the sum of the two.
     pub angular_acceleration: [f64; 3],
     /// Θ̇ = W(Θ)⁻¹ ω [rad/s] (Euler form).
     pub euler_rates: [f64; 3],
     /// q of the attitude and q̇ = ½ q ⊗ (0, ω) (quaternion form).
     pub quaternion: [f64; 4],
+    /// q̇ [1/s].
     pub quaternion_rate: [f64; 4],
     /// The full derivative of each form, as the simulator integrates it.
     pub euler_derivative: Vec<f64>,
+    /// The quaternion form's full derivative (13 components).
     pub quaternion_derivative: Vec<f64>,
 }
 
 /// The terms at every state of the problem.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModelTerms {
+    /// The vehicle's name.
     pub vehicle: String,
+    /// The terms, one per stated state.
     pub states: Vec<StateTerms>,
 }
 

@@ -20,7 +20,9 @@ use crate::data::{DataError, DataFile, require_finite};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Spin {
+    /// Clockwise seen from above.
     Clockwise,
+    /// Counter-clockwise seen from above.
     CounterClockwise,
 }
 
@@ -40,6 +42,7 @@ impl Spin {
 pub struct Rotor {
     /// Angle of the rotor's arm from body +x [°], counter-clockwise seen from above.
     pub arm_angle: f64,
+    /// Which way it turns, seen from above (data file: "clockwise" or "counter-clockwise").
     pub spin: Spin,
 }
 
@@ -101,7 +104,9 @@ pub struct Vehicle {
     pub inertia: [f64; 3],
     /// The largest rotor speed [rad/s], where the airframe has one.
     pub max_rotor_speed: Option<f64>,
+    /// Quadratic air drag, where the airframe has it; `None`: linear drag only.
     pub quadratic_drag: Option<QuadraticDrag>,
+    /// The four rotors, in rotor-number order 1..4.
     pub rotors: [Rotor; 4],
     #[serde(skip)]
     positions: [Vector3<f64>; 4],
