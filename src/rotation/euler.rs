@@ -17,14 +17,19 @@ use super::{RotationError, require_finite, require_rotation, to_matrix, to_rows,
 /// Below this, |sin β| (proper) or |cos β| (Tait–Bryan) counts as zero: gimbal lock.
 pub const GIMBAL_EPS: f64 = 1e-9;
 
+/// A coordinate axis: x, y or z.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum Axis {
+    /// The x axis.
     X,
+    /// The y axis.
     Y,
+    /// The z axis.
     Z,
 }
 
 impl Axis {
+    /// 0, 1, 2 for x, y, z.
     pub fn index(self) -> usize {
         match self {
             Axis::X => 0,
@@ -32,11 +37,13 @@ impl Axis {
             Axis::Z => 2,
         }
     }
+    /// The unit vector along the axis.
     pub fn unit(self) -> Vector3<f64> {
         let mut e = Vector3::zeros();
         e[self.index()] = 1.0;
         e
     }
+    /// 'X', 'Y' or 'Z'.
     pub fn name(self) -> char {
         ['X', 'Y', 'Z'][self.index()]
     }
@@ -84,6 +91,7 @@ pub fn elementary(axis: Axis, angle: f64) -> Matrix3<f64> {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct EulerSequence {
+    /// The three axes, first rotation first (intrinsic: R = R_a1 R_a2 R_a3, body → world).
     pub axes: [Axis; 3],
 }
 
@@ -91,8 +99,11 @@ pub struct EulerSequence {
 /// matrix is at gimbal lock.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct EulerAngles {
+    /// The sequence's name, e.g. "ZXZ".
     pub sequence: String,
+    /// The angles [rad], in the order of the sequence's axes.
     pub angles: [f64; 3],
+    /// What was lost when the matrix is at gimbal lock; `None` otherwise.
     pub lock: Option<GimbalLock>,
 }
 
@@ -110,8 +121,11 @@ pub struct GimbalLock {
 }
 
 impl EulerSequence {
+    /// Z, then X, then Z (proper Euler angles, report §1.1).
     pub const ZXZ: EulerSequence = EulerSequence { axes: [Axis::Z, Axis::X, Axis::Z] };
+    /// Z, then Y, then X (yaw, pitch, roll: the model's attitude).
     pub const ZYX: EulerSequence = EulerSequence { axes: [Axis::Z, Axis::Y, Axis::X] };
+    /// Z, then X, then Y.
     pub const ZXY: EulerSequence = EulerSequence { axes: [Axis::Z, Axis::X, Axis::Y] };
 
     /// A sequence from its name (`"ZXZ"`, `"zyx"`); no axis twice in a row.
@@ -131,6 +145,7 @@ impl EulerSequence {
         Ok(EulerSequence { axes: [axes[0], axes[1], axes[2]] })
     }
 
+    /// The sequence's name, e.g. "ZXZ".
     pub fn name(&self) -> String {
         self.axes.iter().map(|a| a.name()).collect()
     }

@@ -5,7 +5,9 @@
 use super::Quat;
 use super::scalar::Real;
 
+/// A 3 × 3 matrix, row-major: `m[row][column]`.
 pub type Mat3<T> = [[T; 3]; 3];
+/// A 3-vector.
 pub type Vec3<T> = [T; 3];
 
 // ANCHOR: compose_matrices
@@ -28,6 +30,7 @@ pub fn mat_vec<T: Real>(r: &Mat3<T>, v: &Vec3<T>) -> Vec3<T> {
 }
 // ANCHOR_END: rotate_by_matrix
 
+/// a × b.
 pub fn cross<T: Real>(a: &Vec3<T>, b: &Vec3<T>) -> Vec3<T> {
     [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 }
@@ -44,6 +47,7 @@ pub fn hamilton<T: Real>(p: &Quat<T>, q: &Quat<T>) -> Quat<T> {
 }
 // ANCHOR_END: hamilton
 
+/// q* = w − x i − y j − z k: the inverse of a unit quaternion.
 pub fn conjugate<T: Real>(q: &Quat<T>) -> Quat<T> {
     Quat { w: q.w, x: -q.x, y: -q.y, z: -q.z }
 }

@@ -36,30 +36,60 @@ pub const INPUT_TOLERANCE: f64 = 1e-6;
 /// Input that is not a rotation, a direction or an angle.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RotationError {
+    /// An input is NaN or infinite.
     #[error("{what} is not a finite number ({value})")]
-    NotFinite { what: String, value: f64 },
+    NotFinite {
+        /// Which input, as the message names it.
+        what: String,
+        /// Its value.
+        value: f64,
+    },
+    /// A direction is not of unit length.
     #[error("{what} must be a unit vector, but its length is {length}")]
-    NotUnit { what: String, length: f64 },
+    NotUnit {
+        /// Which input, as the message names it.
+        what: String,
+        /// Its length.
+        length: f64,
+    },
+    /// A matrix is not orthonormal (beyond [`INPUT_TOLERANCE`]).
     #[error(
         "the matrix is not orthonormal: the largest entry of RᵀR − I is {deviation:e} (at most {INPUT_TOLERANCE:e} is accepted)"
     )]
-    NotOrthonormal { deviation: f64 },
+    NotOrthonormal {
+        /// The largest entry of |RᵀR − I|.
+        deviation: f64,
+    },
+    /// An orthonormal matrix with determinant −1: a reflection.
     #[error("the matrix is a reflection, not a rotation: its determinant is {determinant}")]
-    Reflection { determinant: f64 },
+    Reflection {
+        /// det R (near −1 for a reflection).
+        determinant: f64,
+    },
+    /// The name is not an Euler sequence (three of X, Y, Z, none twice in a row).
     #[error("an Euler sequence needs three axes with no axis twice in a row, got {0}")]
     BadSequence(String),
+    /// A zero or non-finite quaternion, which has no direction to normalise to.
     #[error("the quaternion is zero (or not finite) and cannot be normalised")]
     ZeroQuaternion,
+    /// W(φ, θ) cannot be inverted: θ = ±90°.
     #[error("W(φ, θ) is singular at cos θ = {cos_theta:e} (θ = ±90°): Euler-angle rates are undefined there")]
-    SingularRates { cos_theta: f64 },
+    SingularRates {
+        /// cos θ, near 0.
+        cos_theta: f64,
+    },
 }
 
 /// A quaternion w + x i + y j + z k, scalar first. Over `f64` the public functions keep it unit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Quat<T = f64> {
+    /// Scalar part.
     pub w: T,
+    /// i component.
     pub x: T,
+    /// j component.
     pub y: T,
+    /// k component.
     pub z: T,
 }
 
@@ -103,6 +133,7 @@ pub fn require_rotation(m: &Matrix3<f64>) -> Result<(), RotationError> {
 pub fn to_matrix(a: &kernels::Mat3<f64>) -> Matrix3<f64> {
     Matrix3::from_fn(|i, j| a[i][j])
 }
+/// nalgebra matrix → row-major array (the inverse of [`to_matrix`]).
 pub fn to_rows(m: &Matrix3<f64>) -> kernels::Mat3<f64> {
     [[m[(0, 0)], m[(0, 1)], m[(0, 2)]], [m[(1, 0)], m[(1, 1)], m[(1, 2)]], [m[(2, 0)], m[(2, 1)], m[(2, 2)]]]
 }

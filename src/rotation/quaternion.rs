@@ -11,6 +11,7 @@ use super::{Quat, RotationError, require_finite, require_rotation, require_unit,
 pub const HALF_ANGLE_EPS: f64 = 1e-12;
 
 impl Quat<f64> {
+    /// The identity rotation 1 + 0i + 0j + 0k.
     pub const IDENTITY: Quat<f64> = Quat { w: 1.0, x: 0.0, y: 0.0, z: 0.0 };
 
     /// A quaternion from its four components, normalised; zero or non-finite is an error.
@@ -43,6 +44,7 @@ impl Quat<f64> {
         Ok(quat_from_matrix_unchecked(m))
     }
 
+    /// ‖q‖ (1 for a unit quaternion).
     pub fn norm(&self) -> f64 {
         (self.w * self.w + self.x * self.x + self.y * self.y + self.z * self.z).sqrt()
     }
@@ -52,10 +54,12 @@ impl Quat<f64> {
         kernels::hamilton(self, q)
     }
 
+    /// q*: the inverse rotation of a unit quaternion.
     pub fn conjugate(&self) -> Quat<f64> {
         kernels::conjugate(self)
     }
 
+    /// v rotated by this quaternion: q ⊗ (0, v) ⊗ q*.
     pub fn rotate(&self, v: &Vector3<f64>) -> Vector3<f64> {
         let r = kernels::rotate_two_cross(self, &[v.x, v.y, v.z]);
         Vector3::new(r[0], r[1], r[2])
@@ -91,14 +95,17 @@ impl Quat<f64> {
         if flip { Quat { w: -self.w, x: -self.x, y: -self.y, z: -self.z } } else { *self }
     }
 
+    /// As an nalgebra unit quaternion (normalised).
     pub fn to_nalgebra(&self) -> UnitQuaternion<f64> {
         UnitQuaternion::new_normalize(Quaternion::new(self.w, self.x, self.y, self.z))
     }
 
+    /// From an nalgebra unit quaternion.
     pub fn from_nalgebra(q: &UnitQuaternion<f64>) -> Self {
         Quat { w: q.w, x: q.i, y: q.j, z: q.k }
     }
 
+    /// [w, x, y, z].
     pub fn components(&self) -> [f64; 4] {
         [self.w, self.x, self.y, self.z]
     }
@@ -140,14 +147,18 @@ pub enum AxisAngleCase {
     Identity,
     /// Angle π: the axis is known up to its sign (n and −n give the same half turn).
     HalfTurn,
+    /// Any other angle: the axis is unique.
     General,
 }
 
 /// A rotation by `angle` about `axis` (right-hand rule).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AxisAngle {
+    /// [rad]
     pub angle: f64,
+    /// The unit axis; `None` for the identity.
     pub axis: Option<Vec3<f64>>,
+    /// Which kind of rotation this is.
     pub case: AxisAngleCase,
 }
 
@@ -164,13 +175,18 @@ impl AxisAngle {
 /// 2 sin(angle) < 1e-6 and the formula divides by (nearly) zero: at angle 0 *and* at angle π.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TraceFormula {
+    /// tr R.
     pub trace: f64,
+    /// (tr R − 1)/2, clamped to [−1, 1].
     pub cos_angle: f64,
+    /// acos of `cos_angle` [rad], in [0, π].
     pub angle: f64,
+    /// The unit axis; `None` where 2 sin(angle) < 1e-6.
     pub axis: Option<Vec3<f64>>,
 }
 
 impl TraceFormula {
+    /// The formula applied to `m`; `Err` when `m` is not a rotation.
     pub fn of(m: &Matrix3<f64>) -> Result<Self, RotationError> {
         require_rotation(m)?;
         let trace = m.trace();
@@ -191,6 +207,7 @@ pub enum VectorPairCase {
     Parallel,
     /// v = −w: v × w = 0, so the formula has no axis; any axis ⟂ v with a half turn works.
     Antiparallel,
+    /// Any other pair: the axis is v × w normalised.
     General,
 }
 

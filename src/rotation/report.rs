@@ -90,9 +90,11 @@ pub fn eq_1_2_argument_as_written(psi: f64, phi: f64) -> f64 {
 pub fn passive_z(a: f64) -> Matrix3<f64> {
     Matrix3::new(a.cos(), a.sin(), 0.0, -a.sin(), a.cos(), 0.0, 0.0, 0.0, 1.0)
 }
+/// §2.1.1: R_{v1}^{v2}(θ), the report's passive elementary matrix about y.
 pub fn passive_y(a: f64) -> Matrix3<f64> {
     Matrix3::new(a.cos(), 0.0, -a.sin(), 0.0, 1.0, 0.0, a.sin(), 0.0, a.cos())
 }
+/// §2.1.1: R_{v2}^B(φ), the report's passive elementary matrix about x.
 pub fn passive_x(a: f64) -> Matrix3<f64> {
     Matrix3::new(1.0, 0.0, 0.0, 0.0, a.cos(), a.sin(), 0.0, -a.sin(), a.cos())
 }

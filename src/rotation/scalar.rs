@@ -11,8 +11,11 @@ use serde::Serialize;
 pub trait Real:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self>
 {
+    /// A constant (free: not counted as an operation).
     fn constant(v: f64) -> Self;
+    /// √self.
     fn sqrt(self) -> Self;
+    /// The value as an `f64`.
     fn value(self) -> f64;
 }
 
@@ -31,10 +34,15 @@ impl Real for f64 {
 /// How many operations of each kind ran. A subtraction counts as an addition, as in the report.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
 pub struct OpCount {
+    /// Multiplications.
     pub multiplications: u64,
+    /// Additions and subtractions.
     pub additions: u64,
+    /// Negations (sign changes).
     pub negations: u64,
+    /// Divisions.
     pub divisions: u64,
+    /// Square roots.
     pub square_roots: u64,
 }
 

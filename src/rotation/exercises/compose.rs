@@ -12,13 +12,16 @@ use super::*;
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ComposeProblem {
+    /// R1, three rows of three.
     pub q1_matrix: Vec<Vec<f64>>,
+    /// R2, three rows of three.
     pub q2_matrix: Vec<Vec<f64>>,
     #[serde(skip)]
     matrices: Vec<Matrix3<f64>>,
 }
 
 impl ComposeProblem {
+    /// Reads and checks a problem file; `Err` names the file and line of the first bad value.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
         let file = DataFile::read(path)?;
         let mut p: ComposeProblem = file.parse()?;
@@ -39,31 +42,43 @@ impl ComposeProblem {
         Ok(p)
     }
 
+    /// Both matrices as quaternions and their products; `Err` only if a matrix is not a rotation.
     pub fn solve(&self) -> Result<ComposeReport, RotationError> {
         compose(&self.matrices[0], &self.matrices[1])
     }
 }
 
+/// One matrix as a quaternion, both ways (§1.5).
 #[derive(Debug, Clone, Serialize)]
 pub struct FromMatrix {
+    /// The matrix, row-major.
     pub matrix: Mat3<f64>,
+    /// tr R.
     pub trace: f64,
     /// |w|, |x|, |y|, |z| from the diagonal (the report's eq. 6).
     pub magnitudes: [f64; 4],
     /// The textbook w = √(1 + tr)/2 route: None when w = 0 and (R32 − R23)/(4w) divides by zero.
     pub trace_route: Option<Quat<f64>>,
+    /// The quaternion by Shepperd's method (canonical, w ≥ 0).
     pub q: Quat<f64>,
 }
 
+/// §1.5: two matrices as quaternions, composed both ways.
 #[derive(Debug, Clone, Serialize)]
 pub struct ComposeReport {
+    /// R1 as a quaternion.
     pub q1: FromMatrix,
+    /// R2 as a quaternion.
     pub q2: FromMatrix,
+    /// q1 ⊗ q2: R1 R2, rotation q2 first.
     pub product: Quat<f64>,
+    /// The product's angle and axis.
     pub axis_angle: AxisAngle,
     /// max |R(q1 ⊗ q2) − R1 R2|
     pub matrix_check: f64,
+    /// q2 ⊗ q1: the other order.
     pub reversed: Quat<f64>,
+    /// Its angle and axis.
     pub reversed_axis_angle: AxisAngle,
     /// Angle between the orientations of q1 ⊗ q2 and q2 ⊗ q1.
     pub orders_differ_by: f64,

@@ -21,6 +21,7 @@ pub struct EulerQuaternionProblem {
 }
 
 impl EulerQuaternionProblem {
+    /// Reads and checks a problem file; `Err` names the file and line of the first bad value.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
         let file = DataFile::read(path)?;
         let mut p: EulerQuaternionProblem = file.parse()?;
@@ -42,12 +43,14 @@ impl EulerQuaternionProblem {
         Ok(p)
     }
 
+    /// The swept values of a in radians, from the file's `sweep_deg` (from, to, step in degrees).
     pub fn sweep(&self) -> Vec<f64> {
         let [from, to, step] = [self.sweep_deg[0], self.sweep_deg[1], self.sweep_deg[2]];
         let n = ((to - from) / step + 1e-9).floor() as usize;
         (0..=n).map(|i| rad(from + i as f64 * step)).collect()
     }
 
+    /// Each attitude's quaternion and the summed-quaternion error sweeps; `Err` if an attitude is not finite.
     pub fn solve(&self) -> Result<EulerQuaternionReport, RotationError> {
         let attitudes = self.attitudes.iter().map(|&a| euler_quaternion(a)).collect::<Result<_, _>>()?;
         let sweeps = summed_error_sweeps(&self.sweep())?;
@@ -57,12 +60,16 @@ impl EulerQuaternionProblem {
 
 pub use crate::rotation::quaternion::zyx_quaternion;
 
+/// §2.2.1: one attitude's quaternion, the right way and the report's summed way.
 #[derive(Debug, Clone, Serialize)]
 pub struct EulerQuaternion {
+    /// (φ, θ, ψ) in radians.
     pub attitude: [f64; 3],
+    /// q = q_ψ ⊗ q_θ ⊗ q_φ (ZYX).
     pub q: Quat<f64>,
     /// Angle between R(q) and Rz Ry Rx.
     pub matrix_check: f64,
+    /// The report's summed quaternion, not a product.
     pub summed: Quat<f64>,
     /// Angle between the summed quaternion's rotation and the true one.
     pub summed_error: f64,
@@ -70,6 +77,8 @@ pub struct EulerQuaternion {
     pub wrong_order_error: f64,
 }
 
+/// §2.2.1 at one attitude (φ, θ, ψ) in radians: the quaternion, checked against Rz Ry Rx, and the
+/// report's summed and wrong-order quaternions with their errors.
 pub fn euler_quaternion(attitude: [f64; 3]) -> Result<EulerQuaternion, RotationError> {
     let [phi, theta, psi] = attitude;
     let q = zyx_quaternion(phi, theta, psi)?;
@@ -91,10 +100,13 @@ pub fn euler_quaternion(attitude: [f64; 3]) -> Result<EulerQuaternion, RotationE
 /// One curve of the figure: the summed quaternion's error along a line of attitudes.
 #[derive(Debug, Clone, Serialize)]
 pub struct ErrorSweep {
+    /// The line of attitudes, as the figure's legend shows it.
     pub label: String,
     /// (a, error), both in radians.
     pub points: Vec<(f64, f64)>,
+    /// The largest error along the line in radians.
     pub max_error: f64,
+    /// The a (in radians) where it is largest.
     pub at: f64,
 }
 
@@ -110,6 +122,7 @@ pub fn sweep_lines() -> Vec<AttitudeLine> {
     ]
 }
 
+/// The summed quaternion's error along each of [`sweep_lines`] at the angles `sweep` in radians.
 pub fn summed_error_sweeps(sweep: &[f64]) -> Result<Vec<ErrorSweep>, RotationError> {
     sweep_lines()
         .into_iter()
@@ -125,9 +138,12 @@ pub fn summed_error_sweeps(sweep: &[f64]) -> Result<Vec<ErrorSweep>, RotationErr
         .collect()
 }
 
+/// §2.2.1's answer: each attitude, and the error sweeps for the figure.
 #[derive(Debug, Clone, Serialize)]
 pub struct EulerQuaternionReport {
+    /// One entry per attitude of the file.
     pub attitudes: Vec<EulerQuaternion>,
+    /// The error curves of the figure (not printed).
     #[serde(skip)]
     pub sweeps: Vec<ErrorSweep>,
 }

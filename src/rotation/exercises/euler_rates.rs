@@ -26,6 +26,7 @@ pub struct EulerRatesProblem {
 }
 
 impl EulerRatesProblem {
+    /// Reads and checks a problem file; `Err` names the file and line of the first bad value.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
         let file = DataFile::read(path)?;
         let mut p: EulerRatesProblem = file.parse()?;
@@ -42,23 +43,31 @@ impl EulerRatesProblem {
         Ok(p)
     }
 
+    /// The answer at each attitude and along the pitch sweep; `Err` if an input is not finite.
     pub fn solve(&self) -> Result<EulerRatesReport, RotationError> {
         let (attitudes, body, sweep) = self.parsed.as_ref().expect("load() parses");
         euler_rates(attitudes, body, sweep)
     }
 }
 
+/// §2.1.1/§2.1.2 at one attitude.
 #[derive(Debug, Clone, Serialize)]
 pub struct RatesAtAttitude {
     /// (φ, θ, ψ)
     pub attitude: [f64; 3],
+    /// R = Rz(ψ) Ry(θ) Rx(φ), row-major.
     pub matrix: Mat3<f64>,
     /// max |report §2.1.1 construction − Rz Ry Rx| and |report §1.3 closed form − Rz Ry Rx|
     pub report_construction_error: f64,
+    /// max |report §1.3 closed form − Rz Ry Rx|.
     pub report_closed_form_error: f64,
+    /// W(φ, θ): ω_B = W Θ̇.
     pub w: Mat3<f64>,
+    /// max |the report's W − W|.
     pub report_w_error: f64,
+    /// det W (cos θ: zero at θ = ±90°).
     pub det_w: f64,
+    /// W⁻¹, or `None` where W is singular.
     pub w_inverse: Option<Mat3<f64>>,
     /// max |W W⁻¹ − I|
     pub inverse_check: Option<f64>,
@@ -66,17 +75,23 @@ pub struct RatesAtAttitude {
     pub kinematics_check: f64,
 }
 
+/// One pitch of the sweep toward θ = 90°, at φ = 0.
 #[derive(Debug, Clone, Serialize)]
 pub struct RateSweepPoint {
+    /// θ in radians.
     pub theta: f64,
     /// (φ̇, θ̇, ψ̇) for the body rate, or None at the singularity.
     pub euler_rates: Option<[f64; 3]>,
 }
 
+/// §2.1.1/§2.1.2's answer.
 #[derive(Debug, Clone, Serialize)]
 pub struct EulerRatesReport {
+    /// One entry per attitude of the file.
     pub attitudes: Vec<RatesAtAttitude>,
+    /// The body rate ω [rad/s] the sweep converts.
     pub body_rate: [f64; 3],
+    /// The pitch sweep.
     pub sweep: Vec<RateSweepPoint>,
 }
 

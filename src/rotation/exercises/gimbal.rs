@@ -8,9 +8,11 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::*;
+/// One case as the data file gives it.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GimbalCaseInput {
+    /// The Euler sequence's name, e.g. "ZXZ".
     pub sequence: String,
     /// (ψ, θ, φ) in degrees.
     pub angles_deg: Vec<f64>,
@@ -20,12 +22,14 @@ pub struct GimbalCaseInput {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GimbalProblem {
+    /// The cases, one per `[[case]]` table.
     pub case: Vec<GimbalCaseInput>,
     #[serde(skip)]
     cases: Vec<(EulerSequence, [f64; 3])>,
 }
 
 impl GimbalProblem {
+    /// Reads and checks a problem file; `Err` names the file and line of the first bad value.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
         let file = DataFile::read(path)?;
         let mut p: GimbalProblem = file.parse()?;
@@ -48,11 +52,13 @@ impl GimbalProblem {
         Ok(p)
     }
 
+    /// Every case's answer; `Err` if a case's angles make no rotation.
     pub fn solve(&self) -> Result<GimbalReport, RotationError> {
         let cases = self.cases.iter().map(|(seq, a)| gimbal_case(*seq, *a)).collect::<Result<_, _>>()?;
         Ok(GimbalReport { cases })
     }
 
+    /// The cases as parsed: sequence and angles in radians.
     pub fn cases(&self) -> &[(EulerSequence, [f64; 3])] {
         &self.cases
     }
@@ -61,20 +67,29 @@ impl GimbalProblem {
 /// Everything §1.2/§1.3 asks about one locked (or unlocked) attitude.
 #[derive(Debug, Clone, Serialize)]
 pub struct GimbalCase {
+    /// The Euler sequence's name.
     pub sequence: String,
+    /// The angles in radians, in the sequence's order.
     pub angles: [f64; 3],
+    /// The matrix of the angles, row-major.
     pub matrix: Mat3<f64>,
     /// R_a(α + σγ) R_b(β): the collapsed form; max |difference| from the product.
     pub collapsed_error: Option<f64>,
     /// The report's own collapsed matrix (eq. 4, 5, or the two of §1.3), and max |difference|.
     pub report_form: Option<String>,
+    /// max |report form − product|, where the report gives one.
     pub report_error: Option<f64>,
+    /// The angles the inverse recovers, and what gimbal lock lost.
     pub inverse: EulerAngles,
+    /// Angle between the orientations of the recovered and the given angles in radians.
     pub round_trip_error: f64,
     /// Another (ψ, φ) with the same combination: the same matrix, max |difference|.
     pub other_angles: [f64; 3],
+    /// max |R(other angles) − R|.
     pub other_error: f64,
+    /// The matrix's angle and axis, through the quaternion.
     pub axis_angle: AxisAngle,
+    /// The report's trace formula for angle and axis at the same matrix.
     pub trace_formula: TraceFormula,
     /// §1.2 only: the argument of cos⁻¹ in the report's angle formula as printed (no division by 2).
     pub report_argument_as_written: Option<f64>,
@@ -127,8 +142,10 @@ pub fn gimbal_case(seq: EulerSequence, angles: [f64; 3]) -> Result<GimbalCase, R
 }
 // ANCHOR_END: gimbal_case
 
+/// §1.2/§1.3's answer.
 #[derive(Debug, Clone, Serialize)]
 pub struct GimbalReport {
+    /// One entry per case of the file.
     pub cases: Vec<GimbalCase>,
 }
 

@@ -8,16 +8,21 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::*;
+/// One operation of §1.6's table.
 #[derive(Debug, Clone, Serialize)]
 pub struct OpCountRow {
+    /// What the operation is, as the table shows it.
     pub operation: String,
+    /// The operations the code ran.
     pub measured: OpCount,
     /// What the report claims, where it gives a count: (multiplications, additions).
     pub report: Option<(u64, u64)>,
 }
 
+/// §1.6's answer: one row per operation.
 #[derive(Debug, Clone, Serialize)]
 pub struct OpCountTable {
+    /// The rows, in the report's order.
     pub rows: Vec<OpCountRow>,
 }
 

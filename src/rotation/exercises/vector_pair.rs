@@ -8,10 +8,13 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::*;
+/// One pair as the data file gives it.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VectorPairInput {
+    /// v, a unit vector.
     pub v: Vec<f64>,
+    /// w, a unit vector.
     pub w: Vec<f64>,
 }
 
@@ -19,12 +22,14 @@ pub struct VectorPairInput {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VectorPairProblem {
+    /// The pairs, one per `[[pair]]` table.
     pub pair: Vec<VectorPairInput>,
     #[serde(skip)]
     pairs: Vec<(Vector3<f64>, Vector3<f64>)>,
 }
 
 impl VectorPairProblem {
+    /// Reads and checks a problem file; `Err` names the file and line of the first bad value.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
         let file = DataFile::read(path)?;
         let mut p: VectorPairProblem = file.parse()?;
@@ -45,24 +50,33 @@ impl VectorPairProblem {
         Ok(p)
     }
 
+    /// Every pair's answer.
     pub fn solve(&self) -> Result<VectorPairReport, RotationError> {
         let pairs = self.pairs.iter().map(|(v, w)| vector_pair(v, w)).collect::<Result<_, _>>()?;
         Ok(VectorPairReport { pairs })
     }
 }
 
+/// §1.4 for one pair.
 #[derive(Debug, Clone, Serialize)]
 pub struct VectorPair {
+    /// v.
     pub v: [f64; 3],
+    /// w.
     pub w: [f64; 3],
+    /// v · w.
     pub dot: f64,
+    /// Parallel, antiparallel or general.
     pub case: VectorPairCase,
+    /// The shortest-arc unit quaternion turning v onto w.
     pub q: Quat<f64>,
     /// |R(q) v − w|
     pub residual: f64,
+    /// Its rotation angle in radians.
     pub angle: f64,
     /// The report's (cos θ/2, (v × w) sin θ/2), not normalised.
     pub report_q: Quat<f64>,
+    /// ‖report_q‖.
     pub report_norm: f64,
     /// Angle between w and the report's quaternion (normalised) applied to v; None if it is zero.
     pub report_miss: Option<f64>,
@@ -96,8 +110,10 @@ pub fn vector_pair(v: &Vector3<f64>, w: &Vector3<f64>) -> Result<VectorPair, Rot
 }
 // ANCHOR_END: vector_pair
 
+/// §1.4's answer.
 #[derive(Debug, Clone, Serialize)]
 pub struct VectorPairReport {
+    /// One entry per pair of the file.
     pub pairs: Vec<VectorPair>,
 }
 

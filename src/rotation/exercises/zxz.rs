@@ -16,12 +16,14 @@ pub struct ZxzProblem {
     pub samples_deg: Vec<Vec<f64>>,
     /// How many random angle triples the entry-by-entry check uses.
     pub random_samples: usize,
+    /// Seed of the random angle triples.
     pub seed: u64,
     #[serde(skip)]
     samples: Vec<[f64; 3]>,
 }
 
 impl ZxzProblem {
+    /// Reads and checks a problem file; `Err` names the file and line of the first bad value.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
         let file = DataFile::read(path)?;
         let mut p: ZxzProblem = file.parse()?;
@@ -37,6 +39,7 @@ impl ZxzProblem {
         Ok(p)
     }
 
+    /// The §1.1 check on the file's samples and random triples.
     pub fn solve(&self) -> Result<ZxzCheck, RotationError> {
         zxz_check(&self.samples, self.random_samples, self.seed)
     }
@@ -45,22 +48,30 @@ impl ZxzProblem {
 /// One angle triple: the product, and the inverse back to angles.
 #[derive(Debug, Clone, Serialize)]
 pub struct ZxzSample {
+    /// (ψ, θ, φ) in radians.
     pub angles: [f64; 3],
+    /// Rz(ψ) Rx(θ) Rz(φ), row-major.
     pub product: Mat3<f64>,
+    /// The report's eq. (3) at the same angles.
     pub eq3: Mat3<f64>,
+    /// The ZXZ angles recovered from the product.
     pub recovered: EulerAngles,
     /// Angle of R(recovered)ᵀ R(angles): 0 if the inverse found the same orientation.
     pub round_trip_error: f64,
 }
 
+/// §1.1's answer.
 #[derive(Debug, Clone, Serialize)]
 pub struct ZxzCheck {
+    /// How many random triples were checked.
     pub random_samples: usize,
+    /// Their seed.
     pub seed: u64,
     /// max over the random triples of |eq.(3)_ij − (Rz Rx Rz)_ij|, per entry.
     pub eq3_max_error: Mat3<f64>,
     /// max |eq.(1a) − Rz(ψ)|, |eq.(1b) − Rx(θ)|, |eq.(1c) − Rz(φ)| over the same triples.
     pub eq1_max_error: [f64; 3],
+    /// One entry per sample of the file.
     pub samples: Vec<ZxzSample>,
 }
 
