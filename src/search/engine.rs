@@ -26,7 +26,9 @@ use super::SearchSpace;
 /// Which successor a depth-first search takes first.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Order {
+    /// The lowest-numbered successor is taken first (pushed last).
     Lowest,
+    /// The highest-numbered successor is taken first.
     Highest,
 }
 
@@ -40,7 +42,14 @@ pub enum Frontier<K = fn(f64, f64, usize) -> f64> {
     Queue,
     /// Smallest `key(g, h, node)` first. `improve`: a strictly cheaper g replaces a node's entry
     /// and reopens an expanded node.
-    Priority { key: K, key_name: &'static str, improve: bool },
+    Priority {
+        /// The priority of a node from (g, h, node); smallest first.
+        key: K,
+        /// What the trace calls the key ("g", "h" or "f").
+        key_name: &'static str,
+        /// Whether a strictly cheaper g replaces an entry and reopens an expanded node.
+        improve: bool,
+    },
 }
 
 fn key_g(g: f64, _h: f64, _n: usize) -> f64 {
@@ -95,11 +104,20 @@ pub enum Outcome {
     /// Pushed on the stack again (its older entry is superseded).
     Repushed,
     /// Already in the frontier; a strictly cheaper g replaced the old one.
-    Improved { old_g: f64 },
+    Improved {
+        /// The g it had.
+        old_g: f64,
+    },
     /// Already expanded; a strictly cheaper g reopened it.
-    Reopened { old_g: f64 },
+    Reopened {
+        /// The g it was expanded with.
+        old_g: f64,
+    },
     /// Already in the frontier, and this way is not cheaper (or the policy never updates).
-    InFrontier { g: f64 },
+    InFrontier {
+        /// The g of the entry already there (kept).
+        g: f64,
+    },
     /// Already expanded, and not reopened.
     Expanded,
 }
@@ -114,32 +132,43 @@ impl Outcome {
 /// One successor as the trace shows it.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Generated {
+    /// The successor.
     pub node: usize,
+    /// g of the successor by this way: the parent's g plus the edge cost.
     pub g: f64,
     /// The frontier value: layer for stack and queue, the key for a priority frontier.
     pub value: f64,
+    /// What happened to it.
     pub outcome: Outcome,
 }
 
 /// One entry of the frontier, in the order the frontier will give them back (next first).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct FrontierEntry {
+    /// The node.
     pub node: usize,
+    /// The node it was reached from; `None` for the start.
     pub parent: Option<usize>,
+    /// Its frontier value: layer, or the priority key.
     pub value: f64,
 }
 
 /// One step of a traced search: a node taken from the frontier.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Step {
+    /// The node taken.
     pub node: usize,
+    /// The node it was reached from; `None` for the start.
     pub parent: Option<usize>,
+    /// g: the cost of the path to it.
     pub g: f64,
+    /// Its depth: edges from the start.
     pub layer: usize,
     /// The node's frontier value when it was taken.
     pub value: f64,
     /// Whether this is the goal (taken, not expanded).
     pub goal: bool,
+    /// Its successors, in the order they were generated (empty for the goal).
     pub successors: Vec<Generated>,
     /// The frontier after this step, next first.
     pub frontier: Vec<FrontierEntry>,

@@ -15,6 +15,7 @@ use super::SearchSpace;
 /// order of the file's `nodes` list: "lowest number first" means earliest in that list.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Graph {
+    /// Node names, in the file's order (the node numbers).
     pub names: Vec<String>,
     /// `adjacency[u]` holds `(v, cost)`, sorted by `v`.
     pub adjacency: Vec<Vec<(usize, f64)>>,
@@ -22,8 +23,11 @@ pub struct Graph {
     pub heuristic: Vec<f64>,
     /// Drawing positions (assumed: the report has no coordinates); `None` if the file has none.
     pub positions: Option<Vec<(f64, f64)>>,
+    /// The start node.
     pub start: usize,
+    /// The goal node.
     pub goal: usize,
+    /// Whether the edges are one-way; otherwise each is both ways.
     pub directed: bool,
     /// Every edge once, as in the file: `(u, v, cost)`.
     pub edges: Vec<(usize, usize, f64)>,

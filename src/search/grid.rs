@@ -26,23 +26,49 @@ pub const MAX_CELLS: usize = 128 * 128;
 /// A maze: which cells are walls, and where the start and goal are if the file marks them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
+    /// Cells along x.
     pub nx: usize,
+    /// Cells along y.
     pub ny: usize,
+    /// Layers along z (1 for a flat maze).
     pub nz: usize,
+    /// Whether each cell is a wall, indexed by [`Grid::index`].
     pub walls: Vec<bool>,
+    /// The start the file marks, if any.
     pub start: Option<Cell>,
+    /// The goal the file marks, if any.
     pub goal: Option<Cell>,
 }
 
 /// A start or goal the search cannot use.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GridError {
+    /// A start or goal outside the grid.
     #[error("the {which} ({}) is outside the {}×{}×{} grid; expected 0 ≤ x < {}, 0 ≤ y < {}, 0 ≤ z < {}", show(*.at), .dims[0], .dims[1], .dims[2], .dims[0], .dims[1], .dims[2])]
-    OutsideGrid { which: &'static str, at: [i64; 3], dims: [usize; 3] },
+    OutsideGrid {
+        /// "start" or "goal".
+        which: &'static str,
+        /// The coordinates given.
+        at: [i64; 3],
+        /// The grid's size along x, y, z.
+        dims: [usize; 3],
+    },
+    /// A start or goal inside a wall.
     #[error("the {which} ({}) is inside a wall; expected a free cell", show([.at[0] as i64, .at[1] as i64, .at[2] as i64]))]
-    InWall { which: &'static str, at: Cell },
+    InWall {
+        /// "start" or "goal".
+        which: &'static str,
+        /// The cell given.
+        at: Cell,
+    },
+    /// Neither the file nor the caller gives a start (or goal).
     #[error("the maze file marks no {which} ('{mark}') and none was given")]
-    Missing { which: &'static str, mark: char },
+    Missing {
+        /// "start" or "goal".
+        which: &'static str,
+        /// The character that marks it in a maze file.
+        mark: char,
+    },
 }
 
 fn show(c: [i64; 3]) -> String {
@@ -76,6 +102,7 @@ impl Grid {
         g
     }
 
+    /// Parses a maze file already read; `Err` names the file and line of the first bad character or row.
     pub fn parse(file: &DataFile) -> Result<Self, DataError> {
         let error = |line: usize, message: String| DataError {
             file: file.path().to_path_buf(),
@@ -178,18 +205,22 @@ impl Grid {
         Ok(grid)
     }
 
+    /// Cells along x, y, z.
     pub fn dims(&self) -> [usize; 3] {
         [self.nx, self.ny, self.nz]
     }
 
+    /// The index of a cell: x + nx (y + ny z).
     pub fn index(&self, c: Cell) -> usize {
         c[0] + self.nx * (c[1] + self.ny * c[2])
     }
 
+    /// The cell of an index (the inverse of [`Grid::index`]).
     pub fn cell(&self, i: usize) -> Cell {
         [i % self.nx, (i / self.nx) % self.ny, i / (self.nx * self.ny)]
     }
 
+    /// Whether the cell is a wall.
     pub fn is_wall(&self, c: Cell) -> bool {
         self.walls[self.index(c)]
     }
@@ -251,7 +282,9 @@ impl Grid {
 /// A grid with a goal: what the search loop walks. Moves cost 1, h = straight-line distance.
 #[derive(Debug, Clone, Copy)]
 pub struct GridSpace<'a> {
+    /// The maze.
     pub grid: &'a Grid,
+    /// The goal's index.
     pub goal: usize,
 }
 

@@ -16,38 +16,55 @@ use super::graph::Graph;
 /// Slack below which a violation is taken for rounding.
 const EPS: f64 = 1e-9;
 
+/// The heuristic at one node against the true cost to the goal.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct NodeCheck {
+    /// The node.
     pub node: usize,
+    /// h(n).
     pub h: f64,
     /// h*(n), `None` if the goal cannot be reached from n.
     pub true_cost: Option<f64>,
+    /// h(n) ≤ h*(n) (within rounding), or the goal is unreachable from n.
     pub admissible: bool,
 }
 
+/// An edge across which the heuristic is not consistent: h(from) > c + h(to).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct EdgeViolation {
+    /// The node the edge leaves.
     pub from: usize,
+    /// The node it enters.
     pub to: usize,
+    /// c, the edge cost.
     pub cost: f64,
+    /// h(from).
     pub h_from: f64,
+    /// h(to).
     pub h_to: f64,
     /// h(from) − c − h(to) > 0: by how much the triangle inequality fails.
     pub excess: f64,
 }
 
+/// Whether a graph's heuristic is admissible and consistent, node by node and edge by edge.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HeuristicCheck {
+    /// Node names.
     pub names: Vec<String>,
+    /// The goal node.
     pub goal: usize,
+    /// One check per node.
     pub nodes: Vec<NodeCheck>,
+    /// Every edge that breaks consistency.
     pub inconsistent_edges: Vec<EdgeViolation>,
 }
 
 impl HeuristicCheck {
+    /// Whether h ≤ h* at every node.
     pub fn admissible(&self) -> bool {
         self.nodes.iter().all(|n| n.admissible)
     }
+    /// Whether no edge breaks h(u) ≤ c(u, v) + h(v) and h(goal) = 0.
     pub fn consistent(&self) -> bool {
         self.inconsistent_edges.is_empty() && self.nodes[self.goal].h.abs() <= EPS
     }

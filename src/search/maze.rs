@@ -24,8 +24,10 @@ pub enum Planner {
 }
 
 impl Planner {
+    /// The four planners, in the order the tables list them.
     pub const ALL: [Planner; 4] =
         [Planner::Greedy, Planner::AStar, Planner::ReportGreedy, Planner::ReportAStar];
+    /// How the tables name the planner.
     pub fn label(&self) -> &'static str {
         match self {
             Planner::Greedy => "greedy best-first (ours)",
@@ -39,9 +41,11 @@ impl Planner {
 /// One planner's run on one maze.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PlannerRun {
+    /// Which planner ran.
     pub planner: Planner,
     /// Cells from start to goal (grid indices), `None` when the goal is unreachable.
     pub path: Option<Vec<usize>>,
+    /// Nodes expanded.
     pub expanded: usize,
     /// List entries the report's planners compare against (theirs only: ours use arrays and a heap).
     pub scanned: Option<u64>,
@@ -146,9 +150,13 @@ pub fn report_list_search(
 /// Every planner on one maze, ready to print.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MazeComparison {
+    /// Cells along x, y, z.
     pub dims: [usize; 3],
+    /// The start cell.
     pub start: Cell,
+    /// The goal cell.
     pub goal: Cell,
+    /// One run per planner, in [`Planner::ALL`] order.
     pub runs: Vec<PlannerRun>,
     /// The corners (turning points) of each path, in cell coordinates.
     pub corners: Vec<Option<Vec<Cell>>>,
@@ -211,6 +219,7 @@ impl MazeComparison {
             format!("({},{},{})", c[0], c[1], c[2])
         }
     }
+    /// The run of one planner.
     pub fn run(&self, p: Planner) -> &PlannerRun {
         self.runs.iter().find(|r| r.planner == p).expect("every planner runs")
     }
@@ -286,9 +295,13 @@ pub fn connected_random_grid(dims: [usize; 3], wall_percent: u64) -> Grid {
 /// One grid size of the scaling study: work of our A* and of the report's list-based "A*".
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ScalingRow {
+    /// Cells along each side.
     pub side: usize,
+    /// side × side cells.
     pub cells: usize,
+    /// Our A*.
     pub ours: PlannerRun,
+    /// The report's list-based "A*"; `None` above the side it is run to.
     pub report: Option<PlannerRun>,
 }
 

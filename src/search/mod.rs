@@ -29,6 +29,7 @@ pub use trace::{Algorithm, Trace, summary_table, trace};
 
 /// Anything the search loop can walk: nodes are numbered `0..node_count()`.
 pub trait SearchSpace {
+    /// How many nodes the space has.
     fn node_count(&self) -> usize;
     /// Calls `visit(successor, edge cost)` for each successor, always in the same order.
     fn successors(&self, node: usize, visit: impl FnMut(usize, f64));

@@ -15,15 +15,22 @@ use super::graph::Graph;
 /// The algorithms of report §4.1–4.5.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum Algorithm {
+    /// Depth-first, lowest number first (§4.1.1).
     DfsLowest,
+    /// Depth-first, highest number first (§4.1.2).
     DfsHighest,
+    /// Breadth-first (§4.2).
     Bfs,
+    /// Dijkstra / uniform-cost (§4.3).
     Dijkstra,
+    /// Greedy best-first (§4.4).
     Greedy,
+    /// A* (§4.5).
     AStar,
 }
 
 impl Algorithm {
+    /// Every algorithm, in the report's order.
     pub const ALL: [Algorithm; 6] = [
         Algorithm::DfsLowest,
         Algorithm::DfsHighest,
@@ -33,6 +40,7 @@ impl Algorithm {
         Algorithm::AStar,
     ];
 
+    /// The heading of the algorithm's trace, with its report section.
     pub fn title(&self) -> &'static str {
         match self {
             Algorithm::DfsLowest => "Depth-first search, lowest number first (report §4.1.1)",
@@ -44,6 +52,7 @@ impl Algorithm {
         }
     }
 
+    /// A short name for tables.
     pub fn short(&self) -> &'static str {
         match self {
             Algorithm::DfsLowest => "DFS lowest",
@@ -55,6 +64,7 @@ impl Algorithm {
         }
     }
 
+    /// The frontier policy that makes the search loop this algorithm.
     pub fn frontier(&self) -> Frontier {
         match self {
             Algorithm::DfsLowest => Frontier::Stack(Order::Lowest),
@@ -70,14 +80,23 @@ impl Algorithm {
 /// A traced search on a graph, ready to print.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Trace {
+    /// The algorithm run.
     pub algorithm: Algorithm,
+    /// Node names.
     pub names: Vec<String>,
+    /// h at each node.
     pub heuristic: Vec<f64>,
+    /// The start node.
     pub start: usize,
+    /// The goal node.
     pub goal: usize,
+    /// What the frontier is called: "stack", "queue" or "open list".
     pub container: &'static str,
+    /// What the frontier value is called: "layer", "g", "h" or "f".
     pub value_name: &'static str,
+    /// Every step, in order.
     pub steps: Vec<Step>,
+    /// The path found and the counts.
     pub result: SearchResult,
 }
 
