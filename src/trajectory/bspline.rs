@@ -21,18 +21,57 @@ use crate::fixed::fixed;
 /// A knot vector or control polygon that cannot define a B-spline.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BSplineError {
+    /// A knot is NaN or infinite.
     #[error("knot {index} is {value}, which is not a finite number")]
-    NotFinite { index: usize, value: f64 },
+    NotFinite {
+        /// Which knot.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// A knot is smaller than the one before it.
     #[error("the knots must not decrease, but knot {index} = {value} follows {previous}")]
-    Decreasing { index: usize, value: f64, previous: f64 },
+    Decreasing {
+        /// Which knot.
+        index: usize,
+        /// Its value.
+        value: f64,
+        /// The knot before it.
+        previous: f64,
+    },
+    /// The number of knots does not fit the degree and the control points.
     #[error("degree {degree} with {points} control points needs {needed} knots, got {knots}")]
-    KnotCount { degree: usize, points: usize, needed: usize, knots: usize },
+    KnotCount {
+        /// The degree p.
+        degree: usize,
+        /// The number of control points n + 1.
+        points: usize,
+        /// The knots they need: n + p + 2.
+        needed: usize,
+        /// The knots given.
+        knots: usize,
+    },
+    /// Control points of different dimensions.
     #[error(
         "control points must all have the same dimension, point {index} has {found}, expected {expected}"
     )]
-    Dimension { index: usize, found: usize, expected: usize },
+    Dimension {
+        /// Which control point.
+        index: usize,
+        /// Its dimension.
+        found: usize,
+        /// The first point's dimension.
+        expected: usize,
+    },
+    /// A control point has a coordinate that is NaN or infinite.
     #[error("control point {index} has a coordinate that is not a finite number ({value})")]
-    PointNotFinite { index: usize, value: f64 },
+    PointNotFinite {
+        /// Which control point.
+        index: usize,
+        /// The coordinate that is not finite.
+        value: f64,
+    },
+    /// The valid range [u_p, u_(n+1)] (its two ends) is empty.
     #[error("the valid range [u_p, u_(n+1)] = [{0}, {1}] is empty: too many repeated knots")]
     EmptyRange(f64, f64),
 }
@@ -91,8 +130,11 @@ pub fn basis_derivative(knots: &[f64], k: usize, degree: usize, order: usize, u:
 /// A B-spline curve P(u) = Σ p_k N_{k,p}(u) with control points of any dimension.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BSpline {
+    /// The degree p (the report's order d is p + 1).
     pub degree: usize,
+    /// The knots u_0 ≤ u_1 ≤ …, n + p + 2 of them.
     pub knots: Vec<f64>,
+    /// The control points p_k, all of one dimension.
     pub control_points: Vec<Vec<f64>>,
 }
 
@@ -143,6 +185,7 @@ impl BSpline {
         out
     }
 
+    /// P(u).
     pub fn eval(&self, u: f64) -> Vec<f64> {
         self.eval_derivative(0, u)
     }
@@ -153,6 +196,7 @@ impl BSpline {
 pub struct Weight {
     /// true: (u − offset)/denominator; false: (offset − u)/denominator.
     pub rising: bool,
+    /// The knot in the numerator: u − offset or offset − u.
     pub offset: f64,
     /// 0 means the term is dropped (0/0 := 0).
     pub denominator: f64,
@@ -172,6 +216,7 @@ impl fmt::Display for Weight {
 /// B_{k,d} in the report's notation (d = order = degree + 1) and how it splits.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RecursionNode {
+    /// k in B_{k,d}.
     pub index: usize,
     /// The report's order d; the degree is d − 1.
     pub order: usize,
@@ -182,6 +227,7 @@ pub struct RecursionNode {
 }
 
 impl RecursionNode {
+    /// "B_{k,d}", as the tree prints it.
     pub fn name(&self) -> String {
         format!("B_{{{},{}}}", self.index, self.order)
     }
@@ -224,23 +270,29 @@ fn write_tree(f: &mut fmt::Formatter<'_>, node: &RecursionNode, prefix: &str) ->
 /// One row of the table of P(u) over the valid range.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CurveSample {
+    /// The parameter u.
     pub u: f64,
     /// N_{k,p}(u) for every k.
     pub basis: Vec<f64>,
+    /// P(u).
     pub point: Vec<f64>,
 }
 
 /// Everything the §5.2 page shows for the report's example.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BSplineExample {
+    /// The report's spline.
     pub spline: BSpline,
+    /// [u_p, u_(n+1)]: where the basis sums to 1.
     pub valid_range: [f64; 2],
     /// The expansion of every basis function the curve uses.
     pub trees: Vec<RecursionNode>,
+    /// The rows of the P(u) table.
     pub samples: Vec<CurveSample>,
     /// P at the left end of the range if the box functions were closed on both sides, as the
     /// report writes them (the sum of the basis there, and the point it gives).
     pub closed_interval_sum: f64,
+    /// The point those closed box functions give.
     pub closed_interval_point: Vec<f64>,
 }
 
@@ -358,8 +410,11 @@ impl fmt::Display for BSplineExample {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SplineData {
+    /// The degree p (not the report's order d = p + 1).
     pub degree: usize,
+    /// The knots, non-decreasing.
     pub knots: Vec<f64>,
+    /// The control points (x, y).
     pub control_points: Vec<[f64; 2]>,
 }
 
@@ -368,8 +423,11 @@ pub struct SplineData {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct BSplineFile {
+    /// How many rows of P(u) the answer prints.
     pub samples: usize,
+    /// The report's example spline.
     pub example: SplineData,
+    /// A second spline, for the figures.
     pub illustration: SplineData,
 }
 
@@ -388,6 +446,8 @@ impl SplineData {
 }
 
 impl BSplineFile {
+    /// Reads and checks the file; returns it with the example and illustration splines built.
+    /// `Err` names the file and line of the first bad value.
     pub fn load(path: impl AsRef<Path>) -> Result<(Self, BSpline, BSpline), DataError> {
         let file = DataFile::read(path)?;
         let data: BSplineFile = file.parse()?;

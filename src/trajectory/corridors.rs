@@ -51,7 +51,9 @@ struct FileLayout {
 /// A loaded problem with its file, so that solve-time errors can point at a line too.
 #[derive(Debug, Clone)]
 pub struct MinSnapFile {
+    /// The problem's title, as the answer prints it.
     pub title: String,
+    /// The problem, checked.
     pub problem: MinSnapProblem,
     file: DataFile,
 }

@@ -22,10 +22,13 @@ pub const FLAT_EPS: f64 = 1e-9;
 /// Flat outputs that fix no attitude.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FlatnessError {
+    /// a + g e₃ is (nearly) zero: its norm [m/s²].
     #[error("a + g e3 = 0 (free fall, |a + g e3| = {0:e} m/s²): no thrust, so no direction for z_B")]
     FreeFall(f64),
+    /// z_B is (nearly) parallel to x_C: |z_B × x_C|.
     #[error("z_B is parallel to x_C (|z_B × x_C| = {0:e}): the yaw heading fixes no y_B")]
     HeadingParallel(f64),
+    /// The Z-X-Y inverse failed (should not happen for a matrix built here).
     #[error("{0}")]
     Rotation(#[from] RotationError),
 }
@@ -37,19 +40,28 @@ pub struct IndexCheck {
     pub entry: String,
     /// What the report says it is, e.g. `y_B2`.
     pub report_says: String,
+    /// The entry of R_B at that index.
     pub matrix_value: f64,
+    /// The component the report names.
     pub named_value: f64,
 }
 
 /// Everything §5.3 computes for one acceleration and yaw.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FlatAttitude {
+    /// a [m/s²], world frame.
     pub acceleration: [f64; 3],
+    /// ψ [rad].
     pub yaw: f64,
+    /// T = m ‖a + g e₃‖ [N].
     pub thrust: f64,
+    /// x_C = (cos ψ, sin ψ, 0): the heading.
     pub x_c: [f64; 3],
+    /// x_B = y_B × z_B.
     pub x_b: [f64; 3],
+    /// y_B = z_B × x_C, normalised.
     pub y_b: [f64; 3],
+    /// z_B = (a + g e₃)/‖a + g e₃‖: the thrust direction.
     pub z_b: [f64; 3],
     /// R_B = [x_B y_B z_B], rows.
     pub rotation: [[f64; 3]; 3],
@@ -61,6 +73,7 @@ pub struct FlatAttitude {
     pub zyx_rebuild: [[f64; 3]; 3],
     /// Angle between R_B and the report's rebuild [rad].
     pub zyx_rebuild_error: f64,
+    /// The report's r_ij names checked against R_B.
     pub index_checks: Vec<IndexCheck>,
 }
 
@@ -137,9 +150,11 @@ pub fn flat_attitude(a: [f64; 3], yaw: f64, mass: f64, gravity: f64) -> Result<F
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct FlatCase {
+    /// The case's name, as the answer shows it.
     pub name: String,
     /// World acceleration [m/s²].
     pub acceleration: [f64; 3],
+    /// ψ [°].
     pub yaw_deg: f64,
 }
 
@@ -147,12 +162,16 @@ pub struct FlatCase {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct FlatProblem {
+    /// m [kg].
     pub mass: f64,
+    /// g [m/s²].
     pub gravity: f64,
+    /// The cases, one per `[[case]]` table.
     pub case: Vec<FlatCase>,
 }
 
 impl FlatProblem {
+    /// Reads and checks a problem file; `Err` names the file and line of the first bad value.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
         let file = DataFile::read(path)?;
         let problem: FlatProblem = file.parse()?;
@@ -190,16 +209,23 @@ impl FlatProblem {
     }
 }
 
+/// One case's answer: its attitude, or why it has none.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FlatOutcome {
+    /// The case's name.
     pub name: String,
+    /// The attitude, or the error's message (a singular case is an answer).
     pub result: Result<FlatAttitude, String>,
 }
 
+/// §5.3's answer: every case.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FlatReport {
+    /// m [kg].
     pub mass: f64,
+    /// g [m/s²].
     pub gravity: f64,
+    /// One outcome per case, in the file's order.
     pub cases: Vec<FlatOutcome>,
 }
 

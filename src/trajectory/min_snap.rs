@@ -18,14 +18,18 @@ pub const AXES: [&str; 3] = ["x", "y", "z"];
 /// A box the trajectory must be in at one instant.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Corridor {
+    /// t [s].
     pub time: f64,
+    /// The box's lower corner (x, y, z) [m].
     pub lower: [f64; 3],
+    /// The box's upper corner (x, y, z) [m].
     pub upper: [f64; 3],
 }
 
 /// Values the trajectory must take at a knot: each derivative order given or free.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Waypoint {
+    /// t [s]: one of the knots.
     pub time: f64,
     /// `fixed[d]` is the d-th derivative (0 position, 1 velocity, …) if it is pinned.
     pub fixed: Vec<Option<[f64; 3]>>,
@@ -35,13 +39,17 @@ pub struct Waypoint {
 /// many derivatives are continuous at the knots, and the constraints.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MinSnapProblem {
+    /// The polynomial degree of each segment.
     pub degree: usize,
     /// k: the cost is ∫ ‖x^(k)‖² dt (4 = snap).
     pub minimise: usize,
     /// Derivatives 0..=continuity are continuous at every inner knot.
     pub continuity: usize,
+    /// Segment ends t_0 < t_1 < … [s].
     pub knots: Vec<f64>,
+    /// Values pinned at knots.
     pub waypoints: Vec<Waypoint>,
+    /// Boxes the position must be in at given instants.
     pub corridors: Vec<Corridor>,
 }
 
@@ -49,38 +57,103 @@ pub struct MinSnapProblem {
 /// counts them in the data file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MinSnapError {
+    /// Fewer than two knots (the number given).
     #[error("need at least two knots (one segment), got {0}")]
     TooFewKnots(usize),
+    /// A knot is not after the one before it.
     #[error(
         "knot {index} (t = {value} s) is not after the previous one (t = {previous} s): times must increase"
     )]
-    KnotsNotIncreasing { index: usize, value: f64, previous: f64 },
+    KnotsNotIncreasing {
+        /// Which knot.
+        index: usize,
+        /// Its time [s].
+        value: f64,
+        /// The previous knot's time [s].
+        previous: f64,
+    },
+    /// A number is NaN or infinite (which one, in words).
     #[error("a number is not finite: {0}")]
     NotFinite(String),
+    /// The degree is below the continuity or the cost's derivative.
     #[error(
         "degree {degree} cannot carry continuity up to derivative {continuity} and a cost on derivative {minimise}: need degree ≥ both"
     )]
-    DegreeTooLow { degree: usize, continuity: usize, minimise: usize },
+    DegreeTooLow {
+        /// The degree given.
+        degree: usize,
+        /// The highest continuous derivative asked for.
+        continuity: usize,
+        /// The derivative in the cost.
+        minimise: usize,
+    },
+    /// A corridor's time is not after the previous corridor's.
     #[error(
         "corridor {corridor} (t = {time} s) is not after corridor {previous}: corridor times must increase"
     )]
-    CorridorTimesNotIncreasing { corridor: usize, previous: usize, time: f64 },
+    CorridorTimesNotIncreasing {
+        /// Which corridor (from 1).
+        corridor: usize,
+        /// The corridor before it (from 1).
+        previous: usize,
+        /// Its time [s].
+        time: f64,
+    },
+    /// A corridor lies outside the trajectory's time.
     #[error("corridor {corridor} is at t = {time} s, outside the trajectory's time [{start}, {end}] s")]
-    CorridorOutsideTime { corridor: usize, time: f64, start: f64, end: f64 },
+    CorridorOutsideTime {
+        /// Which corridor (from 1).
+        corridor: usize,
+        /// Its time [s].
+        time: f64,
+        /// The first knot [s].
+        start: f64,
+        /// The last knot [s].
+        end: f64,
+    },
+    /// A corridor box with a lower bound above its upper bound.
     #[error(
         "corridor {corridor} (t = {time} s) is an empty box: {axis}_lower = {lower} is above {axis}_upper = {upper}"
     )]
-    EmptyBox { corridor: usize, time: f64, axis: &'static str, lower: f64, upper: f64 },
+    EmptyBox {
+        /// Which corridor (from 1).
+        corridor: usize,
+        /// Its time [s].
+        time: f64,
+        /// The axis whose bounds cross ("x", "y" or "z").
+        axis: &'static str,
+        /// The lower bound [m].
+        lower: f64,
+        /// The upper bound [m].
+        upper: f64,
+    },
+    /// A waypoint's time is not a knot.
     #[error("waypoint {waypoint} is at t = {time} s, which is not one of the knots")]
-    WaypointNotAtKnot { waypoint: usize, time: f64 },
+    WaypointNotAtKnot {
+        /// Which waypoint (from 1).
+        waypoint: usize,
+        /// Its time [s].
+        time: f64,
+    },
+    /// A corridor that cannot be met with the waypoints and earlier corridors.
     #[error(
         "corridor {corridor} (t = {time} s) cannot be met together with the waypoints and the corridors before it"
     )]
-    InfeasibleCorridor { corridor: usize, time: f64 },
+    InfeasibleCorridor {
+        /// Which corridor (from 1).
+        corridor: usize,
+        /// Its time [s].
+        time: f64,
+    },
+    /// The waypoints and continuity conditions contradict each other.
     #[error(
         "the waypoints and continuity conditions contradict each other at degree {degree} (no corridor involved)"
     )]
-    InfeasibleWaypoints { degree: usize },
+    InfeasibleWaypoints {
+        /// The degree tried.
+        degree: usize,
+    },
+    /// The QP solver failed (its status).
     #[error("the QP solver stopped with status {0}")]
     Solver(String),
 }
@@ -117,8 +190,11 @@ pub fn cost_matrix(degree: usize, k: usize) -> Vec<Vec<f64>> {
 /// The solved trajectory: `coefficients[s][axis][i]` multiplies τ^i on segment s.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PiecewiseTrajectory {
+    /// Segment ends [s].
     pub knots: Vec<f64>,
+    /// The polynomial degree of each segment.
     pub degree: usize,
+    /// `coefficients[s][axis][i]`: the coefficient of τ^i of `axis` on segment `s`.
     pub coefficients: Vec<[Vec<f64>; 3]>,
 }
 
@@ -140,10 +216,12 @@ impl PiecewiseTrajectory {
         row.iter().zip(c).map(|(r, c)| r * c).sum::<f64>() / length.powi(order as i32)
     }
 
+    /// The `order`-th derivative at `t` [s] on all three axes (0: position [m]).
     pub fn point(&self, order: usize, t: f64) -> [f64; 3] {
         [0, 1, 2].map(|a| self.eval(a, order, t))
     }
 
+    /// (first knot, last knot) [s].
     pub fn duration(&self) -> (f64, f64) {
         (self.knots[0], self.knots[self.knots.len() - 1])
     }
@@ -168,10 +246,15 @@ impl PiecewiseTrajectory {
 /// What the solver reported.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SolveInfo {
+    /// The solver's final status.
     pub status: String,
+    /// Its iterations.
     pub iterations: u32,
+    /// Unknowns of the QP (all coefficients).
     pub variables: usize,
+    /// Equality constraints (waypoints, continuity).
     pub equalities: usize,
+    /// Inequality constraints (corridor bounds).
     pub inequalities: usize,
 }
 

@@ -27,45 +27,64 @@ fn outside(p: &[f64; 3], lower: &[f64; 3], upper: &[f64; 3]) -> f64 {
 /// A corridor at its time, and the time window around it in which the path is inside its box.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CorridorVisit {
+    /// Which corridor (from 1).
     pub corridor: usize,
+    /// Its time [s].
     pub time: f64,
+    /// The path's position then [m].
     pub position: [f64; 3],
     /// Distance outside the box at its time (0: the constraint holds).
     pub violation: f64,
     /// The path is in the box from `inside_from` to `inside_to`, an interval around `time`.
     pub inside_from: f64,
+    /// End of that interval [s].
     pub inside_to: f64,
 }
 
 /// The furthest the path gets from the smallest box holding two consecutive corridors.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Excursion {
+    /// The first corridor of the pair (from 1).
     pub from: usize,
+    /// The second corridor of the pair.
     pub to: usize,
+    /// The largest distance outside their bounding box between their times [m].
     pub distance: f64,
+    /// When it occurs [s].
     pub time: f64,
+    /// The path's position then [m].
     pub position: [f64; 3],
 }
 
 /// max ‖x^(d)(t)‖ over a dense scan, and where.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Peak {
+    /// The derivative order d (1 velocity … 4 snap).
     pub derivative: usize,
+    /// max ‖x^(d)‖ [m/s^d].
     pub value: f64,
+    /// When it occurs [s].
     pub time: f64,
 }
 
 /// Everything the §6.4 page prints.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MinSnapReport {
+    /// The problem's title.
     pub title: String,
+    /// The problem solved.
     pub problem: MinSnapProblem,
+    /// The solved trajectory.
     pub trajectory: PiecewiseTrajectory,
+    /// What the solver reported.
     pub info: SolveInfo,
     /// Σ ∫ ‖x^(k)‖² dt [m²/s^(2k−1)].
     pub cost: f64,
+    /// Each corridor: met or not, and the window the path is inside it.
     pub visits: Vec<CorridorVisit>,
+    /// Each pair of consecutive corridors: how far the path strays between them.
     pub excursions: Vec<Excursion>,
+    /// Peaks of velocity, acceleration, jerk and snap.
     pub peaks: Vec<Peak>,
 }
 
@@ -195,34 +214,45 @@ pub fn hessian_condition(degree: usize, k: usize, length: f64) -> (Option<f64>, 
 /// One degree of the §7.3 comparison.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DegreeRow {
+    /// The polynomial degree of every segment.
     pub degree: usize,
     /// Coefficients per axis left free by the waypoints and continuity conditions.
     pub free_coefficients: i64,
     /// The solver's status, or why there is no solution at this degree.
     pub status: String,
+    /// λ_max/λ_min of the longest segment's cost Hessian, scaled basis (τ in [0, 1]); `None`: singular.
     pub condition_scaled: Option<f64>,
+    /// The same in raw time; `None`: singular.
     pub condition_raw: Option<f64>,
+    /// The solution, if the solver found one.
     pub solution: Option<DegreeSolution>,
 }
 
 /// What a solution at one degree looks like.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DegreeSolution {
+    /// The solver's iterations.
     pub iterations: u32,
+    /// Σ ∫ ‖x^(k)‖² dt.
     pub cost: f64,
     /// Largest distance outside a corridor at its own time [m].
     pub corridor_violation: f64,
     /// Largest jump of a derivative that should be continuous, at an inner knot.
     pub continuity_jump: f64,
+    /// Peaks of velocity, acceleration, jerk and snap.
     pub peaks: Vec<Peak>,
 }
 
 /// §7.3: the same corridors at several degrees, and how far apart the paths are.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DegreeStudy {
+    /// The problem's title.
     pub title: String,
+    /// How many corridors.
     pub corridors: usize,
+    /// The longest segment [s] (the conditions are of it).
     pub longest_segment: f64,
+    /// One row per degree.
     pub rows: Vec<DegreeRow>,
     /// (degree a, degree b, max over a dense scan of ‖x_a(t) − x_b(t)‖) for solved pairs.
     pub path_difference: Vec<(usize, usize, f64)>,

@@ -18,14 +18,24 @@ use crate::fixed::fixed;
 /// Why a boundary-value problem has no polynomial answer.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TrajectoryError {
+    /// The duration T [s] given: not finite or not positive.
     #[error("the duration must be finite and greater than 0 s, got {0}")]
     NonPositiveDuration(f64),
+    /// The two ends give different numbers of conditions.
     #[error("both ends need the same number of conditions, got {start} at the start and {end} at the end")]
-    MismatchedConditions { start: usize, end: usize },
+    MismatchedConditions {
+        /// Conditions given at t = 0.
+        start: usize,
+        /// Conditions given at t = T.
+        end: usize,
+    },
+    /// No condition at an end.
     #[error("at least one condition (the position) is needed at each end")]
     NoConditions,
+    /// A boundary condition is NaN or infinite (its value).
     #[error("a boundary condition is not finite: {0}")]
     NotFinite(f64),
+    /// C is singular (numerically) for this T [s].
     #[error("the constraint matrix is singular for T = {0} s (the problem is too badly scaled to solve)")]
     Singular(f64),
 }
@@ -33,10 +43,12 @@ pub enum TrajectoryError {
 /// A polynomial in t with coefficients in ascending powers: `coefficients[i]` multiplies t^i.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Polynomial {
+    /// `coefficients[i]` multiplies t^i.
     pub coefficients: Vec<f64>,
 }
 
 impl Polynomial {
+    /// The highest power (0 for a constant or an empty polynomial).
     pub fn degree(&self) -> usize {
         self.coefficients.len().saturating_sub(1)
     }
@@ -185,9 +197,13 @@ fn linear_system(start: &[f64], end: &[f64], duration: f64) -> Result<(DMatrix<f
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct EndState {
+    /// x [m].
     pub position: f64,
+    /// ẋ [m/s]; `None`: free.
     pub velocity: Option<f64>,
+    /// ẍ [m/s²]; `None`: free.
     pub acceleration: Option<f64>,
+    /// x⁽³⁾ [m/s³]; `None`: free.
     pub jerk: Option<f64>,
 }
 
@@ -207,7 +223,9 @@ impl EndState {
 pub struct PolynomialProblem {
     /// T in seconds.
     pub duration: f64,
+    /// The conditions at t = 0.
     pub start: EndState,
+    /// The conditions at t = T.
     pub end: EndState,
 }
 
@@ -311,30 +329,43 @@ impl PolynomialProblem {
 /// One condition of the problem, re-evaluated on the solved polynomial.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BoundaryCheck {
+    /// The order k of the derivative (0: position).
     pub derivative: usize,
     /// false: at t = 0; true: at t = T.
     pub at_end: bool,
+    /// The value the problem asks for.
     pub wanted: f64,
+    /// The solved polynomial's value.
     pub achieved: f64,
+    /// achieved − wanted.
     pub error: f64,
 }
 
 /// The largest |d^k x/dt^k| over [0, T] and where it occurs.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Peak {
+    /// The order k of the derivative (0: position).
     pub derivative: usize,
+    /// Where it occurs [s].
     pub t: f64,
+    /// d^k x/dt^k there (signed).
     pub value: f64,
 }
 
 /// Everything the §5.1 page shows: the system C a = b, its solution and the checks.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BoundaryValueSolution {
+    /// T [s].
     pub duration: f64,
+    /// C, one row per condition.
     pub constraint_matrix: Vec<Vec<f64>>,
+    /// b, the conditions' values.
     pub rhs: Vec<f64>,
+    /// The solution a of C a = b.
     pub polynomial: Polynomial,
+    /// Every condition re-evaluated on the polynomial.
     pub boundary_check: Vec<BoundaryCheck>,
+    /// The peak of each derivative over [0, T].
     pub peaks: Vec<Peak>,
 }
 
