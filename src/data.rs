@@ -21,6 +21,7 @@ use toml::de::{DeTable, DeValue};
 /// A data file that could not be used. Display gives one line: `file:line: field: expected …`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DataError {
+    /// The file's path, as given.
     pub file: PathBuf,
     /// 1-based line of the offending text, where there is one.
     pub line: Option<usize>,
@@ -78,10 +79,12 @@ impl DataFile {
         Self { path: path.into(), text: text.into() }
     }
 
+    /// The file's path, as given.
     pub fn path(&self) -> &Path {
         &self.path
     }
 
+    /// The file's whole text.
     pub fn text(&self) -> &str {
         &self.text
     }

@@ -10,7 +10,9 @@ use std::fmt;
 /// `0.000…` without a sign. Non-finite values print as `NaN`, `inf`, `-inf` (never silently 0).
 #[derive(Debug, Clone, Copy)]
 pub struct Fixed {
+    /// The number shown.
     pub value: f64,
+    /// How many decimals.
     pub decimals: usize,
 }
 

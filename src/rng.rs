@@ -10,6 +10,7 @@
 pub struct SplitMix(pub u64);
 
 impl SplitMix {
+    /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
@@ -34,9 +35,11 @@ impl SplitMix {
 pub struct XorShift(u64);
 
 impl XorShift {
+    /// A generator from `state`, made odd so that it is never 0.
     pub fn new(state: u64) -> Self {
         Self(state | 1)
     }
+    /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         self.0 ^= self.0 << 13;
         self.0 ^= self.0 >> 7;

@@ -39,7 +39,9 @@ pub fn colour(i: usize) -> RGBColor {
 /// A figure could not be written.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlotError {
+    /// The figure's path.
     pub path: PathBuf,
+    /// What went wrong.
     pub message: String,
 }
 
@@ -52,6 +54,7 @@ impl fmt::Display for PlotError {
 impl std::error::Error for PlotError {}
 
 impl PlotError {
+    /// An error for the figure at `path`.
     pub fn new(path: &Path, message: impl fmt::Display) -> Self {
         Self { path: path.to_path_buf(), message: message.to_string() }
     }

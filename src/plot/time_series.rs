@@ -10,7 +10,9 @@ use super::{PlotError, colour, ensure_parent, padded_range};
 /// One curve: a legend label and its (t, value) samples.
 #[derive(Debug, Clone)]
 pub struct Series {
+    /// The legend label.
     pub label: String,
+    /// (t, value) samples, in the order drawn.
     pub points: Vec<(f64, f64)>,
     /// Drawn dashed-looking (as dots) instead of a line: for reference curves and samples.
     pub dotted: bool,
@@ -20,9 +22,11 @@ pub struct Series {
 }
 
 impl Series {
+    /// A solid line, coloured by drawing order.
     pub fn line(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
         Self { label: label.into(), points, dotted: false, colour: None }
     }
+    /// Dots, coloured by drawing order.
     pub fn dots(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
         Self { label: label.into(), points, dotted: true, colour: None }
     }
@@ -35,22 +39,29 @@ impl Series {
 /// One panel: a y-axis label with its unit, e.g. `"x [m]"`, and the curves drawn in it.
 #[derive(Debug, Clone)]
 pub struct Panel {
+    /// The y-axis label with its unit, e.g. `"x [m]"`.
     pub y_label: String,
+    /// The curves.
     pub series: Vec<Series>,
 }
 
 /// Panels stacked over one time axis.
 #[derive(Debug, Clone)]
 pub struct TimeSeriesFigure {
+    /// The figure's title.
     pub title: String,
+    /// The shared x-axis label with its unit, e.g. `"t [s]"`.
     pub x_label: String,
+    /// The panels, top to bottom.
     pub panels: Vec<Panel>,
+    /// Width in pixels.
     pub width: u32,
     /// Height of one panel in pixels.
     pub panel_height: u32,
 }
 
 impl TimeSeriesFigure {
+    /// An empty figure 720 px wide, panels 220 px high.
     pub fn new(title: impl Into<String>, x_label: impl Into<String>) -> Self {
         Self {
             title: title.into(),
@@ -61,6 +72,7 @@ impl TimeSeriesFigure {
         }
     }
 
+    /// Adds a panel below the others.
     pub fn panel(mut self, y_label: impl Into<String>, series: Vec<Series>) -> Self {
         self.panels.push(Panel { y_label: y_label.into(), series });
         self

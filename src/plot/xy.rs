@@ -11,8 +11,11 @@ use super::{PlotError, Series, colour, ensure_parent, padded_range};
 /// Where the legend goes.
 #[derive(Debug, Clone, Copy)]
 pub enum LegendAt {
+    /// Inside the chart, upper left.
     UpperLeft,
+    /// Inside the chart, upper right (the default).
     UpperRight,
+    /// Inside the chart, lower right.
     LowerRight,
     /// In a band below the chart, one entry per line.
     Below,
@@ -21,14 +24,21 @@ pub enum LegendAt {
 /// One chart of several series over a shared x axis.
 #[derive(Debug, Clone)]
 pub struct XyFigure {
+    /// The figure's title.
     pub title: String,
+    /// The x-axis label with its unit.
     pub x_label: String,
+    /// The y-axis label with its unit.
     pub y_label: String,
+    /// The curves.
     pub series: Vec<Series>,
     /// Fixed ranges; `None` fits the data.
     pub x_range: Option<(f64, f64)>,
+    /// Fixed y range; `None` fits the data.
     pub y_range: Option<(f64, f64)>,
+    /// Where the legend goes.
     pub legend: LegendAt,
+    /// Width and height in pixels.
     pub size: (u32, u32),
     /// Rectangles drawn under the series, ((x0, y0), (x1, y1)), each with a label at its corner
     /// (the trajectories chapter draws corridors this way).
@@ -36,6 +46,7 @@ pub struct XyFigure {
 }
 
 impl XyFigure {
+    /// A figure with no series, fitted ranges, legend upper right, 720 × 480 px.
     pub fn new(
         title: impl Into<String>,
         x_label: impl Into<String>,
@@ -55,6 +66,7 @@ impl XyFigure {
         }
     }
 
+    /// Writes the figure as SVG, creating the folder if needed.
     pub fn write_svg(&self, path: &Path) -> Result<(), PlotError> {
         ensure_parent(path)?;
         let err = |e: &dyn std::fmt::Display| PlotError::new(path, e);
