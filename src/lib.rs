@@ -11,6 +11,8 @@
 //! - Quaternions scalar first `[w, x, y, z]`, Hamilton product.
 //! - Euler sequences named by their axis order (ZXZ, ZYX, ZXY), intrinsic, body → world.
 
+#![warn(missing_docs)]
+
 pub mod cli;
 pub mod control;
 pub mod data;
