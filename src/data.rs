@@ -55,8 +55,13 @@ pub struct DataFile {
 }
 
 impl DataFile {
-    /// Reads the file; a missing or unreadable file is a [`DataError`] without a line.
+    /// Reads a TOML data file; a missing or unreadable file is a [`DataError`] without a line.
     pub fn read(path: impl AsRef<Path>) -> Result<Self, DataError> {
+        Self::read_kind(path, "a TOML data file")
+    }
+
+    /// Reads a file of another kind (`kind` says which, for the message when it cannot be read).
+    pub fn read_kind(path: impl AsRef<Path>, kind: &str) -> Result<Self, DataError> {
         let path = path.as_ref().to_path_buf();
         match std::fs::read_to_string(&path) {
             // A byte-order mark (some editors write one) is not part of the data.
@@ -68,7 +73,7 @@ impl DataFile {
                 line: None,
                 field: None,
                 message: format!(
-                    "cannot read the file ({e}); expected a TOML data file, see examples/data/ for the bundled ones"
+                    "cannot read the file ({e}); expected {kind}, see examples/data/ for the bundled ones"
                 ),
             }),
         }

@@ -25,3 +25,5 @@ pub mod rotation;
 pub mod search;
 pub mod sim;
 pub mod trajectory;
+pub mod world;
+pub mod mission;

@@ -185,6 +185,7 @@ type Reader = fn(&Path) -> Result<Result<String, String>, DataError>;
 /// Every data reader, with the bundled file it is tried on and the entry point whose printed
 /// answer must stay finite. `Ok(Err(_))` is a refusal by the entry point (fine: no panic, no NaN).
 fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
+    use uas::mission::{CascadeSpec, CascadeStepProblem, MazeFlightProblem, cascade_steps, maze_flight};
     use uas::model::{HoverStudy, OpenLoopSpec, OpenLoopStudy, TermsProblem, Vehicle, model_terms};
     use uas::rotation::exercises::*;
     use uas::search::{Algorithm, Graph, Grid, check_heuristic, compare_planners, endpoints, trace};
@@ -196,6 +197,9 @@ fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
     }
     fn vehicle() -> Vehicle {
         Vehicle::load(bundled_data("vehicle.toml")).unwrap()
+    }
+    fn maze_vehicle() -> Vehicle {
+        Vehicle::load(bundled_data("maze-vehicle.toml")).unwrap()
     }
     /// Both maze readers' entry point: the planners compared between the maze's endpoints.
     fn maze_answer(p: &Path) -> Result<Result<String, String>, DataError> {
@@ -307,7 +311,28 @@ fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
             CASES,
         ),
         ("gimbal", "gimbal_lock.toml", |p| Ok(shown(GimbalProblem::load(p)?.solve())), CASES),
+        ("maze flight", "maze_flight.toml", |p| Ok(shown(maze_flight(&maze_vehicle(), &CascadeSpec::bundled().unwrap(), &MazeFlightProblem::load(p)?))), 8),
+        ("maze flight 3d", "maze_flight_3d.toml", |p| Ok(shown(maze_flight(&maze_vehicle(), &CascadeSpec::bundled().unwrap(), &MazeFlightProblem::load(p)?))), 8),
+        (
+            "cascade gains",
+            "maze-cascade.toml",
+            |p| Ok(shown(maze_flight(&maze_vehicle(), &CascadeSpec::load(p)?, &MazeFlightProblem::load(bundled_data("maze_flight.toml")).unwrap()))),
+            8,
+        ),
+        (
+            "cascade steps",
+            "cascade_steps.toml",
+            |p| Ok(shown(cascade_steps(&maze_vehicle(), &CascadeSpec::bundled().unwrap(), &CascadeStepProblem::load(p)?))),
+            8,
+        ),
     ]
+}
+
+/// The bundled mazes, copied beside a scratch file: a mission names its maze relative to itself.
+fn with_mazes(dir: &Path) {
+    for maze in ["maze-route.txt", "maze-3d.txt"] {
+        std::fs::copy(bundled_data(maze), dir.join(maze)).unwrap();
+    }
 }
 
 fn finite_text(text: &str) -> bool {
@@ -316,6 +341,7 @@ fn finite_text(text: &str) -> bool {
 
 fn check_reader(name: &str, file: &str, reader: Reader, cases: u32) -> Result<(), String> {
     let dir = common::scratch_dir(&format!("nasty_{}", name.replace(' ', "_")));
+    with_mazes(&dir);
     let original = std::fs::read_to_string(bundled_data(file)).unwrap();
     let maze = file.ends_with(".txt");
     let mut runner = TestRunner::new(config(cases));
@@ -367,6 +393,7 @@ const EXAMPLES: &[(&str, Option<(&str, &str)>)] = &[
     ("astar_trace", Some(("--graph", "course-graph.toml"))),
     ("bfs_trace", Some(("--graph", "course-graph.toml"))),
     ("bspline", Some(("--data", "bspline.toml"))),
+    ("cascade_steps", Some(("--data", "cascade_steps.toml"))),
     ("dfs_trace", Some(("--graph", "course-graph.toml"))),
     ("dijkstra_trace", Some(("--graph", "course-graph.toml"))),
     ("euler_quaternion", Some(("--data", "euler_quaternion.toml"))),
@@ -378,6 +405,8 @@ const EXAMPLES: &[(&str, Option<(&str, &str)>)] = &[
     ("hover_linear", Some(("--data", "open_loop.toml"))),
     ("maze_2d", Some(("--maze", "maze-route.txt"))),
     ("maze_3d", Some(("--maze", "maze-3d.txt"))),
+    ("maze_flight", Some(("--data", "maze_flight.toml"))),
+    ("maze_flight_3d", Some(("--data", "maze_flight_3d.toml"))),
     ("min_snap", Some(("--data", "min_snap.toml"))),
     ("min_snap_hoops", Some(("--data", "min_snap_hoops.toml"))),
     ("model_terms", Some(("--data", "model_terms.toml"))),
@@ -457,6 +486,7 @@ fn every_example_survives_nasty_files() {
     for (example, data) in EXAMPLES {
         let binary = common::example_binary(example);
         let dir = common::scratch_dir(&format!("nasty_example_{example}"));
+        with_mazes(&dir);
         let figures = dir.join("figures");
         let figures = figures.to_str().unwrap();
         let cases = match data {

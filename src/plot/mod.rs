@@ -7,6 +7,7 @@ mod loglog;
 pub mod control;
 pub mod modelling;
 pub mod search;
+pub mod simulation;
 pub mod trajectories;
 mod time_series;
 mod xy;

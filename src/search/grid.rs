@@ -78,7 +78,7 @@ fn show(c: [i64; 3]) -> String {
 impl Grid {
     /// Reads a maze file (format in the module documentation).
     pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
-        Self::parse(&DataFile::read(path)?)
+        Self::parse(&DataFile::read_kind(path, "a maze file (the text format of the Path-planning chapter)")?)
     }
 
     /// A grid with no walls (tests, benchmarks).

@@ -1,0 +1,247 @@
+//! Exercises 6.2–6.3: the cascade's tuning steps and the saturation study, in open space on the
+//! nonlinear model of the maze simulator's vehicle.
+//!
+//! - Inner loop first (§6.3): a tilt step with the attitude PD alone (the altitude held by the
+//!   z PID), then the outer loop: steps of magnitude 5 in x, y and z through the whole cascade,
+//!   with the Control chapter's step metrics.
+//! - Saturation (§6.2): the largest step in x and in z that the cascade survives with and without
+//!   the position loop's saturation, found by bisection. A step is survived when the run flies
+//!   its whole horizon and ends settled within 2 % of the step.
+
+use std::fmt;
+use std::path::Path;
+
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+use super::cascade::CascadeSpec;
+use super::flight::{fly_mission, hovering_at};
+use crate::control::attitude_step::{ChannelMetrics, METRICS_HEADER, write_metrics_row, write_outcome};
+use crate::control::flight::{ModelKind, fly, step_reference};
+use crate::control::metrics::{SETTLING_BAND, step_metrics};
+use crate::control::spec::LoopSpec;
+use crate::control::AttitudeController;
+use crate::data::{DataError, DataFile, require_finite};
+use crate::fixed::fixed;
+use crate::model::Vehicle;
+use crate::sim::{ClosedLoopRun, LoopSettings, SimulationError};
+
+/// The saturation study's search.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SaturationSpec {
+    /// The largest step tried [m]: a version that survives it is reported as surviving it.
+    pub largest_step: f64,
+    /// The smallest step tried [m].
+    pub smallest_step: f64,
+    /// Bisection steps between them (each halves the bracket in log scale).
+    pub bisections: u32,
+    /// [s] of each trial run.
+    pub horizon: f64,
+}
+
+/// `examples/data/cascade_steps.toml`.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CascadeStepProblem {
+    /// Horizon, control period, integrator and log steps of the tuning steps (data file key `loop`).
+    #[serde(rename = "loop")]
+    pub flight: LoopSpec,
+    /// The inner loop's tilt step [°] (roll).
+    pub tilt_step_deg: f64,
+    /// The outer loop's step in each of x, y, z [m] (§6.3: "a step response of magnitude 5").
+    pub position_step: f64,
+    /// The saturation study.
+    pub saturation: SaturationSpec,
+}
+
+impl CascadeStepProblem {
+    /// Reads and checks a steps file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
+        let file = DataFile::read(path)?;
+        let p: Self = file.parse()?;
+        p.flight.check(&file)?;
+        let within = |field: &str, v: f64, lo: f64, hi: f64, unit: &str| -> Result<(), DataError> {
+            require_finite(&file, field, v)?;
+            if v > lo && v <= hi { Ok(()) } else { Err(file.error(field, format!("expected a value above {lo} and at most {hi} {unit}, found {v}"))) }
+        };
+        within("tilt_step_deg", p.tilt_step_deg, 0.0, 45.0, "°")?;
+        within("position_step", p.position_step, 0.0, 100.0, "m")?;
+        let s = &p.saturation;
+        within("saturation.largest_step", s.largest_step, 0.0, 1000.0, "m")?;
+        within("saturation.smallest_step", s.smallest_step, 0.0, s.largest_step, "m")?;
+        within("saturation.horizon", s.horizon, p.flight.control_period, 600.0, "s")?;
+        if !(1..=30).contains(&s.bisections) {
+            return Err(file.error("saturation.bisections", format!("expected 1 to 30 bisection steps, found {}", s.bisections)));
+        }
+        Ok(p)
+    }
+}
+
+/// One tuning step and its metrics.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TuningStep {
+    /// What was stepped ("roll 10° (attitude PD alone)", "x by 5 m").
+    pub name: String,
+    /// The run.
+    pub run: ClosedLoopRun,
+    /// The stepped channel's metrics.
+    pub metrics: ChannelMetrics,
+}
+
+/// One version's largest survived step along one axis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SurvivedStep {
+    /// "x" or "z".
+    pub axis: String,
+    /// With the position loop's saturation?
+    pub saturated: bool,
+    /// The largest step survived [m] (`None`: not even the smallest).
+    pub survived: Option<f64>,
+    /// The smallest step that failed [m] (`None`: survived the largest tried).
+    pub failed: Option<f64>,
+    /// How the smallest failing step's run ended.
+    pub failure: Option<String>,
+}
+
+/// The tuning steps and the saturation study.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CascadeStepStudy {
+    /// The vehicle's name.
+    pub vehicle: String,
+    /// The gains.
+    pub cascade: CascadeSpec,
+    /// The data the study ran.
+    pub problem: CascadeStepProblem,
+    /// Inner loop first, then x, y, z.
+    pub steps: Vec<TuningStep>,
+    /// x and z, with and without saturation.
+    pub saturation: Vec<SurvivedStep>,
+    /// The smallest x step the unsaturated cascade fails, flown by both versions (the figure's
+    /// comparison); empty when it fails none.
+    pub comparison: Vec<TuningStep>,
+}
+
+const START: [f64; 3] = [0.0, 0.0, 1.0];
+
+fn position_step(vehicle: &Vehicle, cascade: &CascadeSpec, axis: usize, size: f64, settings: LoopSettings) -> Result<ClosedLoopRun, SimulationError> {
+    let mut target = SVector::<f64, 4>::new(START[0], START[1], START[2], 0.0);
+    target[axis] += size;
+    Ok(fly_mission(vehicle, cascade, None, &step_reference(target), hovering_at(START), settings, &mut [])?.run)
+}
+
+/// Why a step was not survived, or `None` when it was.
+fn failure(run: &ClosedLoopRun, axis: usize, target: f64, size: f64) -> Option<String> {
+    if let crate::sim::Outcome::Stopped { t, reason } = &run.outcome {
+        return Some(format!("stopped at t = {} s: {reason}", fixed(*t, 2)));
+    }
+    let end = run.log.row(run.log.len() - 1)[axis];
+    ((end - target).abs() > SETTLING_BAND * size).then(|| format!("not settled: {} m at the end, {} m asked", fixed(end, 3), fixed(target, 3)))
+}
+
+fn largest_survived(vehicle: &Vehicle, cascade: &CascadeSpec, axis: usize, p: &CascadeStepProblem) -> Result<SurvivedStep, SimulationError> {
+    let s = p.saturation;
+    let settings = LoopSettings { horizon: s.horizon, ..p.flight.settings() };
+    let trial = |size: f64| -> Result<Option<String>, SimulationError> {
+        let run = position_step(vehicle, cascade, axis, size, settings)?;
+        Ok(failure(&run, axis, START[axis] + size, size))
+    };
+    let name = ["x", "y", "z"][axis].to_string();
+    let result = |survived, failed, failure| SurvivedStep { axis: name.clone(), saturated: cascade.saturated(), survived, failed, failure };
+    if trial(s.largest_step)?.is_none() {
+        return Ok(result(Some(s.largest_step), None, None));
+    }
+    let mut failure = trial(s.smallest_step)?;
+    if failure.is_some() {
+        return Ok(result(None, Some(s.smallest_step), failure));
+    }
+    let (mut lo, mut hi) = (s.smallest_step, s.largest_step);
+    failure = trial(hi)?;
+    for _ in 0..s.bisections {
+        let mid = (lo * hi).sqrt();
+        match trial(mid)? {
+            None => lo = mid,
+            Some(why) => {
+                hi = mid;
+                failure = Some(why);
+            }
+        }
+    }
+    Ok(result(Some(lo), Some(hi), failure))
+}
+
+// ANCHOR: cascade_steps
+/// Exercises 6.2–6.3: the tilt step of the inner loop, the steps of the whole cascade in x, y
+/// and z, and the largest x and z steps survived with and without saturation.
+pub fn cascade_steps(vehicle: &Vehicle, cascade: &CascadeSpec, problem: &CascadeStepProblem) -> Result<CascadeStepStudy, SimulationError> {
+    let settings = problem.flight.settings();
+    let mut steps = Vec::new();
+    let tilt = problem.tilt_step_deg.to_radians();
+    let mut inner = AttitudeController::new(vehicle, cascade.attitude_settings());
+    let reference = SVector::<f64, 4>::new(tilt, 0.0, 0.0, START[2]);
+    let run = fly(ModelKind::Nonlinear, vehicle, &mut inner, &step_reference(reference), hovering_at(START), settings)?;
+    let metrics = ChannelMetrics { channel: "φ".into(), reference: tilt, metrics: step_metrics(&run.log.times, &run.log.channel("φ").unwrap_or_default(), tilt).ok() };
+    steps.push(TuningStep { name: format!("roll {}° (inner loop)", fixed(problem.tilt_step_deg, 0)), run, metrics });
+    for (axis, name) in ["x", "y", "z"].iter().enumerate() {
+        let size = problem.position_step;
+        let run = position_step(vehicle, cascade, axis, size, settings)?;
+        let values: Vec<f64> = run.log.channel(name).unwrap_or_default().iter().map(|v| v - START[axis]).collect();
+        let metrics = ChannelMetrics { channel: name.to_string(), reference: size, metrics: step_metrics(&run.log.times, &values, size).ok() };
+        steps.push(TuningStep { name: format!("{name} by {} m", fixed(size, 0)), run, metrics });
+    }
+    let mut saturation = Vec::new();
+    for axis in [0, 2] {
+        for version in [cascade.clone(), cascade.without_saturation()] {
+            saturation.push(largest_survived(vehicle, &version, axis, problem)?);
+        }
+    }
+    let mut comparison = Vec::new();
+    if let Some(size) = saturation.iter().find(|s| s.axis == "x" && !s.saturated).and_then(|s| s.failed) {
+        let settings = LoopSettings { horizon: problem.flight.horizon, ..settings };
+        for version in [cascade.clone(), cascade.without_saturation()] {
+            let run = position_step(vehicle, &version, 0, size, settings)?;
+            let values: Vec<f64> = run.log.channel("x").unwrap_or_default();
+            let metrics = ChannelMetrics { channel: "x".into(), reference: size, metrics: step_metrics(&run.log.times, &values, size).ok() };
+            let name = format!("x by {} m, {}", fixed(size, 3), if version.saturated() { "saturated" } else { "not saturated" });
+            comparison.push(TuningStep { name, run, metrics });
+        }
+    }
+    Ok(CascadeStepStudy { vehicle: vehicle.name.clone(), cascade: cascade.clone(), problem: problem.clone(), steps, saturation, comparison })
+}
+// ANCHOR_END: cascade_steps
+
+impl fmt::Display for CascadeStepStudy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let p = &self.problem;
+        writeln!(f, "The cascade of report §6.2–6.3, tuned: steps from hover at (0, 0, 1) m, nonlinear model")?;
+        writeln!(f, "vehicle: {}", self.vehicle)?;
+        write!(f, "{}", self.cascade)?;
+        writeln!(f, "controller every {} s, RK4 step {} s, {} s per step", fixed(p.flight.control_period, 3), fixed(p.flight.integrator_step, 3), fixed(p.flight.horizon, 1))?;
+        writeln!(f)?;
+        writeln!(f, "{METRICS_HEADER}")?;
+        for s in &self.steps {
+            write_metrics_row(f, &s.name, ModelKind::Nonlinear, &s.metrics)?;
+        }
+        for s in &self.steps {
+            write_outcome(f, &s.name, ModelKind::Nonlinear, &s.run)?;
+        }
+        writeln!(f)?;
+        let sp = &p.saturation;
+        writeln!(
+            f,
+            "Saturation (§6.2): the largest step survived, from {} m to {} m by {} bisections in log scale;",
+            fixed(sp.smallest_step, 2),
+            fixed(sp.largest_step, 1),
+            sp.bisections
+        )?;
+        writeln!(f, "survived = flies the whole {} s and ends within 2 % of the step", fixed(sp.horizon, 1))?;
+        writeln!(f, "axis  position loop       largest survived [m]  smallest failed [m]  how the failed one ended")?;
+        for s in &self.saturation {
+            let version = if s.saturated { "saturated" } else { "not saturated" };
+            let survived = s.survived.map_or("none".to_string(), |v| fixed(v, 3).to_string());
+            let failed = s.failed.map_or("none tried".to_string(), |v| fixed(v, 3).to_string());
+            writeln!(f, "{:<5} {version:<19} {survived:>20} {failed:>20}  {}", s.axis, s.failure.as_deref().unwrap_or("-"))?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,14 @@
+//! The world the simulation chapter flies in: a grid maze of the path-planning chapter laid out
+//! in metres, its walls as boxes, the vehicle as a sphere, the clearance between them and what
+//! happens at contact (a crash that ends the run, or the report's spring-damper wall).
+//!
+//! - [`walls`]: the grid-to-metre map, wall boxes (cells, the maze's outer frame, the ground),
+//!   the distance from a point to the nearest one.
+//! - [`contact`]: a monitor that keeps the smallest clearance and ends a run at contact, and
+//!   the spring-damper wall as a force added to the vehicle's dynamics.
+
+pub mod contact;
+pub mod walls;
+
+pub use contact::{ClearanceWatch, Contact, SpringDamperWalls, WallModel};
+pub use walls::{Clearance, GridMap, Wall, Walls};
