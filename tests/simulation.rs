@@ -212,3 +212,19 @@ fn nonsense_cascade_steps_are_refused() {
         assert_bad_input_with("cascade_steps", "--data", "steps.toml", &steps.replacen(from, to, 1), expect);
     }
 }
+
+/// §6.2's transposed rotation: R_z(ψ) maps the heading frame to the world, so the world-frame
+/// demand needs R_z(ψ)ᵀ. At ψ = 90° the matrix as given turns "go to +x" into a push towards
+/// −x: positive feedback, the vehicle runs away; the transpose flies the step as at ψ = 0.
+#[test]
+fn the_demand_needs_the_transposed_rotation() {
+    use uas::control::HeadingRotation;
+    let study = steps();
+    let step = study.problem.heading_step;
+    let end_x = |rotation| {
+        let (_, run) = study.heading.iter().find(|(r, _)| *r == rotation).expect("both rotations flown");
+        run.log.row(run.log.len() - 1)[0]
+    };
+    assert!((end_x(HeadingRotation::Transposed) - step).abs() < 0.02 * step, "{}", end_x(HeadingRotation::Transposed));
+    assert!(end_x(HeadingRotation::AsGiven) < -10.0 * step, "runs away the wrong way: {}", end_x(HeadingRotation::AsGiven));
+}

@@ -19,7 +19,7 @@ pub use attitude_step::{AttitudeStepProblem, AttitudeStepStudy, attitude_steps};
 pub use flight::{ModelKind, fly};
 pub use metrics::{MetricsError, StepMetrics, step_metrics};
 pub use pid::{DerivativeOf, Pid, PidGains, PidSettings};
-pub use position::PositionController;
+pub use position::{HeadingRotation, PositionController};
 pub use position_step::{PositionStepProblem, PositionStepStudy, position_steps};
 pub use spec::{LoopSpec, PidSpec};
 pub use tuning::{TuningProblem, TuningStudy, ziegler_nichols_tuning};

@@ -12,11 +12,24 @@
 //! 1/g; the chapter explains why the report's gains only make sense as accelerations.
 
 use nalgebra::SVector;
+use serde::Serialize;
 
 use super::attitude::{AttitudeController, AttitudeReference, AttitudeSettings};
 use super::pid::{Pid, PidSettings};
 use crate::model::{EulerState, RotorSpeeds, Vehicle};
 use crate::sim::Controller;
+
+/// Which rotation turns the world-frame demand into the heading frame. The report's §6.2 argues
+/// for the transpose: R_z(ψ) maps heading to world, so R_z(ψ)ᵀ maps world to heading. The other
+/// is there so the Simulation chapter can show what happens without it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub enum HeadingRotation {
+    /// a_b = R_z(ψ)ᵀ a: world to heading frame (right).
+    #[default]
+    Transposed,
+    /// a_b = R_z(ψ) a: the matrix as given, body to world (wrong unless ψ = 0).
+    AsGiven,
+}
 
 /// The reference of the position loop: x*, y*, z* [m] and ψ* [rad].
 pub type PositionReference = SVector<f64, 4>;
@@ -27,20 +40,26 @@ pub type PositionReference = SVector<f64, 4>;
 pub struct PositionController<'a> {
     /// The inner attitude + altitude loop, which receives the tilt references.
     pub attitude: AttitudeController<'a>,
+    /// How the demand is rotated into the heading frame (the transpose, unless a study asks).
+    pub heading: HeadingRotation,
     pids: [Pid; 2],
 }
 
 impl<'a> PositionController<'a> {
     /// `horizontal` is the x and y loops' PID (output: an acceleration in m/s² per metre).
     pub fn new(vehicle: &'a Vehicle, horizontal: PidSettings, attitude: AttitudeSettings) -> Self {
-        Self { attitude: AttitudeController::new(vehicle, attitude), pids: [Pid::new(horizontal), Pid::new(horizontal)] }
+        let pids = [Pid::new(horizontal), Pid::new(horizontal)];
+        Self { attitude: AttitudeController::new(vehicle, attitude), heading: HeadingRotation::Transposed, pids }
     }
 
     /// The attitude reference (φ*, θ*, ψ*, z*) for position reference `r` in state `x`.
     pub fn attitude_reference(&mut self, x: &EulerState, r: &PositionReference, dt: f64) -> AttitudeReference {
         let ax = self.pids[0].update(r[0] - x[0], x[3], dt);
         let ay = self.pids[1].update(r[1] - x[1], x[4], dt);
-        let (s, c) = x[8].sin_cos();
+        let (mut s, c) = x[8].sin_cos();
+        if self.heading == HeadingRotation::AsGiven {
+            s = -s;
+        }
         let g = self.attitude.vehicle.gravity;
         let forward = (c * ax + s * ay) / g;
         let left = (-s * ax + c * ay) / g;

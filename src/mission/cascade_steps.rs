@@ -20,7 +20,7 @@ use crate::control::attitude_step::{ChannelMetrics, METRICS_HEADER, write_metric
 use crate::control::flight::{ModelKind, fly, step_reference};
 use crate::control::metrics::{SETTLING_BAND, step_metrics};
 use crate::control::spec::LoopSpec;
-use crate::control::AttitudeController;
+use crate::control::{AttitudeController, HeadingRotation};
 use crate::data::{DataError, DataFile, require_finite};
 use crate::fixed::fixed;
 use crate::model::Vehicle;
@@ -53,6 +53,10 @@ pub struct CascadeStepProblem {
     pub position_step: f64,
     /// The saturation study.
     pub saturation: SaturationSpec,
+    /// The heading check: the heading held [°] ...
+    pub heading_deg: f64,
+    /// ... while x steps by this [m], with the transposed rotation and without.
+    pub heading_step: f64,
 }
 
 impl CascadeStepProblem {
@@ -66,6 +70,11 @@ impl CascadeStepProblem {
             if v > lo && v <= hi { Ok(()) } else { Err(file.error(field, format!("expected a value above {lo} and at most {hi} {unit}, found {v}"))) }
         };
         within("tilt_step_deg", p.tilt_step_deg, 0.0, 45.0, "°")?;
+        within("heading_step", p.heading_step, 0.0, 100.0, "m")?;
+        require_finite(&file, "heading_deg", p.heading_deg)?;
+        if p.heading_deg.abs() > 180.0 {
+            return Err(file.error("heading_deg", format!("expected a heading within ±180°, found {}", p.heading_deg)));
+        }
         within("position_step", p.position_step, 0.0, 100.0, "m")?;
         let s = &p.saturation;
         within("saturation.largest_step", s.largest_step, 0.0, 1000.0, "m")?;
@@ -117,6 +126,8 @@ pub struct CascadeStepStudy {
     pub steps: Vec<TuningStep>,
     /// x and z, with and without saturation.
     pub saturation: Vec<SurvivedStep>,
+    /// The heading check: the x step at the held heading, transposed rotation first.
+    pub heading: Vec<(HeadingRotation, ClosedLoopRun)>,
     /// The smallest x step the unsaturated cascade fails, flown by both versions (the figure's
     /// comparison); empty when it fails none.
     pub comparison: Vec<TuningStep>,
@@ -125,9 +136,18 @@ pub struct CascadeStepStudy {
 const START: [f64; 3] = [0.0, 0.0, 1.0];
 
 fn position_step(vehicle: &Vehicle, cascade: &CascadeSpec, axis: usize, size: f64, settings: LoopSettings) -> Result<ClosedLoopRun, SimulationError> {
-    let mut target = SVector::<f64, 4>::new(START[0], START[1], START[2], 0.0);
+    heading_step(vehicle, cascade, HeadingRotation::Transposed, 0.0, axis, size, settings)
+}
+
+/// A step from hover at heading ψ (held), with the demand rotated by `rotation`.
+fn heading_step(vehicle: &Vehicle, cascade: &CascadeSpec, rotation: HeadingRotation, psi: f64, axis: usize, size: f64, settings: LoopSettings) -> Result<ClosedLoopRun, SimulationError> {
+    let mut target = SVector::<f64, 4>::new(START[0], START[1], START[2], psi);
     target[axis] += size;
-    Ok(fly_mission(vehicle, cascade, None, &step_reference(target), hovering_at(START), settings, &mut [])?.run)
+    let mut controller = cascade.controller(vehicle);
+    controller.heading = rotation;
+    let mut x0 = hovering_at(START);
+    x0[8] = psi;
+    Ok(fly_mission(vehicle, &mut controller, None, &step_reference(target), x0, settings, &mut [])?.run)
 }
 
 /// Why a step was not survived, or `None` when it was.
@@ -206,7 +226,12 @@ pub fn cascade_steps(vehicle: &Vehicle, cascade: &CascadeSpec, problem: &Cascade
             comparison.push(TuningStep { name, run, metrics });
         }
     }
-    Ok(CascadeStepStudy { vehicle: vehicle.name.clone(), cascade: cascade.clone(), problem: problem.clone(), steps, saturation, comparison })
+    let psi = problem.heading_deg.to_radians();
+    let mut heading = Vec::new();
+    for rotation in [HeadingRotation::Transposed, HeadingRotation::AsGiven] {
+        heading.push((rotation, heading_step(vehicle, cascade, rotation, psi, 0, problem.heading_step, settings)?));
+    }
+    Ok(CascadeStepStudy { vehicle: vehicle.name.clone(), cascade: cascade.clone(), problem: problem.clone(), steps, saturation, heading, comparison })
 }
 // ANCHOR_END: cascade_steps
 
@@ -241,6 +266,28 @@ impl fmt::Display for CascadeStepStudy {
             let survived = s.survived.map_or("none".to_string(), |v| fixed(v, 3).to_string());
             let failed = s.failed.map_or("none tried".to_string(), |v| fixed(v, 3).to_string());
             writeln!(f, "{:<5} {version:<19} {survived:>20} {failed:>20}  {}", s.axis, s.failure.as_deref().unwrap_or("-"))?;
+        }
+        writeln!(f)?;
+        writeln!(
+            f,
+            "The transposed rotation (§6.2): x steps by {} m while the heading is held at ψ = {}°",
+            fixed(p.heading_step, 2),
+            fixed(p.heading_deg, 1)
+        )?;
+        writeln!(f, "demand rotated by          x at the end [m]  y at the end [m]  largest |y| [m]  run")?;
+        for (rotation, run) in &self.heading {
+            let label = match rotation {
+                HeadingRotation::Transposed => "R_z(ψ)ᵀ (world → heading)",
+                HeadingRotation::AsGiven => "R_z(ψ) (as given)",
+            };
+            let last = run.log.row(run.log.len() - 1);
+            let y = run.log.channel("y").unwrap_or_default();
+            let largest = y.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let outcome = match &run.outcome {
+                crate::sim::Outcome::Completed => "completed".to_string(),
+                crate::sim::Outcome::Stopped { t, reason } => format!("stopped at t = {} s: {reason}", fixed(*t, 2)),
+            };
+            writeln!(f, "{label:<26} {:>16} {:>17} {:>16}  {outcome}", fixed(last[0], 3), fixed(last[1], 3), fixed(largest, 3))?;
         }
         Ok(())
     }

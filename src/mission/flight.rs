@@ -4,7 +4,7 @@
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use super::cascade::CascadeSpec;
+use crate::control::PositionController;
 use crate::control::flight::POSITION_BOUND;
 use crate::model::{EulerModel, EulerState, Vehicle};
 use crate::sim::{Bounds, ClosedLoopRun, LoopSettings, Monitor, Reference, SimulationError, run_closed_loop};
@@ -37,18 +37,18 @@ fn bounds() -> Vec<Bounds> {
 }
 
 // ANCHOR: fly_mission
-/// Flies `cascade` on the nonlinear model of `vehicle` from `x0` after `reference`, among
-/// `walls` (with their model) or in open space; `extra` monitors (a route's progress) run first.
+/// Flies `controller` (a [`CascadeSpec::controller`](super::CascadeSpec::controller)) on the nonlinear model of `vehicle` from
+/// `x0` after `reference`, among `walls` (with their model) or in open space; `extra` monitors
+/// (a route's progress) run first.
 pub fn fly_mission<R: Reference<4>>(
     vehicle: &Vehicle,
-    cascade: &CascadeSpec,
+    controller: &mut PositionController<'_>,
     world: Option<(&Walls, WallModel)>,
     reference: &R,
     x0: EulerState,
     settings: LoopSettings,
     extra: &mut [&mut dyn Monitor<12>],
 ) -> Result<MissionRun, SimulationError> {
-    let mut controller = cascade.controller(vehicle);
     let mut bounds = bounds();
     let model = EulerModel { vehicle };
     let mut monitors: Vec<&mut dyn Monitor<12>> = Vec::new();
@@ -59,16 +59,16 @@ pub fn fly_mission<R: Reference<4>>(
         monitors.push(b);
     }
     let Some((walls, wall_model)) = world else {
-        let run = run_closed_loop(&model, &mut controller, reference, x0, settings, &mut monitors)?;
+        let run = run_closed_loop(&model, controller, reference, x0, settings, &mut monitors)?;
         return Ok(MissionRun { run, smallest_clearance: None, contact: None, wall_model: None });
     };
     let mut watch = ClearanceWatch::new(walls, wall_model);
     monitors.push(&mut watch);
     let run = match wall_model {
-        WallModel::Crash => run_closed_loop(&model, &mut controller, reference, x0, settings, &mut monitors)?,
+        WallModel::Crash => run_closed_loop(&model, controller, reference, x0, settings, &mut monitors)?,
         WallModel::SpringDamper { stiffness } => {
             let walled = SpringDamperWalls { model, walls, stiffness };
-            run_closed_loop(&walled, &mut controller, reference, x0, settings, &mut monitors)?
+            run_closed_loop(&walled, controller, reference, x0, settings, &mut monitors)?
         }
     };
     drop(monitors);

@@ -161,7 +161,7 @@ pub fn maze_flight(vehicle: &Vehicle, cascade: &CascadeSpec, mission: &LoadedMaz
     let mut progress = RouteProgress(&route);
     let mut extra: [&mut dyn Monitor<12>; 1] = [&mut progress];
     let x0 = hovering_at(route.waypoints[0]);
-    let flight = fly_mission(vehicle, cascade, Some((&walls, p.walls)), &RouteReference(&route), x0, p.flight.settings(), &mut extra)?;
+    let flight = fly_mission(vehicle, &mut cascade.controller(vehicle), Some((&walls, p.walls)), &RouteReference(&route), x0, p.flight.settings(), &mut extra)?;
     Ok(MazeFlight { problem: p.clone(), vehicle: vehicle.name.clone(), cascade: cascade.clone(), dims: mission.grid.dims(), walls, route, flight })
 }
 // ANCHOR_END: maze_flight
