@@ -196,7 +196,8 @@ impl MazeFlight {
         }
     }
 
-    /// The largest distance from the route's polyline [m] and when [s].
+    /// The largest distance from the route's polyline [m] and when [s], over the logged
+    /// instants (every `log_step`; the clearance is watched at every control instant).
     pub fn largest_deviation(&self) -> (f64, f64) {
         let log = &self.flight.run.log;
         let c: Vec<Vec<f64>> = ["x", "y", "z"].iter().map(|n| log.channel(n).unwrap_or_default()).collect();

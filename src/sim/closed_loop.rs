@@ -43,8 +43,9 @@ impl<F: Fn(f64) -> SVector<f64, R>, const R: usize> Reference<R> for F {
     }
 }
 
-/// A check run at every logged instant besides the model's own: a bound on a state, contact
-/// with an obstacle. Returning a reason stops the run there.
+/// A check run at every control instant (before the reference is read and the controller
+/// called), besides the model's own: a bound on a state, contact with an obstacle, a route's
+/// progress. Returning a reason stops the run there.
 pub trait Monitor<const N: usize> {
     /// `Some(reason)` to stop the run at time `t` [s] with state `x`; `None` to go on.
     fn check(&mut self, t: f64, x: &SVector<f64, N>) -> Option<StopReason>;
