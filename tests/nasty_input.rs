@@ -185,7 +185,7 @@ type Reader = fn(&Path) -> Result<Result<String, String>, DataError>;
 /// Every data reader, with the bundled file it is tried on and the entry point whose printed
 /// answer must stay finite. `Ok(Err(_))` is a refusal by the entry point (fine: no panic, no NaN).
 fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
-    use uas::mission::{CascadeSpec, CascadeStepProblem, MazeFlightProblem, cascade_steps, maze_flight};
+    use uas::mission::{AggressiveProblem, CascadeSpec, CascadeStepProblem, MazeFlightProblem, aggressive_maze, cascade_steps, maze_flight};
     use uas::model::{HoverStudy, OpenLoopSpec, OpenLoopStudy, TermsProblem, Vehicle, model_terms};
     use uas::rotation::exercises::*;
     use uas::search::{Algorithm, Graph, Grid, check_heuristic, compare_planners, endpoints, trace};
@@ -320,6 +320,18 @@ fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
             8,
         ),
         (
+            "aggressive maze",
+            "aggressive_maze.toml",
+            |p| Ok(shown(aggressive_maze(&maze_vehicle(), &CascadeSpec::bundled().unwrap(), &AggressiveProblem::load(p)?))),
+            8,
+        ),
+        (
+            "aggressive corridors",
+            "aggressive_maze_corridors.toml",
+            |p| Ok(shown(min_snap_report(&MinSnapFile::load(p)?))),
+            16,
+        ),
+        (
             "cascade steps",
             "cascade_steps.toml",
             |p| Ok(shown(cascade_steps(&maze_vehicle(), &CascadeSpec::bundled().unwrap(), &CascadeStepProblem::load(p)?))),
@@ -328,9 +340,10 @@ fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
     ]
 }
 
-/// The bundled mazes, copied beside a scratch file: a mission names its maze relative to itself.
+/// The bundled mazes and trajectories, copied beside a scratch file: a mission names them
+/// relative to itself.
 fn with_mazes(dir: &Path) {
-    for maze in ["maze-route.txt", "maze-3d.txt"] {
+    for maze in ["maze-route.txt", "maze-3d.txt", "min_snap.toml", "aggressive_maze_corridors.toml"] {
         std::fs::copy(bundled_data(maze), dir.join(maze)).unwrap();
     }
 }
@@ -388,6 +401,7 @@ fn every_reader_survives_nasty_values() {
 
 /// Every example and the flag its data file goes through (`None`: it reads no file).
 const EXAMPLES: &[(&str, Option<(&str, &str)>)] = &[
+    ("aggressive_maze", Some(("--data", "aggressive_maze.toml"))),
     ("airframes", Some(("--vehicle", "crazyflie.toml"))),
     ("attitude_step", Some(("--data", "attitude_step.toml"))),
     ("astar_trace", Some(("--graph", "course-graph.toml"))),

@@ -228,3 +228,52 @@ fn the_demand_needs_the_transposed_rotation() {
     assert!((end_x(HeadingRotation::Transposed) - step).abs() < 0.02 * step, "{}", end_x(HeadingRotation::Transposed));
     assert!(end_x(HeadingRotation::AsGiven) < -10.0 * step, "runs away the wrong way: {}", end_x(HeadingRotation::AsGiven));
 }
+
+fn aggressive() -> &'static AggressiveStudy {
+    static STUDY: OnceLock<AggressiveStudy> = OnceLock::new();
+    STUDY.get_or_init(|| {
+        let mission = AggressiveProblem::load(uas::cli::bundled_data("aggressive_maze.toml")).unwrap();
+        aggressive_maze(&vehicle(), &cascade(), &mission).unwrap()
+    })
+}
+
+/// §6.4: the report's corridors, corridors placed in the bundled maze, and a plain route.
+#[test]
+fn aggressive_maze_answer_is_pinned() {
+    pin_text!("aggressive_maze", aggressive().to_string());
+}
+
+/// What each flight shows: the report's corridors were drawn for its own maze and leave this
+/// one (the plan itself crosses a wall, and the flight crashes); the corridors placed in this
+/// maze keep the plan clear, and tracked with feed-forward the flight arrives in under 5 s
+/// without touching a wall; the plain route is safe but more than twice as slow.
+#[test]
+fn aggressive_flights_crash_or_arrive_as_planned() {
+    let f = &aggressive().flights;
+    let [report, ours, route] = [&f[0], &f[1], &f[2]];
+    assert!(report.planned_clearance.unwrap().0 < 0.0 && report.flight.contact.is_some(), "{:?}", report.flight.contact);
+    assert!(ours.planned_clearance.unwrap().0 > 0.0, "{:?}", ours.planned_clearance);
+    assert!(ours.flight.contact.is_none(), "{:?}", ours.flight.contact);
+    let arrival = ours.arrival.expect("arrives");
+    assert!(arrival < 5.0, "under 5 s: {arrival}");
+    assert!(ours.largest_error.0 < 0.5 * (0.5 - aggressive().problem.vehicle_radius) + 0.1, "tracks within the corridor: {:?}", ours.largest_error);
+    assert!(route.flight.contact.is_none() && route.arrival.expect("arrives") > 2.0 * arrival);
+}
+
+/// Why the tracker feeds the trajectory forward: the cascade alone, given the trajectory's
+/// position as its reference, lags it by about K_d v / K_p and leaves the corridor.
+#[test]
+fn without_feed_forward_the_trajectory_is_not_followed() {
+    let study = aggressive();
+    let trajectory = study.flights[1].trajectory.as_ref().unwrap();
+    let reference = |t: f64| {
+        let (a, b) = trajectory.duration();
+        let p = trajectory.point(0, t.clamp(a, b));
+        nalgebra::SVector::<f64, 4>::new(p[0], p[1], p[2], 0.0)
+    };
+    let v = vehicle();
+    let settings = study.problem.flight.settings();
+    let run = uas::mission::fly_mission(&v, &mut cascade().controller(&v), Some((&study.walls, study.problem.walls)), &reference, uas::mission::flight::hovering_at([0.0, 0.0, 1.0]), settings, &mut []).unwrap();
+    let lag = run.largest_error();
+    assert!(lag > 4.0 * study.flights[1].largest_error.0, "the cascade alone lags {lag} m");
+}

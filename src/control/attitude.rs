@@ -57,14 +57,23 @@ impl<'a> AttitudeController<'a> {
 
     /// The rotor speeds for reference `r` = (φ*, θ*, ψ*, z*) in state `x`, held for `dt`.
     pub fn rotor_speeds(&mut self, x: &EulerState, r: &AttitudeReference, dt: f64) -> RotorSpeeds {
-        let v = self.vehicle;
+        let [roll, pitch, yaw] = self.angular_accelerations(x, [r[0], r[1], r[2]], dt);
+        let vertical = self.pids[3].update(r[3] - x[2], x[5], dt);
+        self.allocate(x, [roll, pitch, yaw, vertical])
+    }
+
+    /// The roll, pitch and yaw PIDs' outputs [rad/s²] for the angle references `angles` [rad].
+    pub fn angular_accelerations(&mut self, x: &EulerState, angles: [f64; 3], dt: f64) -> [f64; 3] {
         let euler = Vector3::new(x[6], x[7], x[8]);
         let (_, euler_rates) = thrust_direction_and_euler_rates(&euler, &Vector3::new(x[9], x[10], x[11]));
-        let mut accel = [0.0; 4];
-        for i in 0..3 {
-            accel[i] = self.pids[i].update(r[i] - euler[i], euler_rates[i], dt);
-        }
-        accel[3] = self.pids[3].update(r[3] - x[2], x[5], dt);
+        std::array::from_fn(|i| self.pids[i].update(angles[i] - euler[i], euler_rates[i], dt))
+    }
+
+    /// The rotor speeds that give angular accelerations `accel[0..3]` [rad/s²] and vertical
+    /// acceleration `accel[3]` [m/s²] in state `x`: what the four PIDs' outputs become. A
+    /// tracking controller that computes its own vertical acceleration calls it directly.
+    pub fn allocate(&mut self, x: &EulerState, accel: [f64; 4]) -> RotorSpeeds {
+        let v = self.vehicle;
         let tilt = (x[6].cos() * x[7].cos()).max(MIN_TILT_COSINE);
         let thrust = v.mass * (v.gravity + accel[3]) / tilt;
         let torque = Vector3::new(v.inertia[0] * accel[0], v.inertia[1] * accel[1], v.inertia[2] * accel[2]);

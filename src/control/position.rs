@@ -56,17 +56,28 @@ impl<'a> PositionController<'a> {
     pub fn attitude_reference(&mut self, x: &EulerState, r: &PositionReference, dt: f64) -> AttitudeReference {
         let ax = self.pids[0].update(r[0] - x[0], x[3], dt);
         let ay = self.pids[1].update(r[1] - x[1], x[4], dt);
-        let (mut s, c) = x[8].sin_cos();
-        if self.heading == HeadingRotation::AsGiven {
-            s = -s;
-        }
         let g = self.attitude.vehicle.gravity;
-        let forward = (c * ax + s * ay) / g;
-        let left = (-s * ax + c * ay) / g;
-        AttitudeReference::new(-left, forward, r[3], r[2])
+        let (roll, pitch) = tilt_references(ax, ay, x[8], g, self.heading);
+        AttitudeReference::new(roll, pitch, r[3], r[2])
     }
 }
 // ANCHOR_END: position_controller
+
+/// The world-frame horizontal demand (a_x, a_y) in the heading frame: (forward, left).
+pub fn to_heading_frame(ax: f64, ay: f64, psi: f64, rotation: HeadingRotation) -> (f64, f64) {
+    let (mut s, c) = psi.sin_cos();
+    if rotation == HeadingRotation::AsGiven {
+        s = -s;
+    }
+    (c * ax + s * ay, -s * ax + c * ay)
+}
+
+/// (φ*, θ*) [rad] for the world-frame horizontal demand (a_x, a_y) [m/s²] at heading ψ: the
+/// demand in the heading frame, by the hover relation ẍ = g θ, ÿ = −g φ.
+pub fn tilt_references(ax: f64, ay: f64, psi: f64, g: f64, rotation: HeadingRotation) -> (f64, f64) {
+    let (forward, left) = to_heading_frame(ax, ay, psi, rotation);
+    (-left / g, forward / g)
+}
 
 impl Controller<12, 4, 4> for PositionController<'_> {
     fn update(&mut self, _t: f64, x: &EulerState, r: &PositionReference, dt: f64) -> RotorSpeeds {

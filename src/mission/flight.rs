@@ -4,10 +4,9 @@
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use crate::control::PositionController;
 use crate::control::flight::POSITION_BOUND;
 use crate::model::{EulerModel, EulerState, Vehicle};
-use crate::sim::{Bounds, ClosedLoopRun, LoopSettings, Monitor, Reference, SimulationError, run_closed_loop};
+use crate::sim::{Bounds, ClosedLoopRun, Controller, LoopSettings, Monitor, Reference, SimulationError, run_closed_loop};
 use crate::world::{ClearanceWatch, Contact, SpringDamperWalls, WallModel, Walls};
 
 /// A flight and what the watch saw.
@@ -37,12 +36,13 @@ fn bounds() -> Vec<Bounds> {
 }
 
 // ANCHOR: fly_mission
-/// Flies `controller` (a [`CascadeSpec::controller`](super::CascadeSpec::controller)) on the nonlinear model of `vehicle` from
+/// Flies `controller` (a [`CascadeSpec::controller`](super::CascadeSpec::controller), a
+/// [`Tracker`](super::tracking::Tracker)) on the nonlinear model of `vehicle` from
 /// `x0` after `reference`, among `walls` (with their model) or in open space; `extra` monitors
 /// (a route's progress) run first.
-pub fn fly_mission<R: Reference<4>>(
+pub fn fly_mission<C: Controller<12, 4, 4>, R: Reference<4>>(
     vehicle: &Vehicle,
-    controller: &mut PositionController<'_>,
+    controller: &mut C,
     world: Option<(&Walls, WallModel)>,
     reference: &R,
     x0: EulerState,

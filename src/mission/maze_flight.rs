@@ -79,20 +79,8 @@ impl MazeFlightProblem {
         let file = DataFile::read(path.as_ref())?;
         let problem: Self = file.parse()?;
         problem.flight.check(&file)?;
-        let positive = |field: &str, v: f64| -> Result<f64, DataError> {
-            require_finite(&file, field, v)?;
-            if v > 0.0 && v <= MAX_COORDINATE { Ok(v) } else { Err(file.error(field, format!("expected a length above 0 and at most {MAX_COORDINATE} m, found {v}"))) }
-        };
-        positive("map.cell_size", problem.map.cell_size)?;
-        positive("map.wall_height", problem.map.wall_height)?;
-        positive("vehicle_radius", problem.vehicle_radius)?;
-        positive("route.tolerance", problem.route.tolerance)?;
-        coordinates(&file, "map.origin", &[problem.map.origin])?;
-        if let WallModel::SpringDamper { stiffness } = problem.walls {
-            positive("walls.stiffness", stiffness)?;
-        }
-        let folder = path.as_ref().parent().unwrap_or(Path::new("."));
-        let grid = Grid::load(folder.join(&problem.maze))?;
+        positive(&file, "route.tolerance", problem.route.tolerance)?;
+        let grid = load_world(&file, &problem.maze, &problem.map, problem.vehicle_radius, &problem.walls)?;
         let waypoints = match (&problem.route.waypoints, problem.route.plan.as_deref()) {
             (Some(w), None) => {
                 coordinates(&file, "route.waypoints", w)?;
@@ -120,7 +108,28 @@ impl MazeFlightProblem {
     }
 }
 
-fn coordinates(file: &DataFile, field: &str, points: &[[f64; 3]]) -> Result<(), DataError> {
+/// A length above 0 and at most [`MAX_COORDINATE`].
+pub(crate) fn positive(file: &DataFile, field: &str, v: f64) -> Result<f64, DataError> {
+    require_finite(file, field, v)?;
+    if v > 0.0 && v <= MAX_COORDINATE { Ok(v) } else { Err(file.error(field, format!("expected a length above 0 and at most {MAX_COORDINATE} m, found {v}"))) }
+}
+
+/// Checks a mission file's world (map, radius, wall model) and reads its maze, named relative
+/// to the file's folder.
+pub(crate) fn load_world(file: &DataFile, maze: &Path, map: &GridMap, radius: f64, walls: &WallModel) -> Result<Grid, DataError> {
+    positive(file, "map.cell_size", map.cell_size)?;
+    positive(file, "map.wall_height", map.wall_height)?;
+    positive(file, "vehicle_radius", radius)?;
+    coordinates(file, "map.origin", &[map.origin])?;
+    if let WallModel::SpringDamper { stiffness } = walls {
+        positive(file, "walls.stiffness", *stiffness)?;
+    }
+    let folder = file.path().parent().unwrap_or(Path::new("."));
+    Grid::load(folder.join(maze))
+}
+
+/// Every coordinate finite and within ±[`MAX_COORDINATE`].
+pub(crate) fn coordinates(file: &DataFile, field: &str, points: &[[f64; 3]]) -> Result<(), DataError> {
     for p in points {
         for &v in p {
             require_finite(file, field, v)?;

@@ -78,3 +78,30 @@ pub fn write_maze_flight_figures(flight: &MazeFlight, output: &crate::cli::Figur
     maze_flight_positions(flight).write_svg(&xyz)?;
     Ok(vec![top, xyz])
 }
+
+/// The aggressive flights from above: walls, each flight's path (solid) and each trajectory's
+/// plan (dots), and a cross where a flight touched a wall.
+pub fn aggressive_figure(study: &crate::mission::AggressiveStudy) -> XyFigure {
+    let mut series = Vec::new();
+    for (i, f) in study.flights.iter().enumerate() {
+        let log = &f.flight.run.log;
+        let (x, y) = (log.channel("x").unwrap_or_default(), log.channel("y").unwrap_or_default());
+        let ending = if f.flight.contact.is_some() { " (crashed)" } else { "" };
+        series.push(Series::line(format!("{}: flown{ending}", f.name), x.into_iter().zip(y).collect()).coloured(i));
+        if let Some(t) = &f.trajectory {
+            let (t0, t1) = t.duration();
+            let plan = (0..=100).map(|k| t.point(0, t0 + (t1 - t0) * k as f64 / 100.0)).map(|p| (p[0], p[1])).collect();
+            series.push(Series::dots(format!("{}: planned", f.name), plan).coloured(i));
+        }
+    }
+    let mut figure = XyFigure::new(study.problem.title.clone(), "x [m]", "y [m]", series);
+    figure.boxes = study.walls.cells().map(|w| ((w.min[0], w.min[1]), (w.max[0], w.max[1]), String::new())).collect();
+    let m = &study.problem.map;
+    let h = m.cell_size / 2.0;
+    let span = |a: usize, n: usize| (m.origin[a] - h, m.origin[a] - h + m.cell_size * n as f64);
+    figure.x_range = Some(span(0, study.dims[0]));
+    figure.y_range = Some(span(1, study.dims[1]));
+    figure.legend = LegendAt::Below;
+    figure.size = (640, 640);
+    figure
+}

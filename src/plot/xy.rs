@@ -107,7 +107,7 @@ impl XyFigure {
                 .map_err(|e| err(&e))?;
         }
         for (i, series) in self.series.iter().enumerate() {
-            let c = colour(i);
+            let c = colour(series.colour.unwrap_or(i));
             let inside =
                 series.points.iter().copied().filter(|&(x, y)| x >= x0 && x <= x1 && y >= y0 && y <= y1);
             if series.dotted {
@@ -126,7 +126,7 @@ impl XyFigure {
         }
         if below {
             for (i, series) in self.series.iter().enumerate() {
-                let c = colour(i);
+                let c = colour(series.colour.unwrap_or(i));
                 let y = 14 + 24 * i as i32;
                 if series.dotted {
                     legend_area.draw(&Circle::new((84, y), 4, c.filled())).map_err(|e| err(&e))?;
