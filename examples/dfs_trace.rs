@@ -1,5 +1,6 @@
 //! Report §4.1: depth-first search on the course map, lowest or highest number first, traced step by
-//! step from the start to the goal, and the map figure with the path found.
+//! step from the start to the goal, the map figure with the path found, and the JSON trace the
+//! book's step-through explorer replays.
 //!
 //! ```text
 //! cargo run --example dfs_trace                        # lowest number first (§4.1.1)
@@ -59,6 +60,12 @@ fn main() -> ExitCode {
         )? {
             cli::report_figure(&path);
         }
+        // The explorer replays the order printed (pinned as dfs_trace[_highest].json.snap).
+        let json = match args.order {
+            Which::Lowest => "dfs_trace.json",
+            Which::Highest => "dfs_trace_highest.json",
+        };
+        cli::write_json(&args.output.path(json), &uas::plot::explorer::graph_replay(&graph, &traced))?;
         Ok(())
     })
 }

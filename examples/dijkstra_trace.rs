@@ -1,5 +1,6 @@
 //! Report §4.3: Dijkstra (uniform-cost) search on the course map, traced step by
-//! step from the start to the goal, and the map figure with the path found.
+//! step from the start to the goal, the map figure with the path found, and the JSON trace the
+//! book's step-through explorer replays.
 //!
 //! ```text
 //! cargo run --example dijkstra_trace                        # the course map
@@ -38,6 +39,9 @@ fn main() -> ExitCode {
         if uas::plot::search::draw_trace(&graph, algorithm, &traced, &path)? {
             cli::report_figure(&path);
         }
+        // The step-through explorer of the book replays this JSON (pinned as dijkstra_trace.json.snap).
+        let replay = uas::plot::explorer::graph_replay(&graph, &traced);
+        cli::write_json(&args.output.path("dijkstra_trace.json"), &replay)?;
         Ok(())
     })
 }

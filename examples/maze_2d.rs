@@ -1,5 +1,6 @@
 //! Report §4.7–4.8 and the route of §6.1 / §8.2.2: greedy best-first and A* on a 2D maze
-//! (4-connected), next to the report's own planners, with the maze and the paths drawn.
+//! (4-connected), next to the report's own planners, with the maze and the paths drawn, and the
+//! step-by-step JSON the book's maze explorer replays.
 //!
 //! ```text
 //! cargo run --example maze_2d
@@ -43,6 +44,10 @@ fn main() -> ExitCode {
         let path = args.output.figures.join("maze_2d.svg");
         uas::plot::search::draw_maze_comparison(&grid, &comparison, &path)?;
         cli::report_figure(&path);
+        // The book's maze explorer replays this JSON (pinned as maze_2d.json.snap); a 3D maze has none.
+        if let Some(replay) = uas::plot::explorer::maze_replay(&grid, &comparison) {
+            cli::write_json(&args.output.path("maze_2d.json"), &replay)?;
+        }
         Ok(())
     })
 }

@@ -63,6 +63,21 @@ pub fn report_figure(path: &Path) {
     eprintln!("figure written to {}", shown.display());
 }
 
+/// Writes a result as rounded JSON ([`to_rounded_json`](crate::fixed::to_rounded_json), the
+/// form its snapshot pins) beside the figures, and says where on stderr: stdout stays the answer.
+pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), std::io::Error> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    let text =
+        serde_json::to_string_pretty(&crate::fixed::to_rounded_json(value)).expect("JSON values print");
+    std::fs::write(path, text + "\n")
+        .map_err(|e| std::io::Error::new(e.kind(), format!("{}: cannot write: {e}", path.display())))?;
+    let shown = path.strip_prefix(project_root()).unwrap_or(path);
+    eprintln!("trace written to {}", shown.display());
+    Ok(())
+}
+
 /// `print!` panics when stdout is a closed pipe; that is the reader's choice, not an error.
 fn quiet_on_broken_pipe() {
     let default = std::panic::take_hook();

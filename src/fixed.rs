@@ -73,6 +73,34 @@ pub fn to_rounded_json<T: serde::Serialize>(value: &T) -> serde_json::Value {
     round_json(serde_json::to_value(value).expect("our result types always serialise"))
 }
 
+/// `value` as the number its text shows with `decimals` decimals (`12.25` at 1 decimal is `12.2`,
+/// as `{:.1}` prints it): a JSON trace then holds the digits its text trace prints, and a page
+/// replaying it shows the same numbers, whatever rounding its own formatting does.
+pub fn as_shown(value: f64, decimals: usize) -> f64 {
+    fixed(value, decimals).to_string().parse().unwrap_or(value)
+}
+
+/// `#[serde(serialize_with = …)]` helpers: a float serialised as [`as_shown`] with the decimals
+/// the text shows it with.
+pub mod shown {
+    use serde::Serializer;
+
+    use super::as_shown;
+
+    /// One decimal: the g, h and frontier values of a search trace.
+    pub fn one<S: Serializer>(value: &f64, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_f64(as_shown(*value, 1))
+    }
+    /// Three decimals: a path cost.
+    pub fn three<S: Serializer>(value: &f64, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_f64(as_shown(*value, 3))
+    }
+    /// One decimal each.
+    pub fn one_each<S: Serializer>(values: &[f64], s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(values.iter().map(|&v| as_shown(v, 1)))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -87,6 +115,13 @@ mod tests {
     #[test]
     fn width_is_honoured() {
         assert_eq!(format!("{:>9}", fixed(-1.5, 3)), "   -1.500");
+    }
+
+    #[test]
+    fn as_shown_keeps_the_printed_digits() {
+        assert_eq!(as_shown(12.25, 1), 12.2);
+        assert_eq!(as_shown(-1e-12, 1), 0.0);
+        assert_eq!(as_shown(66.4, 3), 66.4);
     }
 
     #[test]

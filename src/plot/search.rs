@@ -11,6 +11,46 @@ use crate::search::{Graph, Trace};
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
+/// Where the course-map figures put each node and edge: the data file's positions, and the
+/// padded ranges the axes span. The book's explorers draw their map from this same layout.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct MapLayout {
+    /// The x range drawn (the positions with a margin).
+    pub x: (f64, f64),
+    /// The y range drawn.
+    pub y: (f64, f64),
+    /// Each node's position, by node number.
+    pub positions: Vec<(f64, f64)>,
+    /// Every edge once, as the data file gives it.
+    pub edges: Vec<LayoutEdge>,
+    /// Whether the edges are one-way.
+    pub directed: bool,
+}
+
+/// One edge of a [`MapLayout`].
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct LayoutEdge {
+    /// One end.
+    pub from: usize,
+    /// The other end (the head of a one-way edge).
+    pub to: usize,
+    /// The cost, with the decimal the figure labels it with.
+    #[serde(serialize_with = "crate::fixed::shown::one")]
+    pub cost: f64,
+}
+
+/// The layout of the map figures; `None` when the graph has no `[position]` table.
+pub fn map_layout(graph: &Graph) -> Option<MapLayout> {
+    let pos = graph.positions.as_ref()?;
+    Some(MapLayout {
+        x: padded_range(pos.iter().map(|p| p.0), 0.06),
+        y: padded_range(pos.iter().map(|p| p.1), 0.06),
+        positions: pos.clone(),
+        edges: graph.edges.iter().map(|&(from, to, cost)| LayoutEdge { from, to, cost }).collect(),
+        directed: graph.directed,
+    })
+}
+
 fn err(path: &Path) -> impl Fn(&dyn std::fmt::Display) -> PlotError + '_ {
     move |e| PlotError::new(path, e)
 }
@@ -36,7 +76,8 @@ pub fn draw_graph_paths(
     title: &str,
     path: &Path,
 ) -> Result<bool, PlotError> {
-    let Some(pos) = &graph.positions else { return Ok(false) };
+    let Some(layout) = map_layout(graph) else { return Ok(false) };
+    let pos = &layout.positions;
     ensure_parent(path)?;
     let e = err(path);
     let cols = traces.len().clamp(1, 3);
@@ -46,10 +87,8 @@ pub fn draw_graph_paths(
     root.fill(&WHITE).map_err(|x| e(&x))?;
     let root = root.titled(title, ("sans-serif", 20)).map_err(|x| e(&x))?;
     let areas = root.split_evenly((rows, cols));
-    let (x0, x1) = padded_range(pos.iter().map(|p| p.0), 0.06);
-    let (y0, y1) = padded_range(pos.iter().map(|p| p.1), 0.06);
-    let (x0, x1) = super::drawable_range(path, "x", (x0, x1))?;
-    let (y0, y1) = super::drawable_range(path, "y", (y0, y1))?;
+    let (x0, x1) = super::drawable_range(path, "x", layout.x)?;
+    let (y0, y1) = super::drawable_range(path, "y", layout.y)?;
     for (i, ((label, trace), area)) in traces.iter().zip(areas.iter()).enumerate() {
         draw_map_panel(graph, pos, trace, label, i, area, (x0, x1), (y0, y1), cols == 1)
             .map_err(|x| e(&x))?;

@@ -106,16 +106,19 @@ pub enum Outcome {
     /// Already in the frontier; a strictly cheaper g replaced the old one.
     Improved {
         /// The g it had.
+        #[serde(serialize_with = "crate::fixed::shown::one")]
         old_g: f64,
     },
     /// Already expanded; a strictly cheaper g reopened it.
     Reopened {
         /// The g it was expanded with.
+        #[serde(serialize_with = "crate::fixed::shown::one")]
         old_g: f64,
     },
     /// Already in the frontier, and this way is not cheaper (or the policy never updates).
     InFrontier {
         /// The g of the entry already there (kept).
+        #[serde(serialize_with = "crate::fixed::shown::one")]
         g: f64,
     },
     /// Already expanded, and not reopened.
@@ -135,8 +138,10 @@ pub struct Generated {
     /// The successor.
     pub node: usize,
     /// g of the successor by this way: the parent's g plus the edge cost.
+    #[serde(serialize_with = "crate::fixed::shown::one")]
     pub g: f64,
     /// The frontier value: layer for stack and queue, the key for a priority frontier.
+    #[serde(serialize_with = "crate::fixed::shown::one")]
     pub value: f64,
     /// What happened to it.
     pub outcome: Outcome,
@@ -150,10 +155,12 @@ pub struct FrontierEntry {
     /// The node it was reached from; `None` for the start.
     pub parent: Option<usize>,
     /// Its frontier value: layer, or the priority key.
+    #[serde(serialize_with = "crate::fixed::shown::one")]
     pub value: f64,
 }
 
-/// One step of a traced search: a node taken from the frontier.
+/// One step of a traced search: a node taken from the frontier. Serialised (for the book's
+/// explorers) with the decimals the text trace prints, so both show the same digits.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Step {
     /// The node taken.
@@ -161,10 +168,12 @@ pub struct Step {
     /// The node it was reached from; `None` for the start.
     pub parent: Option<usize>,
     /// g: the cost of the path to it.
+    #[serde(serialize_with = "crate::fixed::shown::one")]
     pub g: f64,
     /// Its depth: edges from the start.
     pub layer: usize,
     /// The node's frontier value when it was taken.
+    #[serde(serialize_with = "crate::fixed::shown::one")]
     pub value: f64,
     /// Whether this is the goal (taken, not expanded).
     pub goal: bool,
@@ -180,6 +189,7 @@ pub struct SearchResult {
     /// Start to goal, `None` if the frontier ran empty first.
     pub path: Option<Vec<usize>>,
     /// Path cost (sum of edge costs); 0 when there is no path.
+    #[serde(serialize_with = "crate::fixed::shown::three")]
     pub cost: f64,
     /// Nodes whose successors were generated (the goal is not).
     pub expanded: usize,

@@ -69,7 +69,8 @@ pub fn run_planner(grid: &Grid, start: Cell, goal: Cell, planner: Planner) -> Pl
             PlannerRun { planner, path: r.path, expanded: r.expanded, scanned: None }
         }
         Planner::ReportGreedy | Planner::ReportAStar => {
-            let (path, expanded, scanned) = report_list_search(grid, s, g, planner == Planner::ReportAStar);
+            let (path, expanded, scanned) =
+                report_list_search(grid, s, g, planner == Planner::ReportAStar, None);
             PlannerRun { planner, path, expanded, scanned: Some(scanned) }
         }
     }
@@ -78,13 +79,15 @@ pub fn run_planner(grid: &Grid, start: Cell, goal: Cell, planner: Planner) -> Pl
 /// The report's MATLAB planner (listing "A* 3D"), step for step: children and closed are lists,
 /// every neighbour is compared with every entry of both, the child with the smallest f (the first
 /// one on ties) becomes the next parent. f = h, or with `start_distance` f = |n − start| + h.
-/// Returns the path, the number of expanded nodes and the number of list entries scanned.
+/// Returns the path, the number of expanded nodes and the number of list entries scanned. With
+/// `steps`, each node taken is recorded with the open list (its cells) after it.
 // ANCHOR: report_list_search
 pub fn report_list_search(
     grid: &Grid,
     start: usize,
     goal: usize,
     start_distance: bool,
+    mut steps: Option<&mut Vec<(usize, Vec<usize>)>>,
 ) -> (Option<Vec<usize>>, usize, u64) {
     struct Node {
         cell: usize,
@@ -124,6 +127,9 @@ pub fn report_list_search(
             children.push(nodes.len() - 1);
         }
         closed.push(current);
+        if let Some(t) = steps.as_mut() {
+            t.push((nodes[current].cell, children.iter().map(|&i| nodes[i].cell).collect()));
+        }
         if children.is_empty() {
             return (None, closed.len(), scanned);
         }
@@ -136,6 +142,9 @@ pub fn report_list_search(
         }
         current = children.remove(best);
     }
+    if let Some(t) = steps {
+        t.push((goal, children.iter().map(|&i| nodes[i].cell).collect()));
+    }
     let mut path = vec![nodes[current].cell];
     let mut p = nodes[current].parent;
     while let Some(i) = p {
@@ -146,6 +155,52 @@ pub fn report_list_search(
     (Some(path), closed.len(), scanned)
 }
 // ANCHOR_END: report_list_search
+
+/// One planner's run on a maze, step by step: what the book's maze explorer replays.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlannerTrace {
+    /// Which planner ran.
+    pub planner: Planner,
+    /// The cell taken at each step; the goal last when it is reached (taken, not expanded).
+    pub taken: Vec<usize>,
+    /// The cells waiting in the frontier after each step (ours: next first; the report's: in
+    /// the order of its list).
+    pub frontier: Vec<Vec<usize>>,
+    /// How many cells have been expanded after each step.
+    pub expanded: Vec<usize>,
+    /// Cells from start to goal, `None` when the goal is unreachable.
+    pub path: Option<Vec<usize>>,
+}
+
+/// Runs one planner with every step recorded. Start and goal must already be checked.
+pub fn trace_planner(grid: &Grid, start: Cell, goal: Cell, planner: Planner) -> PlannerTrace {
+    let (s, g) = (grid.index(start), grid.index(goal));
+    let (steps, path): (Vec<(usize, Vec<usize>)>, _) = match planner {
+        Planner::Greedy | Planner::AStar => {
+            let frontier = if planner == Planner::Greedy { Frontier::greedy() } else { Frontier::astar() };
+            let mut steps = Vec::new();
+            let r = search(&GridSpace { grid, goal: g }, s, g, &frontier, Some(&mut steps));
+            (steps.iter().map(|t| (t.node, t.frontier.iter().map(|e| e.node).collect())).collect(), r.path)
+        }
+        Planner::ReportGreedy | Planner::ReportAStar => {
+            let mut steps = Vec::new();
+            let (path, _, _) =
+                report_list_search(grid, s, g, planner == Planner::ReportAStar, Some(&mut steps));
+            (steps, path)
+        }
+    };
+    let expanded = steps.iter().scan(0, |n, (cell, _)| {
+        *n += usize::from(*cell != g);
+        Some(*n)
+    });
+    PlannerTrace {
+        planner,
+        expanded: expanded.collect(),
+        taken: steps.iter().map(|(c, _)| *c).collect(),
+        frontier: steps.into_iter().map(|(_, f)| f).collect(),
+        path,
+    }
+}
 
 /// Every planner on one maze, ready to print.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -22,10 +22,10 @@ pub use graph::Graph;
 pub use grid::{Cell, Grid, GridError, GridSpace};
 pub use heuristic::{HeuristicCheck, check_heuristic};
 pub use maze::{
-    MazeComparison, Planner, PlannerRun, Scaling, ScalingRow, compare_planners, connected_random_grid,
-    endpoints, parse_cell, run_planner, scaling_study,
+    MazeComparison, Planner, PlannerRun, PlannerTrace, Scaling, ScalingRow, compare_planners,
+    connected_random_grid, endpoints, parse_cell, run_planner, scaling_study, trace_planner,
 };
-pub use trace::{Algorithm, Trace, summary_table, trace};
+pub use trace::{Algorithm, Bookkeeping, Trace, summary_table, trace};
 
 /// Anything the search loop can walk: nodes are numbered `0..node_count()`.
 pub trait SearchSpace {

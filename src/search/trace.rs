@@ -85,6 +85,7 @@ pub struct Trace {
     /// Node names.
     pub names: Vec<String>,
     /// h at each node.
+    #[serde(serialize_with = "crate::fixed::shown::one_each")]
     pub heuristic: Vec<f64>,
     /// The start node.
     pub start: usize,
@@ -98,6 +99,15 @@ pub struct Trace {
     pub steps: Vec<Step>,
     /// The path found and the counts.
     pub result: SearchResult,
+}
+
+/// The closed set and the terminal nodes after one step (see [`Trace::bookkeeping`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Bookkeeping {
+    /// Expanded nodes with the parent they were expanded from, in the order they were closed.
+    pub closed: Vec<(usize, Option<usize>)>,
+    /// Expanded nodes none of whose successors went into the frontier.
+    pub terminal: Vec<usize>,
 }
 
 /// Runs `algorithm` on `graph` from its start to its goal, recording every step.
@@ -131,6 +141,44 @@ impl Trace {
             .filter(|s| !s.goal && !s.successors.iter().any(|g| g.outcome.inserted()))
             .map(|s| s.node)
             .collect()
+    }
+
+    /// After each step: the closed set as (node, parent) in the order it grew, and the terminal
+    /// nodes, as the text lists them (one function, so the text and the JSON trace agree).
+    pub fn bookkeeping(&self) -> Vec<Bookkeeping> {
+        let mut closed: Vec<(usize, Option<usize>)> = Vec::new();
+        let mut terminal: Vec<usize> = Vec::new();
+        let mut out = Vec::with_capacity(self.steps.len());
+        for s in &self.steps {
+            if !s.goal {
+                if !s.successors.iter().any(|g| g.outcome.inserted()) {
+                    terminal.push(s.node);
+                }
+                // A reopened node reached from another parent is listed once more.
+                if !closed.contains(&(s.node, s.parent)) {
+                    closed.push((s.node, s.parent));
+                }
+            }
+            out.push(Bookkeeping { closed: closed.clone(), terminal: terminal.clone() });
+        }
+        out
+    }
+
+    /// The lines (1-based, first and last) of each step's block in the printed trace, and then of
+    /// the closing summary: what a page highlights while it replays the trace.
+    pub fn text_lines(&self) -> (Vec<(usize, usize)>, (usize, usize)) {
+        let text = self.to_string();
+        let lines: Vec<&str> = text.lines().collect();
+        let mut steps = Vec::new();
+        for (i, line) in lines.iter().enumerate() {
+            // Only a step heading starts with "step " at the margin; every other row is indented.
+            if line.starts_with("step ") {
+                let end = (i..lines.len()).find(|&j| lines[j].is_empty()).unwrap_or(lines.len());
+                steps.push((i + 1, end));
+            }
+        }
+        let summary_start = steps.last().map_or(3, |&(_, end)| end + 2);
+        (steps, (summary_start, lines.len()))
     }
 
     fn priority(&self) -> bool {
@@ -168,10 +216,9 @@ impl fmt::Display for Trace {
             "frontier: {} (listed next first), value shown: {}; goal test when taken from the {}",
             self.container, self.value_name, self.container
         )?;
-        let mut closed: Vec<String> = Vec::new();
-        let mut terminal: Vec<&str> = Vec::new();
+        let books = self.bookkeeping();
         let width = self.names.iter().map(String::len).max().unwrap_or(2);
-        for (i, s) in self.steps.iter().enumerate() {
+        for (i, (s, book)) in self.steps.iter().zip(&books).enumerate() {
             writeln!(f)?;
             let goal = if s.goal { "  GOAL, not expanded" } else { "" };
             writeln!(f, "step {:>2}  take {} ({}){goal}", i + 1, name(s.node), self.describe(s))?;
@@ -197,16 +244,9 @@ impl fmt::Display for Trace {
                 };
                 writeln!(f, "            {:<width$}  {:<22} {what}", name(g.node), shown)?;
             }
-            if !s.goal {
-                if !s.successors.iter().any(|g| g.outcome.inserted()) {
-                    terminal.push(name(s.node));
-                }
-                let p = s.parent.map_or("-", name);
-                let entry = format!("{}({p})", name(s.node));
-                if !closed.contains(&entry) {
-                    closed.push(entry);
-                }
-            }
+            let closed: Vec<String> =
+                book.closed.iter().map(|&(n, p)| format!("{}({})", name(n), p.map_or("-", name))).collect();
+            let terminal: Vec<&str> = book.terminal.iter().map(|&n| name(n)).collect();
             let frontier: Vec<String> =
                 s.frontier.iter().map(|e| format!("{}({})", name(e.node), self.value(e.value))).collect();
             writeln!(
