@@ -198,11 +198,14 @@
         state.append(el('p', { class: 'explorer-taken' }, `Step ${k}: take `, nodeSpan(s.node),
           ` from the ${t.container} (${facts.join(', ')})`, s.goal ? ': the goal, taken and not expanded.' : '.'));
         if (s.successors.length) {
+          // Dijkstra's frontier value is g itself: one column for it.
+          const both = t.value_name !== 'g';
           const head = el('tr', {}, el('th', {}, 'successor'), el('th', {}, 'g'),
-            el('th', {}, t.value_name), el('th', {}, 'what happened'));
+            ...(both ? [el('th', {}, t.value_name)] : []), el('th', {}, 'what happened'));
           const rows = s.successors.map((g) => el('tr', { 'data-node': name(g.node),
             class: inserted(g.outcome) ? 'is-inserted' : '' },
-          el('td', {}, name(g.node)), el('td', {}, g.g.toFixed(1)), el('td', {}, value(g.value)),
+          el('td', {}, name(g.node)), el('td', {}, g.g.toFixed(1)),
+          ...(both ? [el('td', {}, value(g.value))] : []),
           el('td', {}, outcomeText(g.outcome, t.container))));
           state.append(el('table', { class: 'explorer-successors' }, el('thead', {}, head), el('tbody', {}, ...rows)));
         }

@@ -1,14 +1,18 @@
 // Opens every page of the built book from disk in headless Chromium and checks what a reader
 // would see: math rendered by KaTeX with its fonts loaded, every image loaded, no code block
-// empty, no page error, and no request that leaves the machine. Saves a screenshot per page.
+// empty, no page error, and no request that leaves the machine; every step-through explorer
+// replays its pinned trace (explorers.mjs). Saves a screenshot per page and per explorer.
 //
-//   node tests/browser/check.mjs BOOK_HTML_DIR SCREENSHOT_DIR
+//   node tests/browser/check.mjs BOOK_HTML_DIR SCREENSHOT_DIR [SNAPSHOT_DIR]
+// SNAPSHOT_DIR defaults to snapshots/ of the project the book was built in (BOOK_HTML_DIR/../../..).
 import { chromium } from 'playwright-core';
 import fs from 'node:fs';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
+import { checkExplorers } from './explorers.mjs';
 
-const [htmlDir, shotDir] = process.argv.slice(2);
+const [htmlDir, shotDir, snapshotArg] = process.argv.slice(2);
+const snapshots = snapshotArg || path.resolve(htmlDir, '..', '..', '..', 'snapshots');
 if (!htmlDir || !shotDir) {
   console.error('usage: node check.mjs BOOK_HTML_DIR SCREENSHOT_DIR');
   process.exit(2);
@@ -35,10 +39,12 @@ const browser = await chromium.launch({
     '--disable-component-update', '--disable-sync'],
 });
 const context = await browser.newContext({ viewport: { width: 1200, height: 900 } });
+// The same pages with scripts off: what a reader without JavaScript gets (explorers.mjs).
+const noScript = await browser.newContext({ viewport: { width: 1200, height: 900 }, javaScriptEnabled: false });
 fs.mkdirSync(shotDir, { recursive: true });
 
 const problems = new Map();
-let mathPages = 0, images = 0;
+let mathPages = 0, images = 0, explorers = 0;
 const all = pages(htmlDir);
 async function checkPage(file) {
   const rel = path.relative(htmlDir, file);
@@ -80,6 +86,11 @@ async function checkPage(file) {
     images += 1;
     if (!img.ok) complain(`image did not load: ${img.src}`);
   }
+  if (rel !== 'print.html') {
+    // Awaited first: `explorers += await …` would add to a count read before other pages ran.
+    const stepped = await checkExplorers(page, { file, snapshots, shotDir, noScript }, complain);
+    explorers += stepped;
+  }
   if (rel !== 'print.html' && rel !== '404.html') {
     const shot = path.join(shotDir, rel.replace(/\.html$/, '.png').replaceAll(path.sep, '__'));
     await page.screenshot({ path: shot, fullPage: true });
@@ -96,7 +107,8 @@ await Promise.all(Array.from({ length: Math.min(jobs, all.length) }, async () =>
 }));
 await browser.close();
 
-console.log(`browser check: ${all.length} pages, ${mathPages} with math, ${images} images; screenshots in ${shotDir}`);
+console.log(`browser check: ${all.length} pages, ${mathPages} with math, ${images} images, ` +
+  `${explorers} explorers stepped through; screenshots in ${shotDir}`);
 for (const rel of all.map((f) => path.relative(htmlDir, f))) {
   for (const p of problems.get(rel) || []) console.log(`  - ${rel}: ${p}`);
 }
