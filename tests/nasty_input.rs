@@ -450,6 +450,21 @@ fn example_cases(original: &str) -> Vec<(String, Vec<u8>)> {
     cases
 }
 
+/// A JSON trace an example wrote beside its figures (what the book's explorers replay) that does
+/// not parse, if there is one.
+fn unreadable_json(dir: &Path) -> Option<String> {
+    let entries = std::fs::read_dir(dir).ok()?;
+    for path in entries.filter_map(|e| e.ok()).map(|e| e.path()) {
+        if path.extension().is_some_and(|x| x == "json") {
+            let text = std::fs::read_to_string(&path).unwrap_or_default();
+            if serde_json::from_str::<serde_json::Value>(&text).is_err() {
+                return Some(format!("{} is not JSON", path.display()));
+            }
+        }
+    }
+    None
+}
+
 #[test]
 fn every_example_survives_nasty_files() {
     let t0 = Instant::now();
@@ -502,6 +517,9 @@ fn every_example_survives_nasty_files() {
                         failures.push(format!("{example} {case}: printed NaN or inf:\n{out}"));
                     } else if code == Some(2) && !err.contains("error: ") {
                         failures.push(format!("{example} {case}: exit 2 without a message:\n{err}"));
+                    }
+                    if code == Some(0) {
+                        failures.extend(unreadable_json(Path::new(figures)).map(|e| format!("{example} {case}: {e}")));
                     }
                 }
             }
