@@ -50,6 +50,11 @@ fn main() -> ExitCode {
         let path = args.output.figures.join("bspline.svg");
         curve.write_svg(&path)?;
         cli::report_figure(&path);
+        // The book's step-through explorer of the recursion replays this (bspline_explorer.json.snap).
+        cli::write_json(
+            &args.output.path("bspline_explorer.json"),
+            &uas::plot::explorer::bspline_replay(&answer.spline, &illustration),
+        )?;
         Ok(())
     })
 }

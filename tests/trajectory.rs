@@ -6,6 +6,8 @@ use common::{pin_json, pin_text};
 // §5.2, §5.3 and minimum snap, one file each under tests/trajectory/.
 #[path = "trajectory/bspline.rs"]
 mod bspline;
+#[path = "trajectory/bspline_explorer.rs"]
+mod bspline_explorer;
 #[path = "trajectory/flatness.rs"]
 mod flatness;
 #[path = "trajectory/min_snap.rs"]

@@ -146,3 +146,94 @@ pub fn maze_replay(grid: &Grid, comparison: &MazeComparison) -> Option<MazeRepla
         runs,
     })
 }
+
+/// One case of the B-spline explorer (report §5.2): a degree and knot vector, the recursion tree
+/// of every basis function as the answer prints it, and each function the trees name, sampled
+/// for the plot. The page steps through `rows` and draws the sampled values: no recursion in it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BSplineCase {
+    /// How the page names the case.
+    pub label: String,
+    /// The degree p (order p + 1).
+    pub degree: usize,
+    /// The knot vector.
+    pub knots: Vec<f64>,
+    /// Where the functions are sampled: evenly over the whole knot vector.
+    pub u: Vec<f64>,
+    /// Every tree's rows, tree after tree, each with its caption.
+    pub rows: Vec<BSplineRow>,
+    /// B_{k,d}(u) at each `u`, keyed "k,d", for every function a row names.
+    pub functions: std::collections::BTreeMap<String, Vec<f64>>,
+}
+
+/// One row of a recursion tree with what the page says about it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BSplineRow {
+    /// The row as the answer prints it.
+    #[serde(flatten)]
+    pub row: crate::trajectory::bspline::TreeRow,
+    /// Its function's key in [`BSplineCase::functions`].
+    pub key: String,
+    /// "B_{k,d}(u), non-zero on [a, b)", with the decimals of the printed tree.
+    pub caption: String,
+}
+
+/// Samples of each function the explorer plots.
+const BSPLINE_SAMPLES: usize = 64;
+
+/// One explorer case for `degree` and `knots` (at least degree + 2 knots, non-decreasing: the
+/// checks of [`BSpline::new`](crate::trajectory::bspline::BSpline::new)).
+pub fn bspline_case(label: String, degree: usize, knots: &[f64]) -> BSplineCase {
+    use crate::fixed::fixed;
+    use crate::trajectory::bspline::{basis, recursion_tree, tree_rows};
+    let (lo, hi) = (knots[0], knots[knots.len() - 1]);
+    let u: Vec<f64> =
+        (0..=BSPLINE_SAMPLES).map(|i| lo + (hi - lo) * i as f64 / BSPLINE_SAMPLES as f64).collect();
+    let count = knots.len() - degree - 1;
+    let rows: Vec<BSplineRow> = (0..count)
+        .flat_map(|k| tree_rows(&recursion_tree(knots, k, degree + 1)))
+        .map(|row| BSplineRow {
+            key: format!("{},{}", row.index, row.order),
+            caption: format!(
+                "B_{{{},{}}}(u), non-zero on [{}, {})",
+                row.index,
+                row.order,
+                fixed(row.support[0], 2),
+                fixed(row.support[1], 2)
+            ),
+            row,
+        })
+        .collect();
+    let functions = rows
+        .iter()
+        .map(|r| (r.key.clone(), u.iter().map(|&x| basis(knots, r.row.index, r.row.order - 1, x)).collect()))
+        .collect();
+    BSplineCase { label, degree, knots: knots.to_vec(), u, rows, functions }
+}
+
+/// The explorer's cases: the report's example and the figure's clamped spline (both from the data
+/// file, so an edited file changes them), and the uniform quadratic on knots 0…7 that the basis
+/// tables pin beside them.
+pub fn bspline_replay(
+    example: &crate::trajectory::bspline::BSpline,
+    illustration: &crate::trajectory::bspline::BSpline,
+) -> Vec<BSplineCase> {
+    let label = |what: &str, degree: usize, knots: &[f64]| {
+        let k: Vec<String> = knots.iter().map(|v| crate::fixed::fixed(*v, 2).to_string()).collect();
+        format!("{what}: degree {degree}, knots [{}]", k.join(", "))
+    };
+    let uniform: Vec<f64> = (0..8).map(f64::from).collect();
+    vec![
+        bspline_case(
+            label("the report's example", example.degree, &example.knots),
+            example.degree,
+            &example.knots,
+        ),
+        bspline_case(
+            label("the figure's clamped spline", illustration.degree, &illustration.knots),
+            illustration.degree,
+            &illustration.knots,
+        ),
+        bspline_case(label("a uniform quadratic", 2, &uniform), 2, &uniform),
+    ]
+}

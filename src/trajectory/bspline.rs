@@ -247,7 +247,37 @@ pub fn recursion_tree(knots: &[f64], index: usize, order: usize) -> RecursionNod
     RecursionNode { index, order, support, children }
 }
 
-fn write_tree(f: &mut fmt::Formatter<'_>, node: &RecursionNode, prefix: &str) -> fmt::Result {
+/// One printed row of a recursion tree: the text as the answer prints it, and which function
+/// B_{k,d} the row stands for, `depth` levels below the root.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TreeRow {
+    /// The row as printed, branch characters and weight included.
+    pub text: String,
+    /// k of the row's B_{k,d}.
+    pub index: usize,
+    /// d of the row's B_{k,d}.
+    pub order: usize,
+    /// 0 for the root.
+    pub depth: usize,
+    /// Where B_{k,d} is non-zero: [u_k, u_{k+d}).
+    pub support: [f64; 2],
+}
+
+/// The rows of a recursion tree, root first, depth first: what the answer prints, and what the
+/// book's B-spline explorer steps through.
+pub fn tree_rows(root: &RecursionNode) -> Vec<TreeRow> {
+    let mut rows = vec![TreeRow {
+        text: format!("{}(u)", root.name()),
+        index: root.index,
+        order: root.order,
+        depth: 0,
+        support: root.support,
+    }];
+    push_rows(&mut rows, root, "", 1);
+    rows
+}
+
+fn push_rows(rows: &mut Vec<TreeRow>, node: &RecursionNode, prefix: &str, depth: usize) {
     for (i, (weight, child)) in node.children.iter().enumerate() {
         let last = i + 1 == node.children.len();
         let (branch, more) = if last { ("╰─ ", "   ") } else { ("├─ ", "│  ") };
@@ -261,10 +291,10 @@ fn write_tree(f: &mut fmt::Formatter<'_>, node: &RecursionNode, prefix: &str) ->
         } else {
             format!("{}(u)", child.name())
         };
-        writeln!(f, "{prefix}{branch}{weight} · {what}")?;
-        write_tree(f, child, &format!("{prefix}{more}"))?;
+        let text = format!("{prefix}{branch}{weight} · {what}");
+        rows.push(TreeRow { text, index: child.index, order: child.order, depth, support: child.support });
+        push_rows(rows, child, &format!("{prefix}{more}"), depth + 1);
     }
-    Ok(())
 }
 
 /// One row of the table of P(u) over the valid range.
@@ -373,9 +403,8 @@ impl fmt::Display for BSplineExample {
         )?;
         writeln!(f)?;
         writeln!(f, "Cox–de Boor recursion (report notation B_{{k,d}}, d = order = degree + 1)")?;
-        for tree in &self.trees {
-            writeln!(f, "{}(u)", tree.name())?;
-            write_tree(f, tree, "")?;
+        for row in self.trees.iter().flat_map(tree_rows) {
+            writeln!(f, "{}", row.text)?;
         }
         writeln!(f)?;
         write!(f, "{:>8}", "u")?;
