@@ -1,7 +1,8 @@
-// Step-through explorers of the Path-planning chapter (issue 14). A page holds the pinned JSON
-// trace inline, `<script type="application/json" class="search-explorer">` (course map) or
-// `class="maze-explorer"` (grid mazes), next to the static text trace; this script turns each
-// one into a map with Previous / Next / Play / Reset. It replays what Rust computed and decides
+// Step-through explorers (issue 14). A page holds the pinned JSON inline, `<script
+// type="application/json" class="search-explorer">` (a search on the course map),
+// `class="maze-explorer"` (grid mazes) or `class="bspline-explorer"` (§5.2, the Cox–de Boor
+// trees), next to the static text; this script turns each one into an explorer with Previous /
+// Next / Play / Reset. It replays what Rust computed and decides
 // nothing: every node, set, value and text row shown comes from the JSON. With scripts off the
 // page keeps its text trace. The JSON is inlined (an mdBook include) because Chromium refuses
 // fetch() of file:// URLs, and the book must work from disk.
@@ -23,7 +24,9 @@
 
   // The controls every explorer shares: buttons, arrow keys, Play. `render(k)` draws step k of
   // 0..last; the root carries data-step so a reader's tools (and the browser check) can see it.
-  function controls(root, last, render) {
+  function controls(root, lastStep, render) {
+    // `lastStep` is a number, or a function when the explorer can switch to another trace.
+    const final = () => (typeof lastStep === 'function' ? lastStep() : lastStep);
     let k = 0, timer = null;
     const count = el('span', { class: 'explorer-count', 'aria-live': 'polite' });
     const button = (act, text, title) => el('button', { type: 'button', 'data-act': act, title }, text);
@@ -32,6 +35,7 @@
     const play = button('play', 'Play', 'Step on by itself');
     const next = button('next', 'Next', 'One step on (→)');
     const go = (to) => {
+      const last = final();
       k = Math.max(0, Math.min(last, to));
       root.dataset.step = String(k);
       count.textContent = `step ${k} of ${last}`;
@@ -45,15 +49,15 @@
     next.addEventListener('click', () => { stop(); go(k + 1); });
     play.addEventListener('click', () => {
       if (timer) return stop();
-      if (k === last) go(0);
+      if (k === final()) go(0);
       play.textContent = 'Pause';
-      timer = setInterval(() => { go(k + 1); if (k === last) stop(); }, 900);
+      timer = setInterval(() => { go(k + 1); if (k === final()) stop(); }, 900);
     });
     root.tabIndex = 0;
     // Handled here, so the book's own arrow keys (previous / next page) do not fire as well.
     root.addEventListener('keydown', (e) => {
       if (e.altKey || e.ctrlKey || e.metaKey) return;
-      const to = { ArrowRight: k + 1, ArrowLeft: k - 1, Home: 0, End: last }[e.key];
+      const to = { ArrowRight: k + 1, ArrowLeft: k - 1, Home: 0, End: final() }[e.key];
       if (to === undefined) return;
       e.preventDefault();
       e.stopPropagation();
@@ -63,6 +67,7 @@
     root.prepend(el('div', { class: 'explorer-bar' }, reset, prev, play, next, count));
     root.append(el('p', { class: 'explorer-hint' },
       'Keys (click the explorer first): ← and → step, Home goes back to the start, End to the last step.'));
+    go.stop = stop;
     return go;
   }
 
@@ -302,9 +307,89 @@
     controls(root, last, render)(0);
   }
 
+  // ---- §5.2: the Cox–de Boor recursion trees, row by row, with the functions plotted ----
+
+  function bsplineExplorer(script) {
+    const cases = JSON.parse(script.textContent);
+    let c = 0;
+    const root = el('div', { class: 'explorer bspline-explorer-ui', role: 'group',
+      'aria-label': 'Step-through explorer: the Cox–de Boor recursion' });
+    script.after(root);
+    const picker = el('div', { class: 'explorer-cases' });
+    const rowsBox = el('ol', { class: 'bspline-rows' });
+    const W = 420, H = 220, M = 24;
+    const plot = svg('svg', { class: 'explorer-plot', viewBox: `0 0 ${W} ${H + 2 * M}`, role: 'img',
+      'aria-label': 'the basis functions' });
+    const caption = el('p', { class: 'explorer-caption bspline-caption' });
+    root.append(picker, el('div', { class: 'explorer-body' }, rowsBox,
+      el('div', { class: 'bspline-side' }, plot, caption)));
+    let rowItems = [], curves = {}, support = null;
+
+    const show = (i) => {
+      c = i;
+      const t = cases[c];
+      picker.querySelectorAll('button').forEach((b, j) => b.classList.toggle('is-active', j === c));
+      rowsBox.textContent = '';
+      rowItems = t.rows.map((r) => el('li', { 'data-key': r.key }, r.text));
+      rowsBox.append(...rowItems);
+      plot.textContent = '';
+      const [u0, u1] = [t.u[0], t.u[t.u.length - 1]];
+      const X = (u) => M + (u - u0) / (u1 - u0) * (W - 2 * M), Y = (v) => M + (1 - v) * H;
+      support = svg('rect', { class: 'support', x: 0, y: M, width: 0, height: H });
+      plot.append(support, svg('line', { class: 'axis', x1: M, y1: Y(0), x2: W - M, y2: Y(0) }),
+        svg('line', { class: 'axis', x1: M, y1: Y(1), x2: W - M, y2: Y(1) }));
+      for (const knot of new Set(t.knots)) {
+        const label = svg('text', { class: 'knot', x: X(knot), y: Y(0) + 14 });
+        label.textContent = `u=${knot}`;
+        plot.append(svg('line', { class: 'tick', x1: X(knot), y1: Y(0), x2: X(knot), y2: Y(0) + 4 }), label);
+      }
+      curves = {};
+      for (const [key, values] of Object.entries(t.functions)) {
+        const top = t.rows.some((r) => r.key === key && r.depth === 0);
+        const line = svg('polyline', { class: top ? 'curve top' : 'curve', 'data-key': key,
+          points: values.map((v, j) => `${X(t.u[j]).toFixed(1)},${Y(v).toFixed(1)}`).join(' ') });
+        curves[key] = line;
+        plot.append(line);
+      }
+      show.X = X;
+    };
+    cases.forEach((t, i) => {
+      const b = el('button', { type: 'button', 'data-case': String(i) }, t.label);
+      b.addEventListener('click', () => { go.stop(); show(i); go(0); });
+      picker.append(b);
+    });
+
+    const render = (k) => {
+      const t = cases[c], r = k > 0 ? t.rows[k - 1] : null;
+      rowItems.forEach((li, i) => {
+        li.hidden = i >= k;
+        li.classList.toggle('is-current', i === k - 1);
+      });
+      Object.entries(curves).forEach(([key, line]) => line.classList.toggle('is-current', !!r && r.key === key));
+      // Keep the current row in view inside the list (position: relative), not by scrolling the page.
+      if (k > 0) rowsBox.scrollTop = Math.max(0, rowItems[k - 1].offsetTop - rowsBox.clientHeight / 2);
+      if (r) {
+        const [a, b] = r.support;
+        support.setAttribute('x', show.X(a));
+        support.setAttribute('width', Math.max(0, show.X(b) - show.X(a)));
+        caption.textContent = r.caption;
+        caption.dataset.key = r.key;
+      } else {
+        support.setAttribute('width', 0);
+        caption.textContent = `${t.rows.filter((x) => x.depth === 0).length} basis functions; ` +
+          'Next expands their trees row by row.';
+        caption.dataset.key = '';
+      }
+    };
+    show(0);
+    const go = controls(root, () => cases[c].rows.length, render);
+    go(0);
+  }
+
   function start() {
     document.querySelectorAll('script.search-explorer').forEach(graphExplorer);
     document.querySelectorAll('script.maze-explorer').forEach(mazeExplorer);
+    document.querySelectorAll('script.bspline-explorer').forEach(bsplineExplorer);
   }
   if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', start);
   else start();

@@ -3,11 +3,12 @@
 // steps the DOM must show step k of the pinned trace, read here from the snapshot file itself
 // (snapshots/NAME.snap), for the first, a middle and the last step; Reset must return to step 0;
 // with JavaScript off the page must still show the text trace. One mid-trace screenshot each.
+// The B-spline explorer (§5.2) is checked the same way, its rows for its steps, in every case.
 import fs from 'node:fs';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
 
-const SCRIPTS = 'script.search-explorer, script.maze-explorer';
+const SCRIPTS = 'script.search-explorer, script.maze-explorer, script.bspline-explorer';
 
 // The body of a pinned snapshot: everything after its three header lines.
 function snapshotBody(dir, name) {
@@ -91,30 +92,55 @@ function expectMaze(m, k) {
   };
 }
 
+function readBSpline(page, index) {
+  return page.locator('.explorer').nth(index).evaluate((root) => {
+    const rows = [...root.querySelectorAll('.bspline-rows li')];
+    return {
+      step: Number(root.dataset.step),
+      rows: rows.length,
+      shown: rows.filter((li) => !li.hidden).map((li) => li.textContent),
+      current: root.querySelector('.bspline-rows li.is-current')?.textContent ?? null,
+      caption: root.querySelector('.bspline-caption').dataset.key,
+      curve: root.querySelector('.curve.is-current')?.dataset.key ?? null,
+    };
+  });
+}
+
+function expectBSpline(t, k) {
+  const r = k > 0 ? t.rows[k - 1] : null;
+  return { step: k, rows: t.rows.length, shown: t.rows.slice(0, k).map((x) => x.text),
+    current: r ? r.text : null, caption: r ? r.key : '', curve: r ? r.key : null };
+}
+
 const same = (a, b) => JSON.stringify(a) === JSON.stringify(b);
 
 // Checks every explorer of one open page; `complain(text)` records a problem for the page.
 export async function checkExplorers(page, { file, snapshots, shotDir, noScript }, complain) {
-  const names = await page.$$eval(SCRIPTS, (ss) => ss.map((s) => s.dataset.snapshot));
+  const scripts = await page.$$eval(SCRIPTS, (ss) => ss.map((s) => [s.dataset.snapshot, s.dataset.text]));
+  const names = scripts.map(([n]) => n);
   if (!names.length) return 0;
   const built = await page.locator('.explorer').count();
   if (built !== names.length) complain(`${names.length} inlined traces but ${built} explorers`);
   const url = page.url();
   for (const [index, name] of names.entries()) {
-    const data = JSON.parse(snapshotBody(snapshots, name));
-    const maze = 'runs' in data;
-    const last = maze ? Math.max(...data.runs.map((r) => r.taken.length)) : data.steps.length;
+    const pinned = JSON.parse(snapshotBody(snapshots, name));
+    // A B-spline explorer holds several cases and opens on the first; each is checked below.
+    const bspline = Array.isArray(pinned);
+    let data = bspline ? pinned[0] : pinned;
+    const maze = !bspline && 'runs' in data;
+    let last = maze ? Math.max(...data.runs.map((r) => r.taken.length)) : bspline ? data.rows.length : data.steps.length;
     const root = page.locator('.explorer').nth(index);
     const check = async (k, how) => {
       const [got, want] = maze
         ? [await readMaze(page, index), expectMaze(data, k)]
-        : [await readGraph(page, index), expectGraph(data, k)];
+        : bspline ? [await readBSpline(page, index), expectBSpline(data, k)]
+          : [await readGraph(page, index), expectGraph(data, k)];
       for (const key of Object.keys(want)) {
         if (!same(got[key], want[key])) {
           complain(`${name} after ${how}: ${key} is ${JSON.stringify(got[key])}, the pinned trace has ${JSON.stringify(want[key])}`);
         }
       }
-      if (!maze) {
+      if (!maze && !bspline) {
         const row = await highlightedRow(page, index);
         const heading = k > 0 ? `step ${String(k).padStart(2)}  take ${data.names[data.steps[k - 1].node]} (` : '';
         if (row === null) complain(`${name}: the explorer found no text trace to highlight`);
@@ -144,14 +170,30 @@ export async function checkExplorers(page, { file, snapshots, shotDir, noScript 
       if (page.url() !== url) complain(`${name}: ArrowRight left the page for ${page.url()}`);
     }
     await root.locator('button[data-act=reset]').click();
+    // The other cases of a B-spline explorer: picking one starts it at step 0, then its middle
+    // and last rows by the arrow keys.
+    for (const [c, t] of (bspline ? pinned : []).entries()) {
+      if (c === 0) continue;
+      data = t;
+      last = t.rows.length;
+      await root.locator(`button[data-case="${c}"]`).click();
+      await check(0, `picking case ${c}`);
+      for (const k of [Math.max(1, Math.floor(last / 2)), last]) {
+        await root.locator('button[data-act=reset]').click();
+        await root.focus();
+        for (let i = 0; i < k; i++) await page.keyboard.press('ArrowRight');
+        await check(k, `case ${c}, ${k} presses of ArrowRight`);
+      }
+    }
+    if (bspline) await root.locator('button[data-case="0"]').click();
   }
   // With scripts off there is no explorer, and each text trace is on the page.
   const bare = await noScript.newPage();
   await bare.goto(pathToFileURL(file).href, { waitUntil: 'load' });
   const codes = await bare.$$eval('pre code', (cs) => cs.map((c) => c.textContent));
   if (await bare.locator('.explorer').count()) complain('an explorer appears with JavaScript disabled');
-  for (const name of names) {
-    const first = snapshotBody(snapshots, name.replace(/\.json$/, '')).split('\n')[0];
+  for (const [name, text] of scripts) {
+    const first = snapshotBody(snapshots, text || name.replace(/\.json$/, '')).split('\n')[0];
     if (!codes.some((c) => c.startsWith(first))) {
       complain(`with JavaScript disabled the text trace of ${name} (${JSON.stringify(first)}) is missing`);
     }
