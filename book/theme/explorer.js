@@ -387,6 +387,8 @@
   }
 
   function start() {
+    // Prose about the explorers (class explorer-only) is shown only when they run.
+    document.documentElement.classList.add('explorers-on');
     document.querySelectorAll('script.search-explorer').forEach(graphExplorer);
     document.querySelectorAll('script.maze-explorer').forEach(mazeExplorer);
     document.querySelectorAll('script.bspline-explorer').forEach(bsplineExplorer);

@@ -192,6 +192,7 @@ export async function checkExplorers(page, { file, snapshots, shotDir, noScript 
   await bare.goto(pathToFileURL(file).href, { waitUntil: 'load' });
   const codes = await bare.$$eval('pre code', (cs) => cs.map((c) => c.textContent));
   if (await bare.locator('.explorer').count()) complain('an explorer appears with JavaScript disabled');
+  if (await bare.locator('.explorer-only:visible').count()) complain('prose about an explorer shows with JavaScript disabled');
   for (const [name, text] of scripts) {
     const first = snapshotBody(snapshots, text || name.replace(/\.json$/, '')).split('\n')[0];
     if (!codes.some((c) => c.startsWith(first))) {
