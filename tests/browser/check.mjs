@@ -58,7 +58,9 @@ async function checkPage(file) {
   page.on('pageerror', (e) => complain(`page error: ${e.message}`));
   page.on('console', (m) => { if (m.type() === 'error') complain(`console error: ${m.text()}`); });
 
-  await page.goto(pathToFileURL(file).href, { waitUntil: 'load' });
+  // print.html holds every chapter (2 MB, 8 inlined traces): on two busy shared cores its load
+  // once took over Playwright's default 30 s while explorers were stepped through beside it.
+  await page.goto(pathToFileURL(file).href, { waitUntil: 'load', timeout: 120_000 });
   await page.evaluate(() => document.fonts.ready);
   const facts = await page.evaluate(() => {
     const main = document.querySelector('main');
