@@ -296,6 +296,10 @@ fn nonsense_graphs_are_refused() {
     let e = bad(&GOOD.replace("[\"a\", \"b\", \"c\"]", "[\"a\", \"\", \"b\", \"c\"]"));
     assert_eq!((e.line, e.field.as_deref()), (Some(1), Some("nodes[1]")), "{e}");
     assert!(e.message.contains("empty string"), "{e}");
+    // A name that would close the book's inlined JSON (the explorers' <script> element).
+    let e = bad(&GOOD.replace("[\"a\", \"b\", \"c\"]", "[\"a\", \"</script>\", \"b\", \"c\"]"));
+    assert_eq!(e.field.as_deref(), Some("nodes[1]"), "{e}");
+    assert!(e.message.contains("without <"), "{e}");
     let e = bad(&format!("{GOOD}[position]\na = [0, 1e308]\nb = [0, -1e308]\nc = [1, 1]\n"));
     assert_eq!(e.field.as_deref(), Some("position.a[1]"), "{e}");
     let e = bad(&GOOD.replacen("cost = 1.0", "cost = 1e308", 1));
