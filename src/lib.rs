@@ -20,6 +20,7 @@ pub mod fixed;
 pub mod plot;
 pub mod rng;
 
+pub mod hardware;
 pub mod model;
 pub mod rotation;
 pub mod search;

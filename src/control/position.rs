@@ -33,7 +33,13 @@ pub struct PositionController<'a> {
 impl<'a> PositionController<'a> {
     /// `horizontal` is the x and y loops' PID (output: an acceleration in m/s² per metre).
     pub fn new(vehicle: &'a Vehicle, horizontal: PidSettings, attitude: AttitudeSettings) -> Self {
-        Self { attitude: AttitudeController::new(vehicle, attitude), pids: [Pid::new(horizontal), Pid::new(horizontal)] }
+        Self::with_axes(vehicle, horizontal, horizontal, attitude)
+    }
+
+    /// As [`PositionController::new`], with an x and a y PID of their own (the report's §7.2
+    /// gains differ per axis).
+    pub fn with_axes(vehicle: &'a Vehicle, x: PidSettings, y: PidSettings, attitude: AttitudeSettings) -> Self {
+        Self { attitude: AttitudeController::new(vehicle, attitude), pids: [Pid::new(x), Pid::new(y)] }
     }
 
     /// The attitude reference (φ*, θ*, ψ*, z*) for position reference `r` in state `x`.

@@ -5,6 +5,7 @@
 
 mod loglog;
 pub mod control;
+pub mod hardware;
 pub mod modelling;
 pub mod search;
 pub mod trajectories;

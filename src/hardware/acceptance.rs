@@ -1,0 +1,278 @@
+//! Exercise 7.2's acceptance tests: functions that judge a flight log (hover within 10 cm of the
+//! reference for 10 s; a 1 m step in x with under 30 cm of overshoot), run here on simulated
+//! Crazyflie flights with the report's §7.2 gains through the Control chapter's cascade.
+//! Input: `examples/data/acceptance.toml` and the airframe `examples/data/crazyflie.toml`.
+
+use std::fmt;
+use std::path::Path;
+
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+use crate::control::flight::{ModelKind, fly, step_reference};
+use crate::control::pid::{PidGains, PidSettings};
+use crate::control::position::PositionController;
+use crate::control::spec::{LoopSpec, PidSpec, attitude_settings};
+use crate::control::{StepMetrics, step_metrics};
+use crate::data::{DataError, DataFile, require_finite};
+use crate::fixed::fixed;
+use crate::model::{EulerState, Vehicle};
+use crate::sim::{ClosedLoopRun, SimulationError};
+
+/// `[gains]`: the report's (12a)–(12c), diagonal entries for x, y, z.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReportGains {
+    /// K_p diagonal: x, y [rad of tilt per m], z [N per m].
+    pub kp: [f64; 3],
+    /// K_d diagonal: x, y [rad per m/s], z [N per m/s].
+    pub kd: [f64; 3],
+    /// K_i diagonal: x, y [rad per m s], z [N per m s].
+    pub ki: [f64; 3],
+}
+
+/// `[hover]`: the first test.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct HoverSpec {
+    /// [m] above the start.
+    pub height: f64,
+    /// [m] every axis must stay within.
+    pub radius: f64,
+    /// [s] it must stay there.
+    pub hold: f64,
+}
+
+/// `[step]`: the second test, from hover at the hover height.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct StepSpec {
+    /// [m] of the step in x.
+    pub x: f64,
+    /// [m] of overshoot allowed.
+    pub max_overshoot: f64,
+}
+
+/// `examples/data/acceptance.toml`.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct AcceptanceProblem {
+    /// How each flight is run.
+    #[serde(rename = "loop")]
+    pub flight: LoopSpec,
+    /// The report's position gains.
+    pub gains: ReportGains,
+    /// The inner attitude loop (the onboard controller, modelled).
+    pub attitude: PidSpec,
+    /// The hover test.
+    pub hover: HoverSpec,
+    /// The step test.
+    pub step: StepSpec,
+}
+
+impl AcceptanceProblem {
+    /// Reads and checks an acceptance file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, DataError> {
+        let file = DataFile::read(path)?;
+        let problem: Self = file.parse()?;
+        problem.flight.check(&file)?;
+        problem.attitude.check(&file, "attitude")?;
+        for (name, values) in [("kp", problem.gains.kp), ("kd", problem.gains.kd), ("ki", problem.gains.ki)] {
+            for v in values {
+                let field = format!("gains.{name}");
+                require_finite(&file, &field, v)?;
+                if !(0.0..=1e3).contains(&v) {
+                    return Err(file.error(&field, format!("expected gains from 0 to 1000, found {v}")));
+                }
+            }
+        }
+        let h = problem.hover;
+        for (field, v, hi) in [("hover.height", h.height, 100.0), ("hover.radius", h.radius, 10.0), ("hover.hold", h.hold, problem.flight.horizon)] {
+            require_finite(&file, field, v)?;
+            if !(v > 0.0 && v <= hi) {
+                return Err(file.error(field, format!("expected a value above 0 and at most {hi}, found {v}")));
+            }
+        }
+        for (field, v) in [("step.x", problem.step.x), ("step.max_overshoot", problem.step.max_overshoot)] {
+            require_finite(&file, field, v)?;
+            if !(v > 0.0 && v <= 100.0) {
+                return Err(file.error(field, format!("expected a value above 0 and at most 100 m, found {v}")));
+            }
+        }
+        Ok(problem)
+    }
+}
+
+/// The verdict on a hover: the first window of `hold` seconds with every axis within `radius`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HoverVerdict {
+    /// When the first such window starts [s]; `None`: there is none.
+    pub entered: Option<f64>,
+    /// Largest |error| on any axis inside that window [m] (over the whole log without one).
+    pub worst_axis_error: f64,
+    /// Largest Euclidean error in the window [m].
+    pub worst_distance: f64,
+    /// Share of the window's samples whose Euclidean error is above the radius.
+    pub share_outside: f64,
+    /// Whether the test passes.
+    pub passed: bool,
+}
+
+// ANCHOR: judge_hover
+/// Judges a hover: is there a stretch of `hold` seconds in which x, y and z all stay within
+/// `radius` of `reference`? The numbers behind the verdict come with it.
+pub fn judge_hover(times: &[f64], position: [&[f64]; 3], reference: [f64; 3], radius: f64, hold: f64) -> HoverVerdict {
+    let error = |i: usize| [0, 1, 2].map(|a| position[a][i] - reference[a]);
+    let axis_error = |i: usize| error(i).iter().fold(0.0f64, |m, e| m.max(e.abs()));
+    let mut run_start: Option<usize> = None;
+    let mut window = None;
+    for i in 0..times.len() {
+        if axis_error(i) <= radius {
+            let s = *run_start.get_or_insert(i);
+            if times[i] - times[s] >= hold - 1e-9 {
+                window = Some((s, i));
+                break;
+            }
+        } else {
+            run_start = None;
+        }
+    }
+    let (lo, hi) = window.unwrap_or((0, times.len().saturating_sub(1)));
+    let range = lo..=hi.min(times.len().saturating_sub(1));
+    let distance = |i: usize| error(i).iter().map(|e| e * e).sum::<f64>().sqrt();
+    let n = range.clone().count().max(1) as f64;
+    HoverVerdict {
+        entered: window.map(|(s, _)| times[s]),
+        worst_axis_error: range.clone().map(axis_error).fold(0.0, f64::max),
+        worst_distance: range.clone().map(distance).fold(0.0, f64::max),
+        share_outside: range.filter(|&i| distance(i) > radius).count() as f64 / n,
+        passed: window.is_some(),
+    }
+}
+// ANCHOR_END: judge_hover
+
+/// The verdict on a step: its overshoot past the target, against the allowance.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StepVerdict {
+    /// [m] past the target in the step's direction (0 when it never passes it).
+    pub overshoot: f64,
+    /// When the response is furthest past the target [s].
+    pub peak_time: f64,
+    /// The step metrics of the Control chapter (rise, settling, final error).
+    pub metrics: Option<StepMetrics>,
+    /// Whether the test passes.
+    pub passed: bool,
+}
+
+// ANCHOR: judge_step
+/// Judges a step of `values` from their first sample to `target`: overshoot under `allowed` [m].
+pub fn judge_step(times: &[f64], values: &[f64], target: f64, allowed: f64) -> StepVerdict {
+    let direction = (target - values.first().copied().unwrap_or(target)).signum();
+    let (peak_index, past) = values
+        .iter()
+        .map(|v| direction * (v - target))
+        .enumerate()
+        .fold((0, f64::NEG_INFINITY), |best, (i, d)| if d > best.1 { (i, d) } else { best });
+    let overshoot = past.max(0.0);
+    StepVerdict {
+        overshoot,
+        peak_time: times.get(peak_index).copied().unwrap_or(0.0),
+        metrics: step_metrics(times, values, target).ok(),
+        passed: overshoot < allowed,
+    }
+}
+// ANCHOR_END: judge_step
+
+/// Both tests on the simulated Crazyflie.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AcceptanceStudy {
+    /// The vehicle's name and mass.
+    pub vehicle: String,
+    /// [kg].
+    pub mass: f64,
+    /// The data.
+    pub problem: AcceptanceProblem,
+    /// The position PIDs as our cascade runs them: accelerations [m/s²] per m, per (m/s), per (m s).
+    pub x_gains: PidGains,
+    /// y.
+    pub y_gains: PidGains,
+    /// z.
+    pub z_gains: PidGains,
+    /// The hover flight (from rest on the ground).
+    pub hover_run: ClosedLoopRun,
+    /// Its verdict.
+    pub hover: HoverVerdict,
+    /// The step flight (from hover at the hover height).
+    pub step_run: ClosedLoopRun,
+    /// Its verdict.
+    pub step: StepVerdict,
+}
+
+fn settings(g: PidGains) -> PidSettings {
+    PidSettings { gains: g, derivative_of: Default::default(), output_limit: None, derivative_filter: 0.0 }
+}
+
+// ANCHOR: acceptance_tests
+/// Exercise 7.2's two tests, flown on the nonlinear model of `vehicle` with the report's gains:
+/// tilt gains (x, y) times g, and thrust gains (z) over m, since our cascade's PIDs output
+/// accelerations.
+pub fn acceptance_tests(vehicle: &Vehicle, problem: &AcceptanceProblem) -> Result<AcceptanceStudy, SimulationError> {
+    let (g, m) = (vehicle.gravity, vehicle.mass);
+    let k = &problem.gains;
+    let axis = |a: usize, factor: f64| PidGains::new(k.kp[a] * factor, k.ki[a] * factor, k.kd[a] * factor);
+    let (x_gains, y_gains, z_gains) = (axis(0, g), axis(1, g), axis(2, 1.0 / m));
+    let altitude = PidSpec { kp: z_gains.kp, ki: z_gains.ki, kd: z_gains.kd, derivative_of: Default::default(), output_limit: None, derivative_filter: None };
+    let inner = attitude_settings(&problem.attitude, &altitude);
+    let h = problem.hover.height;
+    let fly_to = |x0: EulerState, target: SVector<f64, 4>| {
+        let mut c = PositionController::with_axes(vehicle, settings(x_gains), settings(y_gains), inner);
+        fly(ModelKind::Nonlinear, vehicle, &mut c, &step_reference(target), x0, problem.flight.settings())
+    };
+    let hover_run = fly_to(EulerState::zeros(), SVector::<f64, 4>::new(0.0, 0.0, h, 0.0))?;
+    let mut at_height = EulerState::zeros();
+    at_height[2] = h;
+    let step_run = fly_to(at_height, SVector::<f64, 4>::new(problem.step.x, 0.0, h, 0.0))?;
+    let channel = |run: &ClosedLoopRun, c: &str| run.log.channel(c).unwrap_or_default();
+    let (hx, hy, hz) = (channel(&hover_run, "x"), channel(&hover_run, "y"), channel(&hover_run, "z"));
+    let hover = judge_hover(&hover_run.log.times, [&hx, &hy, &hz], [0.0, 0.0, h], problem.hover.radius, problem.hover.hold);
+    let step = judge_step(&step_run.log.times, &channel(&step_run, "x"), problem.step.x, problem.step.max_overshoot);
+    Ok(AcceptanceStudy { vehicle: vehicle.name.clone(), mass: m, problem: problem.clone(), x_gains, y_gains, z_gains, hover_run, hover, step_run, step })
+}
+// ANCHOR_END: acceptance_tests
+
+fn verdict(passed: bool) -> &'static str {
+    if passed { "PASS" } else { "FAIL" }
+}
+
+impl fmt::Display for AcceptanceStudy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let p = &self.problem;
+        writeln!(f, "Acceptance tests on the simulated {} (report §7.2)", self.vehicle)?;
+        writeln!(f, "report gains (12a)-(12c): K_p = diag({}, {}, {}), K_d = diag({}, {}, {}), K_i = diag({}, {}, {})",
+            fixed(p.gains.kp[0], 3), fixed(p.gains.kp[1], 3), fixed(p.gains.kp[2], 3),
+            fixed(p.gains.kd[0], 3), fixed(p.gains.kd[1], 3), fixed(p.gains.kd[2], 3),
+            fixed(p.gains.ki[0], 3), fixed(p.gains.ki[1], 3), fixed(p.gains.ki[2], 3))?;
+        writeln!(f, "as our cascade runs them (accelerations; x, y times g, z over m = {} kg):", fixed(self.mass, 4))?;
+        for (name, gains) in [("x", self.x_gains), ("y", self.y_gains), ("z", self.z_gains)] {
+            writeln!(f, "  {name}: K_p = {}, K_i = {}, K_d = {}", fixed(gains.kp, 4), fixed(gains.ki, 4), fixed(gains.kd, 4))?;
+        }
+        writeln!(f, "inner attitude loop: {}; controller every {} s, {} s per flight", p.attitude, fixed(p.flight.control_period, 3), fixed(p.flight.horizon, 1))?;
+        writeln!(f)?;
+        let h = &self.hover;
+        writeln!(f, "hover {} m above the start, every axis within {} m for {} s: {}", fixed(p.hover.height, 2), fixed(p.hover.radius, 2), fixed(p.hover.hold, 1), verdict(h.passed))?;
+        match h.entered {
+            Some(t) => writeln!(f, "  inside from t = {} s; in the window: largest axis error {} m, largest distance {} m, {} % of samples farther than {} m",
+                fixed(t, 2), fixed(h.worst_axis_error, 4), fixed(h.worst_distance, 4), fixed(100.0 * h.share_outside, 1), fixed(p.hover.radius, 2))?,
+            None => writeln!(f, "  never inside long enough; largest axis error {} m", fixed(h.worst_axis_error, 4))?,
+        }
+        let s = &self.step;
+        writeln!(f, "step of {} m in x from hover, overshoot under {} m: {}", fixed(p.step.x, 2), fixed(p.step.max_overshoot, 2), verdict(s.passed))?;
+        writeln!(f, "  overshoot {} m at t = {} s", fixed(s.overshoot, 4), fixed(s.peak_time, 2))?;
+        if let Some(m) = &s.metrics {
+            let opt = |v: Option<f64>| v.map(|t| format!("{} s", fixed(t, 2))).unwrap_or_else(|| "not within the run".into());
+            writeln!(f, "  rise time {}, settling time (2 %) {}, final error {} m", opt(m.rise_time), opt(m.settling_time), fixed(m.steady_state_error, 4))?;
+        }
+        let outcome = |r: &ClosedLoopRun| if r.completed() { "completed".to_string() } else { format!("{:?}", r.outcome) };
+        writeln!(f, "flights: hover {}, step {}", outcome(&self.hover_run), outcome(&self.step_run))
+    }
+}

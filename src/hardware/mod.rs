@@ -1,0 +1,19 @@
+//! The Hardware chapter (report Part VII): from the simulator to a real Crazyflie. The
+//! thrust-to-PWM fits, the motion-capture calibration, the setpoints the aircraft takes, and the
+//! acceptance tests that judge a flight log. The radio itself is behind the `crazyflie` feature,
+//! in `examples/crazyflie.rs`.
+
+pub mod acceptance;
+pub mod log;
+pub mod mocap;
+pub mod setpoint;
+pub mod stats;
+pub mod thrust_map;
+pub mod thrust_pwm;
+
+pub use acceptance::{AcceptanceProblem, AcceptanceStudy, acceptance_tests, judge_hover, judge_step};
+pub use mocap::{MocapProblem, MocapStudy, mocap_calibration};
+pub use setpoint::{AttitudeCommand, CrazyflieSetpoint, SetpointLimits, THRUST_MAX, to_setpoint};
+pub use stats::{FitError, LeastSquares, least_squares};
+pub use thrust_map::{FirmwareMap, LinearMapping, PWM_FULL};
+pub use thrust_pwm::{ThrustPwmProblem, ThrustPwmStudy, thrust_pwm};

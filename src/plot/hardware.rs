@@ -1,0 +1,84 @@
+//! Figures of the Hardware chapter, composed from the shared primitives: the thrust-to-PWM
+//! data with its fits and mappings, the calibrated route in the cage, and the acceptance flights
+//! with their tests' bounds.
+
+use super::{LegendAt, Series, TimeSeriesFigure, XyFigure};
+use crate::hardware::mocap::{MocapStudy, Pairs};
+use crate::hardware::thrust_map::PWM_FULL;
+use crate::hardware::{AcceptanceStudy, ThrustPwmStudy};
+
+/// Samples of a curve pwm(T) over thrust 0 ..= `t_max`, kept inside the PWM range.
+fn curve(label: &str, t_max: f64, pwm: impl Fn(f64) -> f64) -> Series {
+    let points = (0..=200)
+        .map(|k| t_max * k as f64 / 200.0)
+        .map(|t| (t, pwm(t)))
+        .filter(|(_, p)| (0.0..=PWM_FULL).contains(p))
+        .collect();
+    Series::line(label, points)
+}
+
+/// The log (dots), the linear and quadratic fits, Bitcraze's map and the report's two mappings,
+/// as PWM over the total thrust, with the hover thrust marked.
+pub fn thrust_pwm_figure(study: &ThrustPwmStudy) -> XyFigure {
+    let p = &study.problem;
+    let full = p.firmware.full_thrust();
+    let samples = study.samples.thrust.iter().copied().zip(study.samples.pwm.iter().copied()).collect();
+    let poly = |c: &[f64], t: f64| c.iter().rev().fold(0.0, |acc, ci| acc * t + ci);
+    let (lin, quad) = (study.linear.coefficients.clone(), study.quadratic.coefficients.clone());
+    let (r, w) = (p.report, study.hover_thrust);
+    let series = vec![
+        Series::dots("log (synthetic)", samples).coloured(5),
+        curve("Bitcraze map, inverted", full, |t| p.firmware.pwm_for(t).unwrap_or(f64::NAN)).coloured(6),
+        curve("fitted linear", full, |t| poly(&lin, t)).coloured(0),
+        curve("fitted quadratic", full, |t| poly(&quad, t)).coloured(2),
+        curve("report regression (u = T)", full, |t| r.regression.pwm(t)).coloured(1),
+        curve("report hover-anchored (u = T - m g)", full, |t| r.hover_anchored.pwm(t - w)).coloured(3),
+        Series::dots("hover thrust m g", (0..=40).map(|k| (w, PWM_FULL * k as f64 / 40.0)).collect()).coloured(4),
+    ];
+    let mut figure = XyFigure::new("Thrust to PWM: log, fits and mappings (report §7.2)", "total thrust T [N]", "PWM", series);
+    figure.x_range = Some((0.0, full));
+    figure.y_range = Some((0.0, PWM_FULL));
+    figure.legend = LegendAt::Below;
+    figure
+}
+
+/// Top view of the cage: the A* route in motion-capture coordinates and the first sample's
+/// measured calibration points.
+pub fn mocap_figure(study: &MocapStudy, pairs: &[Pairs]) -> XyFigure {
+    let route: Vec<(f64, f64)> = study.route.iter().map(|w| (w.position[0], w.position[1])).collect();
+    let mut series = vec![Series::line("A* route, calibrated (top view)", route.clone()).coloured(0), Series::dots("waypoints", route).coloured(0)];
+    for (i, (s, p)) in study.samples.iter().zip(pairs).enumerate() {
+        series.push(Series::dots(format!("calibration points: {}", s.name), p.iter().map(|(_, w)| (w[0], w[1])).collect()).coloured(i + 1));
+    }
+    let mut figure = XyFigure::new("The maze route in the motion-capture cage (report §7.1)", "x [m]", "y [m]", series);
+    figure.legend = LegendAt::Below;
+    figure
+}
+
+/// The hover flight's errors with the ±radius band, and the step flight's x with the target and
+/// the overshoot allowance.
+pub fn acceptance_figure(study: &AcceptanceStudy) -> TimeSeriesFigure {
+    let p = &study.problem;
+    let band = |times: &[f64], level: f64, label: &str| {
+        Series::dots(label, times.iter().step_by(25).map(|&t| (t, level)).collect()).coloured(6)
+    };
+    let hover = &study.hover_run;
+    let mut errors: Vec<Series> = Vec::new();
+    for (i, (axis, reference)) in [("x", 0.0), ("y", 0.0), ("z", p.hover.height)].into_iter().enumerate() {
+        if let Some(points) = hover.log.series(axis) {
+            errors.push(Series::line(format!("{axis} error"), points.into_iter().map(|(t, v)| (t, v - reference)).collect()).coloured(i));
+        }
+    }
+    errors.push(band(&hover.log.times, p.hover.radius, "±10 cm bound"));
+    errors.push(band(&hover.log.times, -p.hover.radius, ""));
+    let step = &study.step_run;
+    let mut x = Vec::new();
+    if let Some(points) = step.log.series("x") {
+        x.push(Series::line("x", points).coloured(0));
+    }
+    x.push(band(&step.log.times, p.step.x, "target"));
+    x.push(band(&step.log.times, p.step.x + p.step.max_overshoot, "target + allowed overshoot").coloured(1));
+    TimeSeriesFigure::new("Acceptance flights on the simulated Crazyflie (report §7.2)", "t [s]")
+        .panel("hover: error [m]", errors)
+        .panel("step: x [m]", x)
+}

@@ -1,0 +1,186 @@
+//! Answer key for the Hardware chapter (report Part VII).
+
+mod common;
+use common::{pin_json, pin_text};
+
+use uas::hardware::mocap::{MocapProblem, synthetic_pairs};
+use uas::hardware::thrust_pwm::{ThrustPwmProblem, synthetic_rows};
+use uas::hardware::*;
+
+/// The rows block of the bundled log as the generator writes it.
+fn synthetic_block(problem: &ThrustPwmProblem) -> String {
+    let spec = problem.synthetic.expect("the bundled log is synthetic");
+    synthetic_rows(&spec, &problem.firmware, &problem.vehicle)
+        .iter()
+        .map(|[t, p, a]| format!("  [{t:.2}, {p:.0}, {a:.4}],\n"))
+        .collect()
+}
+
+/// Replaces (with `UAS_WRITE_SYNTHETIC=1`) or checks the `rows = [ … ]` blocks of a bundled
+/// file, in order, against what the generator makes.
+fn check_rows_blocks(file_name: &str, blocks: &[String]) {
+    let path = uas::cli::bundled_data(file_name);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut out = String::new();
+    let mut rest = text.as_str();
+    for block in blocks {
+        let start = rest.find("rows = [\n").expect("a rows block") + "rows = [\n".len();
+        let end = start + rest[start..].find("]\n").expect("rows block ends");
+        assert!(
+            std::env::var_os("UAS_WRITE_SYNTHETIC").is_some() || &rest[start..end] == block,
+            "examples/data/{file_name}: a rows block is not what its [synthetic] table makes (UAS_WRITE_SYNTHETIC=1 rewrites it)"
+        );
+        out.push_str(&rest[..start]);
+        out.push_str(block);
+        rest = &rest[end..];
+    }
+    out.push_str(rest);
+    if std::env::var_os("UAS_WRITE_SYNTHETIC").is_some() {
+        std::fs::write(&path, out).unwrap();
+    }
+}
+
+/// The bundled log is exactly what its [synthetic] table makes: the page's "synthetic, made
+/// from Bitcraze's map with this noise" is checked, not claimed. `UAS_WRITE_SYNTHETIC=1`
+/// rewrites the rows (after a change to [synthetic]).
+#[test]
+fn the_bundled_thrust_log_is_what_its_generator_makes() {
+    let path = uas::cli::bundled_data("thrust_pwm.toml");
+    let file = uas::data::DataFile::read(&path).unwrap();
+    let problem: ThrustPwmProblem = file.parse().unwrap();
+    check_rows_blocks("thrust_pwm.toml", &[synthetic_block(&problem)]);
+}
+
+/// The same for the calibration pairs: each sample from its own `made_with` transform.
+#[test]
+fn the_bundled_calibration_pairs_are_what_their_generator_makes() {
+    let file = uas::data::DataFile::read(uas::cli::bundled_data("mocap_calibration.toml")).unwrap();
+    let problem: MocapProblem = file.parse().unwrap();
+    let spec = problem.synthetic.expect("the bundled pairs are synthetic");
+    let blocks: Vec<String> = problem
+        .sample
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            synthetic_pairs(&spec, &s.made_with.expect("synthetic samples say how they were made"), i as u64)
+                .iter()
+                .map(|(m, w)| format!("  [{:.0}, {:.0}, {:.0}, {:.3}, {:.3}, {:.3}],\n", m[0], m[1], m[2], w[0], w[1], w[2]))
+                .collect()
+        })
+        .collect();
+    check_rows_blocks("mocap_calibration.toml", &blocks);
+}
+
+/// §7.2: the fits, the mappings at hover and the mass (10a) implies, pinned as the book shows
+/// them and as JSON for the cross-check.
+#[test]
+fn thrust_pwm_answer_is_pinned() {
+    let (problem, samples) = ThrustPwmProblem::bundled().unwrap();
+    let study = thrust_pwm(&problem, &samples).unwrap();
+    pin_text!("thrust_pwm", study.to_string());
+    pin_json!("thrust_pwm", serde_json::json!({
+        "linear": &study.linear.coefficients, "linear_half_widths": &study.linear.half_widths,
+        "quadratic": &study.quadratic.coefficients, "quadratic_half_widths": &study.quadratic.half_widths,
+        "firmware_form": &study.firmware_form.coefficients, "firmware_form_half_widths": &study.firmware_form.half_widths,
+        "hover": &study.hover, "implied_mass": study.implied_mass, "firmware_mass_at_anchor": study.firmware_mass_at_anchor,
+    }));
+    // The fit recovers the map the synthetic log was made from, within its own intervals.
+    let f = &study.firmware_form;
+    assert!((f.coefficients[0] - problem.firmware.a).abs() < f.half_widths[0]);
+    assert!((f.coefficients[1] - problem.firmware.b).abs() < f.half_widths[1]);
+    // The log's mass is the one the firmware map holds up at the report's hover PWM (the file says so).
+    assert!((study.firmware_mass_at_anchor - problem.vehicle.mass).abs() < 1e-4);
+    // (10a) solved back gives the printed c1.
+    let r = problem.report;
+    assert!((r.anchor_pwm - study.implied_weight * r.anchor_constant - r.hover_anchored.c1).abs() < 1e-9);
+    // The first mapping cannot lift the aircraft; Bitcraze's inverse hovers exactly.
+    assert!(study.hover[0].thrust_to_weight < 0.7);
+    let inverse = study.hover.last().unwrap();
+    assert!((inverse.thrust_to_weight - 1.0).abs() < 1e-9);
+}
+
+/// §7.1: Table 1's form from the aligned sample, the full fit finds the turned cage, and the route.
+#[test]
+fn mocap_calibration_answer_is_pinned() {
+    let (problem, pairs, maze) = MocapProblem::bundled().unwrap();
+    let study = mocap_calibration(&problem, &pairs, &maze).unwrap();
+    pin_text!("mocap_calibration", study.to_string());
+    let fits: Vec<_> = study
+        .samples
+        .iter()
+        .map(|s| serde_json::json!({
+            "name": s.name,
+            "per_axis": s.per_axis.iter().map(|a| (&a.fit.coefficients, &a.fit.half_widths)).collect::<Vec<_>>(),
+            "per_axis_rms": s.per_axis_rms, "affine": &s.affine, "rotation_needed": s.rotation_needed,
+        }))
+        .collect();
+    pin_json!("mocap_calibration", serde_json::json!({ "samples": fits, "route": &study.route }));
+    // Each sample's fit lands on the transform it was made with, within its intervals (aligned)
+    // or by the full fit (turned).
+    let aligned = &study.samples[0];
+    let truth = problem.sample[0].made_with.unwrap();
+    for (a, fit) in aligned.per_axis.iter().enumerate() {
+        assert!((fit.fit.coefficients[0] - truth.offset[a]).abs() < fit.fit.half_widths[0] * 1.5, "{} offset", fit.axis);
+        assert!((fit.fit.coefficients[1] - truth.scale[a]).abs() < fit.fit.half_widths[1] * 1.5, "{} scale", fit.axis);
+    }
+    assert!(!aligned.rotation_needed && study.samples[1].rotation_needed);
+    assert!((study.samples[1].affine.yaw - problem.sample[1].made_with.unwrap().yaw).abs() < 0.1);
+    assert_eq!(study.route.first().unwrap().cell, [0, 0, 0]);
+}
+
+/// §7.2's tests on the simulated Crazyflie: both pass, with the numbers behind them.
+#[test]
+fn acceptance_answer_is_pinned() {
+    let vehicle = uas::model::Vehicle::bundled("crazyflie.toml").unwrap();
+    let problem = AcceptanceProblem::load(uas::cli::bundled_data("acceptance.toml")).unwrap();
+    let study = acceptance_tests(&vehicle, &problem).unwrap();
+    pin_text!("acceptance", study.to_string());
+    assert!(study.hover_run.completed() && study.step_run.completed());
+    assert!(study.hover.passed && study.step.passed);
+    assert!(study.step.overshoot > 0.0, "the step does overshoot, as the report saw");
+}
+
+/// The judges on logs made by hand: a hover that leaves the band too often fails, a step that
+/// overshoots by more than allowed fails, and the numbers say by how much.
+#[test]
+fn the_judges_fail_what_they_should() {
+    let times: Vec<f64> = (0..=200).map(|k| k as f64 * 0.1).collect();
+    let wobble: Vec<f64> = times.iter().map(|t| 1.0 + 0.12 * (t * 0.7).sin()).collect();
+    let zeros = vec![0.0; times.len()];
+    let v = judge_hover(&times, [&zeros, &zeros, &wobble], [0.0, 0.0, 1.0], 0.1, 10.0);
+    assert!(!v.passed && v.entered.is_none() && (v.worst_axis_error - 0.12).abs() < 1e-3, "{v:?}");
+    let calm: Vec<f64> = times.iter().map(|t| 1.0 + 0.05 * (t * 0.7).sin()).collect();
+    let v = judge_hover(&times, [&zeros, &zeros, &calm], [0.0, 0.0, 1.0], 0.1, 10.0);
+    assert!(v.passed && v.entered == Some(0.0) && v.share_outside == 0.0, "{v:?}");
+    let step: Vec<f64> = times.iter().map(|&t| 1.0 - (-t).exp() * (3.0 * t).cos()).collect();
+    let v = judge_step(&times, &step, 1.0, 0.3);
+    let peak = step.iter().copied().fold(f64::MIN, f64::max) - 1.0;
+    assert!(!v.passed && (v.overshoot - peak).abs() < 1e-12 && peak > 0.3, "{v:?}");
+}
+
+/// Bad logs are refused with their line and what was expected (issue 12's list).
+#[test]
+fn bad_thrust_logs_are_refused_with_their_line() {
+    let good = std::fs::read_to_string(uas::cli::bundled_data("thrust_pwm.toml")).unwrap();
+    let line_of = |needle: &str| good.lines().position(|l| l.contains(needle)).unwrap() + 1;
+    let cases = [
+        (good.replace("columns = [\"time\", \"pwm\", \"acc_z\"]", "columns = [\"time\", \"pwm\"]"), line_of("columns ="), "column named `acc_z`"),
+        (good.replace("  [0.10, 43857, 0.9852],", "  [0.00, 43857, 0.9852],"), line_of("[0.10, 43857"), "expected time to increase"),
+        (good.replace("  [0.10, 43857, 0.9852],", "  [0.10, 43857, 19.0],"), line_of("[0.10, 43857"), "full thrust"),
+        (good.replace("  [0.10, 43857, 0.9852],", "  [0.10, 43857],"), line_of("[0.10, 43857"), "expected 3 numbers"),
+    ];
+    for (text, line, expected) in cases {
+        let file = uas::data::DataFile::from_text("bad.toml", text);
+        let problem: ThrustPwmProblem = file.parse().unwrap();
+        let path = common::scratch_dir("bad_thrust").join("bad.toml");
+        std::fs::write(&path, file.text()).unwrap();
+        let e = ThrustPwmProblem::load(&path).unwrap_err().to_string();
+        assert!(e.contains(&format!("bad.toml:{line}:")) && e.contains(expected), "{e}");
+        let _ = problem;
+    }
+    let few: String = good.lines().filter(|l| !l.starts_with("  [") || l.starts_with("  [0.00") || l.starts_with("  [0.10")).map(|l| format!("{l}\n")).collect();
+    let path = common::scratch_dir("few_thrust").join("few.toml");
+    std::fs::write(&path, few).unwrap();
+    let e = ThrustPwmProblem::load(&path).unwrap_err().to_string();
+    assert!(e.contains("few.toml:") && e.contains("expected from 4"), "{e}");
+}
