@@ -307,6 +307,33 @@ fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
             CASES,
         ),
         ("gimbal", "gimbal_lock.toml", |p| Ok(shown(GimbalProblem::load(p)?.solve())), CASES),
+        (
+            "thrust pwm",
+            "thrust_pwm.toml",
+            |p| {
+                let (problem, samples) = uas::hardware::ThrustPwmProblem::load(p)?;
+                Ok(shown(uas::hardware::thrust_pwm(&problem, &samples)))
+            },
+            CASES,
+        ),
+        (
+            "mocap calibration",
+            "mocap_calibration.toml",
+            |p| {
+                let (problem, pairs, maze) = uas::hardware::MocapProblem::load(p)?;
+                Ok(shown(uas::hardware::mocap_calibration(&problem, &pairs, &maze)))
+            },
+            CASES,
+        ),
+        (
+            "acceptance",
+            "acceptance.toml",
+            |p| {
+                let v = Vehicle::load(bundled_data("crazyflie.toml")).unwrap();
+                Ok(shown(uas::hardware::acceptance_tests(&v, &uas::hardware::AcceptanceProblem::load(p)?)))
+            },
+            8,
+        ),
     ]
 }
 
@@ -362,6 +389,7 @@ fn every_reader_survives_nasty_values() {
 
 /// Every example and the flag its data file goes through (`None`: it reads no file).
 const EXAMPLES: &[(&str, Option<(&str, &str)>)] = &[
+    ("acceptance", Some(("--data", "acceptance.toml"))),
     ("airframes", Some(("--vehicle", "crazyflie.toml"))),
     ("attitude_step", Some(("--data", "attitude_step.toml"))),
     ("astar_trace", Some(("--graph", "course-graph.toml"))),
@@ -380,6 +408,7 @@ const EXAMPLES: &[(&str, Option<(&str, &str)>)] = &[
     ("maze_3d", Some(("--maze", "maze-3d.txt"))),
     ("min_snap", Some(("--data", "min_snap.toml"))),
     ("min_snap_hoops", Some(("--data", "min_snap_hoops.toml"))),
+    ("mocap_calibration", Some(("--data", "mocap_calibration.toml"))),
     ("model_terms", Some(("--data", "model_terms.toml"))),
     ("op_counts", None),
     ("open_loop", Some(("--vehicle", "vehicle.toml"))),
@@ -387,6 +416,7 @@ const EXAMPLES: &[(&str, Option<(&str, &str)>)] = &[
     ("quaternion_compose", Some(("--data", "quaternion_compose.toml"))),
     ("quintic", Some(("--data", "quintic.toml"))),
     ("search_scaling", None),
+    ("thrust_pwm", Some(("--data", "thrust_pwm.toml"))),
     ("vector_to_vector", Some(("--data", "vector_to_vector.toml"))),
     ("ziegler_nichols", Some(("--data", "ziegler_nichols.toml"))),
     ("zxz_matrix", Some(("--data", "zxz_matrix.toml"))),
