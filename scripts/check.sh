@@ -71,7 +71,8 @@ setup_time=$(( $(date +%s) - start_all ))
 #    tests use. The examples are built once, as the programs a student runs: the tests run those
 #    binaries (tests/common's example_binary) and figures.sh draws the book's figures with them.
 #    They hold no tests of their own; one that gets a #[test] or #[cfg(test)] is also built and
-#    run as a test here.
+#    run as a test here. The `crazyflie` example (Bitcraze's radio library, behind the feature of
+#    that name) is built too, so CI builds the feature; it has no snapshot and draws no figure.
 refs="$ROOT/target/snapshot-references.txt"
 rust_tests() {
   mkdir -p "$ROOT/target"; rm -f "$refs"
@@ -80,6 +81,7 @@ rust_tests() {
     targets+=(--example "$(basename "$f" .rs)")
   done
   cargo build --examples && \
+  cargo build --example crazyflie --features crazyflie && \
   env -u INSTA_FORCE_PASS CI=true INSTA_UPDATE=no INSTA_SNAPSHOT_REFERENCES_FILE="$refs" \
     cargo test "${targets[@]}" --no-fail-fast && \
   CI=true INSTA_UPDATE=no cargo test --doc

@@ -2,6 +2,7 @@
 # Renders every figure of the book by running every example once, with its bundled data, into
 # book/src/figures/. Sourced by book.sh and check.sh after setup.sh. A figure the book shows is
 # only ever one that an example draws.
+FEATURE_EXAMPLES="crazyflie"
 render_figures() {
   local dir="$ROOT/book/src/figures" exe name failed=0
   # Start empty, so a figure no example draws any more cannot linger and hide a broken page.
@@ -11,6 +12,9 @@ render_figures() {
   step "rendering the figures into book/src/figures/"
   for src in "$ROOT"/examples/*.rs; do
     name=$(basename "$src" .rs)
+    # Examples behind a cargo feature (required-features in Cargo.toml) draw no figure: the
+    # crazyflie example talks to a radio, or prints its dry run in real time.
+    case " $FEATURE_EXAMPLES " in *" $name "*) continue ;; esac
     exe="$ROOT/target/debug/examples/$name"
     if ! "$exe" --figures "$dir" > /dev/null 2> "$ROOT/target/figure-$name.log"; then
       echo "example $name failed while rendering figures:" >&2

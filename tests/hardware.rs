@@ -184,3 +184,31 @@ fn bad_thrust_logs_are_refused_with_their_line() {
     let e = ThrustPwmProblem::load(&path).unwrap_err().to_string();
     assert!(e.contains("few.toml:") && e.contains("expected from 4"), "{e}");
 }
+
+/// The crazyflie example's dry run, through the library: the route flown on the simulated
+/// aircraft and the setpoints sent at 50 Hz, summarised (the example prints all of them).
+#[test]
+fn crazyflie_dry_run_is_pinned() {
+    use uas::hardware::setpoint::THRUST_MAX;
+    let vehicle = uas::model::Vehicle::bundled("crazyflie.toml").unwrap();
+    let gains = AcceptanceProblem::load(uas::cli::bundled_data("acceptance.toml")).unwrap();
+    let (thrust, _) = ThrustPwmProblem::bundled().unwrap();
+    let (problem, pairs, maze) = MocapProblem::bundled().unwrap();
+    let route = mocap_calibration(&problem, &pairs, &maze).unwrap().route;
+    let setpoints = dry_run(&vehicle, &gains, thrust.firmware, &route, 3.0, 50.0).unwrap();
+    let mut text = format!("{} setpoints over {} waypoints, 50 per second\n", setpoints.len(), route.len());
+    text += "  t [s]  wp roll [°] pitch [°] yaw [°/s] thrust\n";
+    for s in setpoints.iter().step_by(150) {
+        let p = s.setpoint;
+        let f = |v: f32| uas::fixed::fixed(v as f64, 3);
+        text += &format!("{:>7} {:>3} {:>8} {:>8} {:>8} {:>6}\n", uas::fixed::fixed(s.time, 2), s.waypoint, f(p.roll), f(p.pitch), f(p.yaw_rate), p.thrust);
+    }
+    let max = |f: fn(&CrazyflieSetpoint) -> f32| setpoints.iter().map(|s| f(&s.setpoint).abs()).fold(0.0f32, f32::max);
+    text += &format!("largest |roll| {:.3}°, |pitch| {:.3}°, thrust {}..{}\n", max(|s| s.roll), max(|s| s.pitch),
+        setpoints.iter().map(|s| s.setpoint.thrust).min().unwrap(), setpoints.iter().map(|s| s.setpoint.thrust).max().unwrap());
+    pin_text!("crazyflie_dry_run", text);
+    assert_eq!(setpoints.len(), 50 * 3 * route.len() + 1, "one setpoint every 20 ms, both ends included");
+    let hover = thrust.firmware.pwm_for(vehicle.mass * vehicle.gravity).unwrap();
+    let last = setpoints.last().unwrap().setpoint.thrust as f64;
+    assert!(last > 0.0 && last <= THRUST_MAX as f64 && (last - hover).abs() < 0.2 * hover, "{last} vs hover {hover}");
+}

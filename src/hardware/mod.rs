@@ -6,6 +6,7 @@
 pub mod acceptance;
 pub mod log;
 pub mod mocap;
+pub mod pilot;
 pub mod setpoint;
 pub mod stats;
 pub mod thrust_map;
@@ -13,6 +14,7 @@ pub mod thrust_pwm;
 
 pub use acceptance::{AcceptanceProblem, AcceptanceStudy, acceptance_tests, judge_hover, judge_step};
 pub use mocap::{MocapProblem, MocapStudy, mocap_calibration};
+pub use pilot::{Pilot, TimedSetpoint, dry_run};
 pub use setpoint::{AttitudeCommand, CrazyflieSetpoint, SetpointLimits, THRUST_MAX, to_setpoint};
 pub use stats::{FitError, LeastSquares, least_squares};
 pub use thrust_map::{FirmwareMap, LinearMapping, PWM_FULL};

@@ -27,7 +27,7 @@ pub fn thrust_pwm_figure(study: &ThrustPwmStudy) -> XyFigure {
     let (lin, quad) = (study.linear.coefficients.clone(), study.quadratic.coefficients.clone());
     let (r, w) = (p.report, study.hover_thrust);
     let series = vec![
-        Series::dots("log (synthetic)", samples).coloured(5),
+        Series::dots("log (synthetic)", samples).coloured(4),
         curve("Bitcraze map, inverted", full, |t| p.firmware.pwm_for(t).unwrap_or(f64::NAN)).coloured(6),
         curve("fitted linear", full, |t| poly(&lin, t)).coloured(0),
         curve("fitted quadratic", full, |t| poly(&quad, t)).coloured(2),
@@ -50,7 +50,9 @@ pub fn mocap_figure(study: &MocapStudy, pairs: &[Pairs]) -> XyFigure {
     for (i, (s, p)) in study.samples.iter().zip(pairs).enumerate() {
         series.push(Series::dots(format!("calibration points: {}", s.name), p.iter().map(|(_, w)| (w[0], w[1])).collect()).coloured(i + 1));
     }
+    let xs = series.iter().flat_map(|s| s.points.iter().map(|p| p.0)).collect::<Vec<_>>();
     let mut figure = XyFigure::new("The maze route in the motion-capture cage (report §7.1)", "x [m]", "y [m]", series);
+    figure.x_range = Some(super::padded_range(xs, 0.05));
     figure.legend = LegendAt::Below;
     figure
 }
@@ -69,8 +71,8 @@ pub fn acceptance_figure(study: &AcceptanceStudy) -> TimeSeriesFigure {
             errors.push(Series::line(format!("{axis} error"), points.into_iter().map(|(t, v)| (t, v - reference)).collect()).coloured(i));
         }
     }
-    errors.push(band(&hover.log.times, p.hover.radius, "±10 cm bound"));
-    errors.push(band(&hover.log.times, -p.hover.radius, ""));
+    errors.push(band(&hover.log.times, p.hover.radius, "+radius"));
+    errors.push(band(&hover.log.times, -p.hover.radius, "-radius"));
     let step = &study.step_run;
     let mut x = Vec::new();
     if let Some(points) = step.log.series("x") {
