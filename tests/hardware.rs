@@ -48,6 +48,9 @@ fn the_bundled_thrust_log_is_what_its_generator_makes() {
     let path = uas::cli::bundled_data("thrust_pwm.toml");
     let file = uas::data::DataFile::read(&path).unwrap();
     let problem: ThrustPwmProblem = file.parse().unwrap();
+    if problem.synthetic.is_none() {
+        return; // a real log, put in by an instructor: nothing to make again
+    }
     check_rows_blocks("thrust_pwm.toml", &[synthetic_block(&problem)]);
 }
 
@@ -56,19 +59,23 @@ fn the_bundled_thrust_log_is_what_its_generator_makes() {
 fn the_bundled_calibration_pairs_are_what_their_generator_makes() {
     let file = uas::data::DataFile::read(uas::cli::bundled_data("mocap_calibration.toml")).unwrap();
     let problem: MocapProblem = file.parse().unwrap();
-    let spec = problem.synthetic.expect("the bundled pairs are synthetic");
+    let Some(spec) = problem.synthetic else { return }; // measured pairs: nothing to make again
     let blocks: Vec<String> = problem
         .sample
         .iter()
         .enumerate()
         .map(|(i, s)| {
-            synthetic_pairs(&spec, &s.made_with.expect("synthetic samples say how they were made"), i as u64)
+            let Some(made_with) = s.made_with else { return None };
+            Some(synthetic_pairs(&spec, &made_with, i as u64)
                 .iter()
                 .map(|(m, w)| format!("  [{:.0}, {:.0}, {:.0}, {:.3}, {:.3}, {:.3}],\n", m[0], m[1], m[2], w[0], w[1], w[2]))
-                .collect()
+                .collect())
         })
-        .collect();
-    check_rows_blocks("mocap_calibration.toml", &blocks);
+        .collect::<Option<Vec<String>>>()
+        .unwrap_or_default();
+    if !blocks.is_empty() {
+        check_rows_blocks("mocap_calibration.toml", &blocks);
+    }
 }
 
 /// §7.2: the fits, the mappings at hover and the mass (10a) implies, pinned as the book shows
