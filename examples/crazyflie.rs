@@ -60,7 +60,14 @@ struct Args {
 
 fn print_setpoint(t: f64, waypoint: usize, s: &CrazyflieSetpoint) {
     let f = |v: f32| fixed(v as f64, 3);
-    println!("{:>7} {waypoint:>3} {:>8} {:>8} {:>8} {:>6}", fixed(t, 2), f(s.roll), f(s.pitch), f(s.yaw_rate), s.thrust);
+    println!(
+        "{:>7} {waypoint:>3} {:>8} {:>8} {:>8} {:>6}",
+        fixed(t, 2),
+        f(s.roll),
+        f(s.pitch),
+        f(s.yaw_rate),
+        s.thrust
+    );
 }
 
 /// Whether this machine has USB at all: without it the radio library cannot even start (rusb
@@ -85,12 +92,17 @@ fn main() -> ExitCode {
         let uri = match (&args.uri, args.dry_run) {
             (_, true) => None,
             (Some(uri), false) => Some(uri.clone()),
-            (None, false) if usb_present() => runtime.block_on(link.scan([0xE7; 5])).ok().and_then(|found| found.into_iter().next()),
+            (None, false) if usb_present() => {
+                runtime.block_on(link.scan([0xE7; 5])).ok().and_then(|found| found.into_iter().next())
+            }
             (None, false) => None,
         };
         match uri {
             None => {
-                eprintln!("dry run: no radio flight; the setpoints a flight would send, {} per second:", args.rate);
+                eprintln!(
+                    "dry run: no radio flight; the setpoints a flight would send, {} per second:",
+                    args.rate
+                );
                 println!("  t [s]  wp roll [°] pitch [°] yaw [°/s] thrust");
                 let setpoints = dry_run(&vehicle, &gains, thrust.firmware, &route, args.segment, args.rate)?;
                 let start = Instant::now();
@@ -122,7 +134,17 @@ async fn fly(
     use crazyflie_lib::subsystems::log::LogPeriod;
     eprintln!("connecting to {uri}");
     let cf = crazyflie_lib::Crazyflie::connect_from_uri(link, uri, crazyflie_lib::NoTocCache).await?;
-    let names = ["stateEstimate.x", "stateEstimate.y", "stateEstimate.z", "stateEstimate.vx", "stateEstimate.vy", "stateEstimate.vz", "stateEstimate.roll", "stateEstimate.pitch", "stateEstimate.yaw"];
+    let names = [
+        "stateEstimate.x",
+        "stateEstimate.y",
+        "stateEstimate.z",
+        "stateEstimate.vx",
+        "stateEstimate.vy",
+        "stateEstimate.vz",
+        "stateEstimate.roll",
+        "stateEstimate.pitch",
+        "stateEstimate.yaw",
+    ];
     let mut block = cf.log.create_block().await?;
     for name in names {
         block.add_variable(name).await?;

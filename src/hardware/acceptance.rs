@@ -87,16 +87,24 @@ impl AcceptanceProblem {
             }
         }
         let h = problem.hover;
-        for (field, v, hi) in [("hover.height", h.height, 100.0), ("hover.radius", h.radius, 10.0), ("hover.hold", h.hold, problem.flight.horizon)] {
+        for (field, v, hi) in [
+            ("hover.height", h.height, 100.0),
+            ("hover.radius", h.radius, 10.0),
+            ("hover.hold", h.hold, problem.flight.horizon),
+        ] {
             require_finite(&file, field, v)?;
             if !(v > 0.0 && v <= hi) {
-                return Err(file.error(field, format!("expected a value above 0 and at most {hi}, found {v}")));
+                return Err(
+                    file.error(field, format!("expected a value above 0 and at most {hi}, found {v}"))
+                );
             }
         }
         for (field, v) in [("step.x", problem.step.x), ("step.max_overshoot", problem.step.max_overshoot)] {
             require_finite(&file, field, v)?;
             if !(v > 0.0 && v <= 100.0) {
-                return Err(file.error(field, format!("expected a value above 0 and at most 100 m, found {v}")));
+                return Err(
+                    file.error(field, format!("expected a value above 0 and at most 100 m, found {v}"))
+                );
             }
         }
         Ok(problem)
@@ -121,7 +129,13 @@ pub struct HoverVerdict {
 // ANCHOR: judge_hover
 /// Judges a hover: is there a stretch of `hold` seconds in which x, y and z all stay within
 /// `radius` of `reference`? The numbers behind the verdict come with it.
-pub fn judge_hover(times: &[f64], position: [&[f64]; 3], reference: [f64; 3], radius: f64, hold: f64) -> HoverVerdict {
+pub fn judge_hover(
+    times: &[f64],
+    position: [&[f64]; 3],
+    reference: [f64; 3],
+    radius: f64,
+    hold: f64,
+) -> HoverVerdict {
     let error = |i: usize| [0, 1, 2].map(|a| position[a][i] - reference[a]);
     let axis_error = |i: usize| error(i).iter().fold(0.0f64, |m, e| m.max(e.abs()));
     let mut run_start: Option<usize> = None;
@@ -216,12 +230,22 @@ fn settings(g: PidGains) -> PidSettings {
 /// Exercise 7.2's two tests, flown on the nonlinear model of `vehicle` with the report's gains:
 /// tilt gains (x, y) times g, and thrust gains (z) over m, since our cascade's PIDs output
 /// accelerations.
-pub fn acceptance_tests(vehicle: &Vehicle, problem: &AcceptanceProblem) -> Result<AcceptanceStudy, SimulationError> {
+pub fn acceptance_tests(
+    vehicle: &Vehicle,
+    problem: &AcceptanceProblem,
+) -> Result<AcceptanceStudy, SimulationError> {
     let (g, m) = (vehicle.gravity, vehicle.mass);
     let k = &problem.gains;
     let axis = |a: usize, factor: f64| PidGains::new(k.kp[a] * factor, k.ki[a] * factor, k.kd[a] * factor);
     let (x_gains, y_gains, z_gains) = (axis(0, g), axis(1, g), axis(2, 1.0 / m));
-    let altitude = PidSpec { kp: z_gains.kp, ki: z_gains.ki, kd: z_gains.kd, derivative_of: Default::default(), output_limit: None, derivative_filter: None };
+    let altitude = PidSpec {
+        kp: z_gains.kp,
+        ki: z_gains.ki,
+        kd: z_gains.kd,
+        derivative_of: Default::default(),
+        output_limit: None,
+        derivative_filter: None,
+    };
     let inner = attitude_settings(&problem.attitude, &altitude);
     let h = problem.hover.height;
     let fly_to = |x0: EulerState, target: SVector<f64, 4>| {
@@ -234,9 +258,27 @@ pub fn acceptance_tests(vehicle: &Vehicle, problem: &AcceptanceProblem) -> Resul
     let step_run = fly_to(at_height, SVector::<f64, 4>::new(problem.step.x, 0.0, h, 0.0))?;
     let channel = |run: &ClosedLoopRun, c: &str| run.log.channel(c).unwrap_or_default();
     let (hx, hy, hz) = (channel(&hover_run, "x"), channel(&hover_run, "y"), channel(&hover_run, "z"));
-    let hover = judge_hover(&hover_run.log.times, [&hx, &hy, &hz], [0.0, 0.0, h], problem.hover.radius, problem.hover.hold);
-    let step = judge_step(&step_run.log.times, &channel(&step_run, "x"), problem.step.x, problem.step.max_overshoot);
-    Ok(AcceptanceStudy { vehicle: vehicle.name.clone(), mass: m, problem: problem.clone(), x_gains, y_gains, z_gains, hover_run, hover, step_run, step })
+    let hover = judge_hover(
+        &hover_run.log.times,
+        [&hx, &hy, &hz],
+        [0.0, 0.0, h],
+        problem.hover.radius,
+        problem.hover.hold,
+    );
+    let step =
+        judge_step(&step_run.log.times, &channel(&step_run, "x"), problem.step.x, problem.step.max_overshoot);
+    Ok(AcceptanceStudy {
+        vehicle: vehicle.name.clone(),
+        mass: m,
+        problem: problem.clone(),
+        x_gains,
+        y_gains,
+        z_gains,
+        hover_run,
+        hover,
+        step_run,
+        step,
+    })
 }
 // ANCHOR_END: acceptance_tests
 
@@ -248,31 +290,90 @@ impl fmt::Display for AcceptanceStudy {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let p = &self.problem;
         writeln!(f, "Acceptance tests on the simulated {} (report §7.2)", self.vehicle)?;
-        writeln!(f, "report gains (12a)-(12c): K_p = diag({}, {}, {}), K_d = diag({}, {}, {}), K_i = diag({}, {}, {})",
-            fixed(p.gains.kp[0], 3), fixed(p.gains.kp[1], 3), fixed(p.gains.kp[2], 3),
-            fixed(p.gains.kd[0], 3), fixed(p.gains.kd[1], 3), fixed(p.gains.kd[2], 3),
-            fixed(p.gains.ki[0], 3), fixed(p.gains.ki[1], 3), fixed(p.gains.ki[2], 3))?;
-        writeln!(f, "as our cascade runs them (accelerations; x, y times g, z over m = {} kg):", fixed(self.mass, 4))?;
+        writeln!(
+            f,
+            "report gains (12a)-(12c): K_p = diag({}, {}, {}), K_d = diag({}, {}, {}), K_i = diag({}, {}, {})",
+            fixed(p.gains.kp[0], 3),
+            fixed(p.gains.kp[1], 3),
+            fixed(p.gains.kp[2], 3),
+            fixed(p.gains.kd[0], 3),
+            fixed(p.gains.kd[1], 3),
+            fixed(p.gains.kd[2], 3),
+            fixed(p.gains.ki[0], 3),
+            fixed(p.gains.ki[1], 3),
+            fixed(p.gains.ki[2], 3)
+        )?;
+        writeln!(
+            f,
+            "as our cascade runs them (accelerations; x, y times g, z over m = {} kg):",
+            fixed(self.mass, 4)
+        )?;
         for (name, gains) in [("x", self.x_gains), ("y", self.y_gains), ("z", self.z_gains)] {
-            writeln!(f, "  {name}: K_p = {}, K_i = {}, K_d = {}", fixed(gains.kp, 4), fixed(gains.ki, 4), fixed(gains.kd, 4))?;
+            writeln!(
+                f,
+                "  {name}: K_p = {}, K_i = {}, K_d = {}",
+                fixed(gains.kp, 4),
+                fixed(gains.ki, 4),
+                fixed(gains.kd, 4)
+            )?;
         }
-        writeln!(f, "inner attitude loop: {}; controller every {} s, {} s per flight", p.attitude, fixed(p.flight.control_period, 3), fixed(p.flight.horizon, 1))?;
+        writeln!(
+            f,
+            "inner attitude loop: {}; controller every {} s, {} s per flight",
+            p.attitude,
+            fixed(p.flight.control_period, 3),
+            fixed(p.flight.horizon, 1)
+        )?;
         writeln!(f)?;
         let h = &self.hover;
-        writeln!(f, "hover {} m above the start, every axis within {} m for {} s: {}", fixed(p.hover.height, 2), fixed(p.hover.radius, 2), fixed(p.hover.hold, 1), verdict(h.passed))?;
+        writeln!(
+            f,
+            "hover {} m above the start, every axis within {} m for {} s: {}",
+            fixed(p.hover.height, 2),
+            fixed(p.hover.radius, 2),
+            fixed(p.hover.hold, 1),
+            verdict(h.passed)
+        )?;
         match h.entered {
-            Some(t) => writeln!(f, "  inside from t = {} s; in the window: largest axis error {} m, largest distance {} m, {} % of samples farther than {} m",
-                fixed(t, 2), fixed(h.worst_axis_error, 4), fixed(h.worst_distance, 4), fixed(100.0 * h.share_outside, 1), fixed(p.hover.radius, 2))?,
-            None => writeln!(f, "  never inside long enough; largest axis error {} m", fixed(h.worst_axis_error, 4))?,
+            Some(t) => writeln!(
+                f,
+                "  inside from t = {} s; in the window: largest axis error {} m, largest distance {} m, {} % of samples farther than {} m",
+                fixed(t, 2),
+                fixed(h.worst_axis_error, 4),
+                fixed(h.worst_distance, 4),
+                fixed(100.0 * h.share_outside, 1),
+                fixed(p.hover.radius, 2)
+            )?,
+            None => writeln!(
+                f,
+                "  never inside long enough; largest axis error {} m",
+                fixed(h.worst_axis_error, 4)
+            )?,
         }
         let s = &self.step;
-        writeln!(f, "step of {} m in x from hover, overshoot under {} m: {}", fixed(p.step.x, 2), fixed(p.step.max_overshoot, 2), verdict(s.passed))?;
+        writeln!(
+            f,
+            "step of {} m in x from hover, overshoot under {} m: {}",
+            fixed(p.step.x, 2),
+            fixed(p.step.max_overshoot, 2),
+            verdict(s.passed)
+        )?;
         writeln!(f, "  overshoot {} m at t = {} s", fixed(s.overshoot, 4), fixed(s.peak_time, 2))?;
         if let Some(m) = &s.metrics {
-            let opt = |v: Option<f64>| v.map(|t| format!("{} s", fixed(t, 2))).unwrap_or_else(|| "not within the run".into());
-            writeln!(f, "  rise time {}, settling time (2 %) {}, final error {} m", opt(m.rise_time), opt(m.settling_time), fixed(m.steady_state_error, 4))?;
+            let opt = |v: Option<f64>| {
+                v.map(|t| format!("{} s", fixed(t, 2))).unwrap_or_else(|| "not within the run".into())
+            };
+            writeln!(
+                f,
+                "  rise time {}, settling time (2 %) {}, final error {} m",
+                opt(m.rise_time),
+                opt(m.settling_time),
+                fixed(m.steady_state_error, 4)
+            )?;
         }
-        let outcome = |r: &ClosedLoopRun| if r.completed() { "completed".to_string() } else { format!("{:?}", r.outcome) };
+        let outcome = |r: &ClosedLoopRun| {
+            if r.completed() { "completed".to_string() } else { format!("{:?}", r.outcome) }
+        };
         writeln!(f, "flights: hover {}, step {}", outcome(&self.hover_run), outcome(&self.step_run))
     }
 }

@@ -25,7 +25,13 @@ impl LogTable {
     /// The columns named in `wanted`, in that order, after checking every row: the names are
     /// present, each row has one number per column, every number is usable, and `time` (when
     /// asked for) increases strictly. `table` is the log's dotted path in the file.
-    pub fn columns(&self, file: &DataFile, table: &str, wanted: &[&str], min_rows: usize) -> Result<Vec<Vec<f64>>, DataError> {
+    pub fn columns(
+        &self,
+        file: &DataFile,
+        table: &str,
+        wanted: &[&str],
+        min_rows: usize,
+    ) -> Result<Vec<Vec<f64>>, DataError> {
         let mut index = Vec::new();
         for name in wanted {
             match self.columns.iter().position(|c| c == name) {
@@ -33,7 +39,11 @@ impl LogTable {
                 None => {
                     return Err(file.error(
                         &format!("{table}.columns"),
-                        format!("expected a column named `{name}` (columns needed: {}), found {:?}", wanted.join(", "), self.columns),
+                        format!(
+                            "expected a column named `{name}` (columns needed: {}), found {:?}",
+                            wanted.join(", "),
+                            self.columns
+                        ),
                     ));
                 }
             }
@@ -48,7 +58,15 @@ impl LogTable {
         for (r, row) in self.rows.iter().enumerate() {
             let field = format!("{table}.rows[{r}]");
             if row.len() != self.columns.len() {
-                return Err(file.error(&field, format!("expected {} numbers ({}), found {}", self.columns.len(), self.columns.join(", "), row.len())));
+                return Err(file.error(
+                    &field,
+                    format!(
+                        "expected {} numbers ({}), found {}",
+                        self.columns.len(),
+                        self.columns.join(", "),
+                        row.len()
+                    ),
+                ));
             }
             for value in row {
                 require_finite(file, &field, *value)?;

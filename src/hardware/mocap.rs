@@ -114,7 +114,11 @@ impl MocapProblem {
         for (i, s) in problem.sample.iter().enumerate() {
             // The full fit has four coefficients per axis: five pairs leave a residual.
             let cols = s.log.columns(&file, &format!("sample[{i}].log"), &COLUMNS, 5)?;
-            pairs.push((0..cols[0].len()).map(|r| ([cols[0][r], cols[1][r], cols[2][r]], [cols[3][r], cols[4][r], cols[5][r]])).collect());
+            pairs.push(
+                (0..cols[0].len())
+                    .map(|r| ([cols[0][r], cols[1][r], cols[2][r]], [cols[3][r], cols[4][r], cols[5][r]]))
+                    .collect(),
+            );
         }
         for (field, v) in [("route.hover", problem.route.hover), ("route.landing", problem.route.landing)] {
             require_finite(&file, field, v)?;
@@ -124,7 +128,10 @@ impl MocapProblem {
         }
         let name = &problem.route.maze;
         if name.is_empty() || name.contains(['/', '\\']) {
-            return Err(file.error("route.maze", format!("expected the name of a maze file in examples/data/, found {name:?}")));
+            return Err(file.error(
+                "route.maze",
+                format!("expected the name of a maze file in examples/data/, found {name:?}"),
+            ));
         }
         let grid = Grid::load(crate::cli::bundled_data(name))?;
         Ok((problem, pairs, grid))
@@ -275,7 +282,8 @@ pub fn mocap_calibration(problem: &MocapProblem, pairs: &[Pairs], grid: &Grid) -
         for (axis, name) in ["x", "y", "z"].iter().enumerate() {
             let design = nalgebra::DMatrix::from_fn(n, 2, |i, j| if j == 0 { 1.0 } else { pairs[i].0[axis] });
             let y = DVector::from_iterator(n, pairs.iter().map(|p| p.1[axis]));
-            let fit = least_squares(&design, &y).map_err(|e| format!("sample '{}', {name} axis: {e}", spec.name))?;
+            let fit = least_squares(&design, &y)
+                .map_err(|e| format!("sample '{}', {name} axis: {e}", spec.name))?;
             ss += fit.residuals.iter().map(|r| r * r).sum::<f64>();
             fits.push(AxisFit { axis: name.to_string(), fit });
         }
@@ -292,8 +300,13 @@ pub fn mocap_calibration(problem: &MocapProblem, pairs: &[Pairs], grid: &Grid) -
         });
     }
     let (start, goal) = endpoints(grid, None, None).map_err(|e| e.to_string())?;
-    let (start, goal) = (grid.check_cell("start", start).map_err(|e| e.to_string())?, grid.check_cell("goal", goal).map_err(|e| e.to_string())?);
-    let path = run_planner(grid, start, goal, Planner::AStar).path.ok_or("the maze has no route from start to goal")?;
+    let (start, goal) = (
+        grid.check_cell("start", start).map_err(|e| e.to_string())?,
+        grid.check_cell("goal", goal).map_err(|e| e.to_string())?,
+    );
+    let path = run_planner(grid, start, goal, Planner::AStar)
+        .path
+        .ok_or("the maze has no route from start to goal")?;
     let calibration = per_axis(&samples[0]);
     let mut route: Vec<Waypoint> = corners(grid, &path)
         .into_iter()
@@ -322,20 +335,60 @@ impl fmt::Display for MocapStudy {
             writeln!(f, "             fitted                made with")?;
             for (k, what) in ["offset", "scale"].iter().enumerate() {
                 for a in &s.per_axis {
-                    let truth = s.made_with.map(|m| fixed(if k == 0 { m.offset } else { m.scale }[axis_index(&a.axis)], 3).to_string()).unwrap_or_else(|| "-".into());
-                    writeln!(f, "{} {:<7} {:>8} ± {:<8} {:>8}", a.axis, what, fixed(a.fit.coefficients[k], 4), fixed(a.fit.half_widths[k], 4), truth)?;
+                    let truth = s
+                        .made_with
+                        .map(|m| {
+                            fixed(if k == 0 { m.offset } else { m.scale }[axis_index(&a.axis)], 3).to_string()
+                        })
+                        .unwrap_or_else(|| "-".into());
+                    writeln!(
+                        f,
+                        "{} {:<7} {:>8} ± {:<8} {:>8}",
+                        a.axis,
+                        what,
+                        fixed(a.fit.coefficients[k], 4),
+                        fixed(a.fit.half_widths[k], 4),
+                        truth
+                    )?;
                 }
             }
             writeln!(f, "per-axis fit: rms distance {} m", fixed(s.per_axis_rms, 4))?;
             let af = &s.affine;
             writeln!(f, "full fit, mocap = A map + t, A = R S:")?;
-            writeln!(f, "  t = ({}, {}, {}) m", fixed(af.translation[0], 4), fixed(af.translation[1], 4), fixed(af.translation[2], 4))?;
-            writeln!(f, "  stretch S diagonal = ({}, {}, {})", fixed(af.stretch[0], 4), fixed(af.stretch[1], 4), fixed(af.stretch[2], 4))?;
+            writeln!(
+                f,
+                "  t = ({}, {}, {}) m",
+                fixed(af.translation[0], 4),
+                fixed(af.translation[1], 4),
+                fixed(af.translation[2], 4)
+            )?;
+            writeln!(
+                f,
+                "  stretch S diagonal = ({}, {}, {})",
+                fixed(af.stretch[0], 4),
+                fixed(af.stretch[1], 4),
+                fixed(af.stretch[2], 4)
+            )?;
             let made = s.made_with.map(|m| format!(" (made with {})", fixed(m.yaw, 2))).unwrap_or_default();
-            writeln!(f, "  rotation R: {} deg about its axis, heading {} deg{made}", fixed(af.rotation_angle, 3), fixed(af.yaw, 3))?;
+            writeln!(
+                f,
+                "  rotation R: {} deg about its axis, heading {} deg{made}",
+                fixed(af.rotation_angle, 3),
+                fixed(af.yaw, 3)
+            )?;
             writeln!(f, "  rms distance {} m", fixed(af.rms_residual, 4))?;
-            let verdict = if s.rotation_needed { "needed: the per-axis model leaves a misfit far above the noise" } else { "not needed: the per-axis model fits to the noise" };
-            writeln!(f, "rotation {verdict} ({} m against {} m, threshold ×{})", fixed(s.per_axis_rms, 4), fixed(af.rms_residual, 4), fixed(ROTATION_NEEDED_RATIO, 1))?;
+            let verdict = if s.rotation_needed {
+                "needed: the per-axis model leaves a misfit far above the noise"
+            } else {
+                "not needed: the per-axis model fits to the noise"
+            };
+            writeln!(
+                f,
+                "rotation {verdict} ({} m against {} m, threshold ×{})",
+                fixed(s.per_axis_rms, 4),
+                fixed(af.rms_residual, 4),
+                fixed(ROTATION_NEEDED_RATIO, 1)
+            )?;
         }
         writeln!(f)?;
         writeln!(
@@ -349,7 +402,13 @@ impl fmt::Display for MocapStudy {
         writeln!(f, "cell         x [m]    y [m]    z [m]")?;
         for w in &self.route {
             let c = format!("({},{},{})", w.cell[0], w.cell[1], w.cell[2]);
-            writeln!(f, "{c:<10} {:>8} {:>8} {:>8}", fixed(w.position[0], 3), fixed(w.position[1], 3), fixed(w.position[2], 3))?;
+            writeln!(
+                f,
+                "{c:<10} {:>8} {:>8} {:>8}",
+                fixed(w.position[0], 3),
+                fixed(w.position[1], 3),
+                fixed(w.position[2], 3)
+            )?;
         }
         Ok(())
     }
@@ -371,6 +430,9 @@ mod tests {
     fn apply_turns_then_shifts() {
         let c = AxisCalibration { offset: [1.0, 2.0, 3.0], scale: [2.0, 1.0, 1.0], yaw: 90.0 };
         let p = c.apply([1.0, 0.0, 0.0]);
-        assert!((p[0] - 1.0).abs() < 1e-12 && (p[1] - 4.0).abs() < 1e-12 && (p[2] - 3.0).abs() < 1e-12, "{p:?}");
+        assert!(
+            (p[0] - 1.0).abs() < 1e-12 && (p[1] - 4.0).abs() < 1e-12 && (p[2] - 3.0).abs() < 1e-12,
+            "{p:?}"
+        );
     }
 }

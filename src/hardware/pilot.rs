@@ -46,9 +46,24 @@ impl<'a> Pilot<'a> {
     /// thrust per metre for z), sending thrust through Bitcraze's map `map`.
     pub fn new(vehicle: &'a Vehicle, problem: &AcceptanceProblem, map: FirmwareMap) -> Self {
         let (x, y, z) = gains(vehicle, problem);
-        let inner = attitude_settings(&problem.attitude, &PidSpec { kp: z.kp, ki: z.ki, kd: z.kd, derivative_of: Default::default(), output_limit: None, derivative_filter: None });
+        let inner = attitude_settings(
+            &problem.attitude,
+            &PidSpec {
+                kp: z.kp,
+                ki: z.ki,
+                kd: z.kd,
+                derivative_of: Default::default(),
+                output_limit: None,
+                derivative_filter: None,
+            },
+        );
         let g = vehicle.gravity;
-        Self { position: PositionController::with_axes(vehicle, horizontal(x, g), horizontal(y, g), inner), z: Pid::new(pid(z)), vehicle, map }
+        Self {
+            position: PositionController::with_axes(vehicle, horizontal(x, g), horizontal(y, g), inner),
+            z: Pid::new(pid(z)),
+            vehicle,
+            map,
+        }
     }
 
     /// The setpoint for state `x` and reference (x*, y*, z*, ψ*), `dt` after the last one.
@@ -58,8 +73,10 @@ impl<'a> Pilot<'a> {
         let v = self.vehicle;
         let tilt = (x[6].cos() * x[7].cos()).max(0.1);
         let thrust = v.mass * (v.gravity + a_z) / tilt;
-        let yaw_error = (reference[3] - x[8] + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-        let command = AttitudeCommand { roll: attitude[0], pitch: attitude[1], yaw_rate: YAW_GAIN * yaw_error, thrust };
+        let yaw_error = (reference[3] - x[8] + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+            - std::f64::consts::PI;
+        let command =
+            AttitudeCommand { roll: attitude[0], pitch: attitude[1], yaw_rate: YAW_GAIN * yaw_error, thrust };
         let map = self.map;
         to_setpoint(&command, &LIMITS, |t| map.pwm_for(t).unwrap_or(if t > 0.0 { PWM_FULL } else { 0.0 }))
     }
@@ -74,7 +91,13 @@ pub fn gains(vehicle: &Vehicle, problem: &AcceptanceProblem) -> (PidGains, PidGa
 
 /// Our state from the Crazyflie's estimate (`stateEstimate.*`: metres, m/s, degrees). Its
 /// `pitch` is logged in the legacy convention, nose up positive (as the setpoint's): θ = −pitch.
-pub fn state_from_estimate(position: [f64; 3], velocity: [f64; 3], roll: f64, pitch: f64, yaw: f64) -> EulerState {
+pub fn state_from_estimate(
+    position: [f64; 3],
+    velocity: [f64; 3],
+    roll: f64,
+    pitch: f64,
+    yaw: f64,
+) -> EulerState {
     let mut x = EulerState::zeros();
     for a in 0..3 {
         x[a] = position[a];
@@ -110,11 +133,33 @@ pub fn route_reference(route: &[Waypoint], segment: f64) -> impl Fn(f64) -> SVec
 /// The dry run: flies `route` on the simulated `vehicle` (nonlinear model, our cascade, the
 /// acceptance file's gains) from its first waypoint's ground, and returns the setpoints the pilot
 /// would send at `rate` [Hz], computed from the simulated state.
-pub fn dry_run(vehicle: &Vehicle, problem: &AcceptanceProblem, map: FirmwareMap, route: &[Waypoint], segment: f64, rate: f64) -> Result<Vec<TimedSetpoint>, SimulationError> {
+pub fn dry_run(
+    vehicle: &Vehicle,
+    problem: &AcceptanceProblem,
+    map: FirmwareMap,
+    route: &[Waypoint],
+    segment: f64,
+    rate: f64,
+) -> Result<Vec<TimedSetpoint>, SimulationError> {
     let reference = route_reference(route, segment);
     let (x, y, z) = gains(vehicle, problem);
-    let inner = attitude_settings(&problem.attitude, &PidSpec { kp: z.kp, ki: z.ki, kd: z.kd, derivative_of: Default::default(), output_limit: None, derivative_filter: None });
-    let mut controller = PositionController::with_axes(vehicle, horizontal(x, vehicle.gravity), horizontal(y, vehicle.gravity), inner);
+    let inner = attitude_settings(
+        &problem.attitude,
+        &PidSpec {
+            kp: z.kp,
+            ki: z.ki,
+            kd: z.kd,
+            derivative_of: Default::default(),
+            output_limit: None,
+            derivative_filter: None,
+        },
+    );
+    let mut controller = PositionController::with_axes(
+        vehicle,
+        horizontal(x, vehicle.gravity),
+        horizontal(y, vehicle.gravity),
+        inner,
+    );
     let mut x0 = EulerState::zeros();
     if let Some(first) = route.first() {
         x0[0] = first.position[0];
@@ -124,7 +169,8 @@ pub fn dry_run(vehicle: &Vehicle, problem: &AcceptanceProblem, map: FirmwareMap,
     settings.horizon = segment * route.len() as f64;
     let run = fly(ModelKind::Nonlinear, vehicle, &mut controller, &reference, x0, settings)?;
     let mut pilot = Pilot::new(vehicle, problem, map);
-    let columns: Vec<usize> = crate::model::dynamics::EULER_STATE_NAMES.iter().filter_map(|n| run.log.index(n)).collect();
+    let columns: Vec<usize> =
+        crate::model::dynamics::EULER_STATE_NAMES.iter().filter_map(|n| run.log.index(n)).collect();
     let mut out = Vec::new();
     let mut next = 0.0;
     for (i, &t) in run.log.times.iter().enumerate() {

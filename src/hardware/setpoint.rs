@@ -63,8 +63,13 @@ pub struct SetpointLimits {
 /// to `limits`, thrust through `pwm_for` (thrust [N] → PWM), rounded and clamped to
 /// 0 ..= [`THRUST_MAX`]. A value that is not a number becomes 0 (level, no rotation, motors off):
 /// the only safe command when the controller has failed.
-pub fn to_setpoint(command: &AttitudeCommand, limits: &SetpointLimits, pwm_for: impl Fn(f64) -> f64) -> CrazyflieSetpoint {
-    let angle = |rad: f64, limit: f64| if rad.is_nan() { 0.0 } else { rad.to_degrees().clamp(-limit, limit) as f32 };
+pub fn to_setpoint(
+    command: &AttitudeCommand,
+    limits: &SetpointLimits,
+    pwm_for: impl Fn(f64) -> f64,
+) -> CrazyflieSetpoint {
+    let angle =
+        |rad: f64, limit: f64| if rad.is_nan() { 0.0 } else { rad.to_degrees().clamp(-limit, limit) as f32 };
     let pwm = pwm_for(command.thrust);
     let thrust = if pwm.is_nan() { 0 } else { pwm.round().clamp(0.0, THRUST_MAX as f64) as u16 };
     CrazyflieSetpoint {

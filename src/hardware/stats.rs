@@ -113,7 +113,11 @@ pub fn student_t_quantile(p: f64, dof: f64) -> f64 {
     }
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if student_t_cdf(mid, dof) < p { lo = mid } else { hi = mid }
+        if student_t_cdf(mid, dof) < p {
+            lo = mid
+        } else {
+            hi = mid
+        }
         if hi - lo < 1e-13 * hi.max(1.0) {
             break;
         }
@@ -207,8 +211,14 @@ mod tests {
     #[test]
     fn t_quantiles_match_the_tables() {
         // Two-sided 95 % values of any statistics table.
-        for (dof, t) in [(1.0, 12.706_204_736), (5.0, 2.570_581_836), (30.0, 2.042_272_456), (1000.0, 1.962_339_081)] {
-            assert!((student_t_quantile(0.975, dof) - t).abs() < 1e-8, "dof {dof}: {}", student_t_quantile(0.975, dof));
+        for (dof, t) in
+            [(1.0, 12.706_204_736), (5.0, 2.570_581_836), (30.0, 2.042_272_456), (1000.0, 1.962_339_081)]
+        {
+            assert!(
+                (student_t_quantile(0.975, dof) - t).abs() < 1e-8,
+                "dof {dof}: {}",
+                student_t_quantile(0.975, dof)
+            );
         }
     }
 
@@ -224,8 +234,14 @@ mod tests {
     #[test]
     fn too_few_or_dependent_points_are_refused() {
         let y = DVector::from_vec(vec![1.0, 2.0]);
-        assert!(matches!(least_squares(&polynomial_design(&[1.0, 2.0], &[0, 1]), &y), Err(FitError::TooFewPoints { .. })));
+        assert!(matches!(
+            least_squares(&polynomial_design(&[1.0, 2.0], &[0, 1]), &y),
+            Err(FitError::TooFewPoints { .. })
+        ));
         let y = DVector::from_vec(vec![1.0, 2.0, 3.0]);
-        assert_eq!(least_squares(&polynomial_design(&[1.0, 1.0, 1.0], &[0, 1]), &y), Err(FitError::RankDeficient));
+        assert_eq!(
+            least_squares(&polynomial_design(&[1.0, 1.0, 1.0], &[0, 1]), &y),
+            Err(FitError::RankDeficient)
+        );
     }
 }

@@ -103,13 +103,23 @@ impl ThrustPwmProblem {
     fn check(&self, file: &DataFile) -> Result<ThrustSamples, DataError> {
         let positive = |field: &str, v: f64| -> Result<f64, DataError> {
             require_finite(file, field, v)?;
-            if v > 0.0 { Ok(v) } else { Err(file.error(field, format!("expected a value greater than 0, found {v}"))) }
+            if v > 0.0 {
+                Ok(v)
+            } else {
+                Err(file.error(field, format!("expected a value greater than 0, found {v}")))
+            }
         };
-        let (m, g) = (positive("vehicle.mass", self.vehicle.mass)?, positive("vehicle.gravity", self.vehicle.gravity)?);
+        let (m, g) = (
+            positive("vehicle.mass", self.vehicle.mass)?,
+            positive("vehicle.gravity", self.vehicle.gravity)?,
+        );
         positive("firmware.a", self.firmware.a)?;
         positive("firmware.b", self.firmware.b)?;
         if !(1..=16).contains(&self.firmware.rotors) {
-            return Err(file.error("firmware.rotors", format!("expected 1 to 16 rotors, found {}", self.firmware.rotors)));
+            return Err(file.error(
+                "firmware.rotors",
+                format!("expected 1 to 16 rotors, found {}", self.firmware.rotors),
+            ));
         }
         let r = &self.report;
         for (field, v) in [
@@ -133,7 +143,9 @@ impl ThrustPwmProblem {
             }
         }
         // A quadratic has three coefficients: four rows leave one residual to judge it by.
-        let [time, pwm, acc] = <[Vec<f64>; 3]>::try_from(self.log.columns(file, "log", &["time", "pwm", "acc_z"], 4)?).expect("three columns asked for");
+        let [time, pwm, acc] =
+            <[Vec<f64>; 3]>::try_from(self.log.columns(file, "log", &["time", "pwm", "acc_z"], 4)?)
+                .expect("three columns asked for");
         let full = self.firmware.full_thrust();
         let mut thrust = Vec::with_capacity(acc.len());
         for (i, (&p, &a)) in pwm.iter().zip(&acc).enumerate() {
@@ -177,7 +189,8 @@ pub fn synthetic_rows(spec: &SyntheticLog, firmware: &FirmwareMap, vehicle: &Log
             let t = k as f64 / spec.rate;
             let sweep = mid + 0.9 * half * (2.0 * std::f64::consts::PI * t / spec.period).sin();
             let pwm = (sweep + rng.uniform(-0.1, 0.1) * half).round().clamp(0.0, PWM_FULL);
-            let acc = firmware.thrust(pwm) / (vehicle.mass * vehicle.gravity) + spec.noise * gaussian(&mut rng);
+            let acc =
+                firmware.thrust(pwm) / (vehicle.mass * vehicle.gravity) + spec.noise * gaussian(&mut rng);
             [(t * 100.0).round() / 100.0, pwm, (acc * 1e4).round() / 1e4]
         })
         .collect()
@@ -278,9 +291,20 @@ pub fn thrust_pwm(problem: &ThrustPwmProblem, samples: &ThrustSamples) -> Result
 
 fn write_fit(f: &mut fmt::Formatter<'_>, names: &[&str], fit: &LeastSquares, decimals: usize) -> fmt::Result {
     for (i, name) in names.iter().enumerate() {
-        writeln!(f, "  {name:<3} = {:>14} ± {}", fixed(fit.coefficients[i], decimals), fixed(fit.half_widths[i], decimals))?;
+        writeln!(
+            f,
+            "  {name:<3} = {:>14} ± {}",
+            fixed(fit.coefficients[i], decimals),
+            fixed(fit.half_widths[i], decimals)
+        )?;
     }
-    writeln!(f, "  residuals: rms {}, largest {}, R² = {}", fixed(fit.rms_residual, decimals), fixed(fit.max_residual, decimals), fixed(fit.r_squared, 6))
+    writeln!(
+        f,
+        "  residuals: rms {}, largest {}, R² = {}",
+        fixed(fit.rms_residual, decimals),
+        fixed(fit.max_residual, decimals),
+        fixed(fit.r_squared, 6)
+    )
 }
 
 impl fmt::Display for ThrustPwmStudy {
@@ -288,24 +312,61 @@ impl fmt::Display for ThrustPwmStudy {
         let p = &self.problem;
         let s = &self.samples;
         writeln!(f, "Thrust to PWM (report §7.2)")?;
-        writeln!(f, "log: {} samples over {} s", s.time.len(), fixed(s.time.last().unwrap_or(&0.0) - s.time[0], 2))?;
+        writeln!(
+            f,
+            "log: {} samples over {} s",
+            s.time.len(),
+            fixed(s.time.last().unwrap_or(&0.0) - s.time[0], 2)
+        )?;
         writeln!(f, "source: {}", p.log.source)?;
-        writeln!(f, "thrust T = m g a_z with m = {} kg, g = {} m/s²; hover thrust m g = {} N", fixed(p.vehicle.mass, 4), fixed(p.vehicle.gravity, 2), fixed(self.hover_thrust, 6))?;
+        writeln!(
+            f,
+            "thrust T = m g a_z with m = {} kg, g = {} m/s²; hover thrust m g = {} N",
+            fixed(p.vehicle.mass, 4),
+            fixed(p.vehicle.gravity, 2),
+            fixed(self.hover_thrust, 6)
+        )?;
         writeln!(f)?;
         let l = &self.linear;
-        writeln!(f, "Least-squares fits, {} % confidence intervals (Student t = {} on {} degrees of freedom):", fixed(100.0 * CONFIDENCE, 0), fixed(l.t_quantile, 4), l.dof)?;
+        writeln!(
+            f,
+            "Least-squares fits, {} % confidence intervals (Student t = {} on {} degrees of freedom):",
+            fixed(100.0 * CONFIDENCE, 0),
+            fixed(l.t_quantile, 4),
+            l.dof
+        )?;
         writeln!(f, "linear:    PWM = c0 + c1 T")?;
         write_fit(f, &["c0", "c1"], l, 1)?;
-        writeln!(f, "quadratic: PWM = c0 + c1 T + c2 T²  (t = {} on {} degrees of freedom)", fixed(self.quadratic.t_quantile, 4), self.quadratic.dof)?;
+        writeln!(
+            f,
+            "quadratic: PWM = c0 + c1 T + c2 T²  (t = {} on {} degrees of freedom)",
+            fixed(self.quadratic.t_quantile, 4),
+            self.quadratic.dof
+        )?;
         write_fit(f, &["c0", "c1", "c2"], &self.quadratic, 1)?;
-        writeln!(f, "firmware form, per rotor: T/{} = a p² + b p, p = PWM/65535 (residuals in N)", p.firmware.rotors)?;
+        writeln!(
+            f,
+            "firmware form, per rotor: T/{} = a p² + b p, p = PWM/65535 (residuals in N)",
+            p.firmware.rotors
+        )?;
         write_fit(f, &["a", "b"], &self.firmware_form, 6)?;
         writeln!(f, "  Bitcraze's map: a = {}, b = {}", fixed(p.firmware.a, 9), fixed(p.firmware.b, 9))?;
         writeln!(f)?;
-        writeln!(f, "Each mapping at hover (T = m g = {} N), judged by Bitcraze's map:", fixed(self.hover_thrust, 6))?;
+        writeln!(
+            f,
+            "Each mapping at hover (T = m g = {} N), judged by Bitcraze's map:",
+            fixed(self.hover_thrust, 6)
+        )?;
         writeln!(f, "mapping                              PWM at hover   thrust [N]   thrust / weight")?;
         for h in &self.hover {
-            writeln!(f, "{:<36} {:>12} {:>12} {:>17}", h.name, fixed(h.pwm, 0), fixed(h.thrust, 4), fixed(h.thrust_to_weight, 3))?;
+            writeln!(
+                f,
+                "{:<36} {:>12} {:>12} {:>17}",
+                h.name,
+                fixed(h.pwm, 0),
+                fixed(h.thrust, 4),
+                fixed(h.thrust_to_weight, 3)
+            )?;
         }
         writeln!(f)?;
         let r = &p.report;
@@ -318,8 +379,18 @@ impl fmt::Display for ThrustPwmStudy {
             fixed(self.implied_weight, 6),
             fixed(1000.0 * self.implied_mass, 2)
         )?;
-        writeln!(f, "Bitcraze's map at PWM {} holds up m = {} g", fixed(r.hover_anchored.c0, 0), fixed(1000.0 * self.firmware_mass_at_anchor, 2))?;
-        writeln!(f, "Bitcraze's map near hover: {} PWM per N (the regression's c1: {})", fixed(self.firmware_slope_at_hover, 0), fixed(r.regression.c1, 0))?;
+        writeln!(
+            f,
+            "Bitcraze's map at PWM {} holds up m = {} g",
+            fixed(r.hover_anchored.c0, 0),
+            fixed(1000.0 * self.firmware_mass_at_anchor, 2)
+        )?;
+        writeln!(
+            f,
+            "Bitcraze's map near hover: {} PWM per N (the regression's c1: {})",
+            fixed(self.firmware_slope_at_hover, 0),
+            fixed(r.regression.c1, 0)
+        )?;
         writeln!(
             f,
             "the regression at the report's simulated thrust {}..{} N: PWM {}..{} (the firmware caps at 60000; full PWM is {} N)",

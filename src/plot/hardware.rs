@@ -33,9 +33,15 @@ pub fn thrust_pwm_figure(study: &ThrustPwmStudy) -> XyFigure {
         curve("fitted quadratic", full, |t| poly(&quad, t)).coloured(2),
         curve("report regression (u = T)", full, |t| r.regression.pwm(t)).coloured(1),
         curve("report hover-anchored (u = T - m g)", full, |t| r.hover_anchored.pwm(t - w)).coloured(3),
-        Series::dots("hover thrust m g", (0..=40).map(|k| (w, PWM_FULL * k as f64 / 40.0)).collect()).coloured(4),
+        Series::dots("hover thrust m g", (0..=40).map(|k| (w, PWM_FULL * k as f64 / 40.0)).collect())
+            .coloured(4),
     ];
-    let mut figure = XyFigure::new("Thrust to PWM: log, fits and mappings (report §7.2)", "total thrust T [N]", "PWM", series);
+    let mut figure = XyFigure::new(
+        "Thrust to PWM: log, fits and mappings (report §7.2)",
+        "total thrust T [N]",
+        "PWM",
+        series,
+    );
     figure.x_range = Some((0.0, full));
     figure.y_range = Some((0.0, PWM_FULL));
     figure.legend = LegendAt::Below;
@@ -46,12 +52,22 @@ pub fn thrust_pwm_figure(study: &ThrustPwmStudy) -> XyFigure {
 /// measured calibration points.
 pub fn mocap_figure(study: &MocapStudy, pairs: &[Pairs]) -> XyFigure {
     let route: Vec<(f64, f64)> = study.route.iter().map(|w| (w.position[0], w.position[1])).collect();
-    let mut series = vec![Series::line("A* route, calibrated (top view)", route.clone()).coloured(0), Series::dots("waypoints", route).coloured(0)];
+    let mut series = vec![
+        Series::line("A* route, calibrated (top view)", route.clone()).coloured(0),
+        Series::dots("waypoints", route).coloured(0),
+    ];
     for (i, (s, p)) in study.samples.iter().zip(pairs).enumerate() {
-        series.push(Series::dots(format!("calibration points: {}", s.name), p.iter().map(|(_, w)| (w[0], w[1])).collect()).coloured(i + 1));
+        series.push(
+            Series::dots(
+                format!("calibration points: {}", s.name),
+                p.iter().map(|(_, w)| (w[0], w[1])).collect(),
+            )
+            .coloured(i + 1),
+        );
     }
     let xs = series.iter().flat_map(|s| s.points.iter().map(|p| p.0)).collect::<Vec<_>>();
-    let mut figure = XyFigure::new("The maze route in the motion-capture cage (report §7.1)", "x [m]", "y [m]", series);
+    let mut figure =
+        XyFigure::new("The maze route in the motion-capture cage (report §7.1)", "x [m]", "y [m]", series);
     figure.x_range = Some(super::padded_range(xs, 0.05));
     figure.legend = LegendAt::Below;
     figure
@@ -68,7 +84,13 @@ pub fn acceptance_figure(study: &AcceptanceStudy) -> TimeSeriesFigure {
     let mut errors: Vec<Series> = Vec::new();
     for (i, (axis, reference)) in [("x", 0.0), ("y", 0.0), ("z", p.hover.height)].into_iter().enumerate() {
         if let Some(points) = hover.log.series(axis) {
-            errors.push(Series::line(format!("{axis} error"), points.into_iter().map(|(t, v)| (t, v - reference)).collect()).coloured(i));
+            errors.push(
+                Series::line(
+                    format!("{axis} error"),
+                    points.into_iter().map(|(t, v)| (t, v - reference)).collect(),
+                )
+                .coloured(i),
+            );
         }
     }
     errors.push(band(&hover.log.times, p.hover.radius, "+radius"));
