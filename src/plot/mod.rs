@@ -6,6 +6,7 @@
 mod loglog;
 pub mod control;
 pub mod explorer;
+pub mod hardware;
 pub mod modelling;
 pub mod search;
 pub mod simulation;
