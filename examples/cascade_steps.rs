@@ -22,12 +22,8 @@ struct Args {
     /// The steps and the saturation search.
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("cascade_steps.toml"))]
     data: PathBuf,
-    /// The controller's gains.
-    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("maze-cascade.toml"))]
-    controller: PathBuf,
-    /// The vehicle.
-    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("maze-vehicle.toml"))]
-    vehicle: PathBuf,
+    #[command(flatten)]
+    mission: cli::MissionArgs,
     #[command(flatten)]
     output: cli::FigureArgs,
 }
@@ -36,8 +32,8 @@ fn main() -> ExitCode {
     let args = Args::parse();
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
         // ANCHOR: main
-        let vehicle = Vehicle::load(&args.vehicle)?;
-        let cascade = CascadeSpec::load(&args.controller)?;
+        let vehicle = Vehicle::load(&args.mission.vehicle)?;
+        let cascade = CascadeSpec::load(&args.mission.controller)?;
         let problem = CascadeStepProblem::load(&args.data)?;
         let study = cascade_steps(&vehicle, &cascade, &problem)?;
         print!("{study}");

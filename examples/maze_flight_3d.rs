@@ -23,12 +23,8 @@ struct Args {
     /// The mission: maze, map, walls, route, loop settings.
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("maze_flight_3d.toml"))]
     data: PathBuf,
-    /// The controller's gains.
-    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("maze-cascade.toml"))]
-    controller: PathBuf,
-    /// The vehicle.
-    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("maze-vehicle.toml"))]
-    vehicle: PathBuf,
+    #[command(flatten)]
+    mission: cli::MissionArgs,
     #[command(flatten)]
     output: cli::FigureArgs,
 }
@@ -37,8 +33,8 @@ fn main() -> ExitCode {
     let args = Args::parse();
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
         // ANCHOR: main
-        let vehicle = Vehicle::load(&args.vehicle)?;
-        let cascade = CascadeSpec::load(&args.controller)?;
+        let vehicle = Vehicle::load(&args.mission.vehicle)?;
+        let cascade = CascadeSpec::load(&args.mission.controller)?;
         let mission = MazeFlightProblem::load(&args.data)?;
         let flight = maze_flight(&vehicle, &cascade, &mission)?;
         print!("{flight}");

@@ -35,6 +35,18 @@ pub struct FigureArgs {
     pub figures: PathBuf,
 }
 
+/// The arguments every mission of the Simulation chapter shares: the cascade's gains and the
+/// vehicle (the maze simulator's), flattened like [`FigureArgs`].
+#[derive(Debug, Clone, clap::Args)]
+pub struct MissionArgs {
+    /// The controller's gains.
+    #[arg(long, value_name = "FILE", default_value_os_t = bundled_data("maze-cascade.toml"))]
+    pub controller: PathBuf,
+    /// The vehicle.
+    #[arg(long, value_name = "FILE", default_value_os_t = bundled_data("maze-vehicle.toml"))]
+    pub vehicle: PathBuf,
+}
+
 impl FigureArgs {
     /// Where the figure `file` goes.
     pub fn path(&self, file: &str) -> PathBuf {
