@@ -58,9 +58,8 @@ step "setting up the tools (first run only: a few minutes)"
 SETUP_TIMING_FILE="$TOOLS/setup-timing.txt"
 : > "$SETUP_TIMING_FILE"
 timed "chromium (apt; skipped when installed)" setup_chromium
-# mdbook (built with cargo), the node packages and the Python environment are installed in the
-# background while the Rust tests build and run: on two cores, the crate's build and mdbook's
-# each leave a core idle much of the time, so together they take little longer than one.
+# mdbook (a pinned wheel), the node packages and the Python environment are installed in the
+# background while the Rust tests build and run: they mostly wait on downloads.
 step "installing the book tools and the Python environment in the background (.tools/setup-*.log)"
 background book-tools setup_book_tools
 background python timed "Python venv (CasADi, pytest)" setup_python
@@ -72,7 +71,9 @@ setup_time=$(( $(date +%s) - start_all ))
 #    binaries (tests/common's example_binary) and figures.sh draws the book's figures with them.
 #    They hold no tests of their own; one that gets a #[test] or #[cfg(test)] is also built and
 #    run as a test here. The `crazyflie` example (Bitcraze's radio library, behind the feature of
-#    that name) is built too, so CI builds the feature; it has no snapshot and draws no figure.
+#    that name) is built and linked too, so CI builds the feature, with the unoptimised profile
+#    `feature-build` (Cargo.toml) to keep the cold check short; it has no snapshot and draws no
+#    figure.
 refs="$ROOT/target/snapshot-references.txt"
 rust_tests() {
   mkdir -p "$ROOT/target"; rm -f "$refs"
@@ -81,7 +82,7 @@ rust_tests() {
     targets+=(--example "$(basename "$f" .rs)")
   done
   cargo build --examples && \
-  cargo build --example crazyflie --features crazyflie && \
+  cargo build --profile feature-build --example crazyflie --features crazyflie && \
   env -u INSTA_FORCE_PASS CI=true INSTA_UPDATE=no INSTA_SNAPSHOT_REFERENCES_FILE="$refs" \
     cargo test "${targets[@]}" --no-fail-fast && \
   CI=true INSTA_UPDATE=no cargo test --doc
