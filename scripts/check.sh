@@ -51,7 +51,8 @@ kill_tree() {
     kill "$p" 2>/dev/null || true
   done
 }
-trap 'for e in "${bg_jobs[@]}"; do kill_tree "${e%%:*}"; done' EXIT
+feature_pid=""
+trap 'for e in "${bg_jobs[@]}"; do kill_tree "${e%%:*}"; done; [ -z "$feature_pid" ] || kill_tree "$feature_pid"' EXIT
 trap 'exit 130' INT TERM
 
 step "setting up the tools (first run only: a few minutes)"
@@ -70,10 +71,7 @@ setup_time=$(( $(date +%s) - start_all ))
 #    tests use. The examples are built once, as the programs a student runs: the tests run those
 #    binaries (tests/common's example_binary) and figures.sh draws the book's figures with them.
 #    They hold no tests of their own; one that gets a #[test] or #[cfg(test)] is also built and
-#    run as a test here. The `crazyflie` example (Bitcraze's radio library, behind the feature of
-#    that name) is built and linked too, so CI builds the feature, with the unoptimised profile
-#    `feature-build` (Cargo.toml) to keep the cold check short; it has no snapshot and draws no
-#    figure.
+#    run as a test here.
 refs="$ROOT/target/snapshot-references.txt"
 rust_tests() {
   mkdir -p "$ROOT/target"; rm -f "$refs"
@@ -82,12 +80,23 @@ rust_tests() {
     targets+=(--example "$(basename "$f" .rs)")
   done
   cargo build --examples && \
-  cargo build --profile feature-build --example crazyflie --features crazyflie && \
   env -u INSTA_FORCE_PASS CI=true INSTA_UPDATE=no INSTA_SNAPSHOT_REFERENCES_FILE="$refs" \
     cargo test "${targets[@]}" --no-fail-fast && \
   CI=true INSTA_UPDATE=no cargo test --doc
 }
 run_check "cargo test (snapshots, examples, properties)" rust_tests
+
+# 1a. The `crazyflie` example (Bitcraze's radio library, behind the feature of that name) is
+#     built and linked, so CI builds the feature. It has no snapshot and draws no figure. It is
+#     built in the background while the checks below run (they leave a core idle much of the
+#     time), in a target folder of its own so that it holds no cargo lock they wait for, with the
+#     unoptimised profile `feature-build` (Cargo.toml): about 3 minutes from cold.
+feature_log="$ROOT/target/feature-build.log"
+t_feature=$(date +%s)
+step "building the crazyflie feature in the background ($feature_log)"
+( CARGO_TARGET_DIR="$ROOT/target/feature-build" \
+    cargo build --profile feature-build --example crazyflie --features crazyflie ) > "$feature_log" 2>&1 &
+feature_pid=$!
 
 t_wait=$(date +%s)
 if [ ${#bg_jobs[@]} -gt 0 ]; then step "waiting for the background setup"; fi
@@ -182,6 +191,19 @@ browser_check() {
   node "$ROOT/tests/browser/check.mjs" "$ROOT/book/book/html" "$ROOT/book/book/screenshots"
 }
 run_check "every page in headless Chromium" browser_check
+
+# 7. The crazyflie feature's build, started after step 1.
+feature_built() {
+  step "waiting for the crazyflie feature's build"
+  local pid=$feature_pid
+  feature_pid=""
+  if wait "$pid"; then
+    echo "crazyflie feature built in $(( $(date +%s) - t_feature ))s (target/feature-build/)"
+  else
+    cat "$feature_log"; return 1
+  fi
+}
+run_check "the crazyflie feature builds (cargo build --features crazyflie)" feature_built
 
 echo
 echo "Summary ($(( $(date +%s) - start_all ))s in all; setup: ${setup_time}s before the Rust tests," \

@@ -275,6 +275,32 @@ pub fn check_names<'a>(file: &DataFile, table: &str, names: impl IntoIterator<It
     Ok(())
 }
 
+/// Positions and lengths of a world (waypoints, maps, hoops) stay within this of the origin [m].
+pub const MAX_COORDINATE: f64 = 1e4;
+
+/// A length above 0 and at most [`MAX_COORDINATE`] [m].
+pub fn positive(file: &DataFile, field: &str, v: f64) -> Result<f64, DataError> {
+    require_finite(file, field, v)?;
+    if v > 0.0 && v <= MAX_COORDINATE {
+        Ok(v)
+    } else {
+        Err(file.error(field, format!("expected a length above 0 and at most {MAX_COORDINATE} m, found {v}")))
+    }
+}
+
+/// Every coordinate finite and within ±[`MAX_COORDINATE`] [m].
+pub fn coordinates(file: &DataFile, field: &str, points: &[[f64; 3]]) -> Result<(), DataError> {
+    for p in points {
+        for &v in p {
+            require_finite(file, field, v)?;
+            if v.abs() > MAX_COORDINATE {
+                return Err(file.error(field, format!("expected coordinates within ±{MAX_COORDINATE} m, found {v}")));
+            }
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

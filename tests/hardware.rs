@@ -219,3 +219,93 @@ fn crazyflie_dry_run_is_pinned() {
     let last = setpoints.last().unwrap().setpoint.thrust as f64;
     assert!(last > 0.0 && last <= THRUST_MAX as f64 && (last - hover).abs() < 0.2 * hover, "{last} vs hover {hover}");
 }
+
+/// The hoops file's text with `edit` applied to its parsed table, in a scratch folder beside
+/// the files it names (so a test does not depend on the bundled values it does not change).
+fn hoops_file(test: &str, edit: impl FnOnce(&mut toml::Table)) -> std::path::PathBuf {
+    let dir = common::scratch_dir(test);
+    for name in ["min_snap_hoops.toml", "acceptance.toml"] {
+        std::fs::copy(uas::cli::bundled_data(name), dir.join(name)).unwrap();
+    }
+    let mut table: toml::Table = std::fs::read_to_string(uas::cli::bundled_data("hoops.toml")).unwrap().parse().unwrap();
+    edit(&mut table);
+    let path = dir.join("hoops.toml");
+    std::fs::write(&path, toml::to_string(&table).unwrap()).unwrap();
+    path
+}
+
+fn hoop_tables(table: &mut toml::Table) -> &mut Vec<toml::Value> {
+    table.get_mut("hoop").and_then(|h| h.as_array_mut()).expect("[[hoop]] tables")
+}
+
+/// §7.3 through its entry point: the plan and both flights go through every hoop without
+/// touching a rim; feed-forward keeps the aircraft on the trajectory, the position reference
+/// alone (the report's model) lags it by far more.
+#[test]
+fn hoops_answer_is_pinned() {
+    let vehicle = uas::model::Vehicle::bundled("crazyflie.toml").unwrap();
+    let mission = HoopsProblem::load(uas::cli::bundled_data("hoops.toml")).unwrap();
+    let study = hoops_flight(&vehicle, &mission).unwrap();
+    pin_text!("hoops", study.to_string());
+    let records = |r: &[uas::world::HoopRecord]| -> Vec<serde_json::Value> {
+        r.iter().map(|h| serde_json::json!({ "smallest": h.smallest, "crossings": h.crossings })).collect()
+    };
+    pin_json!("hoops", serde_json::json!({
+        "planned": records(&study.planned),
+        "flights": study.flights.iter().map(|f| serde_json::json!({
+            "feed_forward": f.feed_forward, "hoops": records(&f.hoops), "largest_error": f.largest_error,
+        })).collect::<Vec<_>>(),
+    }));
+    let radius = study.problem.vehicle_radius;
+    for (hoop, (record, time)) in study.hoops.iter().zip(study.planned.iter().zip(&study.hoop_times)) {
+        let pass = record.passed(hoop, radius).unwrap_or_else(|| panic!("the plan misses {}", hoop.name));
+        assert!(pass.radial < 0.01 && (pass.time - time).abs() < 0.6, "the plan passes {} at t = {} s, {} m off centre", hoop.name, pass.time, pass.radial);
+    }
+    for f in &study.flights {
+        assert!(f.flight.run.completed() && f.contact.is_none(), "{}: {:?}", f.name, f.flight.run.outcome);
+        for (hoop, record) in study.hoops.iter().zip(&f.hoops) {
+            assert!(record.passed(hoop, radius).is_some(), "{} misses {}", f.name, hoop.name);
+        }
+    }
+    let (lagging, tracked) = (study.flights[0].largest_error.0, study.flights[1].largest_error.0);
+    assert!(!study.flights[0].feed_forward && study.flights[1].feed_forward);
+    assert!(tracked < 0.05 && lagging > 10.0 * tracked, "largest distances: position only {lagging} m, feed-forward {tracked} m");
+}
+
+/// A hoop too small for the aircraft is hit: the watch reports the rim and the flight ends
+/// there, a result the page explains rather than a crash of the program.
+#[test]
+fn a_rim_in_the_way_ends_the_flight_at_the_hoop() {
+    let path = hoops_file("hoops_small", |t| {
+        let hoop = hoop_tables(t)[1].as_table_mut().unwrap();
+        hoop.insert("radius".into(), toml::Value::Float(0.08));
+    });
+    let vehicle = uas::model::Vehicle::bundled("crazyflie.toml").unwrap();
+    let study = hoops_flight(&vehicle, &HoopsProblem::load(&path).unwrap()).unwrap();
+    for f in &study.flights {
+        let (hoop, t, _) = f.contact.unwrap_or_else(|| panic!("{} flies through an 8 cm hoop", f.name));
+        assert_eq!(study.hoops[hoop].name, "hoop 2", "{}", f.name);
+        assert!(matches!(f.flight.run.outcome, uas::sim::Outcome::Stopped { .. }), "{}", f.name);
+        assert!(t > study.hoop_times[0] && t < study.hoop_times[2], "{} hits hoop 2 at t = {t} s", f.name);
+    }
+    assert!(study.to_string().contains("contact with a rim: hoop 2 at t = "));
+}
+
+/// Hoop files that cannot be flown are refused with the field to change.
+#[test]
+fn bad_hoop_files_are_refused_with_their_field() {
+    type Edit = Box<dyn FnOnce(&mut toml::Table)>;
+    let cases: Vec<(&str, Edit, &str)> = vec![
+        ("waypoint", Box::new(|t| { hoop_tables(t)[0].as_table_mut().unwrap().insert("waypoint".into(), toml::Value::Integer(42)); }), "expected the number (1 to 7) of a waypoint"),
+        ("normal", Box::new(|t| { hoop_tables(t)[2].as_table_mut().unwrap().insert("normal".into(), toml::Value::try_from([0.0, 0.0, 0.0]).unwrap()); }), "found a zero vector"),
+        ("tube", Box::new(|t| { hoop_tables(t)[3].as_table_mut().unwrap().insert("tube".into(), toml::Value::Float(0.3)); }), "expected a tube thinner than the rim's radius"),
+        ("degree", Box::new(|t| { t.insert("degree".into(), toml::Value::Integer(7)); }), "no solution at degree 7"),
+        ("degree", Box::new(|t| { t.insert("degree".into(), toml::Value::Integer(1000)); }), "expected a degree from 1 to 30"),
+        ("names", Box::new(|t| { let h = hoop_tables(t); let first = h[0].clone(); h[1] = first; }), "hoop 1"),
+    ];
+    for (i, (what, edit, expected)) in cases.into_iter().enumerate() {
+        let path = hoops_file(&format!("bad_hoops_{i}"), edit);
+        let e = HoopsProblem::load(&path).unwrap_err().to_string();
+        assert!(e.starts_with(&path.display().to_string()) && e.contains(expected), "{what}: {e}");
+    }
+}

@@ -183,10 +183,10 @@ fn apply_maze(original: &str, nasty: &Nasty) -> Vec<u8> {
 mod readers;
 use readers::{Reader, readers};
 
-/// The bundled mazes and trajectories, copied beside a scratch file: a mission names them
-/// relative to itself.
+/// The bundled mazes, trajectories and gains, copied beside a scratch file: a mission names
+/// them relative to itself.
 fn with_mazes(dir: &Path) {
-    for maze in ["maze-route.txt", "maze-3d.txt", "min_snap.toml", "aggressive_maze_corridors.toml"] {
+    for maze in ["maze-route.txt", "maze-3d.txt", "min_snap.toml", "aggressive_maze_corridors.toml", "min_snap_hoops.toml", "acceptance.toml"] {
         std::fs::copy(bundled_data(maze), dir.join(maze)).unwrap();
     }
 }
@@ -260,6 +260,7 @@ const EXAMPLES: &[(&str, Option<(&str, &str)>)] = &[
     ("gimbal_lock", Some(("--data", "gimbal_lock.toml"))),
     ("greedy_trace", Some(("--graph", "course-graph.toml"))),
     ("heuristic_check", Some(("--graph", "course-graph.toml"))),
+    ("hoops", Some(("--data", "hoops.toml"))),
     ("hover_linear", Some(("--data", "open_loop.toml"))),
     ("maze_2d", Some(("--maze", "maze-route.txt"))),
     ("maze_3d", Some(("--maze", "maze-3d.txt"))),

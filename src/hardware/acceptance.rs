@@ -13,6 +13,9 @@ use crate::control::flight::{ModelKind, fly, step_reference};
 use crate::control::pid::{PidGains, PidSettings};
 use crate::control::position::PositionController;
 use crate::control::spec::{LoopSpec, PidSpec, attitude_settings};
+use crate::control::AttitudeSettings;
+use crate::mission::tracking::Tracker;
+use crate::trajectory::PiecewiseTrajectory;
 use crate::control::{StepMetrics, step_metrics};
 use crate::data::{DataError, DataFile, require_finite};
 use crate::fixed::fixed;
@@ -226,30 +229,62 @@ fn settings(g: PidGains) -> PidSettings {
     PidSettings { gains: g, derivative_of: Default::default(), output_limit: None, derivative_filter: 0.0 }
 }
 
-// ANCHOR: acceptance_tests
-/// Exercise 7.2's two tests, flown on the nonlinear model of `vehicle` with the report's gains:
+/// The report's §7.2 position gains as our cascade runs them, with the inner attitude loop:
 /// tilt gains (x, y) times g, and thrust gains (z) over m, since our cascade's PIDs output
-/// accelerations.
+/// accelerations. The acceptance tests and the hoops flight (§7.3) both fly with it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReportCascade {
+    /// x: accelerations [m/s²] per m, per (m/s), per (m s).
+    pub x: PidGains,
+    /// y.
+    pub y: PidGains,
+    /// z.
+    pub z: PidGains,
+    /// The inner attitude loop, with the z PID as its altitude loop.
+    pub attitude: AttitudeSettings,
+}
+
+impl ReportCascade {
+    /// The gains of `gains` and the inner loop `attitude` for `vehicle`.
+    pub fn new(vehicle: &Vehicle, gains: &ReportGains, attitude: &PidSpec) -> Self {
+        let (g, m) = (vehicle.gravity, vehicle.mass);
+        let axis = |a: usize, factor: f64| PidGains::new(gains.kp[a] * factor, gains.ki[a] * factor, gains.kd[a] * factor);
+        let (x, y, z) = (axis(0, g), axis(1, g), axis(2, 1.0 / m));
+        let altitude = PidSpec {
+            kp: z.kp,
+            ki: z.ki,
+            kd: z.kd,
+            derivative_of: Default::default(),
+            output_limit: None,
+            derivative_filter: None,
+        };
+        Self { x, y, z, attitude: attitude_settings(attitude, &altitude) }
+    }
+
+    /// The cascade that flies to a position reference (the report's Simulink model).
+    pub fn controller<'a>(&self, vehicle: &'a Vehicle) -> PositionController<'a> {
+        PositionController::with_axes(vehicle, settings(self.x), settings(self.y), self.attitude)
+    }
+
+    /// The same gains tracking `trajectory` with its velocity and acceleration fed forward.
+    pub fn tracker<'a>(&self, vehicle: &'a Vehicle, trajectory: &'a PiecewiseTrajectory) -> Tracker<'a> {
+        Tracker::with_settings(vehicle, [self.x, self.y, self.z].map(settings), self.attitude, trajectory)
+    }
+}
+
+// ANCHOR: acceptance_tests
+/// Exercise 7.2's two tests, flown on the nonlinear model of `vehicle` with the report's gains
+/// ([`ReportCascade`]).
 pub fn acceptance_tests(
     vehicle: &Vehicle,
     problem: &AcceptanceProblem,
 ) -> Result<AcceptanceStudy, SimulationError> {
-    let (g, m) = (vehicle.gravity, vehicle.mass);
-    let k = &problem.gains;
-    let axis = |a: usize, factor: f64| PidGains::new(k.kp[a] * factor, k.ki[a] * factor, k.kd[a] * factor);
-    let (x_gains, y_gains, z_gains) = (axis(0, g), axis(1, g), axis(2, 1.0 / m));
-    let altitude = PidSpec {
-        kp: z_gains.kp,
-        ki: z_gains.ki,
-        kd: z_gains.kd,
-        derivative_of: Default::default(),
-        output_limit: None,
-        derivative_filter: None,
-    };
-    let inner = attitude_settings(&problem.attitude, &altitude);
+    let cascade = ReportCascade::new(vehicle, &problem.gains, &problem.attitude);
+    let m = vehicle.mass;
+    let (x_gains, y_gains, z_gains) = (cascade.x, cascade.y, cascade.z);
     let h = problem.hover.height;
     let fly_to = |x0: EulerState, target: SVector<f64, 4>| {
-        let mut c = PositionController::with_axes(vehicle, settings(x_gains), settings(y_gains), inner);
+        let mut c = cascade.controller(vehicle);
         fly(ModelKind::Nonlinear, vehicle, &mut c, &step_reference(target), x0, problem.flight.settings())
     };
     let hover_run = fly_to(EulerState::zeros(), SVector::<f64, 4>::new(0.0, 0.0, h, 0.0))?;

@@ -1,9 +1,10 @@
 //! The Hardware chapter (report Part VII): from the simulator to a real Crazyflie. The
 //! thrust-to-PWM fits, the motion-capture calibration, the setpoints the aircraft takes, and the
-//! acceptance tests that judge a flight log. The radio itself is behind the `crazyflie` feature,
+//! acceptance tests that judge a flight log, and the flight through four hoops (§7.3). The radio itself is behind the `crazyflie` feature,
 //! in `examples/crazyflie.rs`.
 
 pub mod acceptance;
+pub mod hoops;
 pub mod log;
 pub mod mocap;
 pub mod pilot;
@@ -12,7 +13,8 @@ pub mod stats;
 pub mod thrust_map;
 pub mod thrust_pwm;
 
-pub use acceptance::{AcceptanceProblem, AcceptanceStudy, acceptance_tests, judge_hover, judge_step};
+pub use acceptance::{AcceptanceProblem, AcceptanceStudy, ReportCascade, acceptance_tests, judge_hover, judge_step};
+pub use hoops::{HoopsProblem, HoopsStudy, LoadedHoops, hoops_flight};
 pub use mocap::{MocapProblem, MocapStudy, mocap_calibration};
 pub use pilot::{Pilot, TimedSetpoint, dry_run};
 pub use setpoint::{AttitudeCommand, CrazyflieSetpoint, SetpointLimits, THRUST_MAX, to_setpoint};

@@ -6,14 +6,13 @@
 use nalgebra::SVector;
 use serde::Serialize;
 
-use super::acceptance::AcceptanceProblem;
+use super::acceptance::{AcceptanceProblem, ReportCascade};
 use super::mocap::Waypoint;
 use super::setpoint::{AttitudeCommand, CrazyflieSetpoint, SetpointLimits, to_setpoint};
 use super::thrust_map::{FirmwareMap, PWM_FULL};
 use crate::control::flight::{ModelKind, fly};
 use crate::control::pid::{Pid, PidGains, PidSettings};
 use crate::control::position::PositionController;
-use crate::control::spec::{PidSpec, attitude_settings};
 use crate::model::{EulerState, Vehicle};
 use crate::sim::SimulationError;
 
@@ -45,18 +44,7 @@ impl<'a> Pilot<'a> {
     /// A pilot with the acceptance file's gains (read as there: tilt per metre for x, y;
     /// thrust per metre for z), sending thrust through Bitcraze's map `map`.
     pub fn new(vehicle: &'a Vehicle, problem: &AcceptanceProblem, map: FirmwareMap) -> Self {
-        let (x, y, z) = gains(vehicle, problem);
-        let inner = attitude_settings(
-            &problem.attitude,
-            &PidSpec {
-                kp: z.kp,
-                ki: z.ki,
-                kd: z.kd,
-                derivative_of: Default::default(),
-                output_limit: None,
-                derivative_filter: None,
-            },
-        );
+        let ReportCascade { x, y, z, attitude: inner } = ReportCascade::new(vehicle, &problem.gains, &problem.attitude);
         let g = vehicle.gravity;
         Self {
             position: PositionController::with_axes(vehicle, horizontal(x, g), horizontal(y, g), inner),
@@ -80,13 +68,6 @@ impl<'a> Pilot<'a> {
         let map = self.map;
         to_setpoint(&command, &LIMITS, |t| map.pwm_for(t).unwrap_or(if t > 0.0 { PWM_FULL } else { 0.0 }))
     }
-}
-
-/// The acceptance file's gains as our cascade runs them: x, y times g; z over m.
-pub fn gains(vehicle: &Vehicle, problem: &AcceptanceProblem) -> (PidGains, PidGains, PidGains) {
-    let k = &problem.gains;
-    let axis = |a: usize, f: f64| PidGains::new(k.kp[a] * f, k.ki[a] * f, k.kd[a] * f);
-    (axis(0, vehicle.gravity), axis(1, vehicle.gravity), axis(2, 1.0 / vehicle.mass))
 }
 
 /// Our state from the Crazyflie's estimate (`stateEstimate.*`: metres, m/s, degrees). Its
@@ -142,18 +123,7 @@ pub fn dry_run(
     rate: f64,
 ) -> Result<Vec<TimedSetpoint>, SimulationError> {
     let reference = route_reference(route, segment);
-    let (x, y, z) = gains(vehicle, problem);
-    let inner = attitude_settings(
-        &problem.attitude,
-        &PidSpec {
-            kp: z.kp,
-            ki: z.ki,
-            kd: z.kd,
-            derivative_of: Default::default(),
-            output_limit: None,
-            derivative_filter: None,
-        },
-    );
+    let ReportCascade { x, y, attitude: inner, .. } = ReportCascade::new(vehicle, &problem.gains, &problem.attitude);
     let mut controller = PositionController::with_axes(
         vehicle,
         horizontal(x, vehicle.gravity),

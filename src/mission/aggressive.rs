@@ -12,11 +12,11 @@ use serde::{Deserialize, Serialize};
 
 use super::cascade::CascadeSpec;
 use super::flight::{MissionRun, fly_mission, hovering_at};
-use super::maze_flight::{coordinates, load_world, positive};
+use super::maze_flight::load_world;
 use super::route::{Route, RouteProgress, RouteReference};
 use super::tracking::Tracker;
 use crate::control::spec::LoopSpec;
-use crate::data::{DataError, DataFile, check_names};
+use crate::data::{DataError, DataFile, check_names, coordinates, positive};
 use crate::fixed::fixed;
 use crate::model::Vehicle;
 use crate::search::Grid;

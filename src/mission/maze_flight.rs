@@ -14,7 +14,7 @@ use super::cascade::CascadeSpec;
 use super::flight::{MissionRun, fly_mission, hovering_at};
 use super::route::{Route, RouteProgress, RouteReference};
 use crate::control::spec::LoopSpec;
-use crate::data::{DataError, DataFile, require_finite};
+use crate::data::{DataError, DataFile, coordinates, positive};
 use crate::fixed::fixed;
 use crate::model::Vehicle;
 use crate::search::maze::{Planner, corners, endpoints, run_planner};
@@ -57,8 +57,6 @@ pub struct MazeFlightProblem {
 
 /// The most waypoints a route may have.
 const MAX_WAYPOINTS: usize = 1000;
-/// Waypoints and maps stay within this of the origin [m].
-const MAX_COORDINATE: f64 = 1e4;
 
 /// A problem with the maze it flies in, read and checked.
 #[derive(Debug, Clone)]
@@ -108,12 +106,6 @@ impl MazeFlightProblem {
     }
 }
 
-/// A length above 0 and at most [`MAX_COORDINATE`].
-pub(crate) fn positive(file: &DataFile, field: &str, v: f64) -> Result<f64, DataError> {
-    require_finite(file, field, v)?;
-    if v > 0.0 && v <= MAX_COORDINATE { Ok(v) } else { Err(file.error(field, format!("expected a length above 0 and at most {MAX_COORDINATE} m, found {v}"))) }
-}
-
 /// Checks a mission file's world (map, radius, wall model) and reads its maze, named relative
 /// to the file's folder.
 pub(crate) fn load_world(file: &DataFile, maze: &Path, map: &GridMap, radius: f64, walls: &WallModel) -> Result<Grid, DataError> {
@@ -126,19 +118,6 @@ pub(crate) fn load_world(file: &DataFile, maze: &Path, map: &GridMap, radius: f6
     }
     let folder = file.path().parent().unwrap_or(Path::new("."));
     Grid::load(folder.join(maze))
-}
-
-/// Every coordinate finite and within ±[`MAX_COORDINATE`].
-pub(crate) fn coordinates(file: &DataFile, field: &str, points: &[[f64; 3]]) -> Result<(), DataError> {
-    for p in points {
-        for &v in p {
-            require_finite(file, field, v)?;
-            if v.abs() > MAX_COORDINATE {
-                return Err(file.error(field, format!("expected coordinates within ±{MAX_COORDINATE} m, found {v}")));
-            }
-        }
-    }
-    Ok(())
 }
 
 /// A maze flight and what it found.

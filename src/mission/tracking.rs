@@ -15,7 +15,7 @@ use nalgebra::SVector;
 
 use super::cascade::CascadeSpec;
 use crate::control::position::to_heading_frame;
-use crate::control::{AttitudeController, DerivativeOf, HeadingRotation, Pid};
+use crate::control::{AttitudeController, AttitudeSettings, DerivativeOf, HeadingRotation, Pid, PidSettings};
 use crate::model::{EulerState, RotorSpeeds, Vehicle};
 use crate::sim::Controller;
 use crate::trajectory::PiecewiseTrajectory;
@@ -33,14 +33,24 @@ impl<'a> Tracker<'a> {
     /// A tracker with the cascade's gains and limits.
     pub fn new(vehicle: &'a Vehicle, cascade: &CascadeSpec, trajectory: &'a PiecewiseTrajectory) -> Self {
         let (h, v) = (cascade.horizontal.settings(), cascade.vertical.settings());
+        Self::with_settings(vehicle, [h, h, v], cascade.attitude_settings(), trajectory)
+    }
+
+    /// A tracker with its own position PIDs (x, y, z; outputs in m/s²) and inner attitude loop
+    /// (the Hardware chapter's §7.2 gains); the altitude PID of `attitude` is not used.
+    pub fn with_settings(
+        vehicle: &'a Vehicle,
+        position: [PidSettings; 3],
+        mut attitude: AttitudeSettings,
+        trajectory: &'a PiecewiseTrajectory,
+    ) -> Self {
         // The tilt references move all the time: with the derivative on the error the tilt PD
         // follows their rate too (on the measured rate it lags by K_d / K_p, as the Control
         // chapter's §3.3 cascade showed).
-        let mut attitude = cascade.attitude_settings();
         for loop_ in [&mut attitude.roll, &mut attitude.pitch] {
             loop_.derivative_of = DerivativeOf::Error;
         }
-        Self { trajectory, attitude: AttitudeController::new(vehicle, attitude), pids: [Pid::new(h), Pid::new(h), Pid::new(v)] }
+        Self { trajectory, attitude: AttitudeController::new(vehicle, attitude), pids: position.map(Pid::new) }
     }
 
     /// Position, velocity and acceleration of the trajectory at `t` (held after its end).

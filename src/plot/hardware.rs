@@ -5,7 +5,7 @@
 use super::{LegendAt, Series, TimeSeriesFigure, XyFigure};
 use crate::hardware::mocap::{MocapStudy, Pairs};
 use crate::hardware::thrust_map::PWM_FULL;
-use crate::hardware::{AcceptanceStudy, ThrustPwmStudy};
+use crate::hardware::{AcceptanceStudy, HoopsStudy, ThrustPwmStudy};
 
 /// Samples of a curve pwm(T) over thrust 0 ..= `t_max`, kept inside the PWM range.
 fn curve(label: &str, t_max: f64, pwm: impl Fn(f64) -> f64) -> Series {
@@ -105,4 +105,71 @@ pub fn acceptance_figure(study: &AcceptanceStudy) -> TimeSeriesFigure {
     TimeSeriesFigure::new("Acceptance flights on the simulated Crazyflie (report §7.2)", "t [s]")
         .panel("hover: error [m]", errors)
         .panel("step: x [m]", x)
+}
+
+/// The hoops flight seen from above: each hoop as the segment its rim makes in the top view,
+/// the corridors as boxes, the planned trajectory (dots) and both flights.
+pub fn hoops_top_view(study: &HoopsStudy) -> XyFigure {
+    let mut series = Vec::new();
+    let plan = &study.trajectory;
+    let (t0, t1) = plan.duration();
+    let planned = (0..=300).map(|k| plan.point(0, t0 + (t1 - t0) * k as f64 / 300.0)).map(|p| (p[0], p[1])).collect();
+    series.push(Series::dots("planned trajectory", planned).coloured(6));
+    for (i, f) in study.flights.iter().enumerate() {
+        let log = &f.flight.run.log;
+        let (x, y) = (log.channel("x").unwrap_or_default(), log.channel("y").unwrap_or_default());
+        let ending = if f.contact.is_some() { " (hit a rim)" } else { "" };
+        let label = if f.feed_forward { "flown with feed-forward" } else { "flown as the report did" };
+        series.push(Series::line(format!("{label}{ending}"), x.into_iter().zip(y).collect()).coloured(i));
+    }
+    for h in &study.hoops {
+        // The rim seen from above: the horizontal direction in the hoop's plane.
+        let n = h.unit_normal();
+        let across = nalgebra::Vector3::new(-n.y, n.x, 0.0);
+        let across = if across.norm() > 1e-9 { across.normalize() } else { nalgebra::Vector3::x() };
+        let c = nalgebra::Vector3::from(h.centre);
+        let (a, b) = (c + h.radius * across, c - h.radius * across);
+        series.push(Series::line(h.name.clone(), vec![(a.x, a.y), (b.x, b.y)]).coloured(3));
+    }
+    let mut figure = XyFigure::new("Four hoops from above (report §7.3): corridors, plan and flights", "x [m]", "y [m]", series);
+    figure.boxes = study
+        .snap
+        .corridors
+        .iter()
+        .enumerate()
+        .map(|(i, c)| ((c.lower[0], c.lower[1]), (c.upper[0], c.upper[1]), format!("{}", i + 1)))
+        .collect();
+    figure.legend = LegendAt::Below;
+    figure.size = (640, 720);
+    figure
+}
+
+/// Height and distance from the trajectory over time for both flights, with the times the
+/// plan passes each hoop.
+pub fn hoops_over_time(study: &HoopsStudy) -> TimeSeriesFigure {
+    let plan = &study.trajectory;
+    let (t0, t1) = plan.duration();
+    let mut heights = vec![Series::dots("planned z", (0..=300).map(|k| t0 + (t1 - t0) * k as f64 / 300.0).map(|t| (t, plan.point(0, t)[2])).collect()).coloured(6)];
+    let mut errors = Vec::new();
+    for (i, f) in study.flights.iter().enumerate() {
+        let label = if f.feed_forward { "with feed-forward" } else { "as the report did" };
+        if let Some(z) = f.flight.run.log.series("z") {
+            heights.push(Series::line(format!("z {label}"), z).coloured(i));
+        }
+        let log = &f.flight.run.log;
+        let c: Vec<Vec<f64>> = ["x", "y", "z"].iter().map(|n| log.channel(n).unwrap_or_default()).collect();
+        let distance = (0..log.len())
+            .map(|k| {
+                let t = log.times[k];
+                let r = plan.point(0, t.clamp(t0, t1));
+                (t, ((c[0][k] - r[0]).powi(2) + (c[1][k] - r[1]).powi(2) + (c[2][k] - r[2]).powi(2)).sqrt())
+            })
+            .collect();
+        errors.push(Series::line(format!("distance {label}"), distance).coloured(i));
+    }
+    let rims: Vec<(f64, f64)> = study.hoops.iter().zip(&study.hoop_times).flat_map(|(h, &t)| [(t, h.centre[2] - h.radius), (t, h.centre[2] + h.radius)]).collect();
+    heights.push(Series::dots("hoop rims (bottom, top) at the planned pass", rims).coloured(3));
+    TimeSeriesFigure::new("Through the hoops over time (report §7.3)", "t [s]")
+        .panel("z [m]", heights)
+        .panel("distance from the trajectory [m]", errors)
 }

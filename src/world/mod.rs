@@ -6,9 +6,13 @@
 //!   the distance from a point to the nearest one.
 //! - [`contact`]: a monitor that keeps the smallest clearance and ends a run at contact, and
 //!   the spring-damper wall as a force added to the vehicle's dynamics.
+//! - [`hoops`]: the Hardware chapter's hoops (§7.3): the clearance to a ring's rim, and a
+//!   monitor that records each hoop's smallest gap and the flight's passes through it.
 
 pub mod contact;
+pub mod hoops;
 pub mod walls;
 
 pub use contact::{ClearanceWatch, Contact, SpringDamperWalls, WallModel};
+pub use hoops::{Crossing, Hoop, HoopClearance, HoopRecord, HoopWatch};
 pub use walls::{Clearance, GridMap, Wall, Walls};

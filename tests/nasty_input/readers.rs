@@ -193,6 +193,15 @@ pub fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
             },
             8,
         ),
+        (
+            "hoops",
+            "hoops.toml",
+            |p| {
+                let v = Vehicle::load(bundled_data("crazyflie.toml")).unwrap();
+                Ok(shown(uas::hardware::hoops_flight(&v, &uas::hardware::HoopsProblem::load(p)?)))
+            },
+            8,
+        ),
     ]
 }
 
