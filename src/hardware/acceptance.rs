@@ -9,18 +9,18 @@ use std::path::Path;
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
+use crate::control::AttitudeSettings;
 use crate::control::flight::{ModelKind, fly, step_reference};
 use crate::control::pid::{PidGains, PidSettings};
 use crate::control::position::PositionController;
 use crate::control::spec::{LoopSpec, PidSpec, attitude_settings};
-use crate::control::AttitudeSettings;
-use crate::mission::tracking::Tracker;
-use crate::trajectory::PiecewiseTrajectory;
 use crate::control::{StepMetrics, step_metrics};
 use crate::data::{DataError, DataFile, require_finite};
 use crate::fixed::fixed;
+use crate::mission::tracking::Tracker;
 use crate::model::{EulerState, Vehicle};
 use crate::sim::{ClosedLoopRun, SimulationError};
+use crate::trajectory::PiecewiseTrajectory;
 
 /// `[gains]`: the report's (12a)–(12c), diagonal entries for x, y, z.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
@@ -248,7 +248,9 @@ impl ReportCascade {
     /// The gains of `gains` and the inner loop `attitude` for `vehicle`.
     pub fn new(vehicle: &Vehicle, gains: &ReportGains, attitude: &PidSpec) -> Self {
         let (g, m) = (vehicle.gravity, vehicle.mass);
-        let axis = |a: usize, factor: f64| PidGains::new(gains.kp[a] * factor, gains.ki[a] * factor, gains.kd[a] * factor);
+        let axis = |a: usize, factor: f64| {
+            PidGains::new(gains.kp[a] * factor, gains.ki[a] * factor, gains.kd[a] * factor)
+        };
         let (x, y, z) = (axis(0, g), axis(1, g), axis(2, 1.0 / m));
         let altitude = PidSpec {
             kp: z.kp,

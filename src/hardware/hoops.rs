@@ -93,21 +93,31 @@ impl HoopsProblem {
         problem.flight.check(&file)?;
         positive(&file, "vehicle_radius", problem.vehicle_radius)?;
         if problem.hoop.is_empty() || problem.hoop.len() > MAX_HOOPS {
-            return Err(file.error("hoop", format!("expected 1 to {MAX_HOOPS} [[hoop]] tables, found {}", problem.hoop.len())));
+            return Err(file.error(
+                "hoop",
+                format!("expected 1 to {MAX_HOOPS} [[hoop]] tables, found {}", problem.hoop.len()),
+            ));
         }
         check_names(&file, "hoop", problem.hoop.iter().map(|h| h.name.as_str()))?;
         let folder = path.as_ref().parent().unwrap_or(Path::new("."));
         let snap_file = MinSnapFile::load(folder.join(&problem.trajectory))?;
         if !(1..=MAX_DEGREE).contains(&problem.degree) {
-            return Err(file.error("degree", format!("expected a degree from 1 to {MAX_DEGREE}, found {}", problem.degree)));
+            return Err(file.error(
+                "degree",
+                format!("expected a degree from 1 to {MAX_DEGREE}, found {}", problem.degree),
+            ));
         }
         let snap = MinSnapProblem { degree: problem.degree, ..snap_file.problem.clone() };
-        check_problem(&snap).map_err(|e| file.error("degree", format!("{e} (at degree {})", problem.degree)))?;
+        check_problem(&snap)
+            .map_err(|e| file.error("degree", format!("{e} (at degree {})", problem.degree)))?;
         let mut hoops = Vec::new();
         let mut hoop_times = Vec::new();
         for (i, h) in problem.hoop.iter().enumerate() {
             let field = |name: &str| format!("hoop[{i}].{name}");
-            let position = snap.waypoints.get(h.waypoint.wrapping_sub(1)).and_then(|w| Some((w.time, w.fixed.first().copied().flatten()?)));
+            let position = snap
+                .waypoints
+                .get(h.waypoint.wrapping_sub(1))
+                .and_then(|w| Some((w.time, w.fixed.first().copied().flatten()?)));
             let Some((time, centre)) = position else {
                 return Err(file.error(
                     &field("waypoint"),
@@ -121,14 +131,29 @@ impl HoopsProblem {
             };
             coordinates(&file, &field("normal"), &[h.normal])?;
             if Vector3::from(h.normal).norm() < 1e-6 {
-                return Err(file.error(&field("normal"), "expected the direction a flight goes through the hoop, found a zero vector"));
+                return Err(file.error(
+                    &field("normal"),
+                    "expected the direction a flight goes through the hoop, found a zero vector",
+                ));
             }
             positive(&file, &field("radius"), h.radius)?;
             positive(&file, &field("tube"), h.tube)?;
             if h.tube >= h.radius {
-                return Err(file.error(&field("tube"), format!("expected a tube thinner than the rim's radius {} m, found {} m", h.radius, h.tube)));
+                return Err(file.error(
+                    &field("tube"),
+                    format!(
+                        "expected a tube thinner than the rim's radius {} m, found {} m",
+                        h.radius, h.tube
+                    ),
+                ));
             }
-            hoops.push(Hoop { name: h.name.clone(), centre, normal: h.normal, radius: h.radius, tube: h.tube });
+            hoops.push(Hoop {
+                name: h.name.clone(),
+                centre,
+                normal: h.normal,
+                radius: h.radius,
+                tube: h.tube,
+            });
             hoop_times.push(time);
         }
         let (trajectory, _) = min_snap(&snap).map_err(|e| {
@@ -225,9 +250,25 @@ pub fn hoops_flight(vehicle: &Vehicle, mission: &LoadedHoops) -> Result<HoopsStu
         let mut extra: [&mut dyn Monitor<12>; 1] = [&mut watch];
         let settings = p.flight.settings();
         let flight = if feed_forward {
-            fly_mission(vehicle, &mut cascade.tracker(vehicle, trajectory), None, &reference, start, settings, &mut extra)?
+            fly_mission(
+                vehicle,
+                &mut cascade.tracker(vehicle, trajectory),
+                None,
+                &reference,
+                start,
+                settings,
+                &mut extra,
+            )?
         } else {
-            fly_mission(vehicle, &mut cascade.controller(vehicle), None, &reference, start, settings, &mut extra)?
+            fly_mission(
+                vehicle,
+                &mut cascade.controller(vehicle),
+                None,
+                &reference,
+                start,
+                settings,
+                &mut extra,
+            )?
         };
         let name = if feed_forward {
             "with feed-forward: the trajectory's velocity and acceleration added"
@@ -261,7 +302,12 @@ fn point(p: &[f64; 3]) -> String {
 }
 
 /// One hoop's line: through or not, where, and the smallest gap to its rim.
-fn hoop_line(f: &mut fmt::Formatter<'_>, hoop: &Hoop, record: &HoopRecord, vehicle_radius: f64) -> fmt::Result {
+fn hoop_line(
+    f: &mut fmt::Formatter<'_>,
+    hoop: &Hoop,
+    record: &HoopRecord,
+    vehicle_radius: f64,
+) -> fmt::Result {
     let mut through = match record.passed(hoop, vehicle_radius) {
         Some(c) => format!("through at t = {} s, {} m from the centre", fixed(c.time, 3), fixed(c.radial, 3)),
         None => "not through".to_string(),
@@ -281,8 +327,20 @@ impl fmt::Display for HoopsStudy {
         let p = &self.problem;
         let snap = &self.snap;
         writeln!(f, "{}", p.title)?;
-        writeln!(f, "vehicle: {}, radius {} m; gains: {} (report §7.2)", self.vehicle, fixed(p.vehicle_radius, 3), p.gains.display())?;
-        writeln!(f, "controller every {} s, RK4 step {} s, {} s per flight", fixed(p.flight.control_period, 3), fixed(p.flight.integrator_step, 3), fixed(p.flight.horizon, 1))?;
+        writeln!(
+            f,
+            "vehicle: {}, radius {} m; gains: {} (report §7.2)",
+            self.vehicle,
+            fixed(p.vehicle_radius, 3),
+            p.gains.display()
+        )?;
+        writeln!(
+            f,
+            "controller every {} s, RK4 step {} s, {} s per flight",
+            fixed(p.flight.control_period, 3),
+            fixed(p.flight.integrator_step, 3),
+            fixed(p.flight.horizon, 1)
+        )?;
         let (t0, t1) = self.trajectory.duration();
         writeln!(
             f,
@@ -321,12 +379,28 @@ impl fmt::Display for HoopsStudy {
             for (hoop, record) in self.hoops.iter().zip(&flight.hoops) {
                 hoop_line(f, hoop, record, p.vehicle_radius)?;
             }
-            let through = self.hoops.iter().zip(&flight.hoops).filter(|(h, r)| r.passed(h, p.vehicle_radius).is_some()).count();
+            let through = self
+                .hoops
+                .iter()
+                .zip(&flight.hoops)
+                .filter(|(h, r)| r.passed(h, p.vehicle_radius).is_some())
+                .count();
             writeln!(f, "   hoops flown through: {through} of {}", self.hoops.len())?;
-            writeln!(f, "   largest distance from the trajectory: {} m at t = {} s", fixed(flight.largest_error.0, 3), fixed(flight.largest_error.1, 2))?;
+            writeln!(
+                f,
+                "   largest distance from the trajectory: {} m at t = {} s",
+                fixed(flight.largest_error.0, 3),
+                fixed(flight.largest_error.1, 2)
+            )?;
             match flight.contact {
                 None => writeln!(f, "   contact with a rim: none")?,
-                Some((h, t, at)) => writeln!(f, "   contact with a rim: {} at t = {} s at {} m: the flight ends there", self.hoops[h].name, fixed(t, 3), point(&at))?,
+                Some((h, t, at)) => writeln!(
+                    f,
+                    "   contact with a rim: {} at t = {} s at {} m: the flight ends there",
+                    self.hoops[h].name,
+                    fixed(t, 3),
+                    point(&at)
+                )?,
             }
             if let Outcome::Stopped { t, reason } = &flight.flight.run.outcome {
                 writeln!(f, "   run: stopped after {} s: {reason}", fixed(*t, 2))?;

@@ -44,7 +44,8 @@ impl<'a> Pilot<'a> {
     /// A pilot with the acceptance file's gains (read as there: tilt per metre for x, y;
     /// thrust per metre for z), sending thrust through Bitcraze's map `map`.
     pub fn new(vehicle: &'a Vehicle, problem: &AcceptanceProblem, map: FirmwareMap) -> Self {
-        let ReportCascade { x, y, z, attitude: inner } = ReportCascade::new(vehicle, &problem.gains, &problem.attitude);
+        let ReportCascade { x, y, z, attitude: inner } =
+            ReportCascade::new(vehicle, &problem.gains, &problem.attitude);
         let g = vehicle.gravity;
         Self {
             position: PositionController::with_axes(vehicle, horizontal(x, g), horizontal(y, g), inner),
@@ -123,7 +124,8 @@ pub fn dry_run(
     rate: f64,
 ) -> Result<Vec<TimedSetpoint>, SimulationError> {
     let reference = route_reference(route, segment);
-    let ReportCascade { x, y, attitude: inner, .. } = ReportCascade::new(vehicle, &problem.gains, &problem.attitude);
+    let ReportCascade { x, y, attitude: inner, .. } =
+        ReportCascade::new(vehicle, &problem.gains, &problem.attitude);
     let mut controller = PositionController::with_axes(
         vehicle,
         horizontal(x, vehicle.gravity),

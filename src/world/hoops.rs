@@ -182,6 +182,9 @@ mod tests {
         assert!(watch.check(4.0, &state).is_none());
         state[1] = 2.0;
         let stop = watch.check(5.0, &state);
-        assert!(matches!(stop, Some(StopReason::Contact { ref obstacle, .. }) if obstacle == "the rim of h"), "{stop:?}");
+        assert!(
+            matches!(stop, Some(StopReason::Contact { ref obstacle, .. }) if obstacle == "the rim of h"),
+            "{stop:?}"
+        );
     }
 }
