@@ -51,8 +51,7 @@ kill_tree() {
     kill "$p" 2>/dev/null || true
   done
 }
-feature_pid=""
-trap 'for e in "${bg_jobs[@]}"; do kill_tree "${e%%:*}"; done; [ -z "$feature_pid" ] || kill_tree "$feature_pid"' EXIT
+trap 'for e in "${bg_jobs[@]}"; do kill_tree "${e%%:*}"; done' EXIT
 trap 'exit 130' INT TERM
 
 step "setting up the tools (first run only: a few minutes)"
@@ -87,16 +86,15 @@ rust_tests() {
 run_check "cargo test (snapshots, examples, properties)" rust_tests
 
 # 1a. The `crazyflie` example (Bitcraze's radio library, behind the feature of that name) is
-#     built and linked, so CI builds the feature. It has no snapshot and draws no figure. It is
-#     built in the background while the checks below run (they leave a core idle much of the
-#     time), in a target folder of its own so that it holds no cargo lock they wait for, with the
-#     unoptimised profile `feature-build` (Cargo.toml): about 3 minutes from cold.
-feature_log="$ROOT/target/feature-build.log"
-t_feature=$(date +%s)
-step "building the crazyflie feature in the background ($feature_log)"
-( CARGO_TARGET_DIR="$ROOT/target/feature-build" \
-    cargo build --profile feature-build --example crazyflie --features crazyflie ) > "$feature_log" 2>&1 &
-feature_pid=$!
+#     built and linked, so CI builds the feature. It has no snapshot and draws no figure. Built
+#     with the unoptimised profile `feature-build` (Cargo.toml), about 3 minutes from cold, in a
+#     target folder of its own. (Built in the background beside the later checks, it slowed
+#     them as much as it saved: they keep both cores busy too.)
+feature_build() {
+  CARGO_TARGET_DIR="$ROOT/target/feature-build" \
+    cargo build --profile feature-build --example crazyflie --features crazyflie
+}
+run_check "the crazyflie feature builds (cargo build --features crazyflie)" feature_build
 
 t_wait=$(date +%s)
 if [ ${#bg_jobs[@]} -gt 0 ]; then step "waiting for the background setup"; fi
@@ -120,17 +118,11 @@ casadi_checks() {
 }
 run_check "CasADi cross-checks" casadi_checks
 
-# 4. Every example is named in the book, and every example the book names exists.
+# 4. Every example is shown in the book (a `cargo run --example NAME` line or an include of its
+#    source; its name elsewhere, in a figure's file name, is not enough), and every example the
+#    book tells readers to run exists (tests/book/check_examples.py).
 examples_in_book() {
-  local bad=0 f n
-  for f in "$ROOT"/examples/*.rs; do
-    n=$(basename "$f" .rs)
-    grep -rqw -- "$n" "$ROOT/book/src" --include='*.md' || { echo "examples/$n.rs is not shown or named in any chapter"; bad=1; }
-  done
-  for n in $(grep -rhoE 'cargo run (--release )?--example [a-z0-9_]+' "$ROOT/book/src" --include='*.md' | awk '{print $NF}' | sort -u); do
-    [ -e "$ROOT/examples/$n.rs" ] || { echo "the book tells readers to run --example $n, which does not exist"; bad=1; }
-  done
-  return $bad
+  "$TOOLS/venv/bin/python" "$ROOT/tests/book/check_examples.py" "$ROOT/examples" "$ROOT/book/src"
 }
 run_check "examples and book agree" examples_in_book
 
@@ -188,22 +180,11 @@ run_check "book builds without errors, warnings, broken links or empty code" boo
 #    loaded, no request off the machine, no page error. Screenshots in book/book/screenshots/.
 browser_check() {
   [ -f "$ROOT/book/book/html/index.html" ] || { echo "the book was not built"; return 1; }
+  node "$ROOT/tests/browser/self_test.mjs" && \
   node "$ROOT/tests/browser/check.mjs" "$ROOT/book/book/html" "$ROOT/book/book/screenshots"
 }
 run_check "every page in headless Chromium" browser_check
 
-# 7. The crazyflie feature's build, started after step 1.
-feature_built() {
-  step "waiting for the crazyflie feature's build"
-  local pid=$feature_pid
-  feature_pid=""
-  if wait "$pid"; then
-    echo "crazyflie feature built in $(( $(date +%s) - t_feature ))s (target/feature-build/)"
-  else
-    cat "$feature_log"; return 1
-  fi
-}
-run_check "the crazyflie feature builds (cargo build --features crazyflie)" feature_built
 
 echo
 echo "Summary ($(( $(date +%s) - start_all ))s in all; setup: ${setup_time}s before the Rust tests," \

@@ -118,12 +118,7 @@ impl OpenLoopSpec {
                     ),
                 ));
             }
-            if r.horizon / r.sample_step > 100_000.0 {
-                return Err(file.error(
-                    &format!("run[{i}].sample_step"),
-                    "expected at most 100000 samples per run; make the sample step larger",
-                ));
-            }
+            at_most_samples(file, &format!("run[{i}].sample_step"), r.horizon, r.sample_step)?;
             positive(&format!("run[{i}].rk4_step"), r.rk4_step, "an RK4 step in s")?;
             let per = (r.sample_step / r.rk4_step).round();
             if per < 1.0 || (per * r.rk4_step - r.sample_step).abs() > 1e-9 * r.sample_step {
@@ -153,13 +148,28 @@ impl OpenLoopSpec {
                 file.error("small_input.sample_step", "expected a sample step of at most the horizon")
             );
         }
-        Ok(())
+        at_most_samples(file, "small_input.sample_step", s.horizon, s.sample_step)
     }
 
     /// The Dormand–Prince integrator with the file's tolerances.
     pub fn dopri5(&self) -> Integrator {
         Integrator::Dopri5 { rtol: self.dopri5.rtol, atol: self.dopri5.atol }
     }
+}
+
+/// The most samples one run of the file may log.
+const MAX_SAMPLES: f64 = 100_000.0;
+
+/// A run of `horizon` sampled every `sample_step` logs at most [`MAX_SAMPLES`] samples: every
+/// sampled run of the file, `[[run]]` and `[small_input]` alike, is bounded where it is read.
+fn at_most_samples(file: &DataFile, field: &str, horizon: f64, sample_step: f64) -> Result<(), DataError> {
+    if horizon / sample_step > MAX_SAMPLES {
+        return Err(file.error(
+            field,
+            format!("expected at most {MAX_SAMPLES} samples per run (horizon / sample_step), found {:.1e}; make the sample step larger", horizon / sample_step),
+        ));
+    }
+    Ok(())
 }
 
 /// z(t) and ψ(t) from rest when the thrust stays vertical (τx = τy = 0):
@@ -512,5 +522,30 @@ impl OpenLoopStudy {
                 })
                 .collect(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bundled run file with `small_input.sample_step` set to `step`, checked.
+    fn with_small_input_step(step: f64) -> Result<OpenLoopSpec, DataError> {
+        let path = crate::cli::bundled_data("open_loop.toml");
+        let mut table: toml::Table = std::fs::read_to_string(&path).unwrap().parse().unwrap();
+        let small = table.get_mut("small_input").and_then(|t| t.as_table_mut()).unwrap();
+        small.insert("sample_step".into(), toml::Value::Float(step));
+        let file = DataFile::from_text("open_loop.toml", toml::to_string(&table).unwrap());
+        let spec: OpenLoopSpec = file.parse()?;
+        spec.check(&file).map(|_| spec)
+    }
+
+    /// Issue 16, defect 3: `[small_input]` with a tiny sample step ate gigabytes; now it is
+    /// refused where it is read, like a `[[run]]`, with its field and line.
+    #[test]
+    fn small_input_samples_are_bounded_where_they_are_read() {
+        let e = with_small_input_step(1e-9).unwrap_err().to_string();
+        assert!(e.starts_with("open_loop.toml:") && e.contains("small_input.sample_step") && e.contains("expected at most 100000 samples"), "{e}");
+        assert!(with_small_input_step(0.01).is_ok());
     }
 }

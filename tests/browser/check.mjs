@@ -43,6 +43,9 @@ const context = await browser.newContext({ viewport: { width: 1200, height: 900 
 const noScript = await browser.newContext({ viewport: { width: 1200, height: 900 }, javaScriptEnabled: false });
 fs.mkdirSync(shotDir, { recursive: true });
 
+// How long a page stays open after its checks, for errors thrown after load (self_test.mjs
+// throws one 200 ms after load).
+const LATE_ERROR_MS = 500;
 const problems = new Map();
 let mathPages = 0, images = 0, explorers = 0;
 const all = pages(htmlDir);
@@ -69,7 +72,8 @@ async function checkPage(file) {
     return {
       katex: document.querySelectorAll('.katex').length,
       katexErrors: document.querySelectorAll('.katex-error').length,
-      rawMath: /\$\$|\\begin\{|\\frac\{|\\dot\{?|\\mathbf/.test(prose),
+      // Inline $…$ left by the preprocessor, as well as display $$ and TeX commands.
+      rawMath: /\$\$|\$[^$\n]+\$|\\begin\{|\\frac\{|\\dot\{?|\\mathbf/.test(prose),
       emptyCode: [...document.querySelectorAll('pre code')].filter((c) => c.textContent.trim() === '').length,
       imgs: [...document.querySelectorAll('main img')].map((i) => ({ src: i.getAttribute('src'), ok: i.complete && i.naturalWidth > 0 })),
       fontsLoaded: [...document.fonts].filter((f) => f.family.replaceAll('"', '').startsWith('KaTeX') && f.status === 'loaded').length,
@@ -93,6 +97,9 @@ async function checkPage(file) {
     const stepped = await checkExplorers(page, { file, snapshots, shotDir, noScript }, complain);
     explorers += stepped;
   }
+  // A script error thrown after load (a timer, a handler) is reported by the listener above
+  // as long as the page is open: give such errors a moment before the page closes.
+  await page.waitForTimeout(LATE_ERROR_MS);
   if (rel !== 'print.html' && rel !== '404.html') {
     const shot = path.join(shotDir, rel.replace(/\.html$/, '.png').replaceAll(path.sep, '__'));
     await page.screenshot({ path: shot, fullPage: true });
