@@ -33,7 +33,7 @@ fn main() -> ExitCode {
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
         // ANCHOR: main
         let vehicle = Vehicle::load(&args.vehicle)?;
-        let spec = OpenLoopSpec::load(&args.data)?;
+        let spec = OpenLoopSpec::load_for(&args.data, &vehicle)?;
         let study = HoverStudy::run(&vehicle, &spec)?;
         print!("{study}");
         // ANCHOR_END: main

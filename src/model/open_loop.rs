@@ -82,6 +82,29 @@ impl OpenLoopSpec {
         Ok(spec)
     }
 
+    /// Reads and checks a run file for `vehicle`: as [`load`](Self::load), and the small
+    /// input's rotor speeds Ω0 + δΩ (Ω0 the vehicle's hover speed) are at least 0, as every
+    /// `[[run]]`'s must be.
+    pub fn load_for(path: impl AsRef<Path>, vehicle: &Vehicle) -> Result<Self, DataError> {
+        let file = DataFile::read(path)?;
+        let spec: OpenLoopSpec = file.parse()?;
+        spec.check(&file)?;
+        let hover = vehicle.hover_speed();
+        for (j, &d) in spec.small_input.delta_rotor_speeds.iter().enumerate() {
+            if hover + d < 0.0 {
+                return Err(file.error(
+                    &format!("small_input.delta_rotor_speeds[{j}]"),
+                    format!(
+                        "expected a rotor speed Ω0 + δΩ of at least 0 rad/s; Ω0 = {} rad/s for {}, found δΩ = {d}",
+                        fixed(hover, 3),
+                        vehicle.name
+                    ),
+                ));
+            }
+        }
+        Ok(spec)
+    }
+
     fn check(&self, file: &DataFile) -> Result<(), DataError> {
         let positive = |field: &str, v: f64, what: &str| -> Result<(), DataError> {
             require_finite(file, field, v)?;
@@ -538,6 +561,25 @@ mod tests {
         let file = DataFile::from_text("open_loop.toml", toml::to_string(&table).unwrap());
         let spec: OpenLoopSpec = file.parse()?;
         spec.check(&file).map(|_| spec)
+    }
+
+    /// Issue 16, defect 5: a negative rotor speed through `[small_input]` (Ω0 + δΩ < 0) was
+    /// flown silently; it is refused with its field, as in a `[[run]]`.
+    #[test]
+    fn small_input_rotor_speeds_are_not_negative() {
+        let vehicle = Vehicle::bundled("vehicle.toml").unwrap();
+        let path = crate::cli::bundled_data("open_loop.toml");
+        let mut table: toml::Table = std::fs::read_to_string(&path).unwrap().parse().unwrap();
+        let small = table.get_mut("small_input").and_then(|t| t.as_table_mut()).unwrap();
+        let too_slow = -2.0 * vehicle.hover_speed();
+        small.insert("delta_rotor_speeds".into(), toml::Value::try_from([0.0, too_slow, 0.0, 0.0]).unwrap());
+        let dir = std::env::temp_dir().join("uas-small-input-negative");
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("open_loop.toml");
+        std::fs::write(&file, toml::to_string(&table).unwrap()).unwrap();
+        let e = OpenLoopSpec::load_for(&file, &vehicle).unwrap_err().to_string();
+        assert!(e.contains("small_input.delta_rotor_speeds[1]") && e.contains("of at least 0 rad/s"), "{e}");
+        assert!(OpenLoopSpec::load_for(&path, &vehicle).is_ok());
     }
 
     /// Issue 16, defect 3: `[small_input]` with a tiny sample step ate gigabytes; now it is

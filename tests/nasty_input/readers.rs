@@ -60,7 +60,7 @@ pub fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
             "hover linear",
             "open_loop.toml",
             |p| {
-                let spec = OpenLoopSpec::load(p)?;
+                let spec = OpenLoopSpec::load_for(p, &vehicle())?;
                 Ok(shown(HoverStudy::run(&vehicle(), &spec)))
             },
             8,
