@@ -176,7 +176,8 @@ pub struct HoopFlight {
     pub hoops: Vec<HoopRecord>,
     /// The first contact with a rim: the hoop's index, when [s], where [m].
     pub contact: Option<(usize, f64, [f64; 3])>,
-    /// The largest distance from the trajectory's point at the same time [m], and when [s].
+    /// The largest distance from the trajectory's point at the same time [m], and when [s]
+    /// (the logged reference is that point).
     pub largest_error: (f64, f64),
     /// The flight.
     pub flight: MissionRun,
@@ -211,24 +212,10 @@ fn planned_records(hoops: &[Hoop], vehicle_radius: f64, trajectory: &PiecewiseTr
         let t = ms as f64 / 1000.0;
         let mut x = SVector::<f64, 12>::zeros();
         x.fixed_rows_mut::<3>(0).copy_from(&Vector3::from(trajectory.point(0, t)));
-        // A planned path through a rim is reported by its smallest gap, not stopped.
+        // A planned path through a rim is reported by its smallest gap: there is no run to stop.
         let _ = watch.check(t, &x);
-        watch.contact = None;
     }
     watch.records
-}
-
-fn largest_error(run: &MissionRun, trajectory: &PiecewiseTrajectory) -> (f64, f64) {
-    let log = &run.run.log;
-    let c: Vec<Vec<f64>> = ["x", "y", "z"].iter().map(|n| log.channel(n).unwrap_or_default()).collect();
-    let (t0, t1) = trajectory.duration();
-    (0..log.len())
-        .map(|i| {
-            let t = log.times[i];
-            let r = Vector3::from(trajectory.point(0, t.clamp(t0, t1)));
-            (t, (Vector3::new(c[0][i], c[1][i], c[2][i]) - r).norm())
-        })
-        .fold((0.0, 0.0), |best, (t, e)| if e > best.0 { (e, t) } else { best })
 }
 
 // ANCHOR: hoops_flight
@@ -280,7 +267,7 @@ pub fn hoops_flight(vehicle: &Vehicle, mission: &LoadedHoops) -> Result<HoopsStu
             feed_forward,
             hoops: watch.records,
             contact: watch.contact,
-            largest_error: largest_error(&flight, trajectory),
+            largest_error: flight.largest_error_at(),
             flight,
         });
     }

@@ -23,11 +23,23 @@ pub struct MissionRun {
 }
 
 impl MissionRun {
-    /// The largest distance between the vehicle and the logged reference [m].
-    pub fn largest_error(&self) -> f64 {
+    /// The distance between the vehicle and the logged reference at every logged instant:
+    /// (t [s], |reference − position| [m]), from the log's `error x/y/z` channels.
+    pub fn error_distances(&self) -> Vec<(f64, f64)> {
         let log = &self.run.log;
         let e: Vec<Vec<f64>> = ["error x", "error y", "error z"].iter().map(|c| log.channel(c).unwrap_or_default()).collect();
-        (0..log.len()).map(|i| Vector3::new(e[0][i], e[1][i], e[2][i]).norm()).fold(0.0, f64::max)
+        (0..log.len()).map(|i| (log.times[i], Vector3::new(e[0][i], e[1][i], e[2][i]).norm())).collect()
+    }
+
+    /// The largest distance between the vehicle and the logged reference [m], and when [s]
+    /// (the first of equal largest).
+    pub fn largest_error_at(&self) -> (f64, f64) {
+        self.error_distances().into_iter().fold((0.0, 0.0), |best, (t, e)| if e > best.0 { (e, t) } else { best })
+    }
+
+    /// The largest distance between the vehicle and the logged reference [m].
+    pub fn largest_error(&self) -> f64 {
+        self.largest_error_at().0
     }
 }
 

@@ -156,15 +156,7 @@ pub fn hoops_over_time(study: &HoopsStudy) -> TimeSeriesFigure {
         if let Some(z) = f.flight.run.log.series("z") {
             heights.push(Series::line(format!("z {label}"), z).coloured(i));
         }
-        let log = &f.flight.run.log;
-        let c: Vec<Vec<f64>> = ["x", "y", "z"].iter().map(|n| log.channel(n).unwrap_or_default()).collect();
-        let distance = (0..log.len())
-            .map(|k| {
-                let t = log.times[k];
-                let r = plan.point(0, t.clamp(t0, t1));
-                (t, ((c[0][k] - r[0]).powi(2) + (c[1][k] - r[1]).powi(2) + (c[2][k] - r[2]).powi(2)).sqrt())
-            })
-            .collect();
+        let distance = f.flight.error_distances();
         errors.push(Series::line(format!("distance {label}"), distance).coloured(i));
     }
     let rims: Vec<(f64, f64)> = study.hoops.iter().zip(&study.hoop_times).flat_map(|(h, &t)| [(t, h.centre[2] - h.radius), (t, h.centre[2] + h.radius)]).collect();

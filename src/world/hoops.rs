@@ -78,9 +78,6 @@ pub struct HoopRecord {
     pub smallest: Option<(f64, f64, [f64; 3])>,
     /// Every crossing of the hoop's plane within its radius, in time order.
     pub crossings: Vec<Crossing>,
-    /// The last instant's (d, ρ), to find the next crossing.
-    #[serde(skip)]
-    last: Option<(f64, f64)>,
 }
 
 impl HoopRecord {
@@ -103,12 +100,20 @@ pub struct HoopWatch<'a> {
     pub records: Vec<HoopRecord>,
     /// The first contact: the hoop's index, when [s] and where [m].
     pub contact: Option<(usize, f64, [f64; 3])>,
+    /// Each hoop's (d, ρ) at the last instant, to find the next crossing.
+    last: Vec<Option<(f64, f64)>>,
 }
 
 impl<'a> HoopWatch<'a> {
     /// A watch that has seen nothing yet.
     pub fn new(hoops: &'a [Hoop], vehicle_radius: f64) -> Self {
-        Self { hoops, vehicle_radius, records: vec![HoopRecord::default(); hoops.len()], contact: None }
+        Self {
+            hoops,
+            vehicle_radius,
+            records: vec![HoopRecord::default(); hoops.len()],
+            contact: None,
+            last: vec![None; hoops.len()],
+        }
     }
 }
 
@@ -116,12 +121,13 @@ impl Monitor<12> for HoopWatch<'_> {
     fn check(&mut self, t: f64, x: &SVector<f64, 12>) -> Option<StopReason> {
         let position = [x[0], x[1], x[2]];
         let p = Vector3::from(position);
+        let mut touched = None;
         for (i, (hoop, record)) in self.hoops.iter().zip(self.records.iter_mut()).enumerate() {
             let c = hoop.clearance(&p, self.vehicle_radius);
             if record.smallest.is_none_or(|(gap, _, _)| c.gap < gap) {
                 record.smallest = Some((c.gap, t, position));
             }
-            if let Some((d0, rho0)) = record.last
+            if let Some((d0, rho0)) = self.last[i]
                 && (d0 < 0.0) != (c.along < 0.0)
             {
                 // ρ where the straight line between the two instants meets the plane.
@@ -131,13 +137,15 @@ impl Monitor<12> for HoopWatch<'_> {
                     record.crossings.push(Crossing { time: t, radial, forward: d0 < 0.0 });
                 }
             }
-            record.last = Some((c.along, c.radial));
-            if c.gap < 0.0 && self.contact.is_none() {
-                self.contact = Some((i, t, position));
-                return Some(StopReason::Contact { obstacle: format!("the rim of {}", hoop.name), position });
+            self.last[i] = Some((c.along, c.radial));
+            if c.gap < 0.0 && touched.is_none() {
+                touched = Some(i);
             }
         }
-        None
+        // Every hoop is recorded at this instant before a touch stops the run.
+        let i = touched.filter(|_| self.contact.is_none())?;
+        self.contact = Some((i, t, position));
+        Some(StopReason::Contact { obstacle: format!("the rim of {}", self.hoops[i].name), position })
     }
 }
 
