@@ -108,6 +108,8 @@ impl HoopsProblem {
             ));
         }
         let snap = MinSnapProblem { degree: problem.degree, ..snap_file.problem.clone() };
+        // min_snap checks again, but its error would point at the trajectory file's own degree
+        // line; the degree here is this file's.
         check_problem(&snap)
             .map_err(|e| file.error("degree", format!("{e} (at degree {})", problem.degree)))?;
         let mut hoops = Vec::new();
