@@ -252,6 +252,27 @@ pub fn require_finite(file: &DataFile, field_path: &str, value: f64) -> Result<f
     }
 }
 
+/// Reads a whole number (a count, a degree, a list's length) or reports where it is out of range:
+/// the shared check for every integer a data file holds or implies. Each caller gives the range
+/// its computation can afford, so a count of 10^9 is refused before it costs memory or time
+/// (a min-snap degree of 100000 ran with no end). `what` names the thing counted ("waypoints").
+pub fn count<N: Copy + PartialOrd + fmt::Display>(
+    file: &DataFile,
+    field_path: &str,
+    value: N,
+    range: std::ops::RangeInclusive<N>,
+    what: &str,
+) -> Result<N, DataError> {
+    if range.contains(&value) {
+        Ok(value)
+    } else {
+        Err(file.error(
+            field_path,
+            format!("expected {} to {} {what}, found {value}", range.start(), range.end()),
+        ))
+    }
+}
+
 /// The most runs (steps, searches, report entries) a data file may list.
 pub const MAX_RUNS: usize = 20;
 
@@ -318,6 +339,15 @@ mod tests {
         let e = file.parse::<TwoTables>().unwrap_err();
         assert_eq!((e.line, e.field.as_deref()), (None, None), "{e}");
         assert_eq!(e.to_string(), "two.toml: missing field `second` at the top level of the file");
+    }
+
+    #[test]
+    fn a_count_out_of_its_range_names_the_field_and_the_range() {
+        let file = DataFile::from_text("counts.toml", "title = \"x\"\ndegree = 100000\n");
+        assert_eq!(count(&file, "degree", 7usize, 1..=30, "(the degree)").unwrap(), 7);
+        let e = count(&file, "degree", 100000usize, 1..=30, "(the degree)").unwrap_err();
+        assert_eq!(e.to_string(), "counts.toml:2: field `degree`: expected 1 to 30 (the degree), found 100000");
+        assert!(count(&file, "degree", 0u32, 1..=30, "steps").is_err());
     }
 
     #[derive(serde::Deserialize, Debug)]

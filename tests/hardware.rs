@@ -300,7 +300,7 @@ fn bad_hoop_files_are_refused_with_their_field() {
         ("normal", Box::new(|t| { hoop_tables(t)[2].as_table_mut().unwrap().insert("normal".into(), toml::Value::try_from([0.0, 0.0, 0.0]).unwrap()); }), "found a zero vector"),
         ("tube", Box::new(|t| { hoop_tables(t)[3].as_table_mut().unwrap().insert("tube".into(), toml::Value::Float(0.3)); }), "expected a tube thinner than the rim's radius"),
         ("degree", Box::new(|t| { t.insert("degree".into(), toml::Value::Integer(7)); }), "no solution at degree 7"),
-        ("degree", Box::new(|t| { t.insert("degree".into(), toml::Value::Integer(1000)); }), "expected a degree from 1 to 30"),
+        ("degree", Box::new(|t| { t.insert("degree".into(), toml::Value::Integer(1000)); }), "expected 1 to 30 (the polynomial degree)"),
         ("names", Box::new(|t| { let h = hoop_tables(t); let first = h[0].clone(); h[1] = first; }), "hoop 1"),
     ];
     for (i, (what, edit, expected)) in cases.into_iter().enumerate() {

@@ -320,8 +320,14 @@ fn run_bounded(binary: &Path, args: &[&str]) -> Option<(Option<i32>, String, Str
     }
 }
 
-/// The fixed nasty files every example is run on: the whole-file nasties and, at the first,
-/// the middle and the last number of its bundled file, NaN, 1e308 and -1e308.
+/// A whole number far beyond any count an exercise needs (a degree, a number of samples or of
+/// bisection steps): a count of this size must be refused, not run (a min-snap degree of 100000
+/// ran with no end).
+const HUGE_COUNT: &str = "1000000000";
+
+/// The fixed nasty files every example is run on: the whole-file nasties; at the first, the
+/// middle and the last number of its bundled file, NaN, 1e308 and -1e308; at the first, the middle
+/// and the last whole number, [`HUGE_COUNT`].
 fn example_cases(original: &str) -> Vec<(String, Vec<u8>)> {
     let mut cases = vec![
         ("empty".to_string(), apply(original, &Nasty::Empty)),
@@ -335,6 +341,17 @@ fn example_cases(original: &str) -> Vec<(String, Vec<u8>)> {
             let value_index = NASTY.iter().position(|v| *v == value).unwrap();
             let nasty = Nasty::Value { index, value: value_index };
             cases.push((format!("{value}_at_{index}"), apply(original, &nasty)));
+        }
+    }
+    let whole: Vec<_> =
+        numbers(original).into_iter().filter(|r| original[r.clone()].bytes().all(|b| b.is_ascii_digit())).collect();
+    if !whole.is_empty() {
+        let mut picks = vec![0, whole.len() / 2, whole.len() - 1];
+        picks.dedup();
+        for i in picks {
+            let r = whole[i].clone();
+            let text = format!("{}{HUGE_COUNT}{}", &original[..r.start], &original[r.end..]);
+            cases.push((format!("huge_count_at_{i}"), text.into_bytes()));
         }
     }
     cases

@@ -15,12 +15,12 @@ use serde::{Deserialize, Serialize};
 
 use super::acceptance::{AcceptanceProblem, ReportCascade};
 use crate::control::spec::LoopSpec;
-use crate::data::{DataError, DataFile, check_names, coordinates, positive};
+use crate::data::{DataError, DataFile, check_names, coordinates, count, positive};
 use crate::fixed::fixed;
 use crate::mission::flight::{MissionRun, fly_mission, hovering_at};
 use crate::model::Vehicle;
 use crate::sim::{Monitor, Outcome, SimulationError};
-use crate::trajectory::min_snap::check_problem;
+use crate::trajectory::min_snap::{MAX_DEGREE, check_problem};
 use crate::trajectory::{MinSnapFile, MinSnapProblem, PiecewiseTrajectory, min_snap};
 use crate::world::{Hoop, HoopRecord, HoopWatch};
 
@@ -81,8 +81,6 @@ pub struct LoadedHoops {
 
 /// The most hoops a file may have.
 const MAX_HOOPS: usize = 20;
-/// The highest degree a file may ask for (the report's 20 is already beyond double precision).
-const MAX_DEGREE: usize = 30;
 
 impl HoopsProblem {
     /// Reads and checks the file, its trajectory's and its gains' files, and solves the
@@ -92,21 +90,11 @@ impl HoopsProblem {
         let problem: Self = file.parse()?;
         problem.flight.check(&file)?;
         positive(&file, "vehicle_radius", problem.vehicle_radius)?;
-        if problem.hoop.is_empty() || problem.hoop.len() > MAX_HOOPS {
-            return Err(file.error(
-                "hoop",
-                format!("expected 1 to {MAX_HOOPS} [[hoop]] tables, found {}", problem.hoop.len()),
-            ));
-        }
+        count(&file, "hoop", problem.hoop.len(), 1..=MAX_HOOPS, "[[hoop]] tables")?;
         check_names(&file, "hoop", problem.hoop.iter().map(|h| h.name.as_str()))?;
         let folder = path.as_ref().parent().unwrap_or(Path::new("."));
         let snap_file = MinSnapFile::load(folder.join(&problem.trajectory))?;
-        if !(1..=MAX_DEGREE).contains(&problem.degree) {
-            return Err(file.error(
-                "degree",
-                format!("expected a degree from 1 to {MAX_DEGREE}, found {}", problem.degree),
-            ));
-        }
+        count(&file, "degree", problem.degree, 1..=MAX_DEGREE, "(the polynomial degree)")?;
         let snap = MinSnapProblem { degree: problem.degree, ..snap_file.problem.clone() };
         // min_snap checks again, but its error would point at the trajectory file's own degree
         // line; the degree here is this file's.

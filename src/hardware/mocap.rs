@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use super::log::LogTable;
 use super::stats::{FitError, LeastSquares, least_squares};
-use crate::data::{DataError, DataFile, check_names, require_finite};
+use crate::data::{DataError, DataFile, check_names, count, require_finite};
 use crate::fixed::fixed;
 use crate::rng::SplitMix;
 use crate::search::maze::corners;
@@ -110,6 +110,12 @@ impl MocapProblem {
             return Err(file.error("sample", "expected at least one [[sample]]"));
         }
         check_names(&file, "sample", problem.sample.iter().map(|s| s.name.as_str()))?;
+        if let Some(s) = &problem.synthetic {
+            count(&file, "synthetic.points", s.points, 1..=super::log::MAX_ROWS, "points")?;
+            for n in s.map_size {
+                count(&file, "synthetic.map_size", n, 1..=1000, "cells")?;
+            }
+        }
         let mut pairs = Vec::new();
         for (i, s) in problem.sample.iter().enumerate() {
             // The full fit has four coefficients per axis: five pairs leave a residual.

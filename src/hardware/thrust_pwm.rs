@@ -115,12 +115,7 @@ impl ThrustPwmProblem {
         );
         positive("firmware.a", self.firmware.a)?;
         positive("firmware.b", self.firmware.b)?;
-        if !(1..=16).contains(&self.firmware.rotors) {
-            return Err(file.error(
-                "firmware.rotors",
-                format!("expected 1 to 16 rotors, found {}", self.firmware.rotors),
-            ));
-        }
+        crate::data::count(file, "firmware.rotors", self.firmware.rotors, 1..=16, "rotors")?;
         let r = &self.report;
         for (field, v) in [
             ("report.regression.c0", r.regression.c0),
@@ -138,6 +133,7 @@ impl ThrustPwmProblem {
             positive("synthetic.rate", s.rate)?;
             positive("synthetic.period", s.period)?;
             require_finite(file, "synthetic.noise", s.noise)?;
+            crate::data::count(file, "synthetic.samples", s.samples, 1..=super::log::MAX_ROWS, "rows")?;
             for v in s.pwm_range {
                 require_finite(file, "synthetic.pwm_range", v)?;
             }

@@ -13,10 +13,10 @@ use serde::{Deserialize, Serialize};
 use super::cascade::CascadeSpec;
 use super::flight::{MissionRun, fly_mission, hovering_at};
 use super::maze_flight::load_world;
-use super::route::{Route, RouteProgress, RouteReference};
+use super::route::{MAX_WAYPOINTS, Route, RouteProgress, RouteReference};
 use super::tracking::Tracker;
 use crate::control::spec::LoopSpec;
-use crate::data::{DataError, DataFile, check_names, coordinates, positive};
+use crate::data::{DataError, DataFile, MAX_RUNS, check_names, coordinates, count, positive};
 use crate::fixed::fixed;
 use crate::model::Vehicle;
 use crate::search::Grid;
@@ -91,12 +91,8 @@ impl AggressiveProblem {
         positive(&file, "arrival_tolerance", problem.arrival_tolerance)?;
         positive(&file, "route.tolerance", problem.route.tolerance)?;
         coordinates(&file, "route.waypoints", &problem.route.waypoints)?;
-        if !(2..=1000).contains(&problem.route.waypoints.len()) {
-            return Err(file.error("route.waypoints", format!("expected 2 to 1000 waypoints, found {}", problem.route.waypoints.len())));
-        }
-        if problem.trajectory.is_empty() || problem.trajectory.len() > crate::data::MAX_RUNS {
-            return Err(file.error("trajectory", format!("expected 1 to {} [[trajectory]] tables", crate::data::MAX_RUNS)));
-        }
+        count(&file, "route.waypoints", problem.route.waypoints.len(), 2..=MAX_WAYPOINTS, "waypoints")?;
+        count(&file, "trajectory", problem.trajectory.len(), 1..=MAX_RUNS, "[[trajectory]] tables")?;
         check_names(&file, "trajectory", problem.trajectory.iter().map(|t| t.name.as_str()))?;
         let grid = load_world(&file, &problem.maze, &problem.map, problem.vehicle_radius, &problem.walls)?;
         let folder = path.as_ref().parent().unwrap_or(Path::new("."));

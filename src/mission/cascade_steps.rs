@@ -80,9 +80,7 @@ impl CascadeStepProblem {
         within("saturation.largest_step", s.largest_step, 0.0, 1000.0, "m")?;
         within("saturation.smallest_step", s.smallest_step, 0.0, s.largest_step, "m")?;
         within("saturation.horizon", s.horizon, p.flight.control_period, 600.0, "s")?;
-        if !(1..=30).contains(&s.bisections) {
-            return Err(file.error("saturation.bisections", format!("expected 1 to 30 bisection steps, found {}", s.bisections)));
-        }
+        crate::data::count(&file, "saturation.bisections", s.bisections, 1..=30, "bisection steps")?;
         Ok(p)
     }
 }

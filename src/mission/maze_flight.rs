@@ -12,9 +12,9 @@ use serde::{Deserialize, Serialize};
 
 use super::cascade::CascadeSpec;
 use super::flight::{MissionRun, fly_mission, hovering_at};
-use super::route::{Route, RouteProgress, RouteReference};
+use super::route::{MAX_WAYPOINTS, Route, RouteProgress, RouteReference};
 use crate::control::spec::LoopSpec;
-use crate::data::{DataError, DataFile, coordinates, positive};
+use crate::data::{DataError, DataFile, coordinates, count, positive};
 use crate::fixed::fixed;
 use crate::model::Vehicle;
 use crate::search::maze::{Planner, corners, endpoints, run_planner};
@@ -55,8 +55,6 @@ pub struct MazeFlightProblem {
     pub flight: LoopSpec,
 }
 
-/// The most waypoints a route may have.
-const MAX_WAYPOINTS: usize = 1000;
 
 /// A problem with the maze it flies in, read and checked.
 #[derive(Debug, Clone)]
@@ -82,9 +80,7 @@ impl MazeFlightProblem {
         let waypoints = match (&problem.route.waypoints, problem.route.plan.as_deref()) {
             (Some(w), None) => {
                 coordinates(&file, "route.waypoints", w)?;
-                if w.len() < 2 || w.len() > MAX_WAYPOINTS {
-                    return Err(file.error("route.waypoints", format!("expected 2 to {MAX_WAYPOINTS} waypoints, found {}", w.len())));
-                }
+                count(&file, "route.waypoints", w.len(), 2..=MAX_WAYPOINTS, "waypoints")?;
                 w.clone()
             }
             (None, Some("astar")) => {

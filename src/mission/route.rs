@@ -12,6 +12,9 @@ use serde::Serialize;
 
 use crate::sim::{Monitor, Reference, StopReason};
 
+/// The most waypoints a route read from a data file may have.
+pub const MAX_WAYPOINTS: usize = 1000;
+
 /// Waypoints [m] in order, a tolerance, and how far the vehicle has come.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Route {

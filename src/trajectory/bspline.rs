@@ -480,12 +480,7 @@ impl BSplineFile {
     pub fn load(path: impl AsRef<Path>) -> Result<(Self, BSpline, BSpline), DataError> {
         let file = DataFile::read(path)?;
         let data: BSplineFile = file.parse()?;
-        if !(1..=10_000).contains(&data.samples) {
-            return Err(file.error(
-                "samples",
-                format!("expected between 1 and 10000 intervals for the table of P(u), found {}", data.samples),
-            ));
-        }
+        crate::data::count(&file, "samples", data.samples, 1..=10_000, "intervals for the table of P(u)")?;
         let example = data.example.check(&file, "example")?;
         let illustration = data.illustration.check(&file, "illustration")?;
         Ok((data, example, illustration))

@@ -8,10 +8,10 @@ use std::path::Path;
 use serde::Deserialize;
 
 use super::min_snap::{
-    AXES, Corridor, MinSnapError, MinSnapProblem, PiecewiseTrajectory, SolveInfo, Waypoint, check_problem,
-    min_snap,
+    AXES, Corridor, MAX_CORRIDORS, MAX_DEGREE, MAX_SEGMENTS, MinSnapError, MinSnapProblem,
+    PiecewiseTrajectory, SolveInfo, Waypoint, check_problem, min_snap,
 };
-use crate::data::{DataError, DataFile};
+use crate::data::{DataError, DataFile, count};
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -104,6 +104,10 @@ impl MinSnapFile {
             waypoints,
             corridors,
         };
+        count(&file, "degree", problem.degree, 1..=MAX_DEGREE, "(the polynomial degree)")?;
+        // minimise and continuity are bounded by the degree (check_problem: DegreeTooLow).
+        count(&file, "knots", problem.knots.len(), 2..=MAX_SEGMENTS + 1, "knots")?;
+        count(&file, "corridors.times", problem.corridors.len(), 0..=MAX_CORRIDORS, "corridors")?;
         let loaded = Self { title: layout.title, problem, file };
         check_problem(&loaded.problem).map_err(|e| loaded.locate(&e))?;
         Ok(loaded)

@@ -15,6 +15,14 @@ use serde::Serialize;
 /// Three axes, x y z.
 pub const AXES: [&str; 3] = ["x", "y", "z"];
 
+/// The highest polynomial degree a data file may ask for: the report's 20 is already beyond what
+/// double precision solves (the hoops page shows it), and a degree of 100000 ran with no end.
+pub const MAX_DEGREE: usize = 30;
+/// The most segments (knots less one) a data file may ask for.
+pub const MAX_SEGMENTS: usize = 100;
+/// The most corridors a data file may list.
+pub const MAX_CORRIDORS: usize = 1000;
+
 /// A box the trajectory must be in at one instant.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Corridor {

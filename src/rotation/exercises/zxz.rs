@@ -30,12 +30,7 @@ impl ZxzProblem {
         for (i, a) in p.samples_deg.iter().enumerate() {
             p.samples.push(angles_field(&file, &format!("samples_deg[{i}]"), a)?);
         }
-        if !(1..=1_000_000).contains(&p.random_samples) {
-            return Err(file.error(
-                "random_samples",
-                format!("expected between 1 and 1000000, found {}", p.random_samples),
-            ));
-        }
+        crate::data::count(&file, "random_samples", p.random_samples, 1..=1_000_000, "random samples")?;
         Ok(p)
     }
 
