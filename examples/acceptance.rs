@@ -37,7 +37,7 @@ fn main() -> ExitCode {
         let vehicle = Vehicle::load(&args.vehicle)?;
         let problem = AcceptanceProblem::load(&args.data)?;
         let study = acceptance_tests(&vehicle, &problem)?;
-        print!("{study}");
+        cli::print_answer(&study)?;
         // ANCHOR_END: main
         let path = args.output.path("acceptance.svg");
         uas::plot::hardware::acceptance_figure(&study).write_svg(&path)?;

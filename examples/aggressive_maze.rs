@@ -37,7 +37,7 @@ fn main() -> ExitCode {
         let cascade = CascadeSpec::load(&args.mission.controller)?;
         let mission = AggressiveProblem::load(&args.data)?;
         let study = aggressive_maze(&vehicle, &cascade, &mission)?;
-        print!("{study}");
+        cli::print_answer(&study)?;
         // ANCHOR_END: main
         let path = args.output.path("aggressive_maze.svg");
         uas::plot::simulation::aggressive_figure(&study).write_svg(&path)?;

@@ -32,7 +32,7 @@ fn main() -> ExitCode {
         // ANCHOR: main
         let vehicles = args.vehicle.iter().map(Vehicle::load).collect::<Result<Vec<_>, _>>()?;
         let report = fly_airframes(&vehicles)?;
-        print!("{report}");
+        cli::print_answer(&report)?;
         // ANCHOR_END: main
         let series = |channel: &str| -> Vec<Series> {
             report

@@ -41,7 +41,7 @@ fn main() -> ExitCode {
         let vehicle = Vehicle::load(&args.vehicle)?;
         let problem = AttitudeStepProblem::load(&args.data)?;
         let study = attitude_steps(&vehicle, &problem)?;
-        print!("{study}");
+        cli::print_answer(&study)?;
         // ANCHOR_END: main
         if let Some(path) = &args.responses {
             std::fs::write(path, serde_json::to_string(&study.responses())?)

@@ -32,7 +32,7 @@ fn main() -> ExitCode {
         // ANCHOR: main
         let (data, example, illustration) = BSplineFile::load(&args.data)?;
         let answer = bspline_example(example.degree, example.knots, example.control_points, data.samples)?;
-        print!("{answer}");
+        cli::print_answer(&answer)?;
         // ANCHOR_END: main
 
         let s = &illustration;

@@ -36,7 +36,7 @@ fn main() -> ExitCode {
         let cascade = CascadeSpec::load(&args.mission.controller)?;
         let problem = CascadeStepProblem::load(&args.data)?;
         let study = cascade_steps(&vehicle, &cascade, &problem)?;
-        print!("{study}");
+        cli::print_answer(&study)?;
         // ANCHOR_END: main
         let path = args.output.path("cascade_steps.svg");
         uas::plot::simulation::cascade_steps_figure(&study).write_svg(&path)?;

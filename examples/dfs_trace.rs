@@ -46,7 +46,7 @@ fn main() -> ExitCode {
             Which::Highest => Algorithm::DfsHighest,
         };
         let traced = trace(&graph, algorithm);
-        print!("{traced}");
+        cli::print_answer(&traced)?;
         // ANCHOR_END: main
         // The figure shows both orders side by side, whichever one was printed.
         let (low, high) = (trace(&graph, Algorithm::DfsLowest), trace(&graph, Algorithm::DfsHighest));

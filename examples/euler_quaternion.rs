@@ -31,7 +31,7 @@ fn main() -> ExitCode {
         // ANCHOR: main
         let problem = EulerQuaternionProblem::load(&args.data)?;
         let report = problem.solve()?;
-        print!("{report}");
+        cli::print_answer(&report)?;
         // ANCHOR_END: main
 
         let series = report

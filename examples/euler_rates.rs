@@ -33,7 +33,7 @@ fn main() -> ExitCode {
         // ANCHOR: main
         let problem = EulerRatesProblem::load(&args.data)?;
         let report = problem.solve()?;
-        print!("{report}");
+        cli::print_answer(&report)?;
         // ANCHOR_END: main
 
         let omega = Vector3::from(report.body_rate);

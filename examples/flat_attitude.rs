@@ -31,7 +31,7 @@ fn main() -> ExitCode {
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
         // ANCHOR: main
         let problem = FlatProblem::load(&args.data)?;
-        print!("{}", problem.solve());
+        cli::print_answer(&problem.solve())?;
         // ANCHOR_END: main
         Ok(())
     })

@@ -33,7 +33,7 @@ fn main() -> ExitCode {
         // ANCHOR: main
         let problem = GimbalProblem::load(&args.data)?;
         let report = problem.solve()?;
-        print!("{report}");
+        cli::print_answer(&report)?;
         // ANCHOR_END: main
 
         let mut series = Vec::new();

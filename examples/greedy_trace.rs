@@ -33,7 +33,7 @@ fn main() -> ExitCode {
         let graph = Graph::load(&args.graph)?;
         let algorithm = Algorithm::Greedy;
         let traced = trace(&graph, algorithm);
-        print!("{traced}");
+        cli::print_answer(&traced)?;
         // ANCHOR_END: main
         let path = args.output.figures.join("greedy_trace.svg");
         if uas::plot::search::draw_trace(&graph, algorithm, &traced, &path)? {

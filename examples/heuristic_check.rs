@@ -30,7 +30,7 @@ fn main() -> ExitCode {
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
         // ANCHOR: main
         let graph = Graph::load(&args.graph)?;
-        print!("{}", check_heuristic(&graph));
+        cli::print_answer(&check_heuristic(&graph))?;
         // ANCHOR_END: main
         let traces: Vec<_> = Algorithm::ALL.iter().map(|&a| (a.short(), trace(&graph, a))).collect();
         let panels: Vec<(&str, &uas::search::Trace)> = traces.iter().map(|(n, t)| (*n, t)).collect();

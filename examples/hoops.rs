@@ -38,7 +38,7 @@ fn main() -> ExitCode {
         let vehicle = Vehicle::load(&args.vehicle)?;
         let mission = HoopsProblem::load(&args.data)?;
         let study = hoops_flight(&vehicle, &mission)?;
-        print!("{study}");
+        cli::print_answer(&study)?;
         // ANCHOR_END: main
         let top = args.output.path("hoops.svg");
         uas::plot::hardware::hoops_top_view(&study).write_svg(&top)?;

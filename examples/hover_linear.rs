@@ -35,7 +35,7 @@ fn main() -> ExitCode {
         let vehicle = Vehicle::load(&args.vehicle)?;
         let spec = OpenLoopSpec::load_for(&args.data, &vehicle)?;
         let study = HoverStudy::run(&vehicle, &spec)?;
-        print!("{study}");
+        cli::print_answer(&study)?;
         // ANCHOR_END: main
         for (name, nonlinear, linear) in &study.runs {
             let path = args.output.figures.join(format!("hover_linear_{}.svg", slug(name)));

@@ -38,7 +38,7 @@ fn main() -> ExitCode {
         let grid = Grid::load(&args.maze)?;
         let (start, goal) = endpoints(&grid, args.start, args.goal)?;
         let comparison = compare_planners(&grid, start, goal)?;
-        print!("{comparison}");
+        cli::print_answer(&comparison)?;
         // ANCHOR_END: main
         let path = args.output.figures.join("maze_3d.svg");
         uas::plot::search::draw_maze_comparison(&grid, &comparison, &path)?;

@@ -37,7 +37,7 @@ fn main() -> ExitCode {
         let cascade = CascadeSpec::load(&args.mission.controller)?;
         let mission = MazeFlightProblem::load(&args.data)?;
         let flight = maze_flight(&vehicle, &cascade, &mission)?;
-        print!("{flight}");
+        cli::print_answer(&flight)?;
         // ANCHOR_END: main
         for path in uas::plot::simulation::write_maze_flight_figures(&flight, &args.output, "maze_flight_3d")? {
             cli::report_figure(&path);

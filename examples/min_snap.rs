@@ -33,7 +33,7 @@ fn main() -> ExitCode {
         // ANCHOR: main
         let file = MinSnapFile::load(&args.data)?;
         let report = min_snap_report(&file)?;
-        print!("{report}");
+        cli::print_answer(&report)?;
         // ANCHOR_END: main
 
         let label = format!("degree {}", report.problem.degree);

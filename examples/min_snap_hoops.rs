@@ -36,7 +36,7 @@ fn main() -> ExitCode {
         let mut degrees = vec![file.problem.degree];
         degrees.extend(&args.compare);
         let study = degree_study(&file, &degrees);
-        print!("{study}");
+        cli::print_answer(&study)?;
         // ANCHOR_END: main
 
         let paths: Vec<(String, &uas::trajectory::PiecewiseTrajectory)> =

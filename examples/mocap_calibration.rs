@@ -31,7 +31,7 @@ fn main() -> ExitCode {
         // ANCHOR: main
         let (problem, pairs, maze) = MocapProblem::load(&args.data)?;
         let study = mocap_calibration(&problem, &pairs, &maze)?;
-        print!("{study}");
+        cli::print_answer(&study)?;
         // ANCHOR_END: main
         let path = args.output.path("mocap_calibration.svg");
         uas::plot::hardware::mocap_figure(&study, &pairs).write_svg(&path)?;

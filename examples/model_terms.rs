@@ -35,7 +35,7 @@ fn main() -> ExitCode {
         // ANCHOR: main
         let vehicle = Vehicle::load(&args.vehicle)?;
         let problem = TermsProblem::load(&args.data)?;
-        print!("{}", model_terms(&vehicle, &problem));
+        cli::print_answer(&model_terms(&vehicle, &problem))?;
         // ANCHOR_END: main
         Ok(())
     })

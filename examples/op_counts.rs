@@ -23,7 +23,7 @@ fn main() -> ExitCode {
     let _ = &args.output.figures;
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
         // ANCHOR: main
-        print!("{}", op_counts());
+        cli::print_answer(&op_counts())?;
         // ANCHOR_END: main
         Ok(())
     })

@@ -36,7 +36,7 @@ fn main() -> ExitCode {
         let vehicle = Vehicle::load(&args.vehicle)?;
         let spec = OpenLoopSpec::load(&args.data)?;
         let study = OpenLoopStudy::run(&vehicle, &spec)?;
-        print!("{study}");
+        cli::print_answer(&study)?;
         // ANCHOR_END: main
         for run in &study.runs {
             let path = args.output.figures.join(format!("open_loop_{}.svg", slug(&run.spec.name)));

@@ -36,7 +36,7 @@ fn main() -> ExitCode {
         let vehicle = Vehicle::load(&args.vehicle)?;
         let problem = PositionStepProblem::load(&args.data)?;
         let study = position_steps(&vehicle, &problem)?;
-        print!("{study}");
+        cli::print_answer(&study)?;
         // ANCHOR_END: main
         let path = args.output.path("position_step.svg");
         uas::plot::control::position_step_figure(&study).write_svg(&path)?;

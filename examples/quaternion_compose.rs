@@ -30,7 +30,7 @@ fn main() -> ExitCode {
         // ANCHOR: main
         let problem = ComposeProblem::load(&args.data)?;
         let report = problem.solve()?;
-        print!("{report}");
+        cli::print_answer(&report)?;
         // ANCHOR_END: main
         Ok(())
     })

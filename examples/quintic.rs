@@ -33,7 +33,7 @@ fn main() -> ExitCode {
         // ANCHOR: main
         let problem = PolynomialProblem::load(&args.data)?;
         let solution = problem.solve()?;
-        print!("{solution}");
+        cli::print_answer(&solution)?;
         // ANCHOR_END: main
 
         let x = &solution.polynomial;

@@ -44,7 +44,7 @@ fn main() -> ExitCode {
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
         // ANCHOR: main
         let rows = scaling_study(&SIDES, REPORT_MAX_SIDE);
-        print!("{}", Scaling(rows.clone()));
+        cli::print_answer(&Scaling(rows.clone()))?;
         // ANCHOR_END: main
         let cells = |side: usize| (side * side) as f64;
         let ours: Vec<(f64, f64)> = rows.iter().map(|r| (r.cells as f64, r.ours.expanded as f64)).collect();

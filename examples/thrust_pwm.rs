@@ -31,7 +31,7 @@ fn main() -> ExitCode {
         // ANCHOR: main
         let (problem, samples) = ThrustPwmProblem::load(&args.data)?;
         let study = thrust_pwm(&problem, &samples)?;
-        print!("{study}");
+        cli::print_answer(&study)?;
         // ANCHOR_END: main
         let path = args.output.path("thrust_pwm.svg");
         uas::plot::hardware::thrust_pwm_figure(&study).write_svg(&path)?;

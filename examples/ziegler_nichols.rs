@@ -37,7 +37,7 @@ fn main() -> ExitCode {
         let problem = TuningProblem::load(&args.data)?;
         eprintln!("searching {} loop(s) for the ultimate gain …", problem.search.len());
         let study = ziegler_nichols_tuning(&vehicle, &problem)?;
-        print!("{study}");
+        cli::print_answer(&study)?;
         // ANCHOR_END: main
         for (file, figure) in uas::plot::control::tuning_figures(&study) {
             let path = args.output.path(&file);

@@ -30,7 +30,7 @@ fn main() -> ExitCode {
         // ANCHOR: main
         let problem = ZxzProblem::load(&args.data)?;
         let check = problem.solve()?;
-        print!("{check}");
+        cli::print_answer(&check)?;
         // ANCHOR_END: main
         Ok(())
     })

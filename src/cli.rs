@@ -69,6 +69,52 @@ pub fn run<E: std::fmt::Display>(body: impl FnOnce() -> Result<(), E>) -> ExitCo
     }
 }
 
+/// Prints an example's answer on stdout, once it is known to hold no NaN and no infinity: the
+/// one check every program's output goes through, whatever computed it. Inputs are checked where
+/// they are read, but a combination of sound values can still overflow (a huge gain times a huge
+/// time); then the program stops with exit code 2 and says which line of its answer went wrong,
+/// instead of printing `NaN` as if it were a result.
+pub fn print_answer(answer: &impl std::fmt::Display) -> Result<(), NotFinite> {
+    let text = answer.to_string();
+    if let Some((line, content)) = first_not_finite(&text) {
+        return Err(NotFinite { line, content: content.trim().to_string() });
+    }
+    print!("{text}");
+    Ok(())
+}
+
+/// An answer that holds NaN or an infinity, refused by [`print_answer`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct NotFinite {
+    /// The line of the answer (from 1).
+    pub line: usize,
+    /// What that line reads.
+    pub content: String,
+}
+
+impl std::fmt::Display for NotFinite {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the answer is not a finite number at line {} of the output (`{}`): the input drives a computation beyond what double precision holds; use less extreme values in the data file",
+            self.line, self.content
+        )
+    }
+}
+
+impl std::error::Error for NotFinite {}
+
+/// The first line (numbered from 1) of `text` that prints a NaN or an infinity, as Rust formats
+/// them (`NaN`, `inf`, `-inf`), as a word of its own.
+pub fn first_not_finite(text: &str) -> Option<(usize, &str)> {
+    text.lines().enumerate().find_map(|(i, line)| {
+        let bad = line
+            .split(|c: char| !(c.is_ascii_alphanumeric() || c == '.'))
+            .any(|w| matches!(w, "NaN" | "inf" | "infinity"));
+        bad.then_some((i + 1, line))
+    })
+}
+
 /// Prints where a figure was written, on stderr so stdout stays exactly the pinned answer.
 pub fn report_figure(path: &Path) {
     let shown = path.strip_prefix(project_root()).unwrap_or(path);
@@ -105,4 +151,20 @@ fn quiet_on_broken_pipe() {
         }
         default(info);
     }));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_answer_with_nan_or_inf_is_refused_with_its_line() {
+        assert_eq!(first_not_finite("a = 1.000\nb = 2.5\n"), None);
+        assert_eq!(first_not_finite("a = 1.000\nz = NaN m\n"), Some((2, "z = NaN m")));
+        assert_eq!(first_not_finite("x   -inf  y"), Some((1, "x   -inf  y")));
+        assert_eq!(first_not_finite("peak at 1e5, inflow, Infeasible corridor"), None);
+        let e = print_answer(&"cost 1.0\ncost inf\n").unwrap_err();
+        assert_eq!((e.line, e.content.as_str()), (2, "cost inf"));
+        assert!(e.to_string().contains("line 2 of the output (`cost inf`)"), "{e}");
+    }
 }

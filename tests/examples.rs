@@ -72,6 +72,29 @@ fn every_example_prints_its_pinned_answer() {
     );
 }
 
+/// The one check of every printed answer (no NaN, no infinity) holds for every program only if
+/// every program prints through it.
+#[test]
+fn every_pinned_example_prints_through_print_answer() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut bypassing = Vec::new();
+    for entry in std::fs::read_dir(root.join("examples")).unwrap().filter_map(|e| e.ok()) {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(stem) = name.strip_suffix(".rs") else { continue };
+        if !root.join("snapshots").join(format!("{stem}.snap")).exists() {
+            continue;
+        }
+        let source = std::fs::read_to_string(entry.path()).unwrap();
+        // Progress and figure notes go to stderr (eprintln!), which the answer does not include.
+        let source = source.replace("eprintln!(", "").replace("eprint!(", "");
+        if !source.contains("cli::print_answer(") || source.contains("print!(") || source.contains("println!(") {
+            bypassing.push(stem.to_string());
+        }
+    }
+    bypassing.sort();
+    assert!(bypassing.is_empty(), "examples printing their answer without cli::print_answer: {bypassing:?}");
+}
+
 #[test]
 fn the_line_diff_names_the_lines_that_differ() {
     let d = line_diff("a\nb\nc", "a\nB\nc\nd", 8);
