@@ -59,6 +59,7 @@ impl FigureArgs {
 /// quietly, as `head` users expect, instead of a panic about a broken pipe.
 pub fn run<E: std::fmt::Display>(body: impl FnOnce() -> Result<(), E>) -> ExitCode {
     quiet_on_broken_pipe();
+    crate::progress::enable();
     match body() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -18,6 +18,7 @@ pub mod control;
 pub mod data;
 pub mod fixed;
 pub mod plot;
+pub mod progress;
 pub mod rng;
 
 pub mod hardware;

@@ -95,6 +95,25 @@ fn every_pinned_example_prints_through_print_answer() {
     assert!(bypassing.is_empty(), "examples printing their answer without cli::print_answer: {bypassing:?}");
 }
 
+/// A long integration shows how far it has come on stderr, and the answer on stdout is untouched.
+/// `UAS_PROGRESS_AFTER=0` shows the line at once (by default a run stays quiet for 2 s, longer
+/// than any bundled exercise takes).
+#[test]
+fn long_runs_show_progress_on_stderr_only() {
+    let figures = common::scratch_dir("progress_open_loop");
+    for (example, what) in [("open_loop", "integrating: "), ("position_step", "flying: ")] {
+        let out = std::process::Command::new(common::example_binary(example))
+            .args(["--figures", figures.to_str().unwrap()])
+            .env("UAS_PROGRESS_AFTER", "0")
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(what) && err.contains(" s so far") && err.contains("done after"), "{example}: {err}");
+        assert_eq!(String::from_utf8_lossy(&out.stdout).trim_end(), common::snapshot_body(example).trim_end());
+    }
+}
+
 #[test]
 fn the_line_diff_names_the_lines_that_differ() {
     let d = line_diff("a\nb\nc", "a\nB\nc\nd", 8);

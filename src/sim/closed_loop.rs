@@ -14,6 +14,7 @@ use super::dynamics::{Dynamics, StopReason};
 use super::horizon::{MAX_SAMPLES, MAX_STEPS, SimulationError, check_horizon};
 use super::log::Log;
 use super::stepper::{Dopri5, Integrator, Rk4, StepStats, Stepper};
+use crate::progress::Progress;
 
 // ANCHOR: controller
 /// A discrete-time controller with state (a PID integrator, a filter): called once per control
@@ -212,9 +213,11 @@ where
     let mut u = SVector::<f64, M>::zeros();
     let mut k = 0;
     let stopped = |t: f64, reason| Outcome::Stopped { t, reason };
+    let mut progress = Progress::new("flying", "s");
     loop {
         // Times counted from 0 (not accumulated), so the horizon is met exactly.
         let t = (k as f64 * control_period).min(horizon);
+        progress.at(t, horizon);
         if let Some(reason) = monitors.iter_mut().find_map(|m| m.check(t, &x)) {
             outcome = stopped(last_good, reason);
             break;

@@ -10,6 +10,7 @@ use ode_solvers::{Dopri5, System};
 
 use super::dynamics::{Dynamics, StopReason};
 use super::stepper::{Integrator, StepStats, rk4_step};
+use crate::progress::Progress;
 
 /// Why a run could not even start.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -98,6 +99,8 @@ struct Bridge<'m, D, U, const N: usize, const M: usize> {
     dynamics: &'m D,
     input: &'m U,
     stop: &'m Cell<bool>,
+    progress: Progress,
+    horizon: f64,
 }
 
 impl<D, U, const N: usize, const M: usize> System<f64, SVector<f64, N>> for Bridge<'_, D, U, N, M>
@@ -108,7 +111,8 @@ where
     fn system(&self, t: f64, y: &SVector<f64, N>, dy: &mut SVector<f64, N>) {
         *dy = self.dynamics.derivative(t, y, &(self.input)(t));
     }
-    fn solout(&mut self, _t: f64, y: &SVector<f64, N>, _dy: &SVector<f64, N>) -> bool {
+    fn solout(&mut self, t: f64, y: &SVector<f64, N>, _dy: &SVector<f64, N>) -> bool {
+        self.progress.at(t, self.horizon);
         if self.dynamics.check(y).is_err() {
             self.stop.set(true);
         }
@@ -139,7 +143,8 @@ where
                 return Err(SimulationError::BadTolerance { rtol, atol });
             }
             let stop = Cell::new(false);
-            let bridge = Bridge { dynamics, input, stop: &stop };
+            let progress = Progress::new("integrating", "s");
+            let bridge = Bridge { dynamics, input, stop: &stop, progress, horizon };
             // The first step is at most one sample long: from rest every rate is zero, and an
             // automatic first step could jump over a spin that has not started yet. After it
             // the error control alone sets the step. The run goes half a sample past the
@@ -198,9 +203,11 @@ where
             times.push(0.0);
             states.push(x);
             let mut stats = StepStats::default();
+            let mut progress = Progress::new("integrating", "s");
             for i in 0..total {
                 // Times counted from 0 (not accumulated), so the last sample is at the horizon.
                 let t = i as f64 * step;
+                progress.at(t, horizon);
                 x = rk4_step(dynamics, t, &x, &input(t), step);
                 stats.accepted_steps += 1;
                 stats.evaluations += 4;
