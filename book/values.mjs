@@ -1,0 +1,157 @@
+// The book's value preprocessor: a number a program computes is never typed into a page's prose;
+// the page names where the number is pinned, and this preprocessor puts it there while the book
+// is built. mdBook runs it as `[preprocessor.values]` (book.toml), after `links` and before
+// `katex`, so a value may also stand inside a formula.
+//
+//   {{#value PATH "LABEL"}}         the first number after LABEL on the one line of the snapshot's
+//                                   body that contains LABEL
+//   {{#value PATH "LABEL" 3}}       the 3rd number after LABEL on that line
+//   {{#value PATH "LABEL" 3 .1}}    the same, rounded to 1 decimal (`.0`: a whole number)
+//   {{#value PATH "LABEL" .2}}      the first number, rounded to 2 decimals
+//
+// PATH is relative to the page, as for mdBook's {{#include}}; the body of an insta snapshot is
+// what follows its `---` header (a file without that header is all body). LABEL is plain text
+// (no `"`), matched exactly, case and spaces included; numbers are counted from where it ends.
+// A number is a token like 12, -15.000000, 1.6e-3 or −0.5, not part of a word (the 4 of `a4`
+// is not a number). Without rounding the number is shown exactly as the snapshot prints it,
+// sign included; rounded, a result of -0.0… loses its sign. References inside code spans and
+// fenced code are left as they are, so a page can show the syntax.
+//
+// The build fails, naming the page, the reference and the fault, when the file is missing, no
+// line or more than one line contains LABEL, the line has fewer numbers after LABEL than asked,
+// or the reference is malformed. tests/book/check_numbers.py applies the same rules (keep the
+// two in step); tests/book/test_check_numbers.py tests both.
+//
+//   node values.mjs supports RENDERER   (exit 0: every renderer is supported)
+//   node values.mjs < [context, book] JSON on stdin  > book JSON on stdout
+import fs from 'node:fs';
+import path from 'node:path';
+import { pathToFileURL } from 'node:url';
+
+if (process.argv[2] === 'supports') process.exit(0);
+
+export const REFERENCE = /\{\{#value\b([^}]*)\}\}/g;
+const ARGS = /^\s+(\S+)\s+"([^"]+)"(?:\s+(\d+))?(?:\s+\.(\d+))?\s*$/;
+// A number not glued to a word: the same pattern as check_numbers.py's SNAPSHOT_NUMBER.
+const NUMBER = /(?<![\w.])[-−]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?(?![\w]|\.\d)/gu;
+
+// The body of a snapshot: the lines after insta's `---` … `---` header, or the whole file.
+export function body(text) {
+  const lines = text.split('\n');
+  if (lines[0] === '---') {
+    const end = lines.indexOf('---', 1);
+    if (end > 0) return { lines: lines.slice(end + 1), first: end + 2 };
+  }
+  return { lines, first: 1 };
+}
+
+// Resolves one reference's argument text (what follows `#value`) for the page in `dir`;
+// returns { value } or { error }.
+export function resolve(args, dir) {
+  const a = ARGS.exec(args);
+  if (!a) return { error: 'malformed: write {{#value PATH "LABEL"}}, optionally followed by a number index (2) and a rounding (.1)' };
+  const [, file, label, index, places] = a;
+  const n = index === undefined ? 1 : Number(index);
+  if (n < 1) return { error: 'the number index counts from 1' };
+  const target = path.resolve(dir, file);
+  let text;
+  try {
+    text = fs.readFileSync(target, 'utf8');
+  } catch {
+    return { error: `no file ${file} (looked for ${target})` };
+  }
+  const { lines, first } = body(text);
+  const hits = [];
+  lines.forEach((line, i) => { if (line.includes(label)) hits.push(i); });
+  if (hits.length === 0) return { error: `no line of ${file} contains "${label}"` };
+  if (hits.length > 1) {
+    const where = hits.slice(0, 5).map((i) => first + i).join(', ');
+    return { error: `${hits.length} lines of ${file} contain "${label}" (lines ${where}${hits.length > 5 ? ', …' : ''}): make the label longer so that it names one line` };
+  }
+  const line = lines[hits[0]];
+  const start = line.indexOf(label) + label.length;
+  const numbers = [...line.matchAll(NUMBER)].filter((m) => m.index >= start).map((m) => m[0]);
+  if (numbers.length < n) {
+    return { error: `line ${first + hits[0]} of ${file} has ${numbers.length} number(s) after "${label}", not ${n}: ${line.trim()}` };
+  }
+  let value = numbers[n - 1];
+  if (places !== undefined) {
+    const unicodeMinus = value.startsWith('−');
+    let s = Number(value.replace('−', '-')).toFixed(Number(places));
+    if (/^-0(\.0*)?$/.test(s)) s = s.slice(1);
+    if (unicodeMinus) s = s.replace('-', '−');
+    value = s;
+  }
+  return { value };
+}
+
+// Splits markdown into prose and code (fenced blocks and code spans), code left untouched.
+export function mapProse(content, f) {
+  const out = [];
+  let prose = [];
+  let fence = null;
+  const flush = () => {
+    if (!prose.length) return;
+    const text = prose.join('');
+    const span = /(`+)[\s\S]*?(?<!`)\1(?!`)/g;
+    let last = 0, m;
+    while ((m = span.exec(text))) {
+      out.push(f(text.slice(last, m.index)), m[0]);
+      last = m.index + m[0].length;
+    }
+    out.push(f(text.slice(last)));
+    prose = [];
+  };
+  for (const line of content.split(/(?<=\n)/)) {
+    const open = /^\s*(`{3,}|~{3,})/.exec(line);
+    if (fence) {
+      out.push(line);
+      if (open && open[1][0] === fence[0] && open[1].length >= fence.length && line.trim() === open[1]) fence = null;
+    } else if (open) {
+      flush();
+      fence = open[1];
+      out.push(line);
+    } else {
+      prose.push(line);
+    }
+  }
+  flush();
+  return out.join('');
+}
+
+export function substitute(content, dir, where, errors) {
+  return mapProse(content, (text) => text.replace(REFERENCE, (whole, args) => {
+    const r = resolve(args, dir);
+    if (r.error) {
+      errors.push(`${where}: ${whole}: ${r.error}`);
+      return whole;
+    }
+    return r.value;
+  }));
+}
+
+function eachChapter(items, f) {
+  for (const item of items) {
+    if (item && typeof item === 'object' && item.Chapter) {
+      f(item.Chapter);
+      eachChapter(item.Chapter.sub_items || [], f);
+    }
+  }
+}
+
+if (import.meta.url === pathToFileURL(process.argv[1]).href) {
+  const [ctx, book] = JSON.parse(fs.readFileSync(0, 'utf8'));
+  const src = path.resolve(ctx.root || '.', (ctx.config && ctx.config.book && ctx.config.book.src) || 'src');
+  const errors = [];
+  eachChapter(book.items, (ch) => {
+    if (!ch.source_path) return;
+    const dir = path.dirname(path.join(src, ch.source_path));
+    ch.content = substitute(ch.content, dir, `book/src/${ch.source_path}`, errors);
+  });
+  if (errors.length) {
+    for (const e of errors) console.error(`ERROR values: ${e}`);
+    console.error(`values preprocessor: ${errors.length} reference(s) failed to resolve`);
+    process.exit(1);
+  }
+  process.stdout.write(JSON.stringify(book));
+}

@@ -1,0 +1,73 @@
+"""The book's value preprocessor (book/values.mjs): puts the number a `{{#value}}` reference names
+in its place, leaves code alone, and stops the build on a reference that names no single number."""
+
+import json
+import pathlib
+import subprocess
+
+SCRIPT = pathlib.Path(__file__).resolve().parents[2] / "book" / "values.mjs"
+
+SNAPSHOT = """---
+source: tests/x.rs
+---
+Coefficients
+  a4 =   -15.000000
+  a5 =     6.000000
+cost 18.05 over 7 edges, 11 expanded
+twice
+twice
+"""
+
+
+def run(tmp_path, *chapters: str) -> subprocess.CompletedProcess:
+    (tmp_path / "snapshots").mkdir(exist_ok=True)
+    (tmp_path / "snapshots" / "x.snap").write_text(SNAPSHOT, encoding="utf-8")
+    (tmp_path / "src" / "part").mkdir(parents=True, exist_ok=True)
+    items = [
+        {"Chapter": {"name": f"c{i}", "content": c, "number": None, "sub_items": [], "path": f"part/c{i}.md",
+                     "source_path": f"part/c{i}.md", "parent_names": []}}
+        for i, c in enumerate(chapters)
+    ]
+    ctx = {"root": str(tmp_path), "config": {"book": {"src": "src"}}, "renderer": "html", "mdbook_version": "0.5.4"}
+    return subprocess.run(["node", str(SCRIPT)], input=json.dumps([ctx, {"items": items}]),
+                          capture_output=True, text=True)
+
+
+def contents(out: subprocess.CompletedProcess) -> list[str]:
+    assert out.returncode == 0, out.stderr
+    return [i["Chapter"]["content"] for i in json.loads(out.stdout)["items"]]
+
+
+REF = "../../snapshots/x.snap"
+
+
+def test_values_are_substituted_by_label_index_and_rounding(tmp_path):
+    [text] = contents(run(tmp_path, f'a4 is {{{{#value {REF} "a4 ="}}}}, a5 is $a_5 = {{{{#value {REF} "a5 =" .1}}}}$; '
+                                    f'{{{{#value {REF} "cost" 2}}}} edges, cost {{{{#value {REF} "cost" .1}}}}, '
+                                    f'{{{{#value {REF} "cost" 3}}}} expanded.'))
+    assert text == "a4 is -15.000000, a5 is $a_5 = 6.0$; 7 edges, cost 18.1, 11 expanded."
+
+
+def test_code_is_left_alone(tmp_path):
+    src = f'Write `{{{{#value {REF} "a4 ="}}}}`:\n\n```text\n{{{{#value {REF} "nowhere"}}}}\n```\n'
+    [text] = contents(run(tmp_path, src))
+    assert text == src
+
+
+def test_a_bad_reference_fails_the_build_and_names_page_reference_and_fault(tmp_path):
+    out = run(tmp_path, f'fine {{{{#value {REF} "a4 ="}}}}',
+              f'missing {{{{#value {REF} "a6 ="}}}}, twice {{{{#value {REF} "twice"}}}}',
+              f'short {{{{#value {REF} "a5 =" 2}}}}, no file {{{{#value ../../snapshots/y.snap "a4 ="}}}}, '
+              f'bad {{{{#value {REF} a4}}}}')
+    assert out.returncode != 0 and out.stdout == ""
+    err = out.stderr
+    assert f'book/src/part/c1.md: {{{{#value {REF} "a6 ="}}}}: no line of {REF} contains "a6 ="' in err
+    assert f'2 lines of {REF} contain "twice" (lines 8, 9)' in err
+    assert f'book/src/part/c2.md: {{{{#value {REF} "a5 =" 2}}}}: line 6 of {REF} has 1 number(s) after "a5 =", not 2' in err
+    assert "no file ../../snapshots/y.snap" in err
+    assert "malformed" in err
+    assert "c0.md" not in err
+
+
+def test_every_renderer_is_supported():
+    assert subprocess.run(["node", str(SCRIPT), "supports", "html"]).returncode == 0
