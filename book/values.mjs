@@ -8,12 +8,18 @@
 //   {{#value PATH "LABEL" 3}}       the 3rd number after LABEL on that line
 //   {{#value PATH "LABEL" 3 .1}}    the same, rounded to 1 decimal (`.0`: a whole number)
 //   {{#value PATH "LABEL" .2}}      the first number, rounded to 2 decimals
+//   {{#value PATH "HEADING" "LABEL" 2}}  the 2nd number after LABEL on the first line after the
+//                                   one line containing HEADING that contains LABEL, before the
+//                                   next blank line: a row of the table under HEADING
 //
 // PATH is relative to the page, as for mdBook's {{#include}}; the body of an insta snapshot is
 // what follows its `---` header (a file without that header is all body). LABEL is plain text
-// (no `"`), matched exactly, case and spaces included; numbers are counted from where it ends.
+// (no `"`), matched exactly and case included, except that a space in it stands for any run of
+// spaces (so "roll 10° linear" names a line of a table whose columns are padded); numbers are
+// counted from where it ends. Several lines may contain LABEL only if they are identical (a
+// table that repeats a row), since they then name the same numbers.
 // A number is a token like 12, -15.000000, 1.6e-3 or −0.5, not part of a word (the 4 of `a4`
-// is not a number). Without rounding the number is shown exactly as the snapshot prints it,
+// is not a number; the 1.1472 of `1.1472i`, an imaginary part, is; so are both ends of 6..8). Without rounding the number is shown exactly as the snapshot prints it,
 // sign included; rounded, a result of -0.0… loses its sign. References inside code spans and
 // fenced code are left as they are, so a page can show the syntax.
 //
@@ -31,9 +37,9 @@ import { pathToFileURL } from 'node:url';
 if (process.argv[2] === 'supports') process.exit(0);
 
 export const REFERENCE = /\{\{#value\b([^}]*)\}\}/g;
-const ARGS = /^\s+(\S+)\s+"([^"]+)"(?:\s+(\d+))?(?:\s+\.(\d+))?\s*$/;
+const ARGS = /^\s+(\S+)\s+"([^"]+)"(?:\s+"([^"]+)")?(?:\s+(\d+))?(?:\s+\.(\d+))?\s*$/;
 // A number not glued to a word: the same pattern as check_numbers.py's SNAPSHOT_NUMBER.
-const NUMBER = /(?<![\w.])[-−]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?(?![\w]|\.\d)/gu;
+const NUMBER = /(?<!\w)(?:(?<=\.\.)|(?<!\.))[-−]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?(?=i?(?!\w|\.\d))/gu;
 
 // The body of a snapshot: the lines after insta's `---` … `---` header, or the whole file.
 export function body(text) {
@@ -45,12 +51,38 @@ export function body(text) {
   return { lines, first: 1 };
 }
 
+// LABEL as a pattern: its text exactly, each run of spaces standing for any run of spaces.
+export function labelPattern(label) {
+  return new RegExp(label.split(/(\s+)/).map((part, i) => (i % 2 ? '\\s+' : part.replace(/[.*+?^${}()|[\]\\]/g, '\\$&'))).join(''), 'u');
+}
+
+// The one line of `lines` (indices `from`…) that contains `label`, lines that are identical
+// counting once; `firstOnly`: the first such line before a blank one. Returns { i } or { error }.
+function findLine(lines, first, from, label, file, firstOnly) {
+  const pattern = labelPattern(label);
+  const hits = [];
+  for (let i = from; i < lines.length; i++) {
+    if (firstOnly && lines[i].trim() === '') break;
+    if (pattern.test(lines[i])) {
+      hits.push(i);
+      if (firstOnly) break;
+    }
+  }
+  if (hits.length === 0) return { error: `no line of ${file} contains "${label}"` };
+  if (hits.some((i) => lines[i] !== lines[hits[0]])) {
+    const where = hits.slice(0, 5).map((i) => first + i).join(', ');
+    return { error: `${hits.length} lines of ${file} contain "${label}" (lines ${where}${hits.length > 5 ? ', …' : ''}): make the label longer, or name the table first ("HEADING" "LABEL"), so that it names one line` };
+  }
+  return { i: hits[0], pattern };
+}
+
 // Resolves one reference's argument text (what follows `#value`) for the page in `dir`;
 // returns { value } or { error }.
 export function resolve(args, dir) {
   const a = ARGS.exec(args);
-  if (!a) return { error: 'malformed: write {{#value PATH "LABEL"}}, optionally followed by a number index (2) and a rounding (.1)' };
-  const [, file, label, index, places] = a;
+  if (!a) return { error: 'malformed: write {{#value PATH "LABEL"}} or {{#value PATH "HEADING" "LABEL"}}, optionally followed by a number index (2) and a rounding (.1)' };
+  const [, file, one, two, index, places] = a;
+  const [heading, label] = two === undefined ? [undefined, one] : [one, two];
   const n = index === undefined ? 1 : Number(index);
   if (n < 1) return { error: 'the number index counts from 1' };
   const target = path.resolve(dir, file);
@@ -61,18 +93,22 @@ export function resolve(args, dir) {
     return { error: `no file ${file} (looked for ${target})` };
   }
   const { lines, first } = body(text);
-  const hits = [];
-  lines.forEach((line, i) => { if (line.includes(label)) hits.push(i); });
-  if (hits.length === 0) return { error: `no line of ${file} contains "${label}"` };
-  if (hits.length > 1) {
-    const where = hits.slice(0, 5).map((i) => first + i).join(', ');
-    return { error: `${hits.length} lines of ${file} contain "${label}" (lines ${where}${hits.length > 5 ? ', …' : ''}): make the label longer so that it names one line` };
+  let from = 0;
+  if (heading !== undefined) {
+    const h = findLine(lines, first, 0, heading, file, false);
+    if (h.error) return h;
+    from = h.i + 1;
   }
-  const line = lines[hits[0]];
-  const start = line.indexOf(label) + label.length;
-  const numbers = [...line.matchAll(NUMBER)].filter((m) => m.index >= start).map((m) => m[0]);
+  const found = findLine(lines, first, from, label, file, heading !== undefined);
+  if (found.error) {
+    return heading === undefined ? found : { error: `no line after "${heading}" (before the next blank line) of ${file} contains "${label}"` };
+  }
+  const line = lines[found.i];
+  const m = found.pattern.exec(line);
+  const start = m.index + m[0].length;
+  const numbers = [...line.matchAll(NUMBER)].filter((x) => x.index >= start).map((x) => x[0]);
   if (numbers.length < n) {
-    return { error: `line ${first + hits[0]} of ${file} has ${numbers.length} number(s) after "${label}", not ${n}: ${line.trim()}` };
+    return { error: `line ${first + found.i} of ${file} has ${numbers.length} number(s) after "${label}", not ${n}: ${line.trim()}` };
   }
   let value = numbers[n - 1];
   if (places !== undefined) {
@@ -139,7 +175,7 @@ function eachChapter(items, f) {
   }
 }
 
-if (import.meta.url === pathToFileURL(process.argv[1]).href) {
+if (process.argv[1] && import.meta.url === pathToFileURL(process.argv[1]).href) {
   const [ctx, book] = JSON.parse(fs.readFileSync(0, 'utf8'));
   const src = path.resolve(ctx.root || '.', (ctx.config && ctx.config.book && ctx.config.book.src) || 'src');
   const errors = [];

@@ -14,8 +14,20 @@ Coefficients
   a4 =   -15.000000
   a5 =     6.000000
 cost 18.05 over 7 edges, 11 expanded
-twice
-twice
+twice 1
+twice 2
+same 3
+same 3
+
+Poles, 1/s:
+     -0.3655 + 1.1472i
+range 6.0..8.0 N
+step    model   rise
+roll    linear  1.06
+roll    both    1.07
+
+Second table
+roll    linear  2.50
 """
 
 
@@ -46,6 +58,13 @@ def test_values_are_substituted_by_label_index_and_rounding(tmp_path):
                                     f'{{{{#value {REF} "cost" 2}}}} edges, cost {{{{#value {REF} "cost" .1}}}}, '
                                     f'{{{{#value {REF} "cost" 3}}}} expanded.'))
     assert text == "a4 is -15.000000, a5 is $a_5 = 6.0$; 7 edges, cost 18.1, 11 expanded."
+    # A space in the label stands for any run of spaces; identical lines name the same number.
+    [text] = contents(run(tmp_path, f'{{{{#value {REF} "a4 =" .0}}}} {{{{#value {REF} "a5    =" .2}}}} {{{{#value {REF} "same"}}}}'))
+    assert text == "-15 6.00 3"
+    # "HEADING" "LABEL": the first line containing LABEL in the table under HEADING.
+    [text] = contents(run(tmp_path, f'{{{{#value {REF} "step model" "roll"}}}} {{{{#value {REF} "Second table" "roll"}}}} '
+                                    f'{{{{#value {REF} "Poles" "+" }}}}i {{{{#value {REF} "range" 2}}}}'))
+    assert text == "1.06 2.50 1.1472i 8.0"
 
 
 def test_code_is_left_alone(tmp_path):
@@ -56,13 +75,15 @@ def test_code_is_left_alone(tmp_path):
 
 def test_a_bad_reference_fails_the_build_and_names_page_reference_and_fault(tmp_path):
     out = run(tmp_path, f'fine {{{{#value {REF} "a4 ="}}}}',
-              f'missing {{{{#value {REF} "a6 ="}}}}, twice {{{{#value {REF} "twice"}}}}',
+              f'missing {{{{#value {REF} "a6 ="}}}}, twice {{{{#value {REF} "twice"}}}}, '
+              f'not in the table {{{{#value {REF} "Second table" "pitch"}}}}',
               f'short {{{{#value {REF} "a5 =" 2}}}}, no file {{{{#value ../../snapshots/y.snap "a4 ="}}}}, '
               f'bad {{{{#value {REF} a4}}}}')
     assert out.returncode != 0 and out.stdout == ""
     err = out.stderr
     assert f'book/src/part/c1.md: {{{{#value {REF} "a6 ="}}}}: no line of {REF} contains "a6 ="' in err
     assert f'2 lines of {REF} contain "twice" (lines 8, 9)' in err
+    assert f'no line after "Second table" (before the next blank line) of {REF} contains "pitch"' in err
     assert f'book/src/part/c2.md: {{{{#value {REF} "a5 =" 2}}}}: line 6 of {REF} has 1 number(s) after "a5 =", not 2' in err
     assert "no file ../../snapshots/y.snap" in err
     assert "malformed" in err
