@@ -146,8 +146,10 @@ book_checkers() {
 }
 run_check "the book checkers' own tests (numbers, links, math)" book_checkers
 
-# 4b. No number by hand: every decimal a page states in prose is one of the answers it pins, or
-#     is declared as a quote of the report (tests/book/check_numbers.py).
+# 4b. No number by hand: every decimal and every count a page states in prose is a {{#value}}
+#     reference into a pinned snapshot (book/values.mjs fills it in at build time), or is declared
+#     as a quote of the report or an input constant; every {{#value}} resolves
+#     (tests/book/check_numbers.py).
 numbers_in_book() {
   "$TOOLS/venv/bin/python" "$ROOT/tests/book/check_numbers.py" "$ROOT/book/src" "$ROOT/snapshots"
 }

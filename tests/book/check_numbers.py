@@ -1,14 +1,26 @@
-"""No number by hand: every decimal number a page states in its prose must be one it pins.
+"""No number by hand: a number a page states in its prose is either a keyed reference into a
+pinned snapshot or declared on the page as not computed.
 
-A page shows computed answers by including snapshot bodies. Prose around them may repeat a
-number (in an erratum, a caption, a sentence of explanation), but then the number must occur in
-one of the snapshots that page includes, so a changed answer cannot leave a stale sentence
-behind. Numbers no program computes (quotes of the course report, an input constant named in a
-derivation) are declared on the page in a comment, `<!-- report numbers: 24.6 22.3 -->` or
-`<!-- not computed: 0.01 (why) -->`, so a reviewer sees each one and why it is typed.
+A computed value in prose is written `{{#value PATH "LABEL"}}` (PATH relative to the page):
+book/values.mjs, an mdBook preprocessor, replaces it at build time with the first number after
+LABEL on the one line of the snapshot's body that contains LABEL; `{{#value PATH "LABEL" 2}}`
+takes the 2nd number, `{{#value PATH "LABEL" 2 .1}}` rounds it to 1 decimal, and
+`{{#value PATH "HEADING" "LABEL"}}` reads the first line containing LABEL in the table under the
+one line containing HEADING (up to the next blank line). So no literal is
+typed, none can go stale, and two numbers of a sentence cannot be swapped unnoticed. Numbers no
+program computes (quotes of the course report, an input constant named in a derivation) are
+declared in a comment, `<!-- report numbers: 24.6 22.3 -->` or `<!-- not computed: 0.01 (why) -->`,
+so a reviewer sees each one and why it is typed (numbers inside the parentheses are the why and
+are not declared).
 
-Checked: every token like 12.5, -0.707 or 1.6e-3 outside code blocks and include lines, except
-section references (§4.2, "Part 4.6", "report §1.3–1.6") and version-like tokens.
+Checked outside fenced code: every decimal token (12.5, -0.707, 1.6e-3), and every whole number
+that counts something a program counts, a whole number followed by a counted noun ("5 edges",
+"11 expanded nodes", "a 16-turn run"; COUNTED lists the nouns). A number is allowed only if the
+page declares it; section references (§4.2, "Part 4.6", "Table 1") and version-like tokens are
+not numbers. Every `{{#value}}` outside code is resolved by the preprocessor's rules, so a
+missing file, a label on no line or on several different lines, or too few numbers on the line
+is reported here as it would fail the build (a space in LABEL stands for any run of spaces).
+
 Usage: python check_numbers.py BOOK_SRC_DIR SNAPSHOT_DIR ; exits 1 and lists each offender.
 """
 
@@ -17,9 +29,25 @@ import re
 import sys
 
 NUMBER = re.compile(r"(?<![\w.\-§/])(-?\d+\.\d+(?:e-?\d+)?)(?![\w.])")
+# The nouns of things the workbook's programs count, as the pages use them (plural and singular).
+NOUNS = (
+    "nodes?|edges?|moves?|steps?|expansions?|cells?|entry|entries|iterations?|samples?|crossings?|"
+    "turns?|multiplications?|additions?|frontiers?|legs?|segments?|waypoints?|corridors?|hoops?|"
+    "evaluations?|calls?|touch(?:es)?|collisions?"
+)
+COUNTED = re.compile(
+    r"(?<![\w.\-§/−])(\d+)(?:\s+|-)(?:(?:expanded|terminal|list|more|fewer|distinct|new)\s+)?(?:" + NOUNS + r")\b"
+)
 SECTION = re.compile(r"(§|Part |section |exercise |Exercise |eq\. |figure |Figure |Table |table |listing |Listing )\s*[\d.–\-/, ]*$")
-INCLUDE = re.compile(r"\{\{#(?:rustdoc_)?include\s+([^\s:}]+)")
 DECLARED = re.compile(r"<!--\s*(?:report numbers|not computed):([^>]*)-->")
+ANY_NUMBER = re.compile(r"-?\d+(?:\.\d+)?(?:e-?\d+)?")
+DIRECTIVE = re.compile(r"\{\{#(\w+)\b([^}]*)\}\}")
+CODE_SPAN = re.compile(r"(`+).*?(?<!`)\1(?!`)")
+FENCE = re.compile(r"^\s*(`{3,}|~{3,})")
+
+# The preprocessor's rules (book/values.mjs: ARGS, NUMBER); keep the two in step.
+VALUE_ARGS = re.compile(r'^\s+(\S+)\s+"([^"]+)"(?:\s+"([^"]+)")?(?:\s+(\d+))?(?:\s+\.(\d+))?\s*$')
+SNAPSHOT_NUMBER = re.compile(r"(?<!\w)(?:(?<=\.\.)|(?<!\.))[-−]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?(?=i?(?!\w|\.\d))", re.ASCII)
 
 
 def canonical(token: str) -> str:
@@ -31,64 +59,158 @@ def canonical(token: str) -> str:
     return repr(abs(v) if v == 0 else v)
 
 
-def numbers_in(text: str) -> set[str]:
-    return {canonical(m.group(1)) for m in NUMBER.finditer(text)}
+def declared_numbers(text: str) -> set[str]:
+    """The numbers a declaration lists: those outside its parentheses (the why)."""
+    while True:
+        stripped = re.sub(r"\([^()]*\)", " ", text)
+        if stripped == text:
+            break
+        text = stripped
+    return {canonical(t) for t in ANY_NUMBER.findall(text)}
 
 
-def floats_in(text: str) -> list[float]:
-    return [float(m.group(1)) for m in NUMBER.finditer(text)]
+def snapshot_body(text: str) -> tuple[list[str], int]:
+    """The lines after insta's `---` header, and the file line number of the first one."""
+    lines = text.split("\n")
+    if lines and lines[0] == "---" and "---" in lines[1:]:
+        end = lines.index("---", 1)
+        return lines[end + 1 :], end + 2
+    return lines, 1
 
 
-def decimals(token: str) -> int:
-    mantissa = token.split("e")[0]
-    return len(mantissa.split(".")[1]) if "." in mantissa else 0
+def label_pattern(label: str) -> re.Pattern:
+    """LABEL's text exactly, each run of spaces standing for any run of spaces."""
+    return re.compile("".join(r"\s+" if i % 2 else re.escape(part) for i, part in enumerate(re.split(r"(\s+)", label))))
 
 
-def rounds_to(token: str, pinned: list[float]) -> bool:
-    """Prose may round a pinned value: 0.967 stands for a pinned 0.966943, |-0.5| for -0.500000."""
-    if "e" in token:
-        return False
-    d, v = decimals(token), abs(float(token))
-    return any(abs(round(abs(p), d) - v) < 0.5 * 10.0 ** (-d - 3) for p in pinned)
+def find_line(lines, first, start, label, file, first_only):
+    """(index, pattern, None) of the one line from `start` on containing `label` (identical lines
+    count once), or with `first_only` the first before a blank line; (None, None, error) if none."""
+    pattern = label_pattern(label)
+    hits = []
+    for i in range(start, len(lines)):
+        if first_only and not lines[i].strip():
+            break
+        if pattern.search(lines[i]):
+            hits.append(i)
+            if first_only:
+                break
+    if not hits:
+        return None, None, f'no line of {file} contains "{label}"'
+    if any(lines[i] != lines[hits[0]] for i in hits):
+        where = ", ".join(str(first + i) for i in hits[:5]) + (", …" if len(hits) > 5 else "")
+        return None, None, (f'{len(hits)} lines of {file} contain "{label}" (lines {where}): make the label longer, '
+                            f'or name the table first ("HEADING" "LABEL"), so that it names one line')
+    return hits[0], pattern, None
 
 
-def check_page(page: pathlib.Path, snapshots: pathlib.Path) -> list[str]:
+def resolve_value(args: str, page_dir: pathlib.Path) -> tuple[str | None, str | None]:
+    """(value, None) or (None, error) for the text after `#value`, as book/values.mjs resolves it."""
+    a = VALUE_ARGS.match(args)
+    if not a:
+        return None, ('malformed: write {{#value PATH "LABEL"}} or {{#value PATH "HEADING" "LABEL"}}, '
+                      "optionally followed by a number index (2) and a rounding (.1)")
+    file, one, two, index, places = a.groups()
+    heading, label = (None, one) if two is None else (one, two)
+    n = 1 if index is None else int(index)
+    if n < 1:
+        return None, "the number index counts from 1"
+    target = (page_dir / file).resolve()
+    if not target.is_file():
+        return None, f"no file {file} (looked for {target})"
+    lines, first = snapshot_body(target.read_text(encoding="utf-8"))
+    start = 0
+    if heading is not None:
+        h, _, error = find_line(lines, first, 0, heading, file, False)
+        if error:
+            return None, error
+        start = h + 1
+    i, pattern, error = find_line(lines, first, start, label, file, heading is not None)
+    if error:
+        if heading is None:
+            return None, error
+        return None, f'no line after "{heading}" (before the next blank line) of {file} contains "{label}"'
+    line = lines[i]
+    begin = pattern.search(line).end()
+    numbers = [m.group(0) for m in SNAPSHOT_NUMBER.finditer(line) if m.start() >= begin]
+    if len(numbers) < n:
+        return None, f'line {first + i} of {file} has {len(numbers)} number(s) after "{label}", not {n}: {line.strip()}'
+    value = numbers[n - 1]
+    if places is not None:
+        s = f"{float(value.replace('−', '-')):.{int(places)}f}"
+        if re.fullmatch(r"-0(\.0*)?", s):
+            s = s[1:]
+        if value.startswith("−"):
+            s = s.replace("-", "−")
+        value = s
+    return value, None
+
+
+def fix_hint(token: str) -> str:
+    return (
+        f'write it as {{{{#value FILE "LABEL"}}}} (FILE the snapshot, relative to the page; LABEL text that '
+        f"names the one line holding this quantity), or, if no program computes it, declare it on the page: "
+        f"<!-- report numbers: {token} --> for a quote of the report, <!-- not computed: {token} (why) --> "
+        f"for an input constant"
+    )
+
+
+def value_references(line: str) -> list[re.Match]:
+    """The {{#value}} references of a line of prose outside its code spans, as the preprocessor sees them."""
+    code = [(m.start(), m.end()) for m in CODE_SPAN.finditer(line)]
+    return [m for m in DIRECTIVE.finditer(line) if m.group(1) == "value" and not any(a <= m.start() < b for a, b in code)]
+
+
+def prose_lines(text: str):
+    """(line number, line) of every line outside fenced code."""
+    fence = None
+    for lineno, line in enumerate(text.splitlines(), 1):
+        opener = FENCE.match(line)
+        if fence:
+            if opener and opener.group(1)[0] == fence[0] and len(opener.group(1)) >= len(fence) and line.strip() == opener.group(1):
+                fence = None
+            continue
+        if opener:
+            fence = opener.group(1)
+            continue
+        yield lineno, line
+
+
+def check_page(page: pathlib.Path, snapshots: pathlib.Path | None = None) -> list[str]:
     text = page.read_text(encoding="utf-8")
-    pinned: list[float] = []
-    for m in INCLUDE.finditer(text):
-        target = (page.parent / m.group(1)).resolve()
-        if (target.suffix == ".snap" or target.name.endswith(".txt")) and target.exists():
-            pinned += floats_in(target.read_text(encoding="utf-8"))
     declared: set[str] = set()
     for m in DECLARED.finditer(text):
-        declared |= numbers_in(m.group(1))
+        declared |= declared_numbers(m.group(1))
 
     problems = []
-    in_code = False
-    for lineno, line in enumerate(text.splitlines(), 1):
-        if line.lstrip().startswith("```"):
-            in_code = not in_code
+    lines = text.splitlines()
+    for lineno, line in prose_lines(text):
+        if DECLARED.search(line):
             continue
-        if in_code or "{{#" in line or DECLARED.search(line):
-            continue
-        for m in NUMBER.finditer(line):
-            before = line[: m.start()]
-            if SECTION.search(before):
+        # Resolve every {{#value}} outside code spans; then blank every directive (a value, an
+        # include) so that its path and label are not read as prose.
+        for m in value_references(line):
+            _, error = resolve_value(m.group(2), page.parent)
+            if error:
+                problems.append(f"{page}:{lineno}: {m.group(0)}: {error}")
+        prose = DIRECTIVE.sub(" VALUE ", line)
+        tokens = [(m.start(), m.group(1), None) for m in NUMBER.finditer(prose)]
+        # A count's noun may open the next line of the paragraph ("962 list\nentries").
+        joined = prose + " " + DIRECTIVE.sub(" VALUE ", lines[lineno] if lineno < len(lines) else "")
+        tokens += [(m.start(), m.group(1), m.group(0)) for m in COUNTED.finditer(joined) if m.start() < len(prose)]
+        for start, token, count in sorted(tokens):
+            if SECTION.search(prose[:start]) or canonical(token) in declared:
                 continue
-            value = canonical(m.group(1))
-            if value in declared or rounds_to(m.group(1), pinned):
-                continue
-            problems.append(
-                f"{page}:{lineno}: {m.group(1)} is stated by hand: include it from a snapshot this page "
-                f"pins, or, if it quotes the report, declare it with <!-- report numbers: {m.group(1)} -->"
-            )
+            what = f"{token} is stated by hand" if count is None else f'{token} (the count "{count}") is stated by hand'
+            problems.append(f"{page}:{lineno}: {what}: {fix_hint(token)}")
     return problems
 
 
 def main() -> int:
-    book, snapshots = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
+    book = pathlib.Path(sys.argv[1])
+    snapshots = pathlib.Path(sys.argv[2]) if len(sys.argv) > 2 else None
     problems = []
-    pages = sorted(book.rglob("*.md"))
+    pages = sorted(p for p in book.rglob("*.md") if "katex" not in p.relative_to(book).parts)
     for page in pages:
         problems += check_page(page, snapshots)
     for p in problems:

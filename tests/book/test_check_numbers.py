@@ -1,24 +1,112 @@
-"""The number check must catch a hand-typed answer and accept a pinned or declared one."""
+"""The number check must catch a number typed by hand, a count included, and a `{{#value}}` that
+names no single number; it accepts a keyed reference or a declared quote, and agrees with the
+book's preprocessor (book/values.mjs) on every reference of the book."""
 
-from check_numbers import check_page
+import json
+import pathlib
+import re
+import subprocess
+
+from check_numbers import check_page, prose_lines, resolve_value, value_references
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SNAPSHOT = """---
+source: x
+---
+max |v| = 1.875000 at t = 0.500000 s
+path length: 5 edges, cost 22.300
+expanded nodes: 18 (the goal not counted)
+BFS      18    23     5    22.3
+DFS      23    39    19    66.4
+"""
 
 
-def page_with(tmp_path, prose: str):
-    (tmp_path / "answer.snap").write_text("---\nsource: x\n---\nmax |v| = 1.875000 at t = 0.500000 s\n")
+def page_with(tmp_path, prose: str) -> list[str]:
+    (tmp_path / "answer.snap").write_text(SNAPSHOT, encoding="utf-8")
     page = tmp_path / "page.md"
-    page.write_text("# Page\n\n```text\n{{#include answer.snap:4:}}\n```\n\n" + prose + "\n")
+    page.write_text("# Page\n\n```text\n{{#include answer.snap:4:}}\n```\n\n" + prose + "\n", encoding="utf-8")
     return check_page(page, tmp_path)
 
 
-def test_hand_typed_number_is_caught(tmp_path):
-    problems = page_with(tmp_path, "The peak speed is 2.5 m/s.")
-    assert len(problems) == 1 and "2.5 is stated by hand" in problems[0]
-
-
-def test_pinned_number_and_its_rounding_pass(tmp_path):
-    assert page_with(tmp_path, "The peak speed is 1.875 m/s, or 1.88 rounded, at 0.5 s.") == []
-
-
-def test_declared_quote_and_section_references_pass(tmp_path):
-    prose = "<!-- report numbers: 24.6 -->\nThe report (§4.4, Part 4.6) wrote 24.6."
+def test_a_page_of_keyed_references_passes(tmp_path):
+    prose = ('The peak speed is {{#value answer.snap "max |v| ="}} m/s at {{#value answer.snap "at t =" .1}} s.\n'
+             'The path has {{#value answer.snap "path length:"}} edges and costs {{#value answer.snap "cost" .1}};\n'
+             'BFS takes {{#value answer.snap "BFS"}} expansions, DFS {{#value answer.snap "DFS"}} expansions.')
     assert page_with(tmp_path, prose) == []
+
+
+def test_a_literal_decimal_is_caught_even_when_it_is_right(tmp_path):
+    problems = page_with(tmp_path, "The peak speed is 1.875 m/s.")
+    assert len(problems) == 1
+    assert "page.md:7: 1.875 is stated by hand" in problems[0]
+    assert '{{#value FILE "LABEL"}}' in problems[0] and "<!-- report numbers: 1.875 -->" in problems[0]
+
+
+def test_a_swapped_pair_of_decimals_is_caught(tmp_path):
+    # The old check accepted both sentences: each number is somewhere in the snapshot.
+    right = page_with(tmp_path, "The peak speed is 1.875 m/s at 0.5 s.")
+    swapped = page_with(tmp_path, "The peak speed is 0.5 m/s at 1.875 s.")
+    assert len(right) == 2 and len(swapped) == 2
+    assert "0.5 is stated by hand" in swapped[0] and "1.875 is stated by hand" in swapped[1]
+
+
+def test_a_changed_count_is_caught(tmp_path):
+    for prose in ("The path has 5 edges.", "The path has 4 edges.", "BFS expands 18 nodes.",
+                  "It took 11 expanded nodes.", "A 16-turn run.", "It scans 962 list\nentries."):
+        problems = page_with(tmp_path, prose)
+        assert len(problems) == 1, (prose, problems)
+        assert "(the count" in problems[0] and "is stated by hand" in problems[0]
+
+
+def test_whole_numbers_that_count_nothing_are_not_numbers(tmp_path):
+    prose = ("In 2024, version 0.5.4, §4.2 and Table 1 list 3 cases; step 9 expands s15; rotors 1 and 3 spin;\n"
+             "1. a list item\n- a degree 7 polynomial, Exercise 6, eq. (5), axis 2, 10 s at 1 m, 30 % walls.")
+    assert page_with(tmp_path, prose) == []
+
+
+def test_declared_quotes_and_section_references_pass(tmp_path):
+    prose = ("<!-- report numbers: 24.6 19 (the report's counts, as quoted: 7 here is not declared) -->\n"
+             "The report (§4.4, Part 4.6) wrote 24.6 and 19 expanded nodes.")
+    assert page_with(tmp_path, prose) == []
+    problems = page_with(tmp_path, prose.replace("19 expanded", "7 expanded"))
+    assert len(problems) == 1 and "7 (the count" in problems[0]
+
+
+def test_a_value_whose_label_is_missing_or_ambiguous_is_caught(tmp_path):
+    missing = page_with(tmp_path, 'Cost {{#value answer.snap "price"}}.')
+    assert len(missing) == 1 and 'no line of answer.snap contains "price"' in missing[0]
+    assert 'page.md:7: {{#value answer.snap "price"}}' in missing[0]
+    ambiguous = page_with(tmp_path, 'Cost {{#value answer.snap "FS"}}.')
+    assert len(ambiguous) == 1 and '2 lines of answer.snap contain "FS" (lines 7, 8)' in ambiguous[0]
+    short = page_with(tmp_path, 'Cost {{#value answer.snap "cost" 2}}.')
+    assert len(short) == 1 and 'has 1 number(s) after "cost", not 2' in short[0]
+    no_file = page_with(tmp_path, 'Cost {{#value nowhere.snap "cost"}}.')
+    assert len(no_file) == 1 and "no file nowhere.snap" in no_file[0]
+
+
+def test_a_value_in_code_is_only_shown(tmp_path):
+    assert page_with(tmp_path, 'Write `{{#value answer.snap "price"}}` for the price.') == []
+
+
+def test_the_checker_and_the_preprocessor_agree_on_every_reference_of_the_book():
+    src = ROOT / "book" / "src"
+    items, expected = [], []
+    for page in sorted(src.rglob("*.md")):
+        if "katex" in page.relative_to(src).parts:
+            continue
+        refs = [m.group(0) for _, line in prose_lines(page.read_text(encoding="utf-8")) for m in value_references(line)]
+        for i, ref in enumerate(refs):
+            value, error = resolve_value(ref[len("{{#value"):-2], page.parent)
+            assert error is None, (page, ref, error)
+            expected.append(value)
+            rel = str(page.relative_to(src))
+            items.append({"Chapter": {"name": f"{rel}#{i}", "content": ref, "number": None, "sub_items": [],
+                                      "path": rel, "source_path": rel, "parent_names": []}})
+    assert len(items) > 50
+    ctx = {"root": str(ROOT / "book"), "config": {"book": {"src": "src"}}, "renderer": "html"}
+    out = subprocess.run(["node", str(ROOT / "book" / "values.mjs")], input=json.dumps([ctx, {"items": items}]),
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    got = [i["Chapter"]["content"] for i in json.loads(out.stdout)["items"]]
+    assert got == expected
+    assert all(re.fullmatch(r"[-−]?\d+(\.\d+)?(e[-+]?\d+)?", v) for v in got)
