@@ -20,7 +20,8 @@
 // table that repeats a row), since they then name the same numbers.
 // A number is a token like 12, -15.000000, 1.6e-3 or −0.5, not part of a word (the 4 of `a4`
 // is not a number; the 1.1472 of `1.1472i`, an imaginary part, is; so are both ends of 6..8). Without rounding the number is shown exactly as the snapshot prints it,
-// sign included; rounded, a result of -0.0… loses its sign. References inside code spans and
+// sign included; rounded (on the printed digits, halves away from zero), a result of -0.0…
+// loses its sign. References inside code spans and
 // fenced code are left as they are, so a page can show the syntax.
 //
 // The build fails, naming the page, the reference and the fault, when the file is missing, no
@@ -110,15 +111,26 @@ export function resolve(args, dir) {
   if (numbers.length < n) {
     return { error: `line ${first + found.i} of ${file} has ${numbers.length} number(s) after "${label}", not ${n}: ${line.trim()}` };
   }
-  let value = numbers[n - 1];
-  if (places !== undefined) {
-    const unicodeMinus = value.startsWith('−');
-    let s = Number(value.replace('−', '-')).toFixed(Number(places));
-    if (/^-0(\.0*)?$/.test(s)) s = s.slice(1);
-    if (unicodeMinus) s = s.replace('-', '−');
-    value = s;
-  }
-  return { value };
+  const value = numbers[n - 1];
+  return { value: places === undefined ? value : roundDecimal(value, Number(places)) };
+}
+
+// The number as printed, rounded to `places` decimals on its decimal digits (not through a
+// binary float), halves away from zero: 2.5 → 3, -0.25 → -0.3; a result of zero has no sign.
+export function roundDecimal(token, places) {
+  const sign = /^[-−]/.test(token) ? token[0] : '';
+  const [mantissa, exponent = '0'] = token.replace(/^[-−]/, '').split(/[eE]/);
+  const [whole, fraction = ''] = mantissa.split('.');
+  let digits = whole + fraction;
+  let point = whole.length + Number(exponent);
+  if (point < 0) { digits = '0'.repeat(-point) + digits; point = 0; }
+  if (point > digits.length) digits += '0'.repeat(point - digits.length);
+  const rest = digits.slice(point);
+  let kept = BigInt((digits.slice(0, point) || '0') + rest.slice(0, places).padEnd(places, '0'));
+  if ((rest[places] || '0') >= '5') kept += 1n;
+  const s = kept.toString().padStart(places + 1, '0');
+  const out = places ? `${s.slice(0, -places)}.${s.slice(-places)}` : s;
+  return kept === 0n ? out : sign + out;
 }
 
 // Splits markdown into prose and code (fenced blocks and code spans), code left untouched.

@@ -24,6 +24,7 @@ is reported here as it would fail the build (a space in LABEL stands for any run
 Usage: python check_numbers.py BOOK_SRC_DIR SNAPSHOT_DIR ; exits 1 and lists each offender.
 """
 
+import decimal
 import pathlib
 import re
 import sys
@@ -136,14 +137,16 @@ def resolve_value(args: str, page_dir: pathlib.Path) -> tuple[str | None, str | 
     if len(numbers) < n:
         return None, f'line {first + i} of {file} has {len(numbers)} number(s) after "{label}", not {n}: {line.strip()}'
     value = numbers[n - 1]
-    if places is not None:
-        s = f"{float(value.replace('−', '-')):.{int(places)}f}"
-        if re.fullmatch(r"-0(\.0*)?", s):
-            s = s[1:]
-        if value.startswith("−"):
-            s = s.replace("-", "−")
-        value = s
-    return value, None
+    return (value if places is None else round_decimal(value, int(places))), None
+
+
+def round_decimal(token: str, places: int) -> str:
+    """The number as printed, rounded on its decimal digits, halves away from zero (values.mjs's
+    roundDecimal): 2.5 → 3, -0.25 → -0.3; a result of zero has no sign."""
+    sign = token[0] if token[0] in "-−" else ""
+    q = decimal.Decimal(token.lstrip("-−")).quantize(decimal.Decimal(1).scaleb(-places), rounding=decimal.ROUND_HALF_UP)
+    out = f"{q:f}"
+    return out if q == 0 else sign + out
 
 
 def fix_hint(token: str) -> str:

@@ -5,6 +5,8 @@ import json
 import pathlib
 import subprocess
 
+from check_numbers import round_decimal
+
 SCRIPT = pathlib.Path(__file__).resolve().parents[2] / "book" / "values.mjs"
 
 SNAPSHOT = """---
@@ -65,6 +67,18 @@ def test_values_are_substituted_by_label_index_and_rounding(tmp_path):
     [text] = contents(run(tmp_path, f'{{{{#value {REF} "step model" "roll"}}}} {{{{#value {REF} "Second table" "roll"}}}} '
                                     f'{{{{#value {REF} "Poles" "+" }}}}i {{{{#value {REF} "range" 2}}}}'))
     assert text == "1.06 2.50 1.1472i 8.0"
+
+
+def test_rounding_is_on_the_printed_digits_halves_away_from_zero():
+    cases = [("2.5", 0, "3"), ("-0.25", 1, "-0.3"), ("−0.25", 1, "−0.3"), ("-0.04", 1, "0.0"), ("0.04", 1, "0.0"),
+             ("1.005", 2, "1.01"), ("18.100", 1, "18.1"), ("572.957213", 0, "573"), ("1.6e-3", 3, "0.002"),
+             ("-15.000000", 0, "-15"), ("9.95", 1, "10.0"), ("1e2", 1, "100.0"), ("0.5", 0, "1")]
+    script = ("import { roundDecimal } from " + json.dumps(SCRIPT.as_uri()) + ";"
+              "console.log(JSON.stringify(" + json.dumps([[t, p] for t, p, _ in cases]) + ".map(([t, p]) => roundDecimal(t, p))));")
+    out = subprocess.run(["node", "--input-type=module", "-e", script], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout) == [want for _, _, want in cases]
+    assert [round_decimal(t, p) for t, p, _ in cases] == [want for _, _, want in cases]
 
 
 def test_code_is_left_alone(tmp_path):
