@@ -12,7 +12,7 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use uas::cli;
-use uas::search::{Algorithm, Graph, trace};
+use uas::search::{Graph, bfs_trace};
 
 /// Trace a search on a graph (report Part IV) and draw the path on the map.
 #[derive(Parser)]
@@ -31,12 +31,11 @@ fn main() -> ExitCode {
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
         // ANCHOR: main
         let graph = Graph::load(&args.graph)?;
-        let algorithm = Algorithm::Bfs;
-        let traced = trace(&graph, algorithm);
+        let traced = bfs_trace(&graph);
         cli::print_answer(&traced)?;
         // ANCHOR_END: main
         let path = args.output.figures.join("bfs_trace.svg");
-        if uas::plot::search::draw_trace(&graph, algorithm, &traced, &path)? {
+        if uas::plot::search::draw_trace(&graph, traced.algorithm, &traced, &path)? {
             cli::report_figure(&path);
         }
         // The step-through explorer of the book replays this JSON (pinned as bfs_trace.json.snap).

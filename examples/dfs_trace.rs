@@ -13,7 +13,7 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use uas::cli;
-use uas::search::{Algorithm, Graph, trace};
+use uas::search::{Algorithm, Graph, Order, dfs_trace};
 
 /// Trace a search on a graph (report Part IV) and draw the path on the map.
 #[derive(Parser)]
@@ -41,15 +41,15 @@ fn main() -> ExitCode {
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
         // ANCHOR: main
         let graph = Graph::load(&args.graph)?;
-        let algorithm = match args.order {
-            Which::Lowest => Algorithm::DfsLowest,
-            Which::Highest => Algorithm::DfsHighest,
+        let order = match args.order {
+            Which::Lowest => Order::Lowest,
+            Which::Highest => Order::Highest,
         };
-        let traced = trace(&graph, algorithm);
+        let traced = dfs_trace(&graph, order);
         cli::print_answer(&traced)?;
         // ANCHOR_END: main
         // The figure shows both orders side by side, whichever one was printed.
-        let (low, high) = (trace(&graph, Algorithm::DfsLowest), trace(&graph, Algorithm::DfsHighest));
+        let (low, high) = (dfs_trace(&graph, Order::Lowest), dfs_trace(&graph, Order::Highest));
         let panels = [(Algorithm::DfsLowest.short(), &low), (Algorithm::DfsHighest.short(), &high)];
         let path = args.output.figures.join("dfs_trace.svg");
         if uas::plot::search::draw_graph_paths(

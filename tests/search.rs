@@ -4,7 +4,9 @@ mod common;
 use common::pin_text;
 
 use uas::data::DataFile;
-use uas::search::{Algorithm, Graph, check_heuristic, trace};
+use uas::search::{
+    Algorithm, Graph, Order, Trace, astar_trace, bfs_trace, check_heuristic, dfs_trace, dijkstra_trace, greedy_trace, trace,
+};
 
 fn course() -> Graph {
     Graph::load(uas::cli::bundled_data("course-graph.toml")).expect("bundled map is valid")
@@ -28,15 +30,17 @@ fn s(list: &str) -> Vec<String> {
 #[test]
 fn traces_are_pinned() {
     let g = course();
-    for (name, a) in [
-        ("dfs_trace", Algorithm::DfsLowest),
-        ("dfs_trace_highest", Algorithm::DfsHighest),
-        ("bfs_trace", Algorithm::Bfs),
-        ("dijkstra_trace", Algorithm::Dijkstra),
-        ("greedy_trace", Algorithm::Greedy),
-        ("astar_trace", Algorithm::AStar),
-    ] {
-        pin_text!(name, trace(&g, a).to_string());
+    // Through the functions the pages name, so that a student's replacement of one is checked.
+    let exercises: [(&str, fn(&Graph) -> Trace); 6] = [
+        ("dfs_trace", |g| dfs_trace(g, Order::Lowest)),
+        ("dfs_trace_highest", |g| dfs_trace(g, Order::Highest)),
+        ("bfs_trace", bfs_trace),
+        ("dijkstra_trace", dijkstra_trace),
+        ("greedy_trace", greedy_trace),
+        ("astar_trace", astar_trace),
+    ];
+    for (name, exercise) in exercises {
+        pin_text!(name, exercise(&g).to_string());
     }
 }
 

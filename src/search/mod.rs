@@ -5,12 +5,15 @@
 //!   course graph and the grid mazes share it.
 //! - [`graph`]: the 24-node course map, read from TOML with clear errors.
 //! - [`trace`]: step-by-step traces of §4.1–4.5 in the report's kind of table.
+//! - [`exercises`]: one function per exercise of §4.1–4.5 (`dijkstra_trace`, …), the one the book
+//!   names and a student may replace with a search of their own.
 //! - [`heuristic`]: is a map's heuristic admissible and consistent (§4.5–4.6)?
 //! - [`grid`]: grid mazes (2D 4-connected, 3D 6-connected) read from text, as a [`SearchSpace`].
 //! - [`maze`]: the planners of §4.7–4.8 on those grids, the report's list-based MATLAB planners
 //!   next to ours, and the scaling study.
 
 pub mod engine;
+pub mod exercises;
 pub mod graph;
 pub mod grid;
 pub mod heuristic;
@@ -18,6 +21,7 @@ pub mod maze;
 pub mod trace;
 
 pub use engine::{Frontier, Order, Outcome, SearchResult, Step, search};
+pub use exercises::{astar_trace, bfs_trace, dfs_trace, dijkstra_trace, greedy_trace};
 pub use graph::Graph;
 pub use grid::{Cell, Grid, GridError, GridSpace};
 pub use heuristic::{HeuristicCheck, check_heuristic};

@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# Checks one exercise's answer against the pinned one, as a student does after writing their own
+# version of the function the book names:
+#   scripts/answer.sh dijkstra_trace     build and run `cargo run --example dijkstra_trace`, compare
+#                                        its output with snapshots/dijkstra_trace.snap
+#   scripts/answer.sh --list             the exercises that have a pinned answer
+# The first thing it prints on a wrong answer is the numbered lines that differ (pinned, then
+# printed). It never writes a snapshot: the pinned answers are the reference, and
+# `git checkout -- src/` (or `git stash`) brings the library's own version back.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+
+exercises() {
+  for f in examples/*.rs; do
+    n="$(basename "$f" .rs)"
+    [ -f "snapshots/$n.snap" ] && echo "$n"
+  done
+}
+
+name="${1:-}"
+if [ -z "$name" ] || [ "$name" = "--list" ] || [ "$name" = "-h" ] || [ "$name" = "--help" ]; then
+  [ -z "$name" ] && echo "usage: scripts/answer.sh EXERCISE   (the name the book gives, as in cargo run --example EXERCISE)"
+  echo "exercises with a pinned answer:"
+  exercises | paste -sd' ' | fold -s -w 96 | sed 's/^/  /'
+  [ -z "$name" ] && exit 2
+  exit 0
+fi
+if [ ! -f "examples/$name.rs" ] || [ ! -f "snapshots/$name.snap" ]; then
+  echo "error: no exercise called '$name' has a pinned answer (no examples/$name.rs with snapshots/$name.snap)" >&2
+  echo "exercises:" >&2
+  exercises | paste -sd' ' | fold -s -w 96 | sed 's/^/  /' >&2
+  exit 2
+fi
+
+# Our crate unoptimised: after an edit to one function it rebuilds in about 7 s here (43 s at the
+# dev profile's opt-level 1), and every answer is byte-identical at both levels. Dependencies keep
+# the dev profile's settings, so nothing but our crate is built twice. The Ziegler-Nichols search
+# flies some 200 closed loops (66 s unoptimised, 3 s at opt-level 1): it keeps the dev profile.
+opt=0
+case "$name" in ziegler_nichols) opt=1 ;; esac
+echo "building $name …" >&2
+if ! CARGO_PROFILE_DEV_OPT_LEVEL=$opt cargo build --quiet --example "$name"; then
+  echo "✘ $name: the program does not build (the compiler's messages are above)" >&2
+  exit 1
+fi
+target="${CARGO_TARGET_DIR:-$ROOT/target}"
+figures="$target/figures/answer"
+printed="$(mktemp)"
+pinned="$(mktemp)"
+trap 'rm -f "$printed" "$pinned"' EXIT
+# The snapshot body: everything after its three header lines.
+tail -n +4 "snapshots/$name.snap" > "$pinned"
+status=0
+"$target/debug/examples/$name" --figures "$figures" > "$printed" 2> >(grep -v '^figure written to\|^trace written to' >&2) || status=$?
+if [ "$status" -ne 0 ]; then
+  echo "✘ $name: the program stopped with exit code $status (its message is above); the pinned answer is in snapshots/$name.snap" >&2
+  exit 1
+fi
+
+# Compare line by line, trailing blank lines ignored; print the first differing lines.
+if awk -v limit=12 '
+  FNR == NR { want[FNR] = $0; nw = FNR; next }
+  { got[FNR] = $0; ng = FNR }
+  END {
+    while (nw > 0 && want[nw] ~ /^[ \t]*$/) nw--
+    while (ng > 0 && got[ng] ~ /^[ \t]*$/) ng--
+    n = (nw > ng) ? nw : ng
+    bad = 0
+    for (i = 1; i <= n; i++) {
+      w = (i <= nw) ? want[i] : "(no line)"
+      g = (i <= ng) ? got[i] : "(no line)"
+      if (w != g) {
+        bad++
+        if (bad <= limit) {
+          printf "  line %3d pinned : %s\n", i, w
+          printf "  line %3d printed: %s\n", i, g
+        }
+      }
+    }
+    if (bad > limit) printf "  … and %d more differing lines\n", bad - limit
+    exit bad > 0
+  }' "$pinned" "$printed" > "$printed.diff"; then
+  rm -f "$printed.diff"
+  echo "✔ $name: the answer is the pinned one (snapshots/$name.snap)"
+else
+  echo "✘ $name: the answer differs from the pinned one (snapshots/$name.snap):"
+  cat "$printed.diff"
+  rm -f "$printed.diff"
+  echo
+  echo "The pinned lines are the reference answer. To go back to the library's own version of the"
+  echo "function you replaced: git checkout -- src/ (or git stash). This command never changes a snapshot."
+  exit 1
+fi
