@@ -37,7 +37,7 @@ fn contains_pole(poles: &[Eigenvalue], p: &Eigenvalue, tolerance: f64) -> bool {
 fn attitude_step_answer_is_pinned() {
     let study = attitude_study();
     pin_text!("attitude_step", study.to_string());
-    pin_json!("attitude_step", &study.poles);
+    pin_json!("attitude_step", study);
     for r in &study.runs {
         assert!(r.run.completed(), "{} ({}): {:?}", r.step.name, r.model, r.run.outcome);
         let m = r.metrics[0].metrics.expect("a step has metrics");
@@ -94,8 +94,7 @@ fn tuning() -> &'static TuningStudy {
 fn ziegler_nichols_answer_is_pinned() {
     let study = tuning();
     pin_text!("ziegler_nichols", study.to_string());
-    let found: Vec<_> = study.searches.iter().map(|s| (s.spec.name.clone(), s.found.clone())).collect();
-    pin_json!("ziegler_nichols", found);
+    pin_json!("ziegler_nichols", study);
 }
 
 /// What the search found is marginal: a little below K_u the oscillation decays, a little above it

@@ -123,7 +123,8 @@ pub struct ChannelMetrics {
     pub metrics: Option<StepMetrics>,
 }
 
-/// One step on one model.
+/// One step on one model. Serialises without the run's log (its [`RunSummary`](crate::sim::RunSummary)):
+/// the answer the tables show; [`AttitudeStepStudy::responses`] has the samples.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AttitudeStepRun {
     /// The step as the data file gave it.
@@ -131,9 +132,14 @@ pub struct AttitudeStepRun {
     /// The model flown.
     pub model: ModelKind,
     /// The closed-loop run.
+    #[serde(serialize_with = "crate::sim::summarised")]
     pub run: ClosedLoopRun,
     /// The metrics of each stepped channel.
     pub metrics: Vec<ChannelMetrics>,
+    /// x, y, z at the end of the run [m].
+    pub end_position: [f64; 3],
+    /// The largest |φ|, |θ|, |ψ| over the run [rad].
+    pub largest_angle: [f64; 3],
 }
 
 impl AttitudeStepRun {
@@ -228,7 +234,10 @@ pub fn attitude_steps(vehicle: &Vehicle, problem: &AttitudeStepProblem) -> Resul
             let mut controller = AttitudeController::new(vehicle, problem.settings());
             let run = fly(model, vehicle, &mut controller, &step_reference(reference), EulerState::zeros(), problem.flight.settings())?;
             let metrics = stepped_metrics(&run, &reference);
-            runs.push(AttitudeStepRun { step: step.clone(), model, run, metrics });
+            let mut r = AttitudeStepRun { step: step.clone(), model, run, metrics, end_position: [0.0; 3], largest_angle: [0.0; 3] };
+            r.end_position = ["x", "y", "z"].map(|c| r.last(c));
+            r.largest_angle = ["φ", "θ", "ψ"].map(|c| r.largest(c));
+            runs.push(r);
         }
     }
     let poles = ModelKind::BOTH
@@ -305,17 +314,18 @@ impl fmt::Display for AttitudeStepStudy {
         writeln!(f, "step             model           x          y          z    max|φ|    max|θ|    max|ψ|")?;
         let deg = CHANNELS[0].2;
         for r in &self.runs {
+            let ([x, y, z], [roll, pitch, yaw]) = (r.end_position, r.largest_angle);
             writeln!(
                 f,
                 "{:<16} {:<9} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9}",
                 r.step.name,
                 r.model,
-                fixed(r.last("x"), 3),
-                fixed(r.last("y"), 3),
-                fixed(r.last("z"), 4),
-                fixed(r.largest("φ") * deg, 3),
-                fixed(r.largest("θ") * deg, 3),
-                if r.step.yaw == 0.0 { bound(r.largest("ψ")) } else { fixed(r.largest("ψ") * deg, 3).to_string() },
+                fixed(x, 3),
+                fixed(y, 3),
+                fixed(z, 4),
+                fixed(roll * deg, 3),
+                fixed(pitch * deg, 3),
+                if r.step.yaw == 0.0 { bound(yaw) } else { fixed(yaw * deg, 3).to_string() },
             )?;
         }
         for r in &self.runs {

@@ -153,7 +153,8 @@ pub struct RuleFlight {
     pub rule: &'static str,
     /// The gains flown.
     pub gains: PidGains,
-    /// The run on the loop's step.
+    /// The run on the loop's step (serialised as its [`RunSummary`](crate::sim::RunSummary)).
+    #[serde(serialize_with = "crate::sim::summarised")]
     pub run: ClosedLoopRun,
     /// The tuned channel's step metrics.
     pub metrics: ChannelMetrics,
@@ -189,6 +190,11 @@ pub struct ReportCheck {
     pub reported: ReportedTuning,
     /// The report's stated gains and both rules' gains from K_c, T_c, flown.
     pub flights: Vec<RuleFlight>,
+    /// The report's own rule applied to K_c, T_c (shown beside the stated gains, not flown).
+    pub report_rule: PidGains,
+    /// For the roll loop: the period 2π/√K_c of φ̈ = K_c (φ* − φ), the standing wave of a
+    /// double integrator under P control [s]; `None` for the other loops.
+    pub period_on_paper: Option<f64>,
 }
 
 /// The whole tuning exercise.
@@ -228,7 +234,10 @@ pub fn ziegler_nichols_tuning(vehicle: &Vehicle, problem: &TuningProblem) -> Res
             fly_rule(vehicle, &test, "as stated", PidGains::new(kp, ki, kd))?,
             fly_rule(vehicle, &test, "classic", classic_rule(kc, tc))?,
         ];
-        report.push(ReportCheck { reported: reported.clone(), flights });
+        // The roll loop under P control alone is φ̈ = K_p (φ* − φ): a standing wave at
+        // ω = √K_p for every gain, so a K_c fixes its period.
+        let period_on_paper = (reported.tuned == TunedLoop::Roll).then(|| 2.0 * std::f64::consts::PI / kc.sqrt());
+        report.push(ReportCheck { reported: reported.clone(), flights, report_rule: report_rule(kc, tc), period_on_paper });
     }
     Ok(TuningStudy { vehicle: vehicle.name.clone(), problem: problem.clone(), searches, report })
 }
@@ -273,11 +282,8 @@ impl fmt::Display for TuningStudy {
             for fl in &r.flights {
                 gains_row(f, "", fl.rule, &fl.gains)?;
             }
-            gains_row(f, "", "report's", &report_rule(r.reported.ultimate_gain, r.reported.ultimate_period))?;
-            if r.reported.tuned == TunedLoop::Roll {
-                // The roll loop under P control alone is φ̈ = K_p (φ* − φ): a standing wave at
-                // ω = √K_p for every gain, so a K_c fixes its period.
-                let period = 2.0 * std::f64::consts::PI / r.reported.ultimate_gain.sqrt();
+            gains_row(f, "", "report's", &r.report_rule)?;
+            if let Some(period) = r.period_on_paper {
                 writeln!(f, "{:<22} on paper, φ̈ = K_c (φ* − φ) oscillates with period 2π/√K_c = {} s", "", fixed(period, 3))?;
             }
         }

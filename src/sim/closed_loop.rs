@@ -122,6 +122,39 @@ impl ClosedLoopRun {
     pub fn completed(&self) -> bool {
         self.outcome == Outcome::Completed
     }
+
+    /// The run without its log: how it ended, how long and what it cost.
+    pub fn summary(&self) -> RunSummary<'_> {
+        RunSummary {
+            outcome: &self.outcome,
+            end_time: self.log.times.last().copied(),
+            samples: self.log.times.len(),
+            stats: self.stats,
+            control_updates: self.control_updates,
+        }
+    }
+}
+
+/// A closed-loop run without its log: what a study's JSON answer shows of each run (the samples
+/// themselves are written by the examples' `--responses`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary<'a> {
+    /// Whether the run reached its horizon or why it stopped.
+    pub outcome: &'a Outcome,
+    /// The time of the last logged row [s] (`None`: no row).
+    pub end_time: Option<f64>,
+    /// How many rows the log holds.
+    pub samples: usize,
+    /// The integrator's cost over the whole run.
+    pub stats: StepStats,
+    /// How many times the controller was called.
+    pub control_updates: u64,
+}
+
+/// `#[serde(serialize_with = "crate::sim::summarised")]`: a run field of a study serialises as
+/// its [`RunSummary`], so the study's JSON is its answer, not its thousands of samples.
+pub fn summarised<S: serde::Serializer>(run: &ClosedLoopRun, s: S) -> Result<S::Ok, S::Error> {
+    serde::Serialize::serialize(&run.summary(), s)
 }
 
 fn channel_names<const N: usize, const M: usize, const R: usize>(

@@ -19,7 +19,7 @@ pub mod log;
 pub mod stepper;
 
 pub use closed_loop::{
-    Bounds, ClosedLoopRun, Controller, LoopSettings, Monitor, Outcome, Reference, run_closed_loop,
+    Bounds, ClosedLoopRun, Controller, LoopSettings, Monitor, Outcome, Reference, RunSummary, run_closed_loop, summarised,
 };
 pub use dynamics::{DIVERGENCE_BOUND, Dynamics, StopReason, require_bounded};
 pub use horizon::{Integrated, SimulationError, integrate};

@@ -378,7 +378,7 @@ def test_lti_poles_are_the_pinned_linear_poles(vehicle, hover, steps):
     for extra in (0.0, 0.0, -drag, -drag):
         j = int(np.argmin([abs(p - extra) for p in poles]))
         assert abs(poles.pop(j) - extra) < 1e-9
-    pinned = next(p for p in snapshot_json("attitude_step") if p["model"] == "Linear")["poles"]
+    pinned = next(p for p in snapshot_json("attitude_step")["poles"] if p["model"] == "Linear")["poles"]
     assert nearest_match(poles, [complex(q["re"], q["im"]) for q in pinned]) < POLE_TOL
 
 
@@ -435,7 +435,7 @@ def test_hover_poles_match_pinned(vehicle, hover, steps):
     # angle, derivative on the rate); altitude has the drag in it: s² + (D/m) s.
     cubics = [np.roots([1, att["kd"], att["kp"], att["ki"]])] * 3 + [np.roots([1, alt["kd"] + drag_z, alt["kp"], alt["ki"]])]
     expected = np.concatenate(cubics)
-    for entry in snapshot_json("attitude_step"):
+    for entry in snapshot_json("attitude_step")["poles"]:
         model = entry["model"]
         assert not entry["with_position_loop"]
         pinned = [complex(q["re"], q["im"]) for q in entry["poles"]]
@@ -521,7 +521,7 @@ def linearized_sampled_step(v, hover, position_loop, period):
 
 @pytest.fixture(scope="module")
 def found():
-    return dict(snapshot_json("ziegler_nichols"))
+    return {s["spec"]["name"]: s["found"] for s in snapshot_json("ziegler_nichols")["searches"]}
 
 
 # Position x, P only. The continuous loop's pair crosses at K_c; the ZOH-discretized loop's at a
