@@ -90,6 +90,15 @@ fn thrust_pwm_answer_is_pinned() {
         "quadratic": &study.quadratic.coefficients, "quadratic_half_widths": &study.quadratic.half_widths,
         "firmware_form": &study.firmware_form.coefficients, "firmware_form_half_widths": &study.firmware_form.half_widths,
         "hover": &study.hover, "implied_mass": study.implied_mass, "firmware_mass_at_anchor": study.firmware_mass_at_anchor,
+        // What else the text shows: the fits' statistics, the derived values, and the inputs
+        // it echoes (the problem without its log table; the log by its size).
+        "fits": { "linear": study.linear.summary(), "quadratic": study.quadratic.summary(), "firmware_form": study.firmware_form.summary() },
+        "log": { "samples": study.samples.time.len(), "duration": study.log_duration },
+        "hover_thrust": study.hover_thrust, "implied_weight": study.implied_weight, "simulated_pwm": study.simulated_pwm,
+        "firmware_slope_at_hover": study.firmware_slope_at_hover, "firmware_full_thrust": study.firmware_full_thrust,
+        // The text shows the two masses in grams.
+        "masses_in_grams": { "implied": 1000.0 * study.implied_mass, "firmware_at_anchor": 1000.0 * study.firmware_mass_at_anchor },
+        "problem": { "vehicle": &problem.vehicle, "firmware": &problem.firmware, "report": &problem.report, "synthetic": &problem.synthetic },
     }));
     // The fit recovers the map the synthetic log was made from, within its own intervals.
     let f = &study.firmware_form;
@@ -119,9 +128,15 @@ fn mocap_calibration_answer_is_pinned() {
             "name": s.name,
             "per_axis": s.per_axis.iter().map(|a| (&a.fit.coefficients, &a.fit.half_widths)).collect::<Vec<_>>(),
             "per_axis_rms": s.per_axis_rms, "affine": &s.affine, "rotation_needed": s.rotation_needed,
+            // The transform a synthetic sample was made with, which the text prints beside the fit.
+            "points": s.points, "made_with": &s.made_with,
         }))
         .collect();
-    pin_json!("mocap_calibration", serde_json::json!({ "samples": fits, "route": &study.route }));
+    pin_json!("mocap_calibration", serde_json::json!({
+        "samples": fits, "route": &study.route,
+        "route_spec": &study.problem.route, "synthetic": &study.problem.synthetic,
+        "rotation_needed_ratio": uas::hardware::mocap::ROTATION_NEEDED_RATIO,
+    }));
     // Each sample's fit lands on the transform it was made with, within its intervals (aligned)
     // or by the full fit (turned).
     let aligned = &study.samples[0];
@@ -254,7 +269,16 @@ fn hoops_answer_is_pinned() {
         "planned": records(&study.planned),
         "flights": study.flights.iter().map(|f| serde_json::json!({
             "feed_forward": f.feed_forward, "hoops": records(&f.hoops), "largest_error": f.largest_error,
+            "contact": f.contact, "run": f.flight.run.summary(),
         })).collect::<Vec<_>>(),
+        // The inputs the text echoes: the problem, the hoops placed (unit normals, as shown),
+        // when the plan is at each centre, and the trajectory's time span.
+        "problem": &study.problem,
+        "hoops": study.hoops.iter().map(|h| { let n = h.unit_normal(); serde_json::json!({
+            "name": h.name, "centre": h.centre, "unit_normal": [n.x, n.y, n.z], "radius": h.radius, "tube": h.tube,
+        })}).collect::<Vec<_>>(),
+        "hoop_times": &study.hoop_times,
+        "trajectory_duration": study.trajectory.duration(),
     }));
     let radius = study.problem.vehicle_radius;
     for (hoop, (record, time)) in study.hoops.iter().zip(study.planned.iter().zip(&study.hoop_times)) {

@@ -212,6 +212,8 @@ pub struct ThrustPwmStudy {
     pub problem: ThrustPwmProblem,
     /// The checked samples.
     pub samples: ThrustSamples,
+    /// The time the log spans, last sample's time minus the first's [s].
+    pub log_duration: f64,
     /// PWM = c0 + c1 T.
     pub linear: LeastSquares,
     /// PWM = c0 + c1 T + c2 T².
@@ -232,6 +234,8 @@ pub struct ThrustPwmStudy {
     pub simulated_pwm: [f64; 2],
     /// Bitcraze's map's local slope dPWM/dT [PWM per N] at hover.
     pub firmware_slope_at_hover: f64,
+    /// The thrust [N] of Bitcraze's map at full PWM.
+    pub firmware_full_thrust: f64,
 }
 
 // ANCHOR: thrust_pwm
@@ -271,6 +275,7 @@ pub fn thrust_pwm(problem: &ThrustPwmProblem, samples: &ThrustSamples) -> Result
     Ok(ThrustPwmStudy {
         problem: problem.clone(),
         samples: samples.clone(),
+        log_duration: samples.time.last().unwrap_or(&0.0) - samples.time.first().unwrap_or(&0.0),
         linear,
         quadratic,
         firmware_form,
@@ -281,6 +286,7 @@ pub fn thrust_pwm(problem: &ThrustPwmProblem, samples: &ThrustSamples) -> Result
         firmware_mass_at_anchor: f.thrust(r.hover_anchored.c0) / g,
         simulated_pwm: r.simulated_thrust.map(|t| r.regression.pwm(t)),
         firmware_slope_at_hover: slope,
+        firmware_full_thrust: f.full_thrust(),
     })
 }
 // ANCHOR_END: thrust_pwm
@@ -312,7 +318,7 @@ impl fmt::Display for ThrustPwmStudy {
             f,
             "log: {} samples over {} s",
             s.time.len(),
-            fixed(s.time.last().unwrap_or(&0.0) - s.time[0], 2)
+            fixed(self.log_duration, 2)
         )?;
         writeln!(f, "source: {}", p.log.source)?;
         writeln!(
@@ -394,7 +400,7 @@ impl fmt::Display for ThrustPwmStudy {
             fixed(r.simulated_thrust[1], 1),
             fixed(self.simulated_pwm[0], 0),
             fixed(self.simulated_pwm[1], 0),
-            fixed(p.firmware.full_thrust(), 4)
+            fixed(self.firmware_full_thrust, 4)
         )
     }
 }

@@ -150,9 +150,18 @@ pub fn maze_flight(vehicle: &Vehicle, cascade: &CascadeSpec, mission: &LoadedMaz
 }
 // ANCHOR_END: maze_flight
 
-/// The numbers a maze flight is judged by (pinned as JSON for the cross-check).
+/// The numbers a maze flight is judged by (pinned as JSON for the cross-check), with the inputs
+/// its printout echoes.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MissionSummary {
+    /// The problem as read (map, radius, wall model, route settings, loop settings).
+    pub problem: MazeFlightProblem,
+    /// The controller's gains.
+    pub cascade: CascadeSpec,
+    /// Cells along x, y, z.
+    pub dims: [usize; 3],
+    /// The route's waypoints [m] (planned ones included).
+    pub waypoints: Vec<[f64; 3]>,
     /// When each waypoint was reached [s] (the first at 0).
     pub reached: Vec<f64>,
     /// When the last one was reached [s], if it was.
@@ -171,6 +180,10 @@ impl MazeFlight {
     /// The flight's summary numbers.
     pub fn summary(&self) -> MissionSummary {
         MissionSummary {
+            problem: self.problem.clone(),
+            cascade: self.cascade.clone(),
+            dims: self.dims,
+            waypoints: self.route.waypoints.clone(),
             reached: self.route.reached(),
             arrival: self.route.arrival(),
             largest_deviation: self.largest_deviation(),

@@ -260,6 +260,8 @@ pub struct RunResult {
     pub spec: RunSpec,
     /// T [N] from the rotor speeds.
     pub thrust: f64,
+    /// T over the weight m g.
+    pub thrust_to_weight: f64,
     /// τ [N m], body frame, from the rotor speeds.
     pub torque: [f64; 3],
     /// The Euler form, Dormand–Prince.
@@ -319,6 +321,7 @@ impl OpenLoopStudy {
             runs.push(RunResult {
                 spec: r.clone(),
                 thrust,
+                thrust_to_weight: thrust / (vehicle.mass * vehicle.gravity),
                 torque: torque.into(),
                 closed_form: closed_form(vehicle, &r.rotor_speeds, euler.last().t),
                 euler_vs_quaternion: difference(&euler, &quaternion),
@@ -408,7 +411,7 @@ impl fmt::Display for OpenLoopStudy {
                 f,
                 "  thrust T = {} N ({} × weight)\n  torque τ = [{}, {}, {}] N m",
                 fixed(r.thrust, 3),
-                fixed(r.thrust / (v.mass * v.gravity), 3),
+                fixed(r.thrust_to_weight, 3),
                 fixed(r.torque[0], 3),
                 fixed(r.torque[1], 3),
                 fixed(r.torque[2], 3)
@@ -473,13 +476,18 @@ impl fmt::Display for OpenLoopStudy {
 }
 
 /// What the CasADi cross-check reads: for each run, the states of both forms at a few sample
-/// times (about 20, evenly spread), as plain state vectors.
+/// times (about 20, evenly spread), as plain state vectors; and what the text shows besides
+/// (the vehicle, each run's thrust, torque, closed form and the rows of its tables).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct OpenLoopCheck {
     /// Relative tolerance of the runs.
     pub rtol: f64,
     /// Absolute tolerance of the runs.
     pub atol: f64,
+    /// The vehicle flown.
+    pub vehicle: Vehicle,
+    /// Its hover speed Ω0 [rad/s].
+    pub hover_speed: f64,
     /// One entry per run.
     pub runs: Vec<RunCheck>,
 }
@@ -501,6 +509,26 @@ pub struct RunCheck {
     pub quaternion: Vec<Vec<f64>>,
     /// The linear model: [t, δx (12)]
     pub linear: Vec<Vec<f64>>,
+    /// T [N] from the rotor speeds.
+    pub thrust: f64,
+    /// T over the weight m g.
+    pub thrust_to_weight: f64,
+    /// τ [N m], body frame.
+    pub torque: [f64; 3],
+    /// The exact z and ψ where the thrust stays vertical; `None` otherwise.
+    pub closed_form: Option<ClosedForm>,
+    /// The rows the text's tables show ([`table_rows`]): [t, x, y, z, φ, θ, ψ], the Euler form's.
+    pub euler_table: Vec<[f64; 7]>,
+    /// The same rows of the quaternion form (its attitude as Euler angles).
+    pub quaternion_table: Vec<[f64; 7]>,
+}
+
+/// A table row as the text shows it: [t, x, y, z, φ, θ, ψ].
+fn shown_rows(samples: &[Sample]) -> Vec<[f64; 7]> {
+    table_rows(samples)
+        .into_iter()
+        .map(|s| [s.t, s.position[0], s.position[1], s.position[2], s.euler[0], s.euler[1], s.euler[2]])
+        .collect()
 }
 
 fn thinned(samples: &[Sample], row: impl Fn(&Sample) -> Vec<f64>) -> Vec<Vec<f64>> {
@@ -528,6 +556,8 @@ impl OpenLoopStudy {
         OpenLoopCheck {
             rtol: self.tolerances.rtol,
             atol: self.tolerances.atol,
+            vehicle: self.vehicle.clone(),
+            hover_speed: self.vehicle.hover_speed(),
             runs: self
                 .runs
                 .iter()
@@ -542,6 +572,12 @@ impl OpenLoopStudy {
                     euler: thinned(&r.euler.samples, euler_row),
                     quaternion: thinned(&r.quaternion.samples, quaternion_row),
                     linear: thinned(&r.linear.samples, euler_row),
+                    thrust: r.thrust,
+                    thrust_to_weight: r.thrust_to_weight,
+                    torque: r.torque,
+                    closed_form: r.closed_form.clone(),
+                    euler_table: shown_rows(&r.euler.samples),
+                    quaternion_table: shown_rows(&r.quaternion.samples),
                 })
                 .collect(),
         }

@@ -102,7 +102,9 @@ pub fn euler_quaternion(attitude: [f64; 3]) -> Result<EulerQuaternion, RotationE
 pub struct ErrorSweep {
     /// The line of attitudes, as the figure's legend shows it.
     pub label: String,
-    /// (a, error), both in radians.
+    /// (a, error), both in radians: the figure's curve (not in the JSON answer, which holds
+    /// the largest error and where, as the text prints them).
+    #[serde(skip)]
     pub points: Vec<(f64, f64)>,
     /// The largest error along the line in radians.
     pub max_error: f64,
@@ -143,8 +145,7 @@ pub fn summed_error_sweeps(sweep: &[f64]) -> Result<Vec<ErrorSweep>, RotationErr
 pub struct EulerQuaternionReport {
     /// One entry per attitude of the file.
     pub attitudes: Vec<EulerQuaternion>,
-    /// The error curves of the figure (not printed).
-    #[serde(skip)]
+    /// The error curves of the figure; the text prints each one's largest error.
     pub sweeps: Vec<ErrorSweep>,
 }
 
