@@ -112,6 +112,15 @@ stale_snapshots() {
 }
 run_check "no stale snapshots" stale_snapshots
 
+# 2a. Each text answer and its JSON view agree: every decimal NAME.snap prints is a number of
+#     NAME.json.snap at the text's precision (or, for an angle, in degrees), so what the book shows
+#     cannot drift from the JSON the CasADi checks cross-check (tests/book/check_snapshot_agreement.py;
+#     its own tests, a changed number caught, run with the book checkers' below).
+snapshot_agreement() {
+  "$TOOLS/venv/bin/python" "$ROOT/tests/book/check_snapshot_agreement.py" "$ROOT/snapshots"
+}
+run_check "text and JSON snapshots agree" snapshot_agreement
+
 # 3. The independent CasADi cross-checks (a missing CasADi is an import error: a failure).
 casadi_checks() {
   (cd "$ROOT/tests/casadi" && "$TOOLS/venv/bin/python" -m pytest -q -p no:cacheprovider)
