@@ -1,6 +1,6 @@
 """Times the minimum-snap QPs: ours (`cargo bench --bench trajectory`, release build, divan
 medians: building the QP, clarabel's set-up and solve) and CasADi's qpOASES on the same QPs in the
-same run. Prints a table and writes it to book/src/trajectories/benchmark.txt, which the
+same run. Prints a table and writes it to book/src/trajectory/benchmark.txt, which the
 minimum-snap page includes.
 
     .tools/venv/bin/python benches/min_snap_vs_casadi.py
@@ -88,7 +88,7 @@ def main():
     ]
     text = "\n".join(lines) + "\n"
     print(text, end="")
-    (ROOT / "book" / "src" / "trajectories" / "benchmark.txt").write_text(text, encoding="utf-8")
+    (ROOT / "book" / "src" / "trajectory" / "benchmark.txt").write_text(text, encoding="utf-8")
 
 
 if __name__ == "__main__":

@@ -6,7 +6,7 @@ medians) and the same simulations with CasADi, in the same run:
   (two 1 ms steps per control period) and CVODES per period, each whole loop one mapaccum
   call, against our runner with RK4 at 1 ms.
 Prints a table, the ratios and the closed loop's real-time factor, checks that CasADi's RK4
-and ours end in the same state, and writes book/src/modelling/benchmark.txt, which the
+and ours end in the same state, and writes book/src/model/benchmark.txt, which the
 Modelling chapter includes.
 
     .tools/venv/bin/python benches/model_vs_casadi.py
@@ -127,7 +127,7 @@ def main():
     ]
     text = "\n".join(lines) + "\n"
     print(text, end="")
-    (ROOT / "book" / "src" / "modelling" / "benchmark.txt").write_text(text, encoding="utf-8")
+    (ROOT / "book" / "src" / "model" / "benchmark.txt").write_text(text, encoding="utf-8")
 
 if __name__ == "__main__":
     main()

@@ -12,7 +12,7 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use uas::cli;
-use uas::plot::trajectories::{basis_figure, curve_figure};
+use uas::plot::trajectory::{basis_figure, curve_figure};
 use uas::trajectory::bspline::{BSplineFile, bspline_example};
 
 /// Expand B-spline basis functions (report §5.2) and plot them.

@@ -12,7 +12,8 @@ use std::process::ExitCode;
 use clap::Parser;
 use uas::cli;
 use uas::model::{HoverStudy, OpenLoopSpec, Vehicle};
-use uas::plot::modelling::{linear_figure, slug};
+use uas::plot::model::linear_figure;
+use uas::plot::slug;
 
 /// Hover linearization of the quadrotor model (report §2.3).
 #[derive(Parser)]

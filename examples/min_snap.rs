@@ -12,7 +12,7 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use uas::cli;
-use uas::plot::trajectories::{derivatives_figure, path_figure};
+use uas::plot::trajectory::{derivatives_figure, path_figure};
 use uas::trajectory::{MinSnapFile, min_snap_report};
 
 /// Minimum-snap trajectory through waypoints and corridors (report §6.4).

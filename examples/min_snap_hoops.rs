@@ -11,7 +11,7 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use uas::cli;
-use uas::plot::trajectories::{derivatives_figure, path_figure};
+use uas::plot::trajectory::{derivatives_figure, path_figure};
 use uas::trajectory::{MinSnapFile, degree_study};
 
 /// The hoop trajectory of report §7.3 at several degrees.

@@ -13,7 +13,8 @@ use std::process::ExitCode;
 use clap::Parser;
 use uas::cli;
 use uas::model::{OpenLoopSpec, OpenLoopStudy, Vehicle};
-use uas::plot::modelling::{open_loop_figure, slug};
+use uas::plot::model::open_loop_figure;
+use uas::plot::slug;
 
 /// Open-loop runs of the quadrotor model (report §2.1.4, §2.2.3).
 #[derive(Parser)]

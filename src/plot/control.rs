@@ -83,7 +83,7 @@ pub fn tuning_figures(study: &crate::control::TuningStudy) -> Vec<(String, TimeS
         }
         let title = format!("Ziegler–Nichols on the {} loop: both rules' gains from the search (linear model)", s.spec.name);
         let figure = TimeSeriesFigure::new(title, "t [s]").panel(format!("{c} [{}]", scale(c).1), series);
-        figures.push((format!("ziegler_nichols_{}.svg", super::modelling::slug(&s.spec.name)), figure));
+        figures.push((format!("ziegler_nichols_{}.svg", super::slug(&s.spec.name)), figure));
     }
     let mut report = TimeSeriesFigure::new("The report's K_c and T_c flown: as stated, and by the classic rule (linear model)", "t [s]");
     let mut channels: Vec<&str> = study.report.iter().filter_map(|r| r.flights.first()).map(|f| f.metrics.channel.as_str()).collect();

@@ -1,16 +1,16 @@
 //! SVG figures for the book, drawn with plotters' SVG backend (no system fonts, byte-identical
 //! output run to run). The shared pieces: the palette, the error type, and the chart
 //! primitives every chapter composes (quantities over time, x–y, log–log); a chapter's own
-//! file (`modelling`, `search`) only composes them and its maps.
+//! file (`model`, `search`) only composes them and its maps.
 
 mod loglog;
 pub mod control;
 pub mod explorer;
 pub mod hardware;
-pub mod modelling;
+pub mod model;
 pub mod search;
 pub mod simulation;
-pub mod trajectories;
+pub mod trajectory;
 mod time_series;
 mod xy;
 
@@ -33,6 +33,14 @@ pub const PALETTE: [RGBColor; 7] = [
     RGBColor(86, 180, 233),
     RGBColor(0, 0, 0),
 ];
+
+/// A file-name form of a run's name, for the figure of each run: "rotors 1 and 3" →
+/// "rotors_1_and_3" (the Modelling and Control chapters name their per-run figures this way).
+pub fn slug(name: &str) -> String {
+    let s: String =
+        name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
+    s.split('_').filter(|p| !p.is_empty()).collect::<Vec<_>>().join("_")
+}
 
 /// The `i`-th colour of the palette, wrapping around.
 pub fn colour(i: usize) -> RGBColor {

@@ -8,13 +8,6 @@ use crate::model::open_loop::RunResult;
 use crate::rotation::orientation_distance;
 use crate::model::{Run, Sample};
 
-/// A file-name form of a run's name: "rotors 1 and 3" → "rotors_1_and_3".
-pub fn slug(name: &str) -> String {
-    let s: String =
-        name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
-    s.split('_').filter(|p| !p.is_empty()).collect::<Vec<_>>().join("_")
-}
-
 /// The time unit a horizon reads best in: (label, factor).
 fn time_unit(horizon: f64) -> (&'static str, f64) {
     if horizon < 1e-3 {
