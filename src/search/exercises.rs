@@ -33,6 +33,7 @@ pub fn bfs_trace(graph: &Graph) -> Trace {
     trace(graph, Algorithm::Bfs)
 }
 
+// ANCHOR: dijkstra
 /// §4.3: Dijkstra's (uniform-cost) search: the open node of smallest path cost g first.
 ///
 /// ```
@@ -44,6 +45,7 @@ pub fn bfs_trace(graph: &Graph) -> Trace {
 pub fn dijkstra_trace(graph: &Graph) -> Trace {
     trace(graph, Algorithm::Dijkstra)
 }
+// ANCHOR_END: dijkstra
 
 /// §4.4: greedy best-first search: the open node of smallest heuristic h first.
 pub fn greedy_trace(graph: &Graph) -> Trace {
