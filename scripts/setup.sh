@@ -62,8 +62,31 @@ install_mdbook() {
   rm -rf "$TOOLS/build"  # the installed binary is all that is kept
 }
 
+# cargo-insta (insta's review tool, for instructors): the pinned wheel's binary, like mdbook; from
+# crates.io where pip cannot install it here.
+CARGO_INSTA_VERSION=1.49.0
+install_cargo_insta() {
+  if [ -x "$TOOLS/bin/cargo-insta" ] && "$TOOLS/bin/cargo-insta" --version 2>/dev/null | grep -qx "cargo-insta $CARGO_INSTA_VERSION"; then
+    return
+  fi
+  local venv="$TOOLS/insta-venv" req="$ROOT/tools/cargo-insta-requirements.txt"
+  step "installing cargo-insta $CARGO_INSTA_VERSION into .tools/ (the pinned wheel of tools/cargo-insta-requirements.txt)"
+  mkdir -p "$TOOLS/bin"
+  if { [ -x "$venv/bin/pip" ] || python3 -m venv "$venv"; } && \
+     "$venv/bin/pip" install --quiet --disable-pip-version-check --require-hashes -r "$req" && \
+     "$venv/bin/cargo-insta" --version 2>/dev/null | grep -qx "cargo-insta $CARGO_INSTA_VERSION"; then
+    ln -sf "$venv/bin/cargo-insta" "$TOOLS/bin/cargo-insta"
+    return
+  fi
+  echo "the cargo-insta wheel does not install here: building cargo-insta $CARGO_INSTA_VERSION from crates.io" >&2
+  rm -f "$TOOLS/bin/cargo-insta"
+  install_crate cargo-insta "$CARGO_INSTA_VERSION" cargo-insta
+  rm -rf "$TOOLS/build"
+}
+
 setup_book_tools() {
   timed "mdbook $MDBOOK_VERSION" install_mdbook
+  timed "cargo-insta $CARGO_INSTA_VERSION" install_cargo_insta
   timed "node packages (npm ci)" setup_node
   # KaTeX CSS and fonts are served from the book itself, so the built book needs no network.
   local katex_src="$ROOT/tests/browser/node_modules/katex/dist" katex_dst="$ROOT/book/src/katex"
