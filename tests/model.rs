@@ -1,7 +1,7 @@
 //! Answer key for the Modelling chapter (report Part II).
 
 mod common;
-use common::{pin_json, pin_text};
+use common::{assert_report, pin_json, pin_text, prop_below};
 
 use approx::assert_abs_diff_eq;
 use nalgebra::{SVector, Vector3, Vector4};
@@ -93,12 +93,10 @@ fn airframes_answer_is_pinned() {
 #[test]
 fn course_vehicle_is_report_8_2_1() {
     let v = vehicle();
-    assert_eq!(
-        (v.mass, v.gravity, v.thrust_coefficient, v.arm_length, v.drag_torque_coefficient),
-        (0.5, 9.81, 0.01, 0.225, 0.001)
-    );
-    assert_eq!(v.linear_drag, [0.01; 3]);
-    assert_eq!(v.inertia, [3e-6, 3e-6, 1e-5]);
+    let constants = (v.mass, v.gravity, v.thrust_coefficient, v.arm_length, v.drag_torque_coefficient);
+    assert_report("(mass, gravity, k, L, b) of the course vehicle", constants, (0.5, 9.81, 0.01, 0.225, 0.001), "vehicle.toml");
+    assert_report("the course vehicle's linear drag", v.linear_drag, [0.01; 3], "vehicle.toml");
+    assert_report("the course vehicle's inertia", v.inertia, [3e-6, 3e-6, 1e-5], "vehicle.toml");
     // Izz > Ixx + Iyy: no rigid body has this inertia (the chapter says so).
     assert!(!v.inertia_is_physical());
 }
@@ -113,10 +111,10 @@ proptest! {
         let s: Vec<f64> = w.iter().map(|x| x * x).collect();
         let (thrust, tau) = v.thrust_and_torque(&w);
         let scale = 1.0 + s.iter().sum::<f64>() * k;
-        prop_assert!((thrust - k * s.iter().sum::<f64>()).abs() < 1e-12 * scale);
-        prop_assert!((tau.x - l * k * (s[0] - s[2])).abs() < 1e-12 * scale);
-        prop_assert!((tau.y - l * k * (s[1] - s[3])).abs() < 1e-12 * scale);
-        prop_assert!((tau.z - b * (s[0] - s[1] + s[2] - s[3])).abs() < 1e-12 * scale);
+        prop_below!((thrust - k * s.iter().sum::<f64>()).abs(), 1e-12 * scale);
+        prop_below!((tau.x - l * k * (s[0] - s[2])).abs(), 1e-12 * scale);
+        prop_below!((tau.y - l * k * (s[1] - s[3])).abs(), 1e-12 * scale);
+        prop_below!((tau.z - b * (s[0] - s[1] + s[2] - s[3])).abs(), 1e-12 * scale);
     }
 
     /// The quaternion of ZYX angles gives the same matrix Rz Ry Rx, and the angles come back.
@@ -124,15 +122,15 @@ proptest! {
     fn zyx_quaternion_and_matrix_agree(phi in -3.0f64..3.0, theta in -1.5f64..1.5, psi in -3.0f64..3.0) {
         let e = Vector3::new(phi, theta, psi);
         let r = zyx_matrix(&e);
-        prop_assert!((quat_matrix(&quat_from_zyx(&e)) - r).norm() < 1e-12);
-        prop_assert!((r.transpose() * r - nalgebra::Matrix3::identity()).norm() < 1e-12);
-        prop_assert!((zyx_from_matrix(&r) - e).norm() < 1e-9);
-        prop_assert!((euler_rate_matrix(&e) * euler_rate_matrix_inverse(&e) - nalgebra::Matrix3::identity()).norm() < 1e-9);
+        prop_below!((quat_matrix(&quat_from_zyx(&e)) - r).norm(), 1e-12);
+        prop_below!((r.transpose() * r - nalgebra::Matrix3::identity()).norm(), 1e-12);
+        prop_below!((zyx_from_matrix(&r) - e).norm(), 1e-9);
+        prop_below!((euler_rate_matrix(&e) * euler_rate_matrix_inverse(&e) - nalgebra::Matrix3::identity()).norm(), 1e-9);
         // The fused version the Euler form uses is the same arithmetic.
         let w = Vector3::new(0.3, -1.2, 2.5);
         let (d, rates) = uas::model::dynamics::thrust_direction_and_euler_rates(&e, &w);
-        prop_assert!((d - r.column(2)).norm() < 1e-15);
-        prop_assert!((rates - euler_rate_matrix_inverse(&e) * w).norm() < 1e-12 * (1.0 + rates.norm()));
+        prop_below!((d - r.column(2)).norm(), 1e-15);
+        prop_below!((rates - euler_rate_matrix_inverse(&e) * w).norm(), 1e-12 * (1.0 + rates.norm()));
     }
 
     /// ω = W(Θ) Θ̇ is the body angular velocity: Rᵀ Ṙ = [ω]× (checked by a finite difference).
@@ -145,7 +143,7 @@ proptest! {
         let r_dot = (zyx_matrix(&(e + de * h)) - zyx_matrix(&(e - de * h))) / (2.0 * h);
         let skew = zyx_matrix(&e).transpose() * r_dot;
         let w = Vector3::new(skew[(2, 1)], skew[(0, 2)], skew[(1, 0)]);
-        prop_assert!((w - euler_rate_matrix(&e) * de).norm() < 1e-7);
+        prop_below!((w - euler_rate_matrix(&e) * de).norm(), 1e-7);
     }
 
     /// Both forms have the same physics: at the same attitude and rates, the same accelerations,
@@ -166,17 +164,17 @@ proptest! {
         let de = EulerModel { vehicle: &v }.derivative(0.0, &xe, &speeds(w));
         let dq = QuaternionModel { vehicle: &v }.derivative(0.0, &xq, &speeds(w));
         for i in 0..6 {
-            prop_assert!((de[i] - dq[i]).abs() < 1e-9 * (1.0 + de[i].abs()), "row {}", i);
+            prop_assert!((de[i] - dq[i]).abs() < 1e-9 * (1.0 + de[i].abs()), "row {}: {} against {}", i, de[i], dq[i]);
         }
         for i in 0..3 {
-            prop_assert!((de[9 + i] - dq[10 + i]).abs() < 1e-9 * (1.0 + de[9 + i].abs()));
+            prop_below!((de[9 + i] - dq[10 + i]).abs(), 1e-9 * (1.0 + de[9 + i].abs()));
         }
         let e = Vector3::new(phi, theta, psi);
         let euler_rate = Vector3::new(de[6], de[7], de[8]);
         let h = 1e-6;
         let q_dot = (quat_from_zyx(&(e + euler_rate * h)) - quat_from_zyx(&(e - euler_rate * h))) / (2.0 * h);
         let model_q_dot = Vector4::new(dq[6], dq[7], dq[8], dq[9]);
-        prop_assert!((q_dot - model_q_dot).norm() < 1e-6 * (1.0 + q_dot.norm()));
+        prop_below!((q_dot - model_q_dot).norm(), 1e-6 * (1.0 + q_dot.norm()));
     }
 }
 

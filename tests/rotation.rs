@@ -1,7 +1,7 @@
 //! Answer key for the Rotations chapter (report Part I, §2.1.1, §2.1.2, §2.2.1).
 
 mod common;
-use common::{assert_bad_input, pin_json, pin_text};
+use common::{assert_bad_input, pin_json, pin_text, prop_below};
 
 use approx::assert_abs_diff_eq;
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
@@ -298,10 +298,10 @@ proptest! {
     fn euler_round_trip_is_the_same_orientation(a in angle(), b in angle(), c in angle(), which in 0usize..3) {
         let seq = [EulerSequence::ZXZ, EulerSequence::ZYX, EulerSequence::ZXY][which];
         let m = seq.matrix([a, b, c]).unwrap();
-        prop_assert!((m.transpose() * m - Matrix3::identity()).abs().max() < 1e-14);
-        prop_assert!((m.determinant() - 1.0).abs() < 1e-14);
+        prop_below!((m.transpose() * m - Matrix3::identity()).abs().max(), 1e-14);
+        prop_below!((m.determinant() - 1.0).abs(), 1e-14);
         let e = seq.angles(&m).unwrap();
-        prop_assert!(orientation_distance(&m, &seq.matrix(e.angles).unwrap()) < 1e-9);
+        prop_below!(orientation_distance(&m, &seq.matrix(e.angles).unwrap()), 1e-9);
     }
 
     /// At and near every singularity: β at the lock plus a tiny offset, or exactly at it.
@@ -315,21 +315,21 @@ proptest! {
         ][which];
         let m = seq.matrix([a, beta + offset, c]).unwrap();
         let e = seq.angles(&m).unwrap();
-        prop_assert!(orientation_distance(&m, &seq.matrix(e.angles).unwrap()) < 1e-8);
+        prop_below!(orientation_distance(&m, &seq.matrix(e.angles).unwrap()), 1e-8);
     }
 
     #[test]
     fn matrix_quaternion_axis_angle_round_trips(a in angle(), b in angle(), c in angle()) {
         let m = zyx_matrix(a, b, c).unwrap();
         let q = Quat::from_matrix(&m).unwrap();
-        prop_assert!(orientation_distance(&m, &q.to_matrix()) < 1e-12);
+        prop_below!(orientation_distance(&m, &q.to_matrix()), 1e-12);
         let aa = AxisAngle::from_matrix(&m).unwrap();
         if let Some(n) = aa.axis {
             let back = Quat::from_axis_angle(&Vector3::from(n), aa.angle).unwrap();
-            prop_assert!(orientation_distance(&m, &back.to_matrix()) < 1e-9);
+            prop_below!(orientation_distance(&m, &back.to_matrix()), 1e-9);
         }
         let na = UnitQuaternion::from_matrix(&m);
-        prop_assert!(orientation_distance(&m, na.to_rotation_matrix().matrix()) < 1e-9);
+        prop_below!(orientation_distance(&m, na.to_rotation_matrix().matrix()), 1e-9);
     }
 
     /// Half turns (trace −1) and near-identities: the robust conversion still round-trips.
@@ -340,8 +340,8 @@ proptest! {
         let n = n.normalize();
         let m = Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(n), angle).into_inner();
         let q = Quat::from_matrix(&m).unwrap();
-        prop_assert!(orientation_distance(&m, &q.to_matrix()) < 1e-9);
-        prop_assert!((q.norm() - 1.0).abs() < 1e-14);
+        prop_below!(orientation_distance(&m, &q.to_matrix()), 1e-9);
+        prop_below!((q.norm() - 1.0).abs(), 1e-14);
     }
 
     #[test]
@@ -349,15 +349,15 @@ proptest! {
         let v = Vector3::new(b.acos().sin() * a.cos(), b.acos().sin() * a.sin(), b);
         let w = if flip { -v } else { Vector3::new(e.acos().sin() * c.cos(), e.acos().sin() * c.sin(), e) };
         let (q, _) = quaternion_between(&v, &w).unwrap();
-        prop_assert!((q.rotate(&v) - w).norm() < 1e-9);
-        prop_assert!((q.norm() - 1.0).abs() < 1e-14);
+        prop_below!((q.rotate(&v) - w).norm(), 1e-9);
+        prop_below!((q.norm() - 1.0).abs(), 1e-14);
     }
 
     #[test]
     fn w_inverse_inverts(phi in angle(), theta in -1.5..1.5f64) {
         let w = euler_rate_matrix(phi, theta).unwrap();
         let wi = euler_rate_matrix_inverse(phi, theta).unwrap();
-        prop_assert!((w * wi - Matrix3::identity()).abs().max() < 1e-12);
+        prop_below!((w * wi - Matrix3::identity()).abs().max(), 1e-12);
     }
 }
 

@@ -1,7 +1,7 @@
 //! Answer key for the Path-planning chapter (report Part IV).
 
 mod common;
-use common::pin_text;
+use common::{assert_report, assert_report_close, pin_text};
 
 use uas::data::DataFile;
 use uas::search::{
@@ -77,9 +77,10 @@ fn heuristic_check_is_pinned() {
 fn dfs_lowest_matches_the_report_path() {
     let g = course();
     let (path, cost, expanded) = path_of(&g, Algorithm::DfsLowest);
-    assert_eq!(path, s("s0 s1 s2 s5 s9 s12 s16 s21 s22 s20 s15 s11 s7 s6 s10 s13 s18 s17 s19 s23"));
-    assert!((cost - 66.4).abs() < 1e-9, "{cost}");
-    assert_eq!(expanded, 23);
+    let report_path = s("s0 s1 s2 s5 s9 s12 s16 s21 s22 s20 s15 s11 s7 s6 s10 s13 s18 s17 s19 s23");
+    assert_report("the lowest-first DFS path", path, report_path, "course-graph.toml");
+    assert_report_close("the lowest-first DFS path cost", cost, 66.4, 1e-9, "course-graph.toml");
+    assert_report("the lowest-first DFS expansions", expanded, 23, "course-graph.toml");
     let t = trace(&g, Algorithm::DfsLowest);
     assert_eq!(names(&g, &t.terminal_nodes()), s("s4 s8 s14"));
     assert_eq!(
@@ -92,9 +93,9 @@ fn dfs_lowest_matches_the_report_path() {
 #[test]
 fn dfs_highest_matches_the_report() {
     let (path, cost, expanded) = path_of(&course(), Algorithm::DfsHighest);
-    assert_eq!(path, s("s0 s3 s8 s11 s15 s20 s22 s23"));
-    assert!((cost - 23.6).abs() < 1e-9);
-    assert_eq!(expanded, 7);
+    assert_report("the highest-first DFS path", path, s("s0 s3 s8 s11 s15 s20 s22 s23"), "course-graph.toml");
+    assert_report_close("the highest-first DFS path cost", cost, 23.6, 1e-9, "course-graph.toml");
+    assert_report("the highest-first DFS expansions", expanded, 7, "course-graph.toml");
 }
 
 /// §4.2: BFS ends with s12 → s23 (the report prints s22), 5 edges, cost 22.3; 18 nodes expanded
@@ -103,9 +104,9 @@ fn dfs_highest_matches_the_report() {
 fn bfs_fewest_edges_but_not_cheapest() {
     let g = course();
     let (path, cost, expanded) = path_of(&g, Algorithm::Bfs);
-    assert_eq!(path, s("s0 s2 s5 s9 s12 s23"));
-    assert!((cost - 22.3).abs() < 1e-9);
-    assert_eq!(expanded, 18);
+    assert_report("the BFS path", path, s("s0 s2 s5 s9 s12 s23"), "course-graph.toml");
+    assert_report_close("the BFS path cost", cost, 22.3, 1e-9, "course-graph.toml");
+    assert_report("the BFS expansions", expanded, 18, "course-graph.toml");
     assert_eq!(names(&g, &trace(&g, Algorithm::Bfs).terminal_nodes()), s("s4 s8 s10 s14 s17"));
     let (_, dijkstra, _) = path_of(&g, Algorithm::Dijkstra);
     assert!(cost > dijkstra + 4.0, "BFS minimises edges, not cost");
@@ -116,9 +117,9 @@ fn bfs_fewest_edges_but_not_cheapest() {
 fn dijkstra_matches_the_report() {
     let g = course();
     let (path, cost, expanded) = path_of(&g, Algorithm::Dijkstra);
-    assert_eq!(path, s("s0 s3 s7 s11 s14 s15 s19 s23"));
-    assert!((cost - 18.1).abs() < 1e-9);
-    assert_eq!(expanded, 21);
+    assert_report("Dijkstra's path", path, s("s0 s3 s7 s11 s14 s15 s19 s23"), "course-graph.toml");
+    assert_report_close("Dijkstra's path cost", cost, 18.1, 1e-9, "course-graph.toml");
+    assert_report("Dijkstra's expansions", expanded, 21, "course-graph.toml");
     let order = names(&g, &trace(&g, Algorithm::Dijkstra).expansion_order());
     assert!(!order.contains(&"s16".to_string()) && !order.contains(&"s21".to_string()));
     // The report's steps 1-4 and 12: s0, s3, s7, s1 first; s9 twelfth.
@@ -130,9 +131,9 @@ fn dijkstra_matches_the_report() {
 #[test]
 fn greedy_matches_the_report_path() {
     let (path, cost, expanded) = path_of(&course(), Algorithm::Greedy);
-    assert_eq!(path, s("s0 s2 s6 s10 s13 s18 s17 s23"));
-    assert!((cost - 24.6).abs() < 1e-9);
-    assert_eq!(expanded, 7);
+    assert_report("the greedy path", path, s("s0 s2 s6 s10 s13 s18 s17 s23"), "course-graph.toml");
+    assert_report_close("the greedy path cost", cost, 24.6, 1e-9, "course-graph.toml");
+    assert_report("the greedy expansions", expanded, 7, "course-graph.toml");
 }
 
 /// §4.5: A* expands s18 (f 17.8) before s15 (f 18.8): 11 expansions, not the report's 10.

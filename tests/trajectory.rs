@@ -1,7 +1,7 @@
 //! Answer key for the Trajectories chapter (report Part V).
 
 mod common;
-use common::{pin_json, pin_text};
+use common::{assert_close, pin_json, pin_text};
 
 // §5.2, §5.3 and minimum snap, one file each under tests/trajectory/.
 #[path = "trajectory/bspline.rs"]
@@ -35,8 +35,9 @@ fn quintic_answer_is_pinned() {
 fn quintic_rest_to_rest_coefficients() {
     let p = boundary_value_polynomial(&[0.0, 0.0, 0.0], &[1.0, 0.0, 0.0], 1.0).unwrap();
     let expected = [0.0, 0.0, 0.0, 10.0, -15.0, 6.0];
-    for (a, e) in p.coefficients.iter().zip(expected) {
-        assert_abs_diff_eq!(*a, e, epsilon = 1e-12);
+    assert_eq!(p.coefficients.len(), expected.len(), "a quintic has six coefficients a0 … a5");
+    for (i, (a, e)) in p.coefficients.iter().zip(expected).enumerate() {
+        assert_close(&format!("coefficient a{i} of the rest-to-rest quintic"), *a, e, 1e-12);
     }
     // Peak velocity 15/8 at mid-move; peak acceleration 10/√3 at t = 1/2 − √3/6.
     let (t, v) = p.derivative(1).max_abs_on(0.0, 1.0);
@@ -52,8 +53,8 @@ fn quintic_rest_to_rest_coefficients() {
 fn cubic_from_two_conditions_per_end() {
     let p = boundary_value_polynomial(&[0.0, 0.0], &[1.0, 0.0], 1.0).unwrap();
     assert_eq!(p.degree(), 3);
-    for (a, e) in p.coefficients.iter().zip([0.0, 0.0, 3.0, -2.0]) {
-        assert_abs_diff_eq!(*a, e, epsilon = 1e-12);
+    for (i, (a, e)) in p.coefficients.iter().zip([0.0, 0.0, 3.0, -2.0]).enumerate() {
+        assert_close(&format!("coefficient a{i} of the cubic"), *a, e, 1e-12);
     }
 }
 
@@ -81,8 +82,15 @@ proptest! {
         let p = boundary_value_polynomial(&start, &end, duration).unwrap();
         for k in 0..3 {
             let scale = 1.0 + start[k].abs().max(end[k].abs());
-            prop_assert!((p.derivative(k).eval(0.0) - start[k]).abs() < 1e-9 * scale);
-            prop_assert!((p.derivative(k).eval(duration) - end[k]).abs() < 1e-8 * scale);
+            let (at_start, at_end) = (p.derivative(k).eval(0.0), p.derivative(k).eval(duration));
+            prop_assert!(
+                (at_start - start[k]).abs() < 1e-9 * scale,
+                "derivative {} at t = 0: wanted {}, the polynomial gives {}", k, start[k], at_start
+            );
+            prop_assert!(
+                (at_end - end[k]).abs() < 1e-8 * scale,
+                "derivative {} at t = T = {}: wanted {}, the polynomial gives {}", k, duration, end[k], at_end
+            );
         }
     }
 }

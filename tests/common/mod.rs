@@ -29,7 +29,16 @@ macro_rules! pin_json {
     }};
 }
 
-pub(crate) use {pin_json, pin_text};
+/// In a property test: `value` (an error, a distance) must be below `limit`. The failure prints
+/// the measured expression and its value; proptest adds the inputs that fail.
+macro_rules! prop_below {
+    ($value:expr, $limit:expr) => {{
+        let (value, limit) = ($value, $limit);
+        proptest::prop_assert!(value < limit, "{} = {:e}, not below {:e}", stringify!($value), value, limit);
+    }};
+}
+
+pub(crate) use {pin_json, pin_text, prop_below};
 
 /// The body of a pinned snapshot (everything after the three header lines).
 pub fn snapshot_body(name: &str) -> String {
@@ -94,4 +103,43 @@ pub fn assert_bad_input_with(example: &str, flag: &str, file_name: &str, text: &
 /// be an untracked file in a student's checkout).
 pub fn property_config(cases: u32) -> proptest::test_runner::Config {
     proptest::test_runner::Config { cases, failure_persistence: None, ..proptest::test_runner::Config::default() }
+}
+
+/// A computed value against the expected one, within `tolerance`, with a message that names the
+/// quantity (`coefficient a4: expected -15, got -14 …`), not only two bare numbers.
+#[track_caller]
+pub fn assert_close(what: &str, got: f64, expected: f64, tolerance: f64) {
+    assert!(
+        (got - expected).abs() <= tolerance,
+        "{what}: expected {expected}, got {got} (they differ by {:.3e}, more than {tolerance:e})",
+        (got - expected).abs()
+    );
+}
+
+/// What a test that pins a value of the course report says when the bundled data no longer gives
+/// it: these tests check the report on its own data (`examples/data/FILE`), and an instructor
+/// who changes that file on purpose changes them with it. The pinned answers follow the data
+/// by themselves (`scripts/regenerate.sh`).
+pub fn report_note(what: &str, data_file: &str) -> String {
+    format!(
+        "{what} is the course report's value on examples/data/{data_file}. If you changed that file on \
+         purpose, this test (it checks the report, not your data) no longer applies: update or delete it."
+    )
+}
+
+/// A value of the course report, checked on the bundled data: the message names the quantity,
+/// the report's value, what the data gives now, and [`report_note`].
+#[track_caller]
+pub fn assert_report<T: PartialEq + std::fmt::Debug>(what: &str, got: T, report: T, data_file: &str) {
+    assert!(got == report, "{what}: the report gives {report:?}, the data gives {got:?}.\n{}", report_note(what, data_file));
+}
+
+/// As [`assert_report`], for a float within `tolerance`.
+#[track_caller]
+pub fn assert_report_close(what: &str, got: f64, report: f64, tolerance: f64, data_file: &str) {
+    assert!(
+        (got - report).abs() <= tolerance,
+        "{what}: the report gives {report}, the data gives {got}.\n{}",
+        report_note(what, data_file)
+    );
 }
