@@ -3,8 +3,10 @@
 # book/src/figures/. Sourced by book.sh and check.sh after setup.sh. A figure the book shows is
 # only ever one that an example draws.
 FEATURE_EXAMPLES="crazyflie"
+# render_figures [DIR]: into DIR instead (the served book's watcher draws into a scratch folder and
+# swaps it in whole, so the page never shows half a set).
 render_figures() {
-  local dir="$ROOT/book/src/figures" exe name failed=0
+  local dir="${1:-$ROOT/book/src/figures}" exe name failed=0
   # Start empty, so a figure no example draws any more cannot linger and hide a broken page.
   rm -rf "$dir"; mkdir -p "$dir"
   step "building the examples"
