@@ -36,6 +36,30 @@ impl fmt::Display for Fixed {
     }
 }
 
+/// A float that keeps its digits: fixed `decimals` for 0 and for magnitudes from 1e-3 to below
+/// 1e9 (every bundled answer), `decimals` significant digits in scientific form outside
+/// (`1.00000e-8` at six).
+/// Fixed decimals alone lose a result whose scale follows the data: a quintic over T = 1000 s has
+/// a3 = 1e-8, which six decimals show as 0, and one over 1 ms an a5 of 76 digits.
+pub fn readable(value: f64, decimals: usize) -> Readable {
+    Readable(fixed(value, decimals))
+}
+
+/// See [`readable`].
+#[derive(Debug, Clone, Copy)]
+pub struct Readable(pub Fixed);
+
+impl fmt::Display for Readable {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = self.0.value;
+        if v == 0.0 || !v.is_finite() || (1e-3..1e9).contains(&v.abs()) {
+            self.0.fmt(f)
+        } else {
+            f.pad(&format!("{v:.*e}", self.0.decimals.saturating_sub(1)))
+        }
+    }
+}
+
 /// `< 1e-7`: the smallest power of ten above a non-negative difference (`0` when exactly 0).
 /// Differences at the level of integration error are shown as bounds, not digits.
 pub fn bound(v: f64) -> String {
@@ -104,6 +128,17 @@ pub mod shown {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn readable_keeps_the_digits_of_tiny_and_huge_values() {
+        assert_eq!(format!("{:>12}", readable(-15.0, 6)), "  -15.000000");
+        assert_eq!(readable(0.0, 6).to_string(), "0.000000");
+        assert_eq!(readable(-1e-20, 6).to_string(), "-1.00000e-20");
+        assert_eq!(readable(1e-8, 6).to_string(), "1.00000e-8");
+        assert_eq!(readable(6e75, 6).to_string(), "6.00000e75");
+        assert_eq!(readable(0.25, 3).to_string(), "0.250");
+        assert_eq!(readable(1e12, 3).to_string(), "1.00e12");
+    }
 
     #[test]
     fn tiny_negative_prints_without_sign() {

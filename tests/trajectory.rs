@@ -48,6 +48,25 @@ fn quintic_rest_to_rest_coefficients() {
     assert_abs_diff_eq!(t, 0.5 - 3f64.sqrt() / 6.0, epsilon = 1e-9);
 }
 
+/// A move over 1000 s has a3 = 10/T³ = 1e-8: the printed coefficients keep their digits (six
+/// fixed decimals printed all six as 0, issue 16), and so does a 1 ms move's huge a5.
+#[test]
+fn long_and_short_quintics_print_their_coefficients() {
+    let dir = common::scratch_dir("quintic_scales");
+    for (duration, a3, a5) in [("1000.0", "1.00000e-8", "6.00000e-15"), ("0.001", "1.00000e10", "6.00000e15")] {
+        let path = dir.join(format!("quintic_{duration}.toml"));
+        let text = format!(
+            "duration = {duration}\n[start]\nposition = 0.0\nvelocity = 0.0\nacceleration = 0.0\n\
+             [end]\nposition = 1.0\nvelocity = 0.0\nacceleration = 0.0\n"
+        );
+        std::fs::write(&path, text).unwrap();
+        let printed = PolynomialProblem::load(&path).unwrap().solve().unwrap().to_string();
+        let line = |name: &str| printed.lines().find(|l| l.trim_start().starts_with(name)).unwrap().to_string();
+        assert!(line("a3 =").ends_with(a3), "T = {duration} s: {}", line("a3 ="));
+        assert!(line("a5 =").ends_with(a5), "T = {duration} s: {}", line("a5 ="));
+    }
+}
+
 /// A cubic (position and velocity only): x = 3t² − 2t³ on [0, 1].
 #[test]
 fn cubic_from_two_conditions_per_end() {

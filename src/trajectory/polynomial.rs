@@ -13,7 +13,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use crate::data::{DataError, DataFile, require_finite};
-use crate::fixed::fixed;
+use crate::fixed::{fixed, readable};
 
 /// Why a boundary-value problem has no polynomial answer.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -389,7 +389,7 @@ impl BoundaryValueSolution {
 impl fmt::Display for BoundaryValueSolution {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let n = self.rhs.len();
-        writeln!(f, "Polynomial of degree {} over T = {} s", n - 1, fixed(self.duration, 6))?;
+        writeln!(f, "Polynomial of degree {} over T = {} s", n - 1, readable(self.duration, 6))?;
         writeln!(f)?;
         writeln!(f, "Constraint system C a = b")?;
         write!(f, "{:>8}", "row")?;
@@ -401,14 +401,14 @@ impl fmt::Display for BoundaryValueSolution {
             let check = &self.boundary_check[row];
             write!(f, "{:>8}", self.condition_name(check.derivative, check.at_end))?;
             for v in c_row {
-                write!(f, "{:>10}", fixed(*v, 3))?;
+                write!(f, " {:>9}", readable(*v, 3))?;
             }
-            writeln!(f, " | {:>10}", fixed(*b, 3))?;
+            writeln!(f, " | {:>10}", readable(*b, 3))?;
         }
         writeln!(f)?;
         writeln!(f, "Coefficients a = C⁻¹ b")?;
         for (i, a) in self.polynomial.coefficients.iter().enumerate() {
-            writeln!(f, "  a{i} = {:>12}", fixed(*a, 6))?;
+            writeln!(f, "  a{i} = {:>12}", readable(*a, 6))?;
         }
         writeln!(f)?;
         writeln!(f, "Boundary check (the polynomial evaluated at both ends)")?;
