@@ -112,6 +112,9 @@ impl Grid {
         };
         // Layers of (line number, row text), top row first.
         let mut layers: Vec<Vec<(usize, &str)>> = vec![Vec::new()];
+        // The line of the '---' that opened each layer after the first: an empty layer is
+        // reported there (a trailing '---' opens one), not at the maze's first row.
+        let mut separators: Vec<usize> = Vec::new();
         for (i, raw) in file.text().lines().enumerate() {
             let line = raw.trim_end();
             if line.starts_with(';') || line.is_empty() {
@@ -119,6 +122,7 @@ impl Grid {
             }
             if line == "---" {
                 layers.push(Vec::new());
+                separators.push(i + 1);
                 continue;
             }
             layers.last_mut().expect("one layer").push((i + 1, line));
@@ -131,10 +135,12 @@ impl Grid {
                 message: "no maze rows; expected rows of '.', '#', 'S', 'G' (see the Path-planning chapter for the format)".into(),
             });
         }
-        let (first_line, first_row) = layers[0]
-            .first()
-            .copied()
-            .ok_or_else(|| error(1, "the first layer is empty; expected rows before '---'".into()))?;
+        let (first_line, first_row) = layers[0].first().copied().ok_or_else(|| {
+            error(
+                separators.first().copied().unwrap_or(1),
+                "the first layer is empty; expected rows before '---'".into(),
+            )
+        })?;
         let nx = first_row.chars().count();
         let ny = layers[0].len();
         let nz = layers.len();
@@ -150,8 +156,17 @@ impl Grid {
         }
         let mut grid = Grid { nx, ny, nz, walls: vec![false; nx * ny * nz], start: None, goal: None };
         for (z, layer) in layers.iter().enumerate() {
+            if layer.is_empty() {
+                let opened_at = separators[z - 1];
+                return Err(error(
+                    opened_at,
+                    format!(
+                        "a '---' with no rows after it opens an empty layer z = {z}; expected {ny} rows like layer 0 (or delete this '---')"
+                    ),
+                ));
+            }
             if layer.len() != ny {
-                let line = layer.first().or(layer.last()).map_or(first_line, |r| r.0);
+                let line = layer[0].0;
                 return Err(error(
                     line,
                     format!("layer z = {z} has {} rows; expected {ny} like layer 0", layer.len()),

@@ -151,6 +151,14 @@ fn maze_file_errors_name_the_line() {
     assert!(e.message.contains("a second 'S'"), "{e}");
     let e = err("...\n...\n---\n...\n");
     assert!(e.message.contains("layer z = 1 has 1 rows; expected 2"), "{e}");
+    assert_eq!(e.line, Some(4));
+    // A trailing '---' is named where it stands (it was blamed on the maze's first row).
+    let e = err("S..\n..G\n---\n");
+    assert_eq!(e.line, Some(3), "{e}");
+    assert!(e.message.contains("a '---' with no rows after it"), "{e}");
+    let e = err("; c\n---\nS..\n");
+    assert_eq!(e.line, Some(2), "{e}");
+    assert!(e.message.contains("the first layer is empty"), "{e}");
     assert!(err("; only comments\n").message.contains("no maze rows"));
 }
 
