@@ -41,47 +41,38 @@ install_crate() {
   echo "$version" > "$TOOLS/$crate.version"
 }
 
-# mdbook: the pinned wheel into its own small venv, linked into .tools/bin; from source if pip
-# cannot install it here.
-install_mdbook() {
-  if [ -x "$TOOLS/bin/mdbook" ] && [ "$("$TOOLS/bin/mdbook" --version 2>/dev/null)" = "mdbook v$MDBOOK_VERSION" ]; then
+# A tool from a hash-pinned wheel (tools/BIN-requirements.txt) into its own small venv, linked
+# into .tools/bin; built from crates.io where pip cannot install that wheel here. `expect` is
+# what `BIN --version` prints for the pinned version.
+install_pinned_tool() {
+  local bin=$1 version=$2 expect=$3
+  local venv="$TOOLS/$bin-venv" req="$ROOT/tools/$bin-requirements.txt"
+  if [ -x "$TOOLS/bin/$bin" ] && [ "$("$TOOLS/bin/$bin" --version 2>/dev/null)" = "$expect" ]; then
     return
   fi
-  local venv="$TOOLS/mdbook-venv" req="$ROOT/tools/mdbook-requirements.txt"
-  step "installing mdbook $MDBOOK_VERSION into .tools/ (the pinned wheel of tools/mdbook-requirements.txt)"
+  step "installing $bin $version into .tools/ (the pinned wheel of tools/$bin-requirements.txt)"
   mkdir -p "$TOOLS/bin"
   if { [ -x "$venv/bin/pip" ] || python3 -m venv "$venv"; } && \
      "$venv/bin/pip" install --quiet --disable-pip-version-check --require-hashes -r "$req" && \
-     [ "$("$venv/bin/mdbook" --version 2>/dev/null)" = "mdbook v$MDBOOK_VERSION" ]; then
-    ln -sf "$venv/bin/mdbook" "$TOOLS/bin/mdbook"
+     [ "$("$venv/bin/$bin" --version 2>/dev/null)" = "$expect" ]; then
+    ln -sf "$venv/bin/$bin" "$TOOLS/bin/$bin"
     return
   fi
-  echo "the mdbook wheel does not install here: building mdbook $MDBOOK_VERSION from crates.io" >&2
-  rm -f "$TOOLS/bin/mdbook"
-  install_crate mdbook "$MDBOOK_VERSION" mdbook
+  echo "the $bin wheel does not install here: building $bin $version from crates.io" >&2
+  rm -f "$TOOLS/bin/$bin"
+  install_crate "$bin" "$version" "$bin"
   rm -rf "$TOOLS/build"  # the installed binary is all that is kept
 }
 
-# cargo-insta (insta's review tool, for instructors): the pinned wheel's binary, like mdbook; from
-# crates.io where pip cannot install it here.
+# mdbook, for the book.
+install_mdbook() {
+  install_pinned_tool mdbook "$MDBOOK_VERSION" "mdbook v$MDBOOK_VERSION"
+}
+
+# cargo-insta, insta's review tool, for instructors.
 CARGO_INSTA_VERSION=1.49.0
 install_cargo_insta() {
-  if [ -x "$TOOLS/bin/cargo-insta" ] && "$TOOLS/bin/cargo-insta" --version 2>/dev/null | grep -qx "cargo-insta $CARGO_INSTA_VERSION"; then
-    return
-  fi
-  local venv="$TOOLS/insta-venv" req="$ROOT/tools/cargo-insta-requirements.txt"
-  step "installing cargo-insta $CARGO_INSTA_VERSION into .tools/ (the pinned wheel of tools/cargo-insta-requirements.txt)"
-  mkdir -p "$TOOLS/bin"
-  if { [ -x "$venv/bin/pip" ] || python3 -m venv "$venv"; } && \
-     "$venv/bin/pip" install --quiet --disable-pip-version-check --require-hashes -r "$req" && \
-     "$venv/bin/cargo-insta" --version 2>/dev/null | grep -qx "cargo-insta $CARGO_INSTA_VERSION"; then
-    ln -sf "$venv/bin/cargo-insta" "$TOOLS/bin/cargo-insta"
-    return
-  fi
-  echo "the cargo-insta wheel does not install here: building cargo-insta $CARGO_INSTA_VERSION from crates.io" >&2
-  rm -f "$TOOLS/bin/cargo-insta"
-  install_crate cargo-insta "$CARGO_INSTA_VERSION" cargo-insta
-  rm -rf "$TOOLS/build"
+  install_pinned_tool cargo-insta "$CARGO_INSTA_VERSION" "cargo-insta $CARGO_INSTA_VERSION"
 }
 
 setup_book_tools() {
