@@ -77,9 +77,11 @@ pub struct EulerQuaternion {
     pub wrong_order_error: f64,
 }
 
+// ANCHOR: euler_quaternion_signature
 /// §2.2.1 at one attitude (φ, θ, ψ) in radians: the quaternion, checked against Rz Ry Rx, and the
 /// report's summed and wrong-order quaternions with their errors.
 pub fn euler_quaternion(attitude: [f64; 3]) -> Result<EulerQuaternion, RotationError> {
+    // ANCHOR_END: euler_quaternion_signature
     let [phi, theta, psi] = attitude;
     let q = zyx_quaternion(phi, theta, psi)?;
     let m = zyx_matrix(phi, theta, psi)?;

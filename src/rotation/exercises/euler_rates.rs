@@ -112,6 +112,7 @@ fn body_rate_by_differences(attitude: [f64; 3], rates: [f64; 3]) -> Result<Vecto
 }
 
 // ANCHOR: euler_rates
+// ANCHOR: euler_rates_signature
 /// §2.1.1/§2.1.2: the ZYX matrix, W(φ, θ) and its inverse at each attitude, each checked, and the
 /// Euler-angle rates a fixed body rate needs as the pitch nears 90°.
 pub fn euler_rates(
@@ -119,6 +120,7 @@ pub fn euler_rates(
     body_rate: &Vector3<f64>,
     sweep: &[f64],
 ) -> Result<EulerRatesReport, RotationError> {
+    // ANCHOR_END: euler_rates_signature
     let attitudes = attitudes
         .iter()
         .map(|&[phi, theta, psi]| {

@@ -71,8 +71,10 @@ pub struct ZxzCheck {
 }
 
 // ANCHOR: zxz_check
+// ANCHOR: zxz_check_signature
 /// §1.1: the report's eq. (1) and eq. (3) against the product Rz(ψ) Rx(θ) Rz(φ).
 pub fn zxz_check(samples: &[[f64; 3]], random_samples: usize, seed: u64) -> Result<ZxzCheck, RotationError> {
+    // ANCHOR_END: zxz_check_signature
     let zxz = EulerSequence::ZXZ;
     let mut rng = SplitMix(seed);
     let mut eq3_max_error = [[0.0; 3]; 3];
