@@ -42,8 +42,10 @@ pub struct AirframeReport {
 }
 
 // ANCHOR: fly_airframes
+// ANCHOR: fly_airframes_signature
 /// Flies the hover hold (default gains) on each vehicle through the closed-loop runner.
 pub fn fly_airframes(vehicles: &[Vehicle]) -> Result<AirframeReport, SimulationError> {
+    // ANCHOR_END: fly_airframes_signature
     let reference = |_t: f64| SVector::<f64, 2>::from(HOVER_REFERENCE);
     let mut flights = Vec::new();
     for vehicle in vehicles {

@@ -76,10 +76,12 @@ pub struct HoverStudy {
 }
 
 // ANCHOR: hover_study
+// ANCHOR: hover_study_signature
 impl HoverStudy {
     /// Runs every open-loop case and the small-input case on both models; `Err` when a run's settings
     /// are invalid.
     pub fn run(vehicle: &Vehicle, spec: &OpenLoopSpec) -> Result<Self, SimulationError> {
+        // ANCHOR_END: hover_study_signature
         let linearization = HoverLinearization::of(vehicle);
         let w0 = linearization.hover_speed;
         let (k, b) = (vehicle.thrust_coefficient, vehicle.drag_torque_coefficient);
