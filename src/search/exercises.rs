@@ -12,6 +12,7 @@ use super::engine::Order;
 use super::graph::Graph;
 use super::trace::{Algorithm, Trace, trace};
 
+// ANCHOR: dfs_trace
 /// §4.1: depth-first search from the map's start to its goal, stacking the successors so that the
 /// lowest-numbered ([`Order::Lowest`], §4.1.1) or the highest-numbered (§4.1.2) is taken first.
 ///
@@ -27,11 +28,14 @@ pub fn dfs_trace(graph: &Graph, order: Order) -> Trace {
         Order::Highest => trace(graph, Algorithm::DfsHighest),
     }
 }
+// ANCHOR_END: dfs_trace
 
+// ANCHOR: bfs_trace
 /// §4.2: breadth-first search, layer by layer (the fewest edges, whatever they cost).
 pub fn bfs_trace(graph: &Graph) -> Trace {
     trace(graph, Algorithm::Bfs)
 }
+// ANCHOR_END: bfs_trace
 
 // ANCHOR: dijkstra
 /// §4.3: Dijkstra's (uniform-cost) search: the open node of smallest path cost g first.
@@ -47,12 +51,16 @@ pub fn dijkstra_trace(graph: &Graph) -> Trace {
 }
 // ANCHOR_END: dijkstra
 
+// ANCHOR: greedy_trace
 /// §4.4: greedy best-first search: the open node of smallest heuristic h first.
 pub fn greedy_trace(graph: &Graph) -> Trace {
     trace(graph, Algorithm::Greedy)
 }
+// ANCHOR_END: greedy_trace
 
+// ANCHOR: astar_trace
 /// §4.5: A*: the open node of smallest f = g + h first.
 pub fn astar_trace(graph: &Graph) -> Trace {
     trace(graph, Algorithm::AStar)
 }
+// ANCHOR_END: astar_trace

@@ -111,8 +111,10 @@ impl Ord for Ordered {
     }
 }
 
+// ANCHOR: check_heuristic_signature
 /// Checks the graph's heuristic against the true costs and along every edge.
 pub fn check_heuristic(graph: &Graph) -> HeuristicCheck {
+    // ANCHOR_END: check_heuristic_signature
     let truth = true_costs_to_goal(graph);
     let nodes = (0..graph.names.len())
         .map(|i| {

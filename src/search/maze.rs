@@ -240,8 +240,10 @@ pub fn endpoints(
     Ok((start, goal))
 }
 
+// ANCHOR: compare_planners_signature
 /// Checks the start and goal, then runs all four planners.
 pub fn compare_planners(grid: &Grid, start: [i64; 3], goal: [i64; 3]) -> Result<MazeComparison, GridError> {
+    // ANCHOR_END: compare_planners_signature
     let start = grid.check_cell("start", start)?;
     let goal = grid.check_cell("goal", goal)?;
     let runs: Vec<PlannerRun> = Planner::ALL.iter().map(|&p| run_planner(grid, start, goal, p)).collect();
@@ -360,9 +362,11 @@ pub struct ScalingRow {
     pub report: Option<PlannerRun>,
 }
 
+// ANCHOR: scaling_study_signature
 /// Our A* on square random grids of each side (30 % walls, corner to corner), and the report's
 /// planner on those up to `report_max_side`.
 pub fn scaling_study(sides: &[usize], report_max_side: usize) -> Vec<ScalingRow> {
+    // ANCHOR_END: scaling_study_signature
     sides
         .iter()
         .map(|&side| {
