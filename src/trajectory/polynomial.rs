@@ -145,6 +145,7 @@ pub fn constraint_matrix(conditions_per_end: usize, duration: f64) -> DMatrix<f6
 }
 // ANCHOR_END: constraint_matrix
 
+// ANCHOR: boundary_value_polynomial_signature
 /// The polynomial with `start[j]` and `end[j]` as its j-th derivative at t = 0 and t = T.
 /// `start` and `end` list position first, then velocity, acceleration, … .
 ///
@@ -165,6 +166,7 @@ pub fn boundary_value_polynomial(
     end: &[f64],
     duration: f64,
 ) -> Result<Polynomial, TrajectoryError> {
+    // ANCHOR_END: boundary_value_polynomial_signature
     let (c, b) = linear_system(start, end, duration)?;
     let a = c.lu().solve(&b).ok_or(TrajectoryError::Singular(duration))?;
     if a.iter().any(|v| !v.is_finite()) {
