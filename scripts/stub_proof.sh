@@ -1,0 +1,135 @@
+#!/usr/bin/env bash
+# The stub proof: a trivial stub of every exercise function fails its answer check.
+#   scripts/stub_proof.sh
+# For each exercise of `scripts/answer.sh --list`, tests/stubs/stubs.toml names the one library
+# function its book page names (the example and the snapshot test go through it) and a trivial
+# stub of it: an empty trace, zero coefficients, an empty result list, `Ok` of a study with no
+# runs. In a copy of the crate (target/stub-proof/tree/, never src/) each function gets, at the
+# top of its body, a switch `if UAS_STUB == "EXERCISE" { return STUB; }`
+# (scripts/stub_proof.py; a function not found exactly once stops the proof). The copy's
+# examples are built once, then every exercise runs
+#   - with UAS_STUB=NAME: its output must differ from snapshots/NAME.snap (or the program must
+#     stop with a non-zero exit code), i.e. scripts/answer.sh NAME would say ✘;
+#   - without it: its output must equal the snapshot (the copy is faithful; the switch is the
+#     only difference), except for the rows marked slow, which are said to be skipped.
+# Exits 1 if a stub passes, an unswitched run fails, or an exercise has no row in the table.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+t_start=$(date +%s)
+
+python=python3
+[ -x "$ROOT/.tools/venv/bin/python" ] && python="$ROOT/.tools/venv/bin/python"
+work="$ROOT/target/stub-proof"
+tree="$work/tree"
+out="$work/out"
+table="$ROOT/tests/stubs/stubs.toml"
+
+# 1. A fresh copy of what the examples build from.
+rm -rf "$tree" "$out"
+mkdir -p "$tree" "$out"
+cp -r Cargo.toml Cargo.lock src examples benches snapshots "$tree"/
+[ -f rustfmt.toml ] && cp rustfmt.toml "$tree"/
+
+# 2. The switches, in the copy only; every exercise must have its row.
+mapfile -t exercises < <(scripts/answer.sh --list | tail -n +2 | tr ' ' '\n' | sed '/^$/d')
+[ ${#exercises[@]} -gt 0 ] || { echo "stub proof: scripts/answer.sh --list lists no exercise" >&2; exit 1; }
+rows="$work/rows.tsv"
+"$python" "$ROOT/scripts/stub_proof.py" "$table" "$tree" "${exercises[@]}" > "$rows"
+
+# 3. One build of every example of the copy (not crazyflie: it needs its feature), unoptimised,
+#    in the target folder of check.sh's feature build: the dependencies are shared, and the
+#    copy's package lives at another path, so its artifacts do not collide with the crate's.
+target="$ROOT/target/feature-build"
+examples=()
+for e in "${exercises[@]}"; do examples+=(--example "$e"); done
+t_build=$(date +%s)
+if ! (cd "$tree" && CARGO_TARGET_DIR="$target" cargo build --quiet --profile feature-build "${examples[@]}"); then
+  echo "stub proof: the copy with the stubs does not build (a stub of tests/stubs/stubs.toml no longer fits its function's type?)" >&2
+  exit 1
+fi
+build_time=$(( $(date +%s) - t_build ))
+bin="$target/feature-build/examples"
+
+# Equal as scripts/answer.sh compares: line by line, trailing blank lines ignored.
+same() {
+  awk 'FNR == NR { want[FNR] = $0; nw = FNR; next } { got[FNR] = $0; ng = FNR }
+    END {
+      while (nw > 0 && want[nw] ~ /^[ \t]*$/) nw--
+      while (ng > 0 && got[ng] ~ /^[ \t]*$/) ng--
+      if (nw != ng) exit 1
+      for (i = 1; i <= nw; i++) if (want[i] != got[i]) exit 1
+    }' "$1" "$2"
+}
+
+# The first line of a program's message (a panic: where, and what), shortened.
+first_message() {
+  awk '/^figure written to|^trace written to|^[ \t]*$/ { next }
+       /panicked at/ { sub(/^thread .* panicked at /, "panic at "); p = $0; getline; print p " " $0; exit }
+       { print; exit }' "$1" | cut -c1-100
+}
+
+# run NAME STUB: runs the exercise (STUB empty: unswitched) into $out/NAME[.stub].{out,err,rc}.
+run() {
+  local name=$1 stub=$2 base="$out/$1"
+  [ -n "$stub" ] && base="$base.stub"
+  local rc=0
+  env ${stub:+UAS_STUB="$stub"} "$bin/$name" --figures "$out/figures-$name${stub:+-stub}" \
+    > "$base.out" 2> "$base.err" < /dev/null || rc=$?
+  echo "$rc" > "$base.rc"
+}
+
+# 4. Every run, two at a time (the machine's cores), then the verdicts in the table's order.
+t_runs=$(date +%s)
+jobs_list=()
+while IFS=$'\t' read -r name entry slow; do
+  jobs_list+=("$name $name")
+  [ "$slow" = 1 ] || jobs_list+=("$name -")
+done < "$rows"
+export -f run
+export bin out
+printf '%s\n' "${jobs_list[@]}" | xargs -P "$(nproc 2>/dev/null || echo 2)" -L 1 \
+  bash -c 'run "$0" "$( [ "$1" = - ] || echo "$1" )"'
+runs_time=$(( $(date +%s) - t_runs ))
+
+failed=0; proved=0; total=0; skipped=()
+while IFS=$'\t' read -r name entry slow; do
+  total=$((total + 1))
+  pinned="$out/$name.pinned"
+  tail -n +4 "snapshots/$name.snap" > "$pinned"
+  rc=$(cat "$out/$name.stub.rc")
+  if [ "$rc" -ne 0 ]; then
+    why="the program stops with exit code $rc: $(first_message "$out/$name.stub.err")"
+    verdict=fail
+  elif same "$pinned" "$out/$name.stub.out"; then
+    verdict=pass
+  else
+    line=$({ diff "$pinned" "$out/$name.stub.out" || true; } | grep -m1 -oE '^[0-9]+' || echo "?")
+    why="its output differs from snapshots/$name.snap (from line $line)"
+    verdict=fail
+  fi
+  if [ "$verdict" = pass ]; then
+    echo "stub of $name ($entry): PASSES its answer check ✘ — the check cannot tell this stub from the answer"
+    failed=1
+    continue
+  fi
+  if [ "$slow" = 1 ]; then
+    skipped+=("$name")
+    echo "stub of $name ($entry): fails its answer check ✔ ($why; unswitched run skipped: slow)"
+  else
+    rc=$(cat "$out/$name.rc")
+    if [ "$rc" -ne 0 ] || ! same "$pinned" "$out/$name.out"; then
+      echo "stub of $name ($entry): the unswitched copy does not give the pinned answer ✘ (exit code $rc; $out/$name.out) — the copy is not faithful"
+      failed=1
+      continue
+    fi
+    echo "stub of $name ($entry): fails its answer check ✔ ($why; unswitched: the pinned answer)"
+  fi
+  proved=$((proved + 1))
+done < "$rows"
+
+echo
+echo "stub proof: $proved of $total stubs fail their answer check" \
+  "(build ${build_time}s, runs ${runs_time}s, $(( $(date +%s) - t_start ))s in all)"
+[ ${#skipped[@]} -eq 0 ] || echo "  unswitched runs skipped as slow (table's slow = true): ${skipped[*]}"
+[ "$failed" -eq 0 ] && [ "$proved" -eq "$total" ]
