@@ -45,7 +45,44 @@ def body_start(source, name, where):
     fail(f"{where}: no body found for `fn {name}`")
 
 
+def self_test():
+    """Cheap proof that the insertion fails loudly: run by stub_proof.sh before the real one."""
+    import contextlib
+    import io
+    import tempfile
+
+    def attempt(rows, source, exercises):
+        with tempfile.TemporaryDirectory() as d:
+            (Path(d) / "src").mkdir()
+            (Path(d) / "src/a.rs").write_text(source)
+            (Path(d) / "t.toml").write_text(rows)
+            sys.argv = ["stub_proof.py", f"{d}/t.toml", d, *exercises]
+            err = io.StringIO()
+            try:
+                with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+                    main()
+            except SystemExit as e:
+                return e.code, err.getvalue()
+            return 0, (Path(d) / "src/a.rs").read_text()
+
+    row = '[[stub]]\nexercise = "e"\nentry = "uas::f"\nfile = "src/a.rs"\nfunction = "f"\nstub = "vec![]"\n'
+    fn = "pub fn f(x: &[usize; 3]) -> Vec<u8> {\n    x.to_vec()\n}\n"
+    code, out = attempt(row, fn, ["e"])
+    assert code == 0 and 'Ok("e") { return vec![]; }' in out and out.index("return vec![]") < out.index("x.to_vec"), out
+    for source, exercises, expect in [
+        (fn + fn, ["e"], "occurs 2 times"),             # a duplicated entry point
+        (fn.replace("fn f(", "fn g("), ["e"], "occurs 0 times"),  # a renamed one
+        (fn, ["e", "other"], "has no stub for: other"),  # a new exercise without its row
+        (fn, [], "not an exercise"),                     # a row for an exercise that is gone
+    ]:
+        code, err = attempt(row, source, exercises)
+        assert code == 1 and expect in err, (expect, code, err)
+    print("stub proof: the insertion's self-test passes (a renamed, duplicated or untabled entry point fails)")
+
+
 def main():
+    if sys.argv[1:] == ["--self-test"]:
+        return self_test()
     if len(sys.argv) < 3:
         fail("usage: stub_proof.py TABLE TREE EXERCISE...")
     table, tree, exercises = Path(sys.argv[1]), Path(sys.argv[2]), sys.argv[3:]

@@ -18,8 +18,10 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 t_start=$(date +%s)
 
+# Plain python3 (3.11, for tomllib; the standard library only): check.sh runs this while its
+# virtual environment may still be installing in the background.
 python=python3
-[ -x "$ROOT/.tools/venv/bin/python" ] && python="$ROOT/.tools/venv/bin/python"
+"$python" "$ROOT/scripts/stub_proof.py" --self-test
 work="$ROOT/target/stub-proof"
 tree="$work/tree"
 out="$work/out"
@@ -37,14 +39,17 @@ mapfile -t exercises < <(scripts/answer.sh --list | tail -n +2 | tr ' ' '\n' | s
 rows="$work/rows.tsv"
 "$python" "$ROOT/scripts/stub_proof.py" "$table" "$tree" "${exercises[@]}" > "$rows"
 
-# 3. One build of every example of the copy (not crazyflie: it needs its feature), unoptimised,
-#    in the target folder of check.sh's feature build: the dependencies are shared, and the
-#    copy's package lives at another path, so its artifacts do not collide with the crate's.
+# 3. One build of every exercise's example of the copy, unoptimised, in the target folder of
+#    check.sh's feature build and with that feature (it adds only the radio library's
+#    dependencies, for the crazyflie example, which is not built here; no code of src/ depends
+#    on it): the dependency graph is the one that build made, so every dependency is reused
+#    (without the feature, the changed feature sets rebuild most of them: 215 s against 59 s
+#    here). The copy's package lives at another path: its artifacts never replace the crate's.
 target="$ROOT/target/feature-build"
 examples=()
 for e in "${exercises[@]}"; do examples+=(--example "$e"); done
 t_build=$(date +%s)
-if ! (cd "$tree" && CARGO_TARGET_DIR="$target" cargo build --quiet --profile feature-build "${examples[@]}"); then
+if ! (cd "$tree" && CARGO_TARGET_DIR="$target" cargo build --quiet --profile feature-build --features crazyflie "${examples[@]}"); then
   echo "stub proof: the copy with the stubs does not build (a stub of tests/stubs/stubs.toml no longer fits its function's type?)" >&2
   exit 1
 fi
