@@ -96,6 +96,13 @@ feature_build() {
 }
 run_check "the crazyflie feature builds (cargo build --features crazyflie)" feature_build
 
+# 1b. The stub proof: a trivial stub (empty trace, zeros, no runs) of every exercise function
+#     fails its answer check (scripts/stub_proof.sh, the table tests/stubs/stubs.toml). Builds a
+#     copy of the crate with the stubs behind a switch once, in the feature build's target folder
+#     and with its feature, so that every dependency built by the step above is reused (about
+#     1.5 min right after it, about 1 min warm, here).
+run_check "a stub of every exercise function fails its answer check" "$ROOT/scripts/stub_proof.sh"
+
 t_wait=$(date +%s)
 if [ ${#bg_jobs[@]} -gt 0 ]; then step "waiting for the background setup"; fi
 wait_background || { echo "setting up the tools failed: no further check can run" >&2; exit 1; }
