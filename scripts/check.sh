@@ -51,7 +51,7 @@ kill_tree() {
     kill "$p" 2>/dev/null || true
   done
 }
-trap 'for e in "${bg_jobs[@]}"; do kill_tree "${e%%:*}"; done' EXIT
+trap 'for e in "${bg_jobs[@]}"; do kill_tree "${e%%:*}"; done; [ -z "${stub_pid:-}" ] || kill_tree "$stub_pid"' EXIT
 trap 'exit 130' INT TERM
 
 step "setting up the tools (first run only: a few minutes)"
@@ -100,8 +100,15 @@ run_check "the crazyflie feature builds (cargo build --features crazyflie)" feat
 #     fails its answer check (scripts/stub_proof.sh, the table tests/stubs/stubs.toml). Builds a
 #     copy of the crate with the stubs behind a switch once, in the feature build's target folder
 #     and with its feature, so that every dependency built by the step above is reused (about
-#     1.5 min right after it, about 1 min warm, here).
-run_check "a stub of every exercise function fails its answer check" "$ROOT/scripts/stub_proof.sh"
+#     1.5 min right after it, about 1 min warm, here). It runs in the background beside checks
+#     2-5, which are mostly single-threaded Python (a cold run took 912 s with it in the
+#     foreground); its result is recorded before the browser check.
+stub_log="$ROOT/target/stub-proof.log"
+mkdir -p "$ROOT/target"
+stub_t0=$(date +%s)
+step "check: a stub of every exercise function fails its answer check (in the background: $stub_log)"
+"$ROOT/scripts/stub_proof.sh" > "$stub_log" 2>&1 &
+stub_pid=$!
 
 t_wait=$(date +%s)
 if [ ${#bg_jobs[@]} -gt 0 ]; then step "waiting for the background setup"; fi
@@ -193,6 +200,22 @@ book_build() {
   "$TOOLS/venv/bin/python" "$ROOT/tests/book/check_links.py" "$ROOT/book/book/html"
 }
 run_check "book builds without errors, warnings, broken links or empty code" book_build
+
+# 1b, waited for: its output, and its result among the others.
+stub_proof_result() {
+  local status=0
+  wait "$stub_pid" || status=$?
+  cat "$stub_log"
+  return "$status"
+}
+stub_name="a stub of every exercise function fails its answer check"
+step "waiting for the stub proof"
+if stub_proof_result; then
+  timing+=("ok    $(( $(date +%s) - stub_t0 ))s  $stub_name (in the background)")
+else
+  timing+=("FAIL  $(( $(date +%s) - stub_t0 ))s  $stub_name (in the background)")
+  failures+=("$stub_name")
+fi
 
 # 6. Every page in headless Chromium, from disk: math rendered with KaTeX's fonts, every image
 #    loaded, no request off the machine, no page error. Screenshots in book/book/screenshots/.
