@@ -55,6 +55,10 @@ status=0
 "$target/debug/examples/$name" --figures "$figures" > "$printed" 2> >(grep -v '^figure written to\|^trace written to' >&2) || status=$?
 if [ "$status" -ne 0 ]; then
   echo "✘ $name: the program stopped with exit code $status (its message is above); the pinned answer is in snapshots/$name.snap" >&2
+  if [ "$status" -eq 101 ]; then
+    echo "  (101 is a panic: if you replaced a function, the printing or the figure found its result" >&2
+    echo "  incomplete, e.g. an empty list where the answer has rows; compare with the pinned answer)" >&2
+  fi
   exit 1
 fi
 

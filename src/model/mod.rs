@@ -11,7 +11,8 @@
 //! - [`linear`]: the hover point and the analytic A, B.
 //! - [`airframes`]: the bundled airframes side by side, each flying the hover hold.
 //! - [`hover_hold`]: a small altitude-and-heading hold, the first closed loop on the sim core.
-//! - [`open_loop`]: the report's open-loop runs (§2.1.4, §2.2.3).
+//! - [`open_loop`]: the report's open-loop runs (§2.1.4, §2.2.3); [`open_loop_check`] their JSON
+//!   view for the cross-check.
 //! - [`hover_study`]: the linear model against the nonlinear one (§2.3).
 //! - [`compare`]: how far apart two runs are.
 //! - [`terms`]: every term of the equations at stated states (§2.1.3, §2.2.2).
@@ -23,6 +24,7 @@ pub mod hover_hold;
 pub mod hover_study;
 pub mod linear;
 pub mod open_loop;
+pub mod open_loop_check;
 pub mod simulate;
 pub mod terms;
 pub mod vehicle;
