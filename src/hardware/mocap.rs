@@ -401,7 +401,7 @@ impl fmt::Display for MocapStudy {
             f,
             "A* route through {} in motion-capture coordinates (per-axis calibration of '{}', +{} m in z, landing {} m below the end):",
             self.problem.route.maze,
-            self.samples[0].name,
+            self.samples.first().map_or("-", |s| s.name.as_str()),
             fixed(self.problem.route.hover, 2),
             fixed(self.problem.route.landing, 2)
         )?;

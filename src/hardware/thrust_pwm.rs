@@ -292,12 +292,13 @@ pub fn thrust_pwm(problem: &ThrustPwmProblem, samples: &ThrustSamples) -> Result
 // ANCHOR_END: thrust_pwm
 
 fn write_fit(f: &mut fmt::Formatter<'_>, names: &[&str], fit: &LeastSquares, decimals: usize) -> fmt::Result {
-    for (i, name) in names.iter().enumerate() {
+    // zip: a student's replacement may return fewer coefficients than names; print what there is.
+    for ((name, c), h) in names.iter().zip(&fit.coefficients).zip(&fit.half_widths) {
         writeln!(
             f,
             "  {name:<3} = {:>14} ± {}",
-            fixed(fit.coefficients[i], decimals),
-            fixed(fit.half_widths[i], decimals)
+            fixed(*c, decimals),
+            fixed(*h, decimals)
         )?;
     }
     writeln!(

@@ -186,6 +186,11 @@ const BSPLINE_SAMPLES: usize = 64;
 pub fn bspline_case(label: String, degree: usize, knots: &[f64]) -> BSplineCase {
     use crate::fixed::fixed;
     use crate::trajectory::bspline::{basis, recursion_tree, tree_rows};
+    if knots.len() < degree + 2 {
+        // Not a spline (a student's replacement may return no knots): an explorer with nothing to show.
+        let (knots, u, rows, functions) = (knots.to_vec(), Vec::new(), Vec::new(), Default::default());
+        return BSplineCase { label, degree, knots, u, rows, functions };
+    }
     let (lo, hi) = (knots[0], knots[knots.len() - 1]);
     let u: Vec<f64> =
         (0..=BSPLINE_SAMPLES).map(|i| lo + (hi - lo) * i as f64 / BSPLINE_SAMPLES as f64).collect();

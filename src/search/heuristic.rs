@@ -176,8 +176,9 @@ impl fmt::Display for HeuristicCheck {
                 format!("NO, h(n) > h*(n) at {}", bad.join(" "))
             }
         )?;
-        if self.nodes[self.goal].h.abs() > EPS {
-            writeln!(f, "h(goal) = {} is not 0", fixed(self.nodes[self.goal].h, 1))?;
+        // `get`: a student's replacement may return no rows at all; print what there is.
+        if let Some(goal) = self.nodes.get(self.goal).filter(|g| g.h.abs() > EPS) {
+            writeln!(f, "h(goal) = {} is not 0", fixed(goal.h, 1))?;
         }
         if self.inconsistent_edges.is_empty() {
             writeln!(f, "consistent: yes, h(u) <= c(u,v) + h(v) on every edge")?;

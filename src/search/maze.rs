@@ -293,7 +293,8 @@ impl fmt::Display for MazeComparison {
             self.show(self.goal)
         )?;
         writeln!(f, "{conn}, every move costs 1, h = straight-line distance to the goal")?;
-        let shortest = self.run(Planner::AStar).moves();
+        // Not `run`: a student's replacement may return no runs; print what there is.
+        let shortest = self.runs.iter().find(|r| r.planner == Planner::AStar).and_then(|r| r.moves());
         writeln!(f)?;
         writeln!(
             f,

@@ -217,6 +217,11 @@ impl PiecewiseTrajectory {
 
     /// The `order`-th time derivative of one axis at t.
     pub fn eval(&self, axis: usize, order: usize, t: f64) -> f64 {
+        // Without a segment (a student's replacement may return no knots or no coefficients)
+        // the trajectory is 0 everywhere, so that printing it shows the answer is wrong.
+        if self.knots.len() < 2 || self.coefficients.len() + 1 < self.knots.len() {
+            return 0.0;
+        }
         let (s, tau) = self.locate(t);
         let length = self.knots[s + 1] - self.knots[s];
         let c = &self.coefficients[s][axis];
@@ -231,7 +236,8 @@ impl PiecewiseTrajectory {
 
     /// (first knot, last knot) [s].
     pub fn duration(&self) -> (f64, f64) {
-        (self.knots[0], self.knots[self.knots.len() - 1])
+        // first/last: a student's replacement may return no knots; the printing still runs.
+        (self.knots.first().copied().unwrap_or(0.0), self.knots.last().copied().unwrap_or(0.0))
     }
 
     /// Σ_s ∫ ‖x^(k)‖² dt, from the coefficients.
