@@ -92,7 +92,7 @@ fn thrust_pwm_answer_is_pinned() {
         "hover": &study.hover, "implied_mass": study.implied_mass, "firmware_mass_at_anchor": study.firmware_mass_at_anchor,
         // What else the text shows: the fits' statistics, the derived values, and the inputs
         // it echoes (the problem without its log table; the log by its size).
-        "fits": { "linear": study.linear.summary(), "quadratic": study.quadratic.summary(), "firmware_form": study.firmware_form.summary() },
+        "fits": { "linear": &study.linear, "quadratic": &study.quadratic, "firmware_form": &study.firmware_form },
         "log": { "samples": study.samples.time.len(), "duration": study.log_duration },
         "hover_thrust": study.hover_thrust, "implied_weight": study.implied_weight, "simulated_pwm": study.simulated_pwm,
         "firmware_slope_at_hover": study.firmware_slope_at_hover, "firmware_full_thrust": study.firmware_full_thrust,

@@ -18,6 +18,6 @@ pub use hoops::{HoopsProblem, HoopsStudy, LoadedHoops, hoops_flight};
 pub use mocap::{MocapProblem, MocapStudy, mocap_calibration};
 pub use pilot::{Pilot, TimedSetpoint, dry_run};
 pub use setpoint::{AttitudeCommand, CrazyflieSetpoint, SetpointLimits, THRUST_MAX, to_setpoint};
-pub use stats::{FitError, FitSummary, LeastSquares, least_squares};
+pub use stats::{FitError, LeastSquares, least_squares};
 pub use thrust_map::{FirmwareMap, LinearMapping, PWM_FULL};
 pub use thrust_pwm::{ThrustPwmProblem, ThrustPwmStudy, thrust_pwm};

@@ -20,7 +20,9 @@ pub struct LeastSquares {
     pub standard_errors: Vec<f64>,
     /// Half-width of each coefficient's [`CONFIDENCE`] interval: t · standard error.
     pub half_widths: Vec<f64>,
-    /// Residuals y − X β, in row order.
+    /// Residuals y − X β, in row order. Not serialised: an answer's JSON holds the numbers a fit
+    /// is judged by, not one residual per row of the log.
+    #[serde(skip)]
     pub residuals: Vec<f64>,
     /// Root-mean-square residual.
     pub rms_residual: f64,
@@ -29,46 +31,6 @@ pub struct LeastSquares {
     /// s = √(Σ r² / (n − k)): the residual standard deviation.
     pub residual_std: f64,
     /// Coefficient of determination R² (about the mean of y).
-    pub r_squared: f64,
-    /// Degrees of freedom n − k.
-    pub dof: usize,
-    /// The Student-t quantile the intervals use.
-    pub t_quantile: f64,
-}
-
-impl LeastSquares {
-    /// The fit without its residuals: what a JSON answer shows of it.
-    pub fn summary(&self) -> FitSummary<'_> {
-        FitSummary {
-            coefficients: &self.coefficients,
-            standard_errors: &self.standard_errors,
-            half_widths: &self.half_widths,
-            rms_residual: self.rms_residual,
-            max_residual: self.max_residual,
-            residual_std: self.residual_std,
-            r_squared: self.r_squared,
-            dof: self.dof,
-            t_quantile: self.t_quantile,
-        }
-    }
-}
-
-/// A [`LeastSquares`] fit without its residuals, one per row: the numbers it is judged by.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct FitSummary<'a> {
-    /// β, one per column of X.
-    pub coefficients: &'a [f64],
-    /// Standard error of each coefficient.
-    pub standard_errors: &'a [f64],
-    /// Half-width of each coefficient's [`CONFIDENCE`] interval.
-    pub half_widths: &'a [f64],
-    /// Root-mean-square residual.
-    pub rms_residual: f64,
-    /// Largest |residual|.
-    pub max_residual: f64,
-    /// The residual standard deviation.
-    pub residual_std: f64,
-    /// Coefficient of determination R².
     pub r_squared: f64,
     /// Degrees of freedom n − k.
     pub dof: usize,
