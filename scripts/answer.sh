@@ -63,28 +63,7 @@ if [ "$status" -ne 0 ]; then
 fi
 
 # Compare line by line, trailing blank lines ignored; print the first differing lines.
-if awk -v limit=12 '
-  FNR == NR { want[FNR] = $0; nw = FNR; next }
-  { got[FNR] = $0; ng = FNR }
-  END {
-    while (nw > 0 && want[nw] ~ /^[ \t]*$/) nw--
-    while (ng > 0 && got[ng] ~ /^[ \t]*$/) ng--
-    n = (nw > ng) ? nw : ng
-    bad = 0
-    for (i = 1; i <= n; i++) {
-      w = (i <= nw) ? want[i] : "(no line)"
-      g = (i <= ng) ? got[i] : "(no line)"
-      if (w != g) {
-        bad++
-        if (bad <= limit) {
-          printf "  line %3d pinned : %s\n", i, w
-          printf "  line %3d printed: %s\n", i, g
-        }
-      }
-    }
-    if (bad > limit) printf "  … and %d more differing lines\n", bad - limit
-    exit bad > 0
-  }' "$pinned" "$printed" > "$printed.diff"; then
+if awk -v limit=12 -f "$ROOT/scripts/answer_diff.awk" "$pinned" "$printed" > "$printed.diff"; then
   rm -f "$printed.diff"
   echo "✔ $name: the answer is the pinned one (snapshots/$name.snap)"
 else

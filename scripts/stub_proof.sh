@@ -58,13 +58,7 @@ bin="$target/feature-build/examples"
 
 # Equal as scripts/answer.sh compares: line by line, trailing blank lines ignored.
 same() {
-  awk 'FNR == NR { want[FNR] = $0; nw = FNR; next } { got[FNR] = $0; ng = FNR }
-    END {
-      while (nw > 0 && want[nw] ~ /^[ \t]*$/) nw--
-      while (ng > 0 && got[ng] ~ /^[ \t]*$/) ng--
-      if (nw != ng) exit 1
-      for (i = 1; i <= nw; i++) if (want[i] != got[i]) exit 1
-    }' "$1" "$2"
+  awk -v limit=0 -f "$ROOT/scripts/answer_diff.awk" "$1" "$2"
 }
 
 # The first line of a program's message (a panic: where, and what), shortened.
