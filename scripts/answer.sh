@@ -48,30 +48,51 @@ target="${CARGO_TARGET_DIR:-$ROOT/target}"
 figures="$target/figures/answer"
 printed="$(mktemp)"
 pinned="$(mktemp)"
-trap 'rm -f "$printed" "$pinned"' EXIT
+trap 'rm -f "$printed" "$printed.err" "$printed.diff" "$pinned"' EXIT
 # The snapshot body: everything after its three header lines.
 tail -n +4 "snapshots/$name.snap" > "$pinned"
 status=0
-"$target/debug/examples/$name" --figures "$figures" > "$printed" 2> >(grep -v '^figure written to\|^trace written to' >&2) || status=$?
+# Its messages are held back and shown after the comparison, so that what differs is read first.
+echo "running $name …" >&2
+"$target/debug/examples/$name" --figures "$figures" > "$printed" 2> "$printed.err" || status=$?
+
+# Compare line by line, trailing blank lines ignored; the first differing lines come first, also
+# when the program then stopped (a replaced function's incomplete result can stop the figure
+# after the answer is printed), so what differs is the first thing read.
+differs=0
+awk -v limit=12 -f "$ROOT/scripts/answer_diff.awk" "$pinned" "$printed" > "$printed.diff" || differs=1
+# (A program that stopped before printing anything has no answer to compare.)
+shown=0
+if [ "$differs" -eq 1 ] && { [ "$status" -eq 0 ] || [ -s "$printed" ]; }; then
+  shown=1
+  echo "✘ $name: the answer differs from the pinned one (snapshots/$name.snap):"
+  cat "$printed.diff"
+  echo
+fi
+# The program's own messages, without its "figure written to" lines.
+grep -v '^figure written to\|^trace written to' "$printed.err" >&2 || true
+rm -f "$printed.diff" "$printed.err"
 if [ "$status" -ne 0 ]; then
-  echo "✘ $name: the program stopped with exit code $status (its message is above); the pinned answer is in snapshots/$name.snap" >&2
+  if [ "$shown" -eq 1 ]; then
+    echo "✘ $name: then the program stopped with exit code $status (its message is above)" >&2
+  else
+    echo "✘ $name: the program stopped with exit code $status (its message is above); the pinned answer is in snapshots/$name.snap" >&2
+  fi
+  if [ "$status" -eq 2 ] && [ "$shown" -eq 1 ]; then
+    echo "  (2: the program refused what it was about to print or draw; after a replaced function this" >&2
+    echo "  follows from the differing lines above, not from the input files)" >&2
+  fi
   if [ "$status" -eq 101 ]; then
     echo "  (101 is a panic: if you replaced a function, the printing or the figure found its result" >&2
     echo "  incomplete, e.g. an empty list where the answer has rows; compare with the pinned answer)" >&2
   fi
-  exit 1
 fi
-
-# Compare line by line, trailing blank lines ignored; print the first differing lines.
-if awk -v limit=12 -f "$ROOT/scripts/answer_diff.awk" "$pinned" "$printed" > "$printed.diff"; then
-  rm -f "$printed.diff"
+if [ "$status" -eq 0 ] && [ "$differs" -eq 0 ]; then
   echo "✔ $name: the answer is the pinned one (snapshots/$name.snap)"
-else
-  echo "✘ $name: the answer differs from the pinned one (snapshots/$name.snap):"
-  cat "$printed.diff"
-  rm -f "$printed.diff"
-  echo
+  exit 0
+fi
+if [ "$shown" -eq 1 ]; then
   echo "The pinned lines are the reference answer. To go back to the library's own version of the"
   echo "function you replaced: git checkout -- src/ (or git stash). This command never changes a snapshot."
-  exit 1
 fi
+exit 1

@@ -97,15 +97,19 @@ while IFS=$'\t' read -r name entry slow; do
   pinned="$out/$name.pinned"
   tail -n +4 "snapshots/$name.snap" > "$pinned"
   rc=$(cat "$out/$name.stub.rc")
+  # As scripts/answer.sh reads it: printed lines that differ come first, then how it stopped.
+  why=""
+  verdict=fail
+  if [ "$rc" -eq 0 ] || [ -s "$out/$name.stub.out" ]; then
+    if same "$pinned" "$out/$name.stub.out"; then
+      [ "$rc" -eq 0 ] && verdict=pass
+    else
+      line=$({ diff "$pinned" "$out/$name.stub.out" || true; } | grep -m1 -oE '^[0-9]+' || echo "?")
+      why="its output differs from snapshots/$name.snap (from line $line)"
+    fi
+  fi
   if [ "$rc" -ne 0 ]; then
-    why="the program stops with exit code $rc: $(first_message "$out/$name.stub.err")"
-    verdict=fail
-  elif same "$pinned" "$out/$name.stub.out"; then
-    verdict=pass
-  else
-    line=$({ diff "$pinned" "$out/$name.stub.out" || true; } | grep -m1 -oE '^[0-9]+' || echo "?")
-    why="its output differs from snapshots/$name.snap (from line $line)"
-    verdict=fail
+    why="${why:+$why, then }the program stops with exit code $rc: $(first_message "$out/$name.stub.err")"
   fi
   if [ "$verdict" = pass ]; then
     echo "stub of $name ($entry): PASSES its answer check ✘ — the check cannot tell this stub from the answer"
