@@ -1,6 +1,6 @@
-// The book's value preprocessor: a number a program computes is never typed into a page's prose;
-// the page names where the number is pinned, and this preprocessor puts it there while the book
-// is built. mdBook runs it as `[preprocessor.values]` (book.toml), after `links` and before
+// The book's value preprocessor: a number a program computes is never typed into a page's prose,
+// nor a word of its answer (a node a trace takes, the step it takes it at); the page names where
+// it is pinned, and this preprocessor puts it there while the book is built. mdBook runs it as `[preprocessor.values]` (book.toml), after `links` and before
 // `katex`, so a value may also stand inside a formula.
 //
 //   {{#value PATH "LABEL"}}         the first number after LABEL on the one line of the snapshot's
@@ -11,23 +11,36 @@
 //   {{#value PATH "HEADING" "LABEL" 2}}  the 2nd number after LABEL on the first line after the
 //                                   one line containing HEADING that contains LABEL, before the
 //                                   next blank line: a row of the table under HEADING
+//   {{#value PATH "LABEL" word 2}}  the 2nd word after LABEL on that line (a node name: s17)
+//   {{#value PATH "LABEL" before}}  the number nearest before LABEL on that line, `before 2` the
+//                                   one before that (the 13 of `step 13  take s14`, LABEL "take s14")
+//   {{#value PATH "LABEL" word before 1}}  the word nearest before LABEL
+//
+// So a sentence about a trace takes its node names and step numbers from the trace as it takes
+// its numbers: `A* expands s18 at step {{#value ../../../snapshots/astar_trace.snap "take s18 (parent" before}}`
+// reads "A* expands s18 at step 9", and fails the build once no line takes s18.
 //
 // PATH is relative to the page, as for mdBook's {{#include}}; the body of an insta snapshot is
 // what follows its `---` header (a file without that header is all body). LABEL is plain text
 // (no `"`), matched exactly and case included, except that a space in it stands for any run of
-// spaces (so "roll 10° linear" names a line of a table whose columns are padded); numbers are
-// counted from where it ends. Several lines may contain LABEL only if they are identical (a
-// table that repeats a row), since they then name the same numbers.
+// spaces (so "roll 10° linear" names a line of a table whose columns are padded). Several lines
+// may contain LABEL only if they are identical (a table that repeats a row), since they then name
+// the same numbers.
 // A number is a token like 12, -15.000000, 1.6e-3 or −0.5, not part of a word (the 4 of `a4`
-// is not a number; the 1.1472 of `1.1472i`, an imaginary part, is; so are both ends of 6..8). Without rounding the number is shown exactly as the snapshot prints it,
-// sign included; rounded (on the printed digits, halves away from zero), a result of -0.0…
-// loses its sign. References inside code spans and
-// fenced code are left as they are, so a page can show the syntax.
+// is not a number; the 1.1472 of `1.1472i`, an imaginary part, is; so are both ends of 6..8).
+// Without rounding the number is shown exactly as the snapshot prints it, sign included; rounded
+// (on the printed digits, halves away from zero), a result of -0.0… loses its sign. A word is a
+// run of ASCII letters, digits and `_` that starts with a letter and is not glued to a letter,
+// digit or `_` before it: s16 of `s16(19.3)`, GOAL of `GOAL,`, a4; not the i of `1.1472i`; a
+// word is shown as it is and cannot be rounded. Numbers and words are counted from where LABEL
+// ends, or with `before` backwards from where it starts (1: the nearest). References inside code
+// spans and fenced code are left as they are, so a page can show the syntax.
 //
 // The build fails, naming the page, the reference and the fault, when the file is missing, no
-// line or more than one line contains LABEL, the line has fewer numbers after LABEL than asked,
-// or the reference is malformed. tests/book/check_numbers.py applies the same rules (keep the
-// two in step); tests/book/test_check_numbers.py tests both.
+// line or more than one line contains LABEL, the line has fewer numbers (words) after (before)
+// LABEL than asked, or the reference is malformed (a rounding on a word included).
+// tests/book/check_numbers.py applies the same rules (keep the two in step);
+// tests/book/test_check_numbers.py tests both.
 //
 //   node values.mjs supports RENDERER   (exit 0: every renderer is supported)
 //   node values.mjs < [context, book] JSON on stdin  > book JSON on stdout
@@ -38,9 +51,11 @@ import { pathToFileURL } from 'node:url';
 if (process.argv[2] === 'supports') process.exit(0);
 
 export const REFERENCE = /\{\{#value\b([^}]*)\}\}/g;
-const ARGS = /^\s+(\S+)\s+"([^"]+)"(?:\s+"([^"]+)")?(?:\s+(\d+))?(?:\s+\.(\d+))?\s*$/;
+const ARGS = /^\s+(\S+)\s+"([^"]+)"(?:\s+"([^"]+)")?(?:\s+(word))?(?:\s+(before))?(?:\s+(\d+))?(?:\s+\.(\d+))?\s*$/;
 // A number not glued to a word: the same pattern as check_numbers.py's SNAPSHOT_NUMBER.
 const NUMBER = /(?<!\w)(?:(?<=\.\.)|(?<!\.))[-−]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?(?=i?(?!\w|\.\d))/gu;
+// A word: ASCII letters, digits and _, starting with a letter; check_numbers.py's SNAPSHOT_WORD.
+const WORD = /(?<![A-Za-z0-9_])[A-Za-z][A-Za-z0-9_]*/g;
 
 // The body of a snapshot: the lines after insta's `---` … `---` header, or the whole file.
 export function body(text) {
@@ -81,11 +96,13 @@ function findLine(lines, first, from, label, file, firstOnly) {
 // returns { value } or { error }.
 export function resolve(args, dir) {
   const a = ARGS.exec(args);
-  if (!a) return { error: 'malformed: write {{#value PATH "LABEL"}} or {{#value PATH "HEADING" "LABEL"}}, optionally followed by a number index (2) and a rounding (.1)' };
-  const [, file, one, two, index, places] = a;
+  if (!a) return { error: 'malformed: write {{#value PATH "LABEL"}} or {{#value PATH "HEADING" "LABEL"}}, optionally followed by `word`, `before`, an index (2) and a rounding (.1), in that order' };
+  const [, file, one, two, word, before, index, places] = a;
   const [heading, label] = two === undefined ? [undefined, one] : [one, two];
   const n = index === undefined ? 1 : Number(index);
-  if (n < 1) return { error: 'the number index counts from 1' };
+  const kind = word ? 'word' : 'number';
+  if (n < 1) return { error: `the ${kind} index counts from 1` };
+  if (word && places !== undefined) return { error: 'a word cannot be rounded: drop the .D' };
   const target = path.resolve(dir, file);
   let text;
   try {
@@ -107,11 +124,14 @@ export function resolve(args, dir) {
   const line = lines[found.i];
   const m = found.pattern.exec(line);
   const start = m.index + m[0].length;
-  const numbers = [...line.matchAll(NUMBER)].filter((x) => x.index >= start).map((x) => x[0]);
-  if (numbers.length < n) {
-    return { error: `line ${first + found.i} of ${file} has ${numbers.length} number(s) after "${label}", not ${n}: ${line.trim()}` };
+  const all = [...line.matchAll(word ? WORD : NUMBER)];
+  const tokens = before
+    ? all.filter((x) => x.index + x[0].length <= m.index).map((x) => x[0]).reverse()
+    : all.filter((x) => x.index >= start).map((x) => x[0]);
+  if (tokens.length < n) {
+    return { error: `line ${first + found.i} of ${file} has ${tokens.length} ${kind}(s) ${before ? 'before' : 'after'} "${label}", not ${n}: ${line.trim()}` };
   }
-  const value = numbers[n - 1];
+  const value = tokens[n - 1];
   return { value: places === undefined ? value : roundDecimal(value, Number(places)) };
 }
 

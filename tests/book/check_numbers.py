@@ -47,8 +47,9 @@ CODE_SPAN = re.compile(r"(`+).*?(?<!`)\1(?!`)")
 FENCE = re.compile(r"^\s*(`{3,}|~{3,})")
 
 # The preprocessor's rules (book/values.mjs: ARGS, NUMBER); keep the two in step.
-VALUE_ARGS = re.compile(r'^\s+(\S+)\s+"([^"]+)"(?:\s+"([^"]+)")?(?:\s+(\d+))?(?:\s+\.(\d+))?\s*$')
+VALUE_ARGS = re.compile(r'^\s+(\S+)\s+"([^"]+)"(?:\s+"([^"]+)")?(?:\s+(word))?(?:\s+(before))?(?:\s+(\d+))?(?:\s+\.(\d+))?\s*$')
 SNAPSHOT_NUMBER = re.compile(r"(?<!\w)(?:(?<=\.\.)|(?<!\.))[-−]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?(?=i?(?!\w|\.\d))", re.ASCII)
+SNAPSHOT_WORD = re.compile(r"(?<![A-Za-z0-9_])[A-Za-z][A-Za-z0-9_]*")
 
 
 def canonical(token: str) -> str:
@@ -110,12 +111,15 @@ def resolve_value(args: str, page_dir: pathlib.Path) -> tuple[str | None, str | 
     a = VALUE_ARGS.match(args)
     if not a:
         return None, ('malformed: write {{#value PATH "LABEL"}} or {{#value PATH "HEADING" "LABEL"}}, '
-                      "optionally followed by a number index (2) and a rounding (.1)")
-    file, one, two, index, places = a.groups()
+                      "optionally followed by `word`, `before`, an index (2) and a rounding (.1), in that order")
+    file, one, two, word, before, index, places = a.groups()
     heading, label = (None, one) if two is None else (one, two)
     n = 1 if index is None else int(index)
+    kind = "word" if word else "number"
     if n < 1:
-        return None, "the number index counts from 1"
+        return None, f"the {kind} index counts from 1"
+    if word and places is not None:
+        return None, "a word cannot be rounded: drop the .D"
     target = (page_dir / file).resolve()
     if not target.is_file():
         return None, f"no file {file} (looked for {target})"
@@ -132,11 +136,16 @@ def resolve_value(args: str, page_dir: pathlib.Path) -> tuple[str | None, str | 
             return None, error
         return None, f'no line after "{heading}" (before the next blank line) of {file} contains "{label}"'
     line = lines[i]
-    begin = pattern.search(line).end()
-    numbers = [m.group(0) for m in SNAPSHOT_NUMBER.finditer(line) if m.start() >= begin]
-    if len(numbers) < n:
-        return None, f'line {first + i} of {file} has {len(numbers)} number(s) after "{label}", not {n}: {line.strip()}'
-    value = numbers[n - 1]
+    found = pattern.search(line)
+    every = list((SNAPSHOT_WORD if word else SNAPSHOT_NUMBER).finditer(line))
+    if before:
+        tokens = [m.group(0) for m in reversed(every) if m.end() <= found.start()]
+    else:
+        tokens = [m.group(0) for m in every if m.start() >= found.end()]
+    if len(tokens) < n:
+        where = "before" if before else "after"
+        return None, f'line {first + i} of {file} has {len(tokens)} {kind}(s) {where} "{label}", not {n}: {line.strip()}'
+    value = tokens[n - 1]
     return (value if places is None else round_decimal(value, int(places))), None
 
 

@@ -18,6 +18,10 @@ path length: 5 edges, cost 22.300
 expanded nodes: 18 (the goal not counted)
 BFS      18    23     5    22.3
 DFS      23    39    19    66.4
+
+step  9  take s18 (parent s14, g 12.7)
+step 10  take s15 (parent s14, g 12.1)  GOAL, not expanded
+          open list: s16(19.3) s21(24.4)
 """
 
 
@@ -82,6 +86,44 @@ def test_a_value_whose_label_is_missing_or_ambiguous_is_caught(tmp_path):
     assert len(short) == 1 and 'has 1 number(s) after "cost", not 2' in short[0]
     no_file = page_with(tmp_path, 'Cost {{#value nowhere.snap "cost"}}.')
     assert len(no_file) == 1 and "no file nowhere.snap" in no_file[0]
+
+
+def test_words_and_numbers_before_a_label_resolve_as_the_preprocessor_resolves_them(tmp_path):
+    (tmp_path / "answer.snap").write_text(SNAPSHOT, encoding="utf-8")
+    cases = {
+        '"take s18 (parent" before': ("9", None),
+        '"take s15" before': ("10", None),
+        '"take s18 (parent" word': ("s14", None),
+        '"GOAL, not expanded" "open list:" word 2': ("s21", None),
+        '"(parent s14, g 12.1)" word before 2': ("take", None),
+        '"take s18" before 1 .1': ("9.0", None),
+        '"expanded nodes:" word': ("the", None),
+        '"at t =" word before': ("v", None),
+        '"max |v| =" word': ("at", None),
+    }
+    for args, want in cases.items():
+        assert resolve_value(" answer.snap " + args, tmp_path) == want, args
+    # The preprocessor gives the same words and numbers.
+    (tmp_path / "src").mkdir()
+    (tmp_path / "src" / "answer.snap").write_text(SNAPSHOT, encoding="utf-8")
+    items = [{"Chapter": {"name": f"c{i}", "content": "{{#value answer.snap " + args + "}}", "number": None,
+                          "sub_items": [], "path": "c.md", "source_path": "c.md", "parent_names": []}}
+             for i, args in enumerate(cases)]
+    ctx = {"root": str(tmp_path), "config": {"book": {"src": "src"}}, "renderer": "html"}
+    out = subprocess.run(["node", str(ROOT / "book" / "values.mjs")], input=json.dumps([ctx, {"items": items}]),
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert [i["Chapter"]["content"] for i in json.loads(out.stdout)["items"]] == [v for v, _ in cases.values()]
+    for args, fault in {
+        '"1.875000" word 4': 'has 3 word(s) after "1.875000", not 4',
+        '"take s18" word before 2': 'has 1 word(s) before "take s18", not 2',
+        '"take s18 (parent" word .1': "a word cannot be rounded",
+        '"step  9" before': 'has 0 number(s) before "step  9", not 1',
+        '"take s18" word 0': "the word index counts from 1",
+        '"take s18" before word': "malformed",
+    }.items():
+        value, error = resolve_value(" answer.snap " + args, tmp_path)
+        assert value is None and fault in error, (args, error)
 
 
 def test_a_value_in_code_is_only_shown(tmp_path):

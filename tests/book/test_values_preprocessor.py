@@ -30,6 +30,10 @@ roll    both    1.07
 
 Second table
 roll    linear  2.50
+
+step  9  take s18 (parent s14, g 12.7)
+step 10  take s15 (parent s14, g 12.1)  GOAL, not expanded
+          open list: s16(19.3) s21(24.4)
 """
 
 
@@ -67,6 +71,34 @@ def test_values_are_substituted_by_label_index_and_rounding(tmp_path):
     [text] = contents(run(tmp_path, f'{{{{#value {REF} "step model" "roll"}}}} {{{{#value {REF} "Second table" "roll"}}}} '
                                     f'{{{{#value {REF} "Poles" "+" }}}}i {{{{#value {REF} "range" 2}}}}'))
     assert text == "1.06 2.50 1.1472i 8.0"
+
+
+def test_words_and_numbers_before_the_label_are_substituted(tmp_path):
+    # A trace's words: the step a node is taken at (the number before the label), the parent
+    # (a word after it), the nodes left in the last open list (words of a table row).
+    [text] = contents(run(tmp_path, f'A* expands s18 at step {{{{#value {REF} "take s18 (parent" before}}}} and s15 at '
+                                    f'step {{{{#value {REF} "take s15" before}}}}; s18 came from '
+                                    f'{{{{#value {REF} "take s18 (parent" word}}}}, and '
+                                    f'{{{{#value {REF} "GOAL, not expanded" "open list:" word 1}}}} and '
+                                    f'{{{{#value {REF} "GOAL, not expanded" "open list:" word 2}}}} were left; '
+                                    f'{{{{#value {REF} "(parent s14, g 12.1)" word before 2}}}} '
+                                    f'{{{{#value {REF} "take s18" before 1 .1}}}} {{{{#value {REF} "6.000000" word before}}}}.'))
+    assert text == "A* expands s18 at step 9 and s15 at step 10; s18 came from s14, and s16 and s21 were left; take 9.0 a5."
+
+
+def test_a_word_reference_that_names_no_word_fails_the_build(tmp_path):
+    out = run(tmp_path, f'{{{{#value {REF} "1.1472" word}}}} {{{{#value {REF} "take s18" word before 2}}}} '
+                        f'{{{{#value {REF} "take s18 (parent" word .1}}}} {{{{#value {REF} "a4 =" word}}}} '
+                        f'{{{{#value {REF} "step  9" before}}}}')
+    assert out.returncode != 0 and out.stdout == ""
+    err = out.stderr
+    # The i of an imaginary part is not a word; nor are the digits of a number.
+    assert 'has 0 word(s) after "1.1472", not 1' in err
+    assert 'has 1 word(s) before "take s18", not 2' in err
+    assert "a word cannot be rounded" in err
+    assert 'has 0 word(s) after "a4 =", not 1' in err
+    assert 'has 0 number(s) before "step  9", not 1' in err
+    assert "5 reference(s) failed to resolve" in err
 
 
 def test_rounding_is_on_the_printed_digits_halves_away_from_zero():
