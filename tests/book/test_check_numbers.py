@@ -151,4 +151,5 @@ def test_the_checker_and_the_preprocessor_agree_on_every_reference_of_the_book()
     assert out.returncode == 0, out.stderr
     got = [i["Chapter"]["content"] for i in json.loads(out.stdout)["items"]]
     assert got == expected
-    assert all(re.fullmatch(r"[-−]?\d+(\.\d+)?(e[-+]?\d+)?", v) for v in got)
+    assert all(re.fullmatch(r"[-−]?\d+(\.\d+)?(e[-+]?\d+)?|[A-Za-z][A-Za-z0-9_]*", v) for v in got)
+    assert any(re.fullmatch(r"s\d+", v) for v in got), "the book takes node names from its traces"
