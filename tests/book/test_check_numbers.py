@@ -7,7 +7,7 @@ import pathlib
 import re
 import subprocess
 
-from check_numbers import check_page, prose_lines, resolve_value, value_references
+from check_numbers import TESTS, check_page, prose_lines, resolve_value, rust_tests, value_references
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SNAPSHOT = """---
@@ -63,7 +63,8 @@ def test_a_changed_count_is_caught(tmp_path):
 
 
 def test_whole_numbers_that_count_nothing_are_not_numbers(tmp_path):
-    prose = ("In 2024, version 0.5.4, §4.2 and Table 1 list 3 cases; step 9 expands s15; rotors 1 and 3 spin;\n"
+    prose = ("<!-- fixed words: step 9 s15 (a trace's words, which the word check reads, not this one) -->\n"
+             "In 2024, version 0.5.4, §4.2 and Table 1 list 3 cases; step 9 expands s15; rotors 1 and 3 spin;\n"
              "1. a list item\n- a degree 7 polynomial, Exercise 6, eq. (5), axis 2, 10 s at 1 m, 30 % walls.")
     assert page_with(tmp_path, prose) == []
 
@@ -153,3 +154,89 @@ def test_the_checker_and_the_preprocessor_agree_on_every_reference_of_the_book()
     assert got == expected
     assert all(re.fullmatch(r"[-−]?\d+(\.\d+)?(e[-+]?\d+)?|[A-Za-z][A-Za-z0-9_]*", v) for v in got)
     assert any(re.fullmatch(r"s\d+", v) for v in got), "the book takes node names from its traces"
+
+
+# ---- words of the data ----
+
+TEST_FILE = """#[test]
+fn greedy_matches_the_report_path() {}
+
+/// A documented test.
+#[test]
+#[ignore]
+fn astar_values_match_the_report_table() {}
+
+fn a_helper_not_a_test() {}
+"""
+
+
+def words_page(tmp_path, prose: str) -> list[str]:
+    (tmp_path / "answer.snap").write_text(SNAPSHOT, encoding="utf-8")
+    (tmp_path / "tests").mkdir(exist_ok=True)
+    (tmp_path / "tests" / "search.rs").write_text(TEST_FILE, encoding="utf-8")
+    page = tmp_path / "page.md"
+    page.write_text("# Page\n\n" + prose + "\n", encoding="utf-8")
+    return check_page(page, tmp_path, tmp_path / "tests")
+
+
+def test_a_stale_sentence_about_a_trace_is_caught(tmp_path):
+    problems = words_page(tmp_path, "A* expands s18 at step 9, and s15 at steps 10 and 11.")
+    assert [p.split(": ")[1] for p in problems] == [
+        "s18 is a word of the data stated by hand", "step 9 is a word of the data stated by hand",
+        "s15 is a word of the data stated by hand", "step 10 is a word of the data stated by hand",
+        "step 11 is a word of the data stated by hand"]
+    assert all("page.md:3:" in p and '{{#value FILE "LABEL" word}}' in p and "<!-- report words:" in p for p in problems)
+    # Cells too, outside math; a step-9 list is step 9.
+    problems = words_page(tmp_path, "From (0, 0) to (3,5, 1) and $p_0 = (1, 1)$: its step-9 list.")
+    assert [p.split(": ")[1] for p in problems] == [
+        "(0, 0) is a word of the data stated by hand", "(3, 5, 1) is a word of the data stated by hand",
+        "step 9 is a word of the data stated by hand"]
+    assert words_page(tmp_path, "$$\nq = (1, 0, 0)\n$$\nThe node `s18` and\n\n```text\nstep 9 take s18\n```") == []
+
+
+def test_a_reference_passes_and_keys_its_node(tmp_path):
+    prose = ('A* expands s18 at step {{#value answer.snap "take s18 (parent" before}}, from '
+             '{{#value answer.snap "take s18 (parent" word}};\nand s15 at step {{#value answer.snap "take s15" before}}.')
+    assert words_page(tmp_path, prose) == []
+    # The key holds in its own paragraph only, and a label's step number is typed, not keyed.
+    problems = words_page(tmp_path, prose + "\n\nLater s18 again, at step 9.")
+    assert [p.split(": ")[1] for p in problems] == ["s18 is a word of the data stated by hand",
+                                                   "step 9 is a word of the data stated by hand"]
+    problems = words_page(tmp_path, 'At step 9 it takes {{#value answer.snap "step  9  take" word}}.')
+    assert [p.split(": ")[1] for p in problems] == ["step 9 is a word of the data stated by hand"]
+
+
+def test_a_declared_report_quote_passes_in_its_paragraph_only(tmp_path):
+    quote = ('<!-- report words: step 8, s13 s18 held by greedy_matches_the_report_path and astar_values_match_the_report_table '
+             '(the report\'s list at step 8; s99 here is the why) -->\n'
+             '> [!CAUTION]\n> The report\'s list at step 8 ends "s18(s13)".\n>\n> s18 is not s13.')
+    assert words_page(tmp_path, quote) == []
+    problems = words_page(tmp_path, quote + "\n\nOurs takes s18 at step 8.")
+    assert [p.split(": ")[1] for p in problems] == ["s18 is a word of the data stated by hand",
+                                                   "step 8 is a word of the data stated by hand"]
+    # A word no data changes is declared once for the page.
+    fixed = "<!-- fixed words: s0 s23 (the exercise's start and goal) -->\n\nFrom s0 to s23.\n\nAgain s0."
+    assert words_page(tmp_path, fixed) == []
+
+
+def test_a_declaration_names_a_test_that_exists_and_only_words_it_covers(tmp_path):
+    no_test = words_page(tmp_path, "<!-- report words: s18 (a quote) -->\nThe report: s18.")
+    assert len(no_test) == 1 and "page.md:3: <!-- report words: … --> names no test" in no_test[0]
+    missing = words_page(tmp_path, "<!-- data words: s18 held by a_helper_not_a_test, nowhere -->\nOurs: s18.")
+    assert len(missing) == 2
+    assert "page.md:3: <!-- data words: … held by a_helper_not_a_test -->: no #[test] fn a_helper_not_a_test" in missing[0]
+    assert "page.md:3: <!-- data words: … held by nowhere -->: no #[test] fn nowhere" in missing[1]
+    unused = words_page(tmp_path, "<!-- report words: s18 s19 held by greedy_matches_the_report_path -->\nThe report: s18.")
+    assert len(unused) == 1 and "page.md:3: s19 is declared but its paragraph does not state it" in unused[0]
+
+
+def test_a_word_reference_whose_label_is_missing_is_caught(tmp_path):
+    problems = words_page(tmp_path, 'Its parent is {{#value answer.snap "take s99 (parent" word}}.')
+    assert len(problems) == 1 and 'no line of answer.snap contains "take s99 (parent"' in problems[0]
+
+
+def test_the_tests_a_page_names_are_found():
+    names = rust_tests(TESTS)
+    assert {"dijkstra_values_match_the_report_tables", "greedy_frontiers_match_the_report_table",
+            "route_maze_reproduces_the_report_route"} <= names
+    assert "course" not in names and "path_of" not in names

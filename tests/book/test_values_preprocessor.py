@@ -86,10 +86,10 @@ def test_words_and_numbers_before_the_label_are_substituted(tmp_path):
     assert text == "A* expands s18 at step 9 and s15 at step 10; s18 came from s14, and s16 and s21 were left; take 9.0 a5."
 
 
-def test_a_word_reference_that_names_no_word_fails_the_build(tmp_path):
+def test_a_word_reference_that_names_no_word_or_no_line_fails_the_build(tmp_path):
     out = run(tmp_path, f'{{{{#value {REF} "1.1472" word}}}} {{{{#value {REF} "take s18" word before 2}}}} '
                         f'{{{{#value {REF} "take s18 (parent" word .1}}}} {{{{#value {REF} "a4 =" word}}}} '
-                        f'{{{{#value {REF} "step  9" before}}}}')
+                        f'{{{{#value {REF} "step  9" before}}}} {{{{#value {REF} "take s99" word}}}}')
     assert out.returncode != 0 and out.stdout == ""
     err = out.stderr
     # The i of an imaginary part is not a word; nor are the digits of a number.
@@ -98,7 +98,8 @@ def test_a_word_reference_that_names_no_word_fails_the_build(tmp_path):
     assert "a word cannot be rounded" in err
     assert 'has 0 word(s) after "a4 =", not 1' in err
     assert 'has 0 number(s) before "step  9", not 1' in err
-    assert "5 reference(s) failed to resolve" in err
+    assert f'no line of {REF} contains "take s99"' in err
+    assert "6 reference(s) failed to resolve" in err
 
 
 def test_rounding_is_on_the_printed_digits_halves_away_from_zero():
