@@ -1,7 +1,7 @@
 //! Answer key for the Path-planning chapter (report Part IV).
 
 mod common;
-use common::{assert_report, assert_report_close, pin_text};
+use common::{assert_data, assert_report, assert_report_close, pin_text};
 
 use uas::data::DataFile;
 use uas::search::{
@@ -32,6 +32,11 @@ fn names(g: &Graph, nodes: &[usize]) -> Vec<String> {
 fn path_of(g: &Graph, a: Algorithm) -> (Vec<String>, f64, usize) {
     let t = trace(g, a);
     (names(g, t.result.path.as_ref().expect("a path")), t.result.cost, t.result.expanded)
+}
+
+/// A cost to the report's one decimal, as a string: compared exactly, shown as the report prints it.
+fn fixed1(x: f64) -> String {
+    uas::fixed::fixed(x, 1).to_string()
 }
 
 fn s(list: &str) -> Vec<String> {
@@ -82,10 +87,17 @@ fn dfs_lowest_matches_the_report_path() {
     assert_report_close("the lowest-first DFS path cost", cost, 66.4, 1e-9, "course-graph.toml");
     assert_report("the lowest-first DFS expansions", expanded, 23, "course-graph.toml");
     let t = trace(&g, Algorithm::DfsLowest);
-    assert_eq!(names(&g, &t.terminal_nodes()), s("s4 s8 s14"));
-    assert_eq!(
+    assert_data(
+        "the lowest-first DFS's terminal nodes (search/dfs.md)",
+        names(&g, &t.terminal_nodes()),
+        s("s4 s8 s14"),
+        "course-graph.toml",
+    );
+    assert_data(
+        "the lowest-first DFS's expansion order (search/dfs.md)",
         names(&g, &t.expansion_order()),
-        s("s0 s1 s2 s5 s4 s9 s12 s16 s21 s22 s20 s15 s11 s7 s3 s8 s6 s10 s13 s18 s14 s17 s19")
+        s("s0 s1 s2 s5 s4 s9 s12 s16 s21 s22 s20 s15 s11 s7 s3 s8 s6 s10 s13 s18 s14 s17 s19"),
+        "course-graph.toml",
     );
 }
 
@@ -107,7 +119,12 @@ fn bfs_fewest_edges_but_not_cheapest() {
     assert_report("the BFS path", path, s("s0 s2 s5 s9 s12 s23"), "course-graph.toml");
     assert_report_close("the BFS path cost", cost, 22.3, 1e-9, "course-graph.toml");
     assert_report("the BFS expansions", expanded, 18, "course-graph.toml");
-    assert_eq!(names(&g, &trace(&g, Algorithm::Bfs).terminal_nodes()), s("s4 s8 s10 s14 s17"));
+    assert_report(
+        "the BFS's terminal nodes",
+        names(&g, &trace(&g, Algorithm::Bfs).terminal_nodes()),
+        s("s4 s8 s10 s14 s17"),
+        "course-graph.toml",
+    );
     let (_, dijkstra, _) = path_of(&g, Algorithm::Dijkstra);
     assert!(cost > dijkstra + 4.0, "BFS minimises edges, not cost");
 }
@@ -121,10 +138,17 @@ fn dijkstra_matches_the_report() {
     assert_report_close("Dijkstra's path cost", cost, 18.1, 1e-9, "course-graph.toml");
     assert_report("Dijkstra's expansions", expanded, 21, "course-graph.toml");
     let order = names(&g, &trace(&g, Algorithm::Dijkstra).expansion_order());
-    assert!(!order.contains(&"s16".to_string()) && !order.contains(&"s21".to_string()));
+    let unexpanded: Vec<String> =
+        g.names.iter().filter(|n| !order.contains(n) && *n != "s23").cloned().collect();
+    assert_report("the nodes Dijkstra leaves unexpanded", unexpanded, s("s16 s21"), "course-graph.toml");
     // The report's steps 1-4 and 12: s0, s3, s7, s1 first; s9 twelfth.
-    assert_eq!(&order[..4], &s("s0 s3 s7 s1")[..]);
-    assert_eq!(order[11], "s9");
+    assert_report(
+        "Dijkstra's first four expansions",
+        order[..4].to_vec(),
+        s("s0 s3 s7 s1"),
+        "course-graph.toml",
+    );
+    assert_report("Dijkstra's twelfth expansion", order[11].as_str(), "s9", "course-graph.toml");
 }
 
 /// §4.4: greedy reaches s23 from s17 (the report writes s23(s18)); 7 expanded, cost 24.6.
@@ -141,11 +165,22 @@ fn greedy_matches_the_report_path() {
 fn astar_expands_s18_before_s15() {
     let g = course();
     let (path, cost, expanded) = path_of(&g, Algorithm::AStar);
-    assert_eq!(path, s("s0 s3 s7 s11 s14 s15 s19 s23"));
-    assert!((cost - 18.1).abs() < 1e-9);
-    assert_eq!(expanded, 11);
+    assert_report("the A* path", path, s("s0 s3 s7 s11 s14 s15 s19 s23"), "course-graph.toml");
+    assert_report_close("the A* path cost", cost, 18.1, 1e-9, "course-graph.toml");
+    // The report counts 10 expansions; the erratum of book/src/search/astar.md gives ours.
+    assert_data(
+        "A*'s expansions (the erratum of search/astar.md: 11, not the report's 10)",
+        expanded,
+        11,
+        "course-graph.toml",
+    );
     let order = names(&g, &trace(&g, Algorithm::AStar).expansion_order());
-    assert_eq!(order, s("s0 s2 s3 s7 s6 s10 s11 s14 s18 s15 s19"));
+    assert_data(
+        "A*'s expansion order (the erratum of search/astar.md: s18 at step 9, then s15)",
+        order,
+        s("s0 s2 s3 s7 s6 s10 s11 s14 s18 s15 s19"),
+        "course-graph.toml",
+    );
 }
 
 /// The course heuristic is neither admissible nor consistent; s11 and s15 fail on certain values.
@@ -211,9 +246,26 @@ fn course_heuristic_is_not_admissible() {
     let c = check_heuristic(&g);
     assert!(!c.admissible() && !c.consistent());
     let bad: Vec<_> = c.nodes.iter().filter(|n| !n.admissible).map(|n| g.names[n.node].clone()).collect();
-    assert_eq!(bad, s("s4 s8 s11 s15 s20"));
-    let s15 = &c.nodes[g.node("s15").unwrap()];
-    assert!((s15.true_cost.unwrap() - 6.0).abs() < 1e-9); // s15-s19-s23 = 3.2 + 2.8
+    assert_data(
+        "the nodes whose h overestimates (search/astar.md)",
+        bad,
+        s("s4 s8 s11 s15 s20"),
+        "course-graph.toml",
+    );
+    let true_cost = |node: &str| c.nodes[g.node(node).unwrap()].true_cost.unwrap();
+    // The page's two examples, on certain edge costs: s15 → s19 → s23 and s11 → s14 → s15 → s19 → s23.
+    assert_data(
+        "the true cost from s15 (s15 → s19 → s23)",
+        fixed1(true_cost("s15")),
+        fixed1(3.2 + 2.8),
+        "course-graph.toml",
+    );
+    assert_data(
+        "the true cost from s11 (s11 → s14 → s15 → s19 → s23)",
+        fixed1(true_cost("s11")),
+        fixed1(4.1 + 1.4 + 3.2 + 2.8),
+        "course-graph.toml",
+    );
     // With h = 0 (admissible and consistent) A* is Dijkstra: same cost.
     let zero = g.with_heuristic(vec![0.0; 24]);
     assert!(check_heuristic(&zero).consistent());
@@ -274,7 +326,7 @@ fn greedy_frontiers_match_the_report_table() {
             .map(|e| format!("{}({})", g.names[e.node], uas::fixed::fixed(e.value, 1)))
             .collect();
         ours.sort();
-        assert_eq!(ours, theirs, "step {}", k + 1);
+        assert_report(&format!("greedy's frontier after step {}", k + 1), ours, theirs, "course-graph.toml");
     }
 }
 
@@ -301,16 +353,53 @@ fn astar_values_match_the_report_table() {
         (6, "s13", 19.1),
         (7, "s14", 17.4),
         (7, "s15", 19.3),
+        (7, "s13", 19.1),
         (8, "s18", 17.8),
         (8, "s15", 18.8),
+        (8, "s13", 19.1),
         (9, "s17", 19.5),
         (10, "s19", 18.1),
         (10, "s20", 21.4),
         (11, "s23", 18.1),
     ] {
-        assert_eq!(value(step, node), Some(f), "step {step}, {node}");
+        assert_report(
+            &format!("A*'s f of {node} in the open list after step {step}"),
+            value(step, node),
+            Some(f),
+            "course-graph.toml",
+        );
     }
-    assert_eq!(value(1, "s3"), Some(17.3)); // the report: 17.8
+    assert_data(
+        "A*'s f of s3 after step 1 (the erratum of search/astar.md: the report has 17.8)",
+        value(1, "s3"),
+        Some(17.3),
+        "course-graph.toml",
+    );
+}
+
+/// The erratum of §4.5, step 1: the report's A* table implies h(s3) = 15.6, its greedy trace
+/// uses 15.1 (the data's). Either value leaves every search's expansion order and path as they are.
+#[test]
+fn either_h_of_s3_leaves_every_trace_unchanged() {
+    let g = course();
+    let mut h = g.heuristic.clone();
+    h[g.node("s3").unwrap()] = 15.6;
+    let report = g.with_heuristic(h);
+    for a in Algorithm::ALL {
+        let (ours, theirs) = (trace(&g, a), trace(&report, a));
+        assert_data(
+            &format!("{a:?} with h(s3) = 15.6 (search/astar.md): its expansion order"),
+            names(&report, &theirs.expansion_order()),
+            names(&g, &ours.expansion_order()),
+            "course-graph.toml",
+        );
+        assert_data(
+            &format!("{a:?} with h(s3) = 15.6: its path"),
+            theirs.result.path,
+            ours.result.path,
+            "course-graph.toml",
+        );
+    }
 }
 
 /// The report's Dijkstra tables (§4.3), as far as they survive the conversion: the node expanded
@@ -331,7 +420,12 @@ fn dijkstra_values_match_the_report_tables() {
         (15, "s15", vec![("s19", 15.3), ("s20", 14.1)]),
     ] {
         let s = &t.steps[step - 1];
-        assert_eq!(g.names[s.node], expanded, "step {step}");
+        assert_report(
+            &format!("Dijkstra's node taken at step {step}"),
+            g.names[s.node].as_str(),
+            expanded,
+            "course-graph.toml",
+        );
         let inserted: Vec<(String, f64)> = s
             .successors
             .iter()
@@ -339,6 +433,17 @@ fn dijkstra_values_match_the_report_tables() {
             .map(|x| (g.names[x.node].clone(), (x.g * 10.0).round() / 10.0))
             .collect();
         let expected: Vec<(String, f64)> = updates.iter().map(|&(n, v)| (n.to_string(), v)).collect();
-        assert_eq!(inserted, expected, "step {step}");
+        assert_report(
+            &format!("the g values Dijkstra writes at step {step}"),
+            inserted,
+            expected,
+            "course-graph.toml",
+        );
     }
+    assert_report(
+        "the g of s9, taken by Dijkstra at step 12",
+        fixed1(t.steps[11].g),
+        fixed1(10.3),
+        "course-graph.toml",
+    );
 }

@@ -134,6 +134,20 @@ pub fn assert_report<T: PartialEq + std::fmt::Debug>(what: &str, got: T, report:
     assert!(got == report, "{what}: the report gives {report:?}, the data gives {got:?}.\n{}", report_note(what, data_file));
 }
 
+/// A value of our answer on the bundled data that a page states in words (an erratum's "11
+/// expansions, not 10", the nodes a heuristic overestimates): the message names the quantity,
+/// what the data gives now and what the page and this test expect, so that an instructor who
+/// changed `examples/data/FILE` on purpose knows to update the sentence with the test.
+#[track_caller]
+pub fn assert_data<T: PartialEq + std::fmt::Debug>(what: &str, got: T, expected: T, data_file: &str) {
+    assert!(
+        got == expected,
+        "{what}: the data gives {got:?}, the book's text and this test expect {expected:?}.\n\
+         If you changed examples/data/{data_file} on purpose, update the sentence of the page this \
+         names and this test with it."
+    );
+}
+
 /// As [`assert_report`], for a float within `tolerance`.
 #[track_caller]
 pub fn assert_report_close(what: &str, got: f64, report: f64, tolerance: f64, data_file: &str) {

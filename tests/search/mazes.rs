@@ -80,12 +80,17 @@ fn route_maze_reproduces_the_report_route() {
     .map(|&(x, y)| [x, y, 0])
     .collect();
     let astar = Planner::ALL.iter().position(|&p| p == Planner::AStar).unwrap();
-    assert_eq!(c.corners[astar].as_ref().unwrap(), &report_route);
+    assert_report(
+        "the A* route's corners in the route maze",
+        c.corners[astar].clone(),
+        Some(report_route),
+        "maze-route.txt",
+    );
     let (dist, count) = bfs_counts(&g, g.index([0, 0, 0]));
     let goal = g.index([3, 5, 0]);
-    assert_eq!(dist[goal], Some(26));
-    assert_eq!(count[goal], 1, "the route is the only shortest path");
-    assert_eq!(c.run(Planner::AStar).moves(), Some(26));
+    assert_report("the route maze's shortest distance (BFS)", dist[goal], Some(26), "maze-route.txt");
+    assert_report("the route maze's number of shortest paths", count[goal], 1, "maze-route.txt");
+    assert_report("the A* route's moves", c.run(Planner::AStar).moves(), Some(26), "maze-route.txt");
 }
 
 /// 3D corner to corner: A* matches an independent BFS distance; greedy's path is no shorter.
