@@ -7,6 +7,10 @@
 # The first thing it prints on a wrong answer is the numbered lines that differ (pinned, then
 # printed). It never writes a snapshot: the pinned answers are the reference, and
 # `git checkout -- src/` (or `git stash`) brings the library's own version back.
+#   UAS_ANSWER_EXAMPLES=DIR scripts/answer.sh NAME
+#                                        runs DIR/NAME, built beforehand, instead of building:
+#                                        scripts/transcripts.py checks the stub proof's copy
+#                                        (target/stub-proof/tree) this way for the book's pages
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
@@ -39,12 +43,18 @@ fi
 # flies some 200 closed loops (66 s unoptimised, 3 s at opt-level 1): it keeps the dev profile.
 opt=0
 case "$name" in ziegler_nichols) opt=1 ;; esac
-echo "building $name …" >&2
-if ! CARGO_PROFILE_DEV_OPT_LEVEL=$opt cargo build --quiet --example "$name"; then
-  echo "✘ $name: the program does not build (the compiler's messages are above)" >&2
-  exit 1
-fi
 target="${CARGO_TARGET_DIR:-$ROOT/target}"
+if [ -n "${UAS_ANSWER_EXAMPLES:-}" ]; then
+  program="$UAS_ANSWER_EXAMPLES/$name"
+  [ -x "$program" ] || { echo "error: UAS_ANSWER_EXAMPLES: no program $program" >&2; exit 2; }
+else
+  echo "building $name …" >&2
+  if ! CARGO_PROFILE_DEV_OPT_LEVEL=$opt cargo build --quiet --example "$name"; then
+    echo "✘ $name: the program does not build (the compiler's messages are above)" >&2
+    exit 1
+  fi
+  program="$target/debug/examples/$name"
+fi
 figures="$target/figures/answer"
 printed="$(mktemp)"
 pinned="$(mktemp)"
@@ -54,7 +64,7 @@ tail -n +4 "snapshots/$name.snap" > "$pinned"
 status=0
 # Its messages are held back and shown after the comparison, so that what differs is read first.
 echo "running $name …" >&2
-"$target/debug/examples/$name" --figures "$figures" > "$printed" 2> "$printed.err" || status=$?
+"$program" --figures "$figures" > "$printed" 2> "$printed.err" || status=$?
 
 # Compare line by line, trailing blank lines ignored; the first differing lines come first, also
 # when the program then stopped (a replaced function's incomplete result can stop the figure

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The stub proof: a trivial stub of every exercise function fails its answer check.
 #   scripts/stub_proof.sh
+#   scripts/stub_proof.sh --build-only   only steps 1-3: the copy and its build, for
+#                                        scripts/transcripts.py (scripts/regenerate.sh uses it)
 # For each exercise of `scripts/answer.sh --list`, tests/stubs/stubs.toml names the one library
 # function its book page names (the example and the snapshot test go through it) and a trivial
 # stub of it: an empty trace, zero coefficients, an empty result list, `Ok` of a study with no
@@ -12,11 +14,20 @@
 #     stop with a non-zero exit code), i.e. scripts/answer.sh NAME would say ✘;
 #   - without it: its output must equal the snapshot (the copy is faithful; the switch is the
 #     only difference), except for the rows marked slow, which are said to be skipped.
+# The table's [[wrong]] rows put a second switch, UAS_WRONG=NAME, into the same copy: a plausible
+# mistake, which scripts/transcripts.py runs through scripts/answer.sh for the book's pages.
+# After a successful build, target/stub-proof/source.stamp records what the copy was made from.
 # Exits 1 if a stub passes, an unswitched run fails, or an exercise has no row in the table.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 t_start=$(date +%s)
+build_only=0
+case "${1:-}" in
+  --build-only) build_only=1 ;;
+  "") ;;
+  *) echo "usage: scripts/stub_proof.sh [--build-only]" >&2; exit 2 ;;
+esac
 
 # Plain python3 (3.11, for tomllib; the standard library only): check.sh runs this while its
 # virtual environment may still be installing in the background.
@@ -27,9 +38,10 @@ tree="$work/tree"
 out="$work/out"
 table="$ROOT/tests/stubs/stubs.toml"
 
-# 1. A fresh copy of what the examples build from.
-rm -rf "$tree" "$out"
+# 1. A fresh copy of what the examples build from, and its stamp.
+rm -rf "$tree" "$out" "$work/source.stamp"
 mkdir -p "$tree" "$out"
+stamp=$("$python" "$ROOT/scripts/stub_proof.py" --stamp "$ROOT")
 cp -r Cargo.toml Cargo.lock src examples benches snapshots "$tree"/
 [ -f rustfmt.toml ] && cp rustfmt.toml "$tree"/
 
@@ -55,6 +67,11 @@ if ! (cd "$tree" && CARGO_TARGET_DIR="$target" cargo build --quiet --profile fea
 fi
 build_time=$(( $(date +%s) - t_build ))
 bin="$target/feature-build/examples"
+echo "$stamp" > "$work/source.stamp"
+if [ "$build_only" = 1 ]; then
+  echo "stub proof: the copy with the switches is built (${build_time}s): $bin"
+  exit 0
+fi
 
 # Equal as scripts/answer.sh compares: line by line, trailing blank lines ignored.
 same() {
