@@ -103,11 +103,22 @@ run_check "the crazyflie feature builds (cargo build --features crazyflie)" feat
 #     1.5 min right after it, about 1 min warm, here). It runs in the background beside checks
 #     2-5, which are mostly single-threaded Python (a cold run took 912 s with it in the
 #     foreground); its result is recorded before the browser check.
+#     Then, from the same build, the transcripts the book's pages include (snapshots/flows/*.txt:
+#     scripts/answer.sh on a stub and on a wrong version of three exercises, and an instructor's
+#     data change with the diff of its answers) are made again and must equal the committed ones
+#     (scripts/transcripts.py --check: about a second).
 stub_log="$ROOT/target/stub-proof.log"
+flows_log="$ROOT/target/transcripts.log"
 mkdir -p "$ROOT/target"
+rm -f "$ROOT/target/stub-proof.rc" "$ROOT/target/stub-proof.end"
 stub_t0=$(date +%s)
-step "check: a stub of every exercise function fails its answer check (in the background: $stub_log)"
-"$ROOT/scripts/stub_proof.sh" > "$stub_log" 2>&1 &
+step "check: a stub of every exercise function fails its answer check, then the pages' transcripts (in the background: $stub_log, $flows_log)"
+(
+  rc=0
+  "$ROOT/scripts/stub_proof.sh" > "$stub_log" 2>&1 || rc=$?
+  echo "$rc" > "$ROOT/target/stub-proof.rc"; date +%s > "$ROOT/target/stub-proof.end"
+  python3 "$ROOT/scripts/transcripts.py" --check > "$flows_log" 2>&1
+) &
 stub_pid=$!
 
 t_wait=$(date +%s)
@@ -194,27 +205,37 @@ book_build() {
   empty=$(grep -lE '<code[^>]*>\s*</code>' -r "$ROOT/book/book/html" --include='*.html' || true)
   if [ -n "$empty" ]; then echo "empty code blocks in: $empty"; return 1; fi
   # A whole-file include shows the file's ANCHOR comment lines; an anchored include drops them.
+  # Console blocks are exempt: a transcript's `git diff src/` (snapshots/flows/) shows the anchor
+  # comments of src/ as they are.
   local anchors
-  anchors=$(grep -lE 'ANCHOR(_END)?:' -r "$ROOT/book/book/html" --include='*.html' || true)
+  anchors=$(find "$ROOT/book/book/html" -name '*.html' -exec perl -0777 -ne \
+    's#<code class="language-console[^"]*">.*?</code>##gs; print "$ARGV\n" if /ANCHOR(_END)?:/' {} + || true)
   if [ -n "$anchors" ]; then echo "include anchor comments shown in: $anchors (include by anchor instead)"; return 1; fi
   "$TOOLS/venv/bin/python" "$ROOT/tests/book/check_links.py" "$ROOT/book/book/html"
 }
 run_check "book builds without errors, warnings, broken links or empty code" book_build
 
-# 1b, waited for: its output, and its result among the others.
-stub_proof_result() {
-  local status=0
-  wait "$stub_pid" || status=$?
-  cat "$stub_log"
-  return "$status"
-}
+# 1b, waited for: the stub proof's output and the transcripts', and their results among the others.
+step "waiting for the stub proof and the transcripts"
+flows_status=0
+wait "$stub_pid" || flows_status=$?
+stub_status=$(cat "$ROOT/target/stub-proof.rc" 2>/dev/null || echo 1)
+stub_t1=$(cat "$ROOT/target/stub-proof.end" 2>/dev/null || date +%s)
+cat "$stub_log"
 stub_name="a stub of every exercise function fails its answer check"
-step "waiting for the stub proof"
-if stub_proof_result; then
-  timing+=("ok    $(( $(date +%s) - stub_t0 ))s  $stub_name (in the background)")
+if [ "$stub_status" = 0 ]; then
+  timing+=("ok    $(( stub_t1 - stub_t0 ))s  $stub_name (in the background)")
 else
-  timing+=("FAIL  $(( $(date +%s) - stub_t0 ))s  $stub_name (in the background)")
+  timing+=("FAIL  $(( stub_t1 - stub_t0 ))s  $stub_name (in the background)")
   failures+=("$stub_name")
+fi
+cat "$flows_log"
+flows_name="the pages' transcripts are what the programs print (snapshots/flows/)"
+if [ "$flows_status" = 0 ]; then
+  timing+=("ok    $(( $(date +%s) - stub_t1 ))s  $flows_name (in the background)")
+else
+  timing+=("FAIL  $(( $(date +%s) - stub_t1 ))s  $flows_name (in the background)")
+  failures+=("$flows_name")
 fi
 
 # 6. Every page in headless Chromium, from disk: math rendered with KaTeX's fonts, every image

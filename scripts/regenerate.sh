@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # For instructors: after changing exercise data (examples/data/) or code, write the new answers
 # into snapshots/ and the new figures into book/src/figures/, then check that everything agrees.
-# Needs nothing beyond the README's commands (no cargo-insta). Review what changed with
-#   git diff snapshots/          (the answers, like code)
+# Needs nothing beyond the README's commands (no cargo-insta). Also rewrites the transcripts the
+# pages include (snapshots/flows/, scripts/transcripts.py). Review what changed with
+#   git diff snapshots/          (the answers and the transcripts, like code)
 # and undo all of it with
 #   git checkout -- snapshots/
 set -euo pipefail
@@ -32,6 +33,12 @@ if [ "$status" != 0 ]; then
 fi
 
 render_figures
+# The pages' transcripts (snapshots/flows/) show answers too: a student's check of three
+# exercises and an instructor's data change. Made from the stub proof's copy of the crate,
+# built again here (about a minute; the first time, with its dependencies, a few).
+step "rewriting the pages' transcripts in snapshots/flows/ (scripts/transcripts.py)"
+scripts/stub_proof.sh --build-only
+python3 scripts/transcripts.py --write
 step "what changed"
 git status --short -- snapshots/ examples/data/ || true
 cat <<'MSG'
