@@ -160,7 +160,8 @@ def student_flow(figures):
             out[f"{e}.{kind}.txt"] = git_diff({file: (original, source)}, ["--", "src/"], "git diff src/") + shown
         shown, code = answer(e, None, figures)
         if code != 0 or f"✔ {e}:" not in shown:
-            fail(f"the library's own {e} does not pass its answer check (exit code {code}):\n{shown}")
+            fail(f"the library's own {e} does not pass its answer check (exit code {code}): the pinned "
+                 f"answers are not those of the data and code as they are (scripts/regenerate.sh writes them)\n{shown}")
         out[f"{e}.restored.txt"] = "$ git checkout -- src/\n" + shown
     return out
 
