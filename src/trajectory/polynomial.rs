@@ -167,12 +167,25 @@ pub fn boundary_value_polynomial(
     duration: f64,
 ) -> Result<Polynomial, TrajectoryError> {
     // ANCHOR_END: boundary_value_polynomial_signature
-    let (c, b) = linear_system(start, end, duration)?;
-    let a = c.lu().solve(&b).ok_or(TrajectoryError::Singular(duration))?;
-    if a.iter().any(|v| !v.is_finite()) {
+    linear_system(start, end, duration)?;
+    // Solved in normalised time τ = t/T: the j-th derivative in τ is T^j times the one in t, the
+    // matrix is C at T = 1 (small whole numbers), and a_i = ã_i / T^i. An exact answer then comes
+    // out exact: C at T = 2 left a1 = 2.7e-15 of round-off where the answer is 0. At T = 1 this is
+    // C a = b itself.
+    let in_tau = |values: &[f64]| -> Vec<f64> {
+        values.iter().enumerate().map(|(j, v)| v * duration.powi(j as i32)).collect()
+    };
+    let (start_tau, end_tau) = (in_tau(start), in_tau(end));
+    if start_tau.iter().chain(&end_tau).any(|v| !v.is_finite()) {
         return Err(TrajectoryError::Singular(duration));
     }
-    Ok(Polynomial { coefficients: a.iter().copied().collect() })
+    let (c, b) = linear_system(&start_tau, &end_tau, 1.0)?;
+    let a = c.lu().solve(&b).ok_or(TrajectoryError::Singular(duration))?;
+    let coefficients: Vec<f64> = a.iter().enumerate().map(|(i, a)| a / duration.powi(i as i32)).collect();
+    if coefficients.iter().any(|v| !v.is_finite()) {
+        return Err(TrajectoryError::Singular(duration));
+    }
+    Ok(Polynomial { coefficients })
 }
 
 /// The checked conditions as the linear system C a = b that [`boundary_value_polynomial`] solves.
@@ -467,6 +480,17 @@ mod tests {
         let rows: Vec<Vec<f64>> = c.row_iter().map(|r| r.iter().copied().collect()).collect();
         assert_eq!(rows[2], vec![0.0, 0.0, 2.0, 0.0, 0.0, 0.0]);
         assert_eq!(rows[5], vec![0.0, 0.0, 2.0, 6.0, 12.0, 20.0]);
+    }
+
+    /// Solved in normalised time, the coefficients that are 0 come out 0 for any T (solved with
+    /// C(2) directly, a1 came out 2.7e-15 here).
+    #[test]
+    fn rest_to_rest_over_two_seconds_has_exact_zeros() {
+        let p = boundary_value_polynomial(&[0.0, 0.0, 0.0], &[1.0, 0.0, 0.0], 2.0).unwrap();
+        assert_eq!(p.coefficients[..3], [0.0, 0.0, 0.0]);
+        for (a, want) in p.coefficients[3..].iter().zip([10.0 / 8.0, -15.0 / 16.0, 6.0 / 32.0]) {
+            assert!((a - want).abs() < 1e-12, "a = {a}, want {want}");
+        }
     }
 
     #[test]
