@@ -69,7 +69,8 @@ def scrub(text, *extra):
 
 def git_diff(files, args, command):
     """`$ COMMAND` and what `git diff ARGS` prints when each of `files` (path → (old, new)) was
-    OLD in the index and is NEW in the working tree: a scratch repository, no user config."""
+    OLD in the index and is NEW in the working tree: a scratch repository, no user config; without
+    the `index` line of hashes."""
     with tempfile.TemporaryDirectory() as d:
         env = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "HOME": d, "GIT_CONFIG_NOSYSTEM": "1",
                "GIT_CONFIG_GLOBAL": os.devnull, "LC_ALL": "C.UTF-8"}
@@ -86,6 +87,9 @@ def git_diff(files, args, command):
         for path, (_, new) in files.items():
             (Path(d) / path).write_text(new)
         out = run("diff", "--no-color", "--no-ext-diff", *args)
+    # Git's `index OLD..NEW` line is left out: its blob hashes change with any edit anywhere in
+    # the file, which would make every such edit a stale transcript, and say nothing to a reader.
+    out = re.sub(r"(?m)^index [0-9a-f]+\.\.[0-9a-f]+(?: \d+)?\n", "", out)
     if not out:
         fail(f"`{command}` would show no change")
     return f"$ {command}\n{out}"
