@@ -25,12 +25,8 @@ set +e
 CI=true INSTA_UPDATE=no cargo test --quiet --all-targets --no-fail-fast 2>&1 | grep -vE '^(running [0-9]+ tests?|test result: ok\..*|)$'
 status=${PIPESTATUS[0]}
 set -e
-if [ "$status" != 0 ]; then
-  echo "Some tests fail with the new answers (above). A test that states a value of the report by hand"
-  echo "fails when the data no longer gives it: update that test, or keep the data if that is the point."
-  echo "Undo everything with: git checkout -- snapshots/"
-  exit "$status"
-fi
+# The figures and transcripts are written whatever that pass says: they come from the examples,
+# not from the tests, and a test that checks the report's values fails on data changed on purpose.
 
 render_figures
 # The pages' transcripts (snapshots/flows/) show answers too: a student's check of three
@@ -46,3 +42,10 @@ cat <<'MSG'
 Review every changed answer with `git diff snapshots/` (the book shows these files as they are),
 then commit them with your change. To undo: `git checkout -- snapshots/`.
 MSG
+if [ "$status" != 0 ]; then
+  echo
+  echo "✘ Some tests fail with the new answers (listed above, before the figures). A test that states a"
+  echo "value of the report by hand fails when the data no longer gives it, and says so: update or"
+  echo "delete that test, or keep the data if that is the point. Undo everything with: git checkout -- snapshots/"
+  exit "$status"
+fi

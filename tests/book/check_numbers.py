@@ -292,7 +292,8 @@ def check_words(page: pathlib.Path, text: str, tests: pathlib.Path) -> list[str]
     problems, known = [], None
     for lineno, line in enumerate(lines, 1):
         b = blocks[lineno - 1]
-        for m in WORD_DECLARED.finditer(line):
+        # A declaration shown in a code span (a page that explains the syntax) declares nothing.
+        for m in WORD_DECLARED.finditer(CODE_SPAN.sub(lambda m: " " * len(m.group(0)), line)):
             words, names = parse_word_declaration(m.group(2))
             if m.group(1) == "fixed words":
                 fixed |= words

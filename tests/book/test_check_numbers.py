@@ -230,6 +230,12 @@ def test_a_declaration_names_a_test_that_exists_and_only_words_it_covers(tmp_pat
     assert len(unused) == 1 and "page.md:3: s19 is declared but its paragraph does not state it" in unused[0]
 
 
+def test_a_declaration_shown_in_a_code_span_declares_nothing(tmp_path):
+    # A page that explains the syntax shows it in a code span: no test named, no word covered.
+    shown = "Declare it: `<!-- report words: step 8, s13 held by TEST (why) -->`, then s13."
+    assert [p.split(": ")[1] for p in words_page(tmp_path, shown)] == ["s13 is a word of the data stated by hand"]
+
+
 def test_a_word_reference_whose_label_is_missing_is_caught(tmp_path):
     problems = words_page(tmp_path, 'Its parent is {{#value answer.snap "take s99 (parent" word}}.')
     assert len(problems) == 1 and 'no line of answer.snap contains "take s99 (parent"' in problems[0]
