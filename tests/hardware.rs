@@ -183,13 +183,26 @@ fn the_judges_fail_what_they_should() {
 /// Bad logs are refused with their line and what was expected (issue 12's list).
 #[test]
 fn bad_thrust_logs_are_refused_with_their_line() {
+    // The bundled file's layout, not its values: its log's second row is edited, whatever the
+    // generator (or an instructor's real log) put there.
     let good = std::fs::read_to_string(uas::cli::bundled_data("thrust_pwm.toml")).unwrap();
-    let line_of = |needle: &str| good.lines().position(|l| l.contains(needle)).unwrap() + 1;
+    let lines: Vec<&str> = good.lines().collect();
+    let line_of = |needle: &str| lines.iter().position(|l| l.contains(needle)).unwrap() + 1;
+    let second = line_of("rows = [") + 1; // the 0-based index of the log's second row
+    let cells = |i: usize| -> Vec<&str> {
+        lines[i].trim().trim_start_matches('[').trim_end_matches(',').trim_end_matches(']').split(',').map(str::trim).collect()
+    };
+    let (first, row) = (cells(second - 1), cells(second));
+    let with_row = |new_row: String| {
+        let mut edited: Vec<&str> = lines.clone();
+        edited[second] = &new_row;
+        edited.join("\n") + "\n"
+    };
     let cases = [
         (good.replace("columns = [\"time\", \"pwm\", \"acc_z\"]", "columns = [\"time\", \"pwm\"]"), line_of("columns ="), "column named `acc_z`"),
-        (good.replace("  [0.10, 43857, 0.9852],", "  [0.00, 43857, 0.9852],"), line_of("[0.10, 43857"), "expected time to increase"),
-        (good.replace("  [0.10, 43857, 0.9852],", "  [0.10, 43857, 19.0],"), line_of("[0.10, 43857"), "full thrust"),
-        (good.replace("  [0.10, 43857, 0.9852],", "  [0.10, 43857],"), line_of("[0.10, 43857"), "expected 3 numbers"),
+        (with_row(format!("  [{}, {}, {}],", first[0], row[1], row[2])), second + 1, "expected time to increase"),
+        (with_row(format!("  [{}, {}, 19.0],", row[0], row[1])), second + 1, "full thrust"),
+        (with_row(format!("  [{}, {}],", row[0], row[1])), second + 1, "expected 3 numbers"),
     ];
     for (text, line, expected) in cases {
         let file = uas::data::DataFile::from_text("bad.toml", text);

@@ -389,17 +389,45 @@ fn library_rejects_bad_input() {
     assert_eq!(EulerSequence::parse("zxz").unwrap(), EulerSequence::ZXZ);
 }
 
-fn bundled(name: &str) -> String {
-    std::fs::read_to_string(bundled_data(name)).unwrap()
-}
-
 fn line_of(text: &str, needle: &str) -> usize {
     text.lines().position(|l| l.contains(needle)).unwrap() + 1
 }
 
+// The bad-data tests edit files of their own, not the bundled ones: an instructor who changes
+// examples/data/ changes the answers, never what these tests break.
+const ZXZ_GOOD: &str = "samples_deg = [\n  [30.0, 45.0, 60.0],\n]\nrandom_samples = 10\nseed = 1\n";
+const GIMBAL_GOOD: &str = "[[case]]\nsequence = \"ZXZ\"\nangles_deg = [40.0, 0.0, 20.0]\n";
+const PAIR_GOOD: &str = "[[pair]]\nv = [1.0, 0.0, 0.0]\nw = [0.0, 1.0, 0.0]\n";
+const COMPOSE_GOOD: &str = "q1_matrix = [\n  [1.0, 0.0, 0.0],\n  [0.0, -1.0, 0.0],\n  [0.0, 0.0, -1.0],\n]\n\
+                            q2_matrix = [\n  [-1.0, 0.0, 0.0],\n  [0.0, -1.0, 0.0],\n  [0.0, 0.0, 1.0],\n]\n";
+const RATES_GOOD: &str =
+    "attitudes_deg = [\n  [10.0, 20.0, 30.0],\n]\nbody_rate = [0.0, 0.0, 1.0]\npitch_sweep_deg = [0.0, 30.0]\n";
+const EULER_QUATERNION_GOOD: &str = "attitudes_deg = [\n  [90.0, 0.0, 0.0],\n]\nsweep_deg = [-180.0, 180.0, 2.0]\n";
+
+/// Each good file above is a valid input (so that each bad one fails for its one edit).
+#[test]
+fn the_bad_data_tests_start_from_valid_files() {
+    for (example, text) in [
+        ("zxz_matrix", ZXZ_GOOD),
+        ("gimbal_lock", GIMBAL_GOOD),
+        ("vector_to_vector", PAIR_GOOD),
+        ("quaternion_compose", COMPOSE_GOOD),
+        ("euler_rates", RATES_GOOD),
+        ("euler_quaternion", EULER_QUATERNION_GOOD),
+    ] {
+        let dir = common::scratch_dir(&format!("good_{example}"));
+        let path = dir.join("good.toml");
+        std::fs::write(&path, text).unwrap();
+        let args = ["--data", path.to_str().unwrap(), "--figures", dir.to_str().unwrap()];
+        let out = common::run_example(example, &args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{example} on its good file:\n{stderr}");
+    }
+}
+
 #[test]
 fn zxz_matrix_rejects_bad_data() {
-    let good = bundled("zxz_matrix.toml");
+    let good = ZXZ_GOOD;
     let text = good.replace("[30.0, 45.0, 60.0]", "[30.0, nan, 60.0]");
     let line = line_of(&text, "nan");
     assert_bad_input(
@@ -418,7 +446,7 @@ fn zxz_matrix_rejects_bad_data() {
 
 #[test]
 fn gimbal_lock_rejects_bad_data() {
-    let good = bundled("gimbal_lock.toml");
+    let good = GIMBAL_GOOD;
     let text = good.replacen("sequence = \"ZXZ\"", "sequence = \"ZZX\"", 1);
     let line = line_of(&text, "ZZX");
     assert_bad_input(
@@ -431,7 +459,7 @@ fn gimbal_lock_rejects_bad_data() {
 
 #[test]
 fn vector_to_vector_rejects_non_unit_and_zero_vectors() {
-    let good = bundled("vector_to_vector.toml");
+    let good = PAIR_GOOD;
     let text = good.replacen("w = [0.0, 1.0, 0.0]", "w = [0.0, 2.0, 0.0]", 1);
     let line = line_of(&text, "2.0, 0.0]");
     assert_bad_input(
@@ -446,7 +474,7 @@ fn vector_to_vector_rejects_non_unit_and_zero_vectors() {
 
 #[test]
 fn quaternion_compose_rejects_a_non_rotation() {
-    let good = bundled("quaternion_compose.toml");
+    let good = COMPOSE_GOOD;
     let text = good.replacen("[1.0, 0.0, 0.0],", "[1.0, 0.5, 0.0],", 1);
     assert_bad_input("quaternion_compose", "skew.toml", &text, &["field `q1_matrix`", "not orthonormal"]);
     let text = good.replacen("[0.0, 0.0, 1.0],\n]", "[0.0, 0.0, -1.0],\n]", 1);
@@ -455,7 +483,7 @@ fn quaternion_compose_rejects_a_non_rotation() {
 
 #[test]
 fn euler_rates_rejects_bad_data() {
-    let good = bundled("euler_rates.toml");
+    let good = RATES_GOOD;
     let text = good.replace("body_rate = [0.0, 0.0, 1.0]", "body_rate = [0.0, 1.0]");
     let line = line_of(&text, "body_rate =");
     assert_bad_input(
@@ -468,7 +496,7 @@ fn euler_rates_rejects_bad_data() {
 
 #[test]
 fn euler_quaternion_rejects_bad_data() {
-    let good = bundled("euler_quaternion.toml");
+    let good = EULER_QUATERNION_GOOD;
     let text = good.replace("sweep_deg = [-180.0, 180.0, 2.0]", "sweep_deg = [-180.0, 180.0, 0.0]");
     assert_bad_input("euler_quaternion", "step.toml", &text, &["field `sweep_deg`", "step > 0"]);
     let text = good.replace("[90.0, 0.0, 0.0]", "[90.0, inf, 0.0]");
