@@ -242,10 +242,20 @@ fn heuristic_check_figure_draws_every_searchs_pinned_path() {
             (expanded, l[path_start..].split_whitespace().map(String::from).collect())
         })
         .collect();
-    assert_eq!(panels.len(), rows.len());
-    for ((path, expanded), (pinned_expanded, pinned_path)) in panels.iter().zip(&rows) {
-        assert_eq!(path, pinned_path);
-        assert_eq!(expanded.len(), *pinned_expanded);
+    assert_eq!(panels.len(), rows.len(), "one panel per row of search_summary.snap");
+    // A panel shades each expanded node once; the table counts expansions, and A* with an
+    // inconsistent heuristic expands a reopened node again (none on the course map, some on an
+    // edited one): shaded nodes + reopenings = expansions.
+    let algorithms = uas::search::Algorithm::ALL;
+    for (((path, shaded), (pinned_expanded, pinned_path)), a) in panels.iter().zip(&rows).zip(algorithms) {
+        assert_eq!(path, pinned_path, "{a:?}: the panel's path is the pinned one");
+        let reopened = uas::search::trace(&graph, a).result.reopened;
+        assert_eq!(
+            shaded.len() + reopened,
+            *pinned_expanded,
+            "{a:?}: {} nodes shaded, {reopened} reopened; the pinned answer expands {pinned_expanded}",
+            shaded.len()
+        );
     }
 }
 

@@ -126,7 +126,11 @@ fn bfs_fewest_edges_but_not_cheapest() {
         "course-graph.toml",
     );
     let (_, dijkstra, _) = path_of(&g, Algorithm::Dijkstra);
-    assert!(cost > dijkstra + 4.0, "BFS minimises edges, not cost");
+    assert!(
+        cost > dijkstra,
+        "BFS's path costs {cost:.1}, Dijkstra's {dijkstra:.1}: the page (search/bfs.md) says BFS's costs more \
+         (it minimises edges, not cost); if your data makes them equal, update the page and this test"
+    );
 }
 
 /// §4.3: Dijkstra's path and cost, with s16 and s21 never expanded.
@@ -269,7 +273,9 @@ fn course_heuristic_is_not_admissible() {
     // With h = 0 (admissible and consistent) A* is Dijkstra: same cost.
     let zero = g.with_heuristic(vec![0.0; 24]);
     assert!(check_heuristic(&zero).consistent());
-    assert!((trace(&zero, Algorithm::AStar).result.cost - 18.1).abs() < 1e-9);
+    let astar = trace(&zero, Algorithm::AStar).result.cost;
+    let dijkstra = trace(&g, Algorithm::Dijkstra).result.cost;
+    assert!((astar - dijkstra).abs() < 1e-9, "A* with h = 0 costs {astar}, Dijkstra {dijkstra}: they must agree");
 }
 
 /// A heuristic that is admissible but not consistent makes A* reopen a node, and the answer

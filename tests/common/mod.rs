@@ -153,7 +153,8 @@ pub fn assert_data<T: PartialEq + std::fmt::Debug>(what: &str, got: T, expected:
 pub fn assert_report_close(what: &str, got: f64, report: f64, tolerance: f64, data_file: &str) {
     assert!(
         (got - report).abs() <= tolerance,
-        "{what}: the report gives {report}, the data gives {got}.\n{}",
+        "{what}: the report gives {report}, the data gives {}.\n{}",
+        (got * 1e9).round() / 1e9, // 25.8, not its round-off 25.800000000000004
         report_note(what, data_file)
     );
 }
