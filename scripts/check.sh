@@ -51,7 +51,7 @@ kill_tree() {
     kill "$p" 2>/dev/null || true
   done
 }
-trap 'for e in "${bg_jobs[@]}"; do kill_tree "${e%%:*}"; done; [ -z "${stub_pid:-}" ] || kill_tree "$stub_pid"; [ -z "${feature_pid:-}" ] || kill_tree "$feature_pid"' EXIT
+trap 'for e in "${bg_jobs[@]}"; do kill_tree "${e%%:*}"; done; [ -z "${stub_pid:-}" ] || kill_tree "$stub_pid"' EXIT
 trap 'exit 130' INT TERM
 
 step "setting up the tools (first run only: a few minutes)"
@@ -71,26 +71,6 @@ setup_time=$(( $(date +%s) - start_all ))
 #    binaries (tests/common's example_binary) and figures.sh draws the book's figures with them.
 #    They hold no tests of their own; one that gets a #[test] or #[cfg(test)] is also built and
 #    run as a test here.
-# 1a. The `crazyflie` example (Bitcraze's radio library, behind the feature of that name) is
-#     built and linked, so CI builds the feature. It has no snapshot and draws no figure. Built
-#     with the unoptimised profile `feature-build` (Cargo.toml), about 3 minutes from cold, in a
-#     target folder of its own. It starts now and builds beside check 1, whose build leaves a
-#     core idle while the library's front end runs on one and whose tests use less than two
-#     (a cold run took 913 s with it after check 1; beside the Python checks, which it slowed as
-#     much as it saved, it was no better). The stub proof (1b) waits for it: it reuses its
-#     dependencies.
-feature_build() {
-  CARGO_TARGET_DIR="$ROOT/target/feature-build" \
-    cargo build --profile feature-build --example crazyflie --features crazyflie
-}
-feature_log="$ROOT/target/feature-build.log"
-mkdir -p "$ROOT/target"
-rm -f "$ROOT/target/feature-build.end"
-feature_t0=$(date +%s)
-step "check: the crazyflie feature builds (in the background, beside check 1: ${feature_log#$ROOT/})"
-( rc=0; feature_build || rc=$?; date +%s > "$ROOT/target/feature-build.end"; exit "$rc" ) > "$feature_log" 2>&1 &
-feature_pid=$!
-
 refs="$ROOT/target/snapshot-references.txt"
 rust_tests() {
   mkdir -p "$ROOT/target"; rm -f "$refs"
@@ -105,21 +85,16 @@ rust_tests() {
 }
 run_check "cargo test (snapshots, examples, properties)" rust_tests
 
-# 1a, waited for: the crazyflie feature build started beside check 1 (above).
-step "waiting for the crazyflie feature build (its log: ${feature_log#$ROOT/})"
-feature_status=0
-wait "$feature_pid" || feature_status=$?
-feature_pid=""
-tail -n 3 "$feature_log"
-feature_name="the crazyflie feature builds (cargo build --features crazyflie)"
-feature_time="$(( $(cat "$ROOT/target/feature-build.end" 2>/dev/null || date +%s) - feature_t0 ))s"
-if [ "$feature_status" = 0 ]; then
-  timing+=("ok    $feature_time  $feature_name (beside check 1)")
-else
-  cat "$feature_log"
-  timing+=("FAIL  $feature_time  $feature_name (beside check 1)")
-  failures+=("$feature_name")
-fi
+# 1a. The `crazyflie` example (Bitcraze's radio library, behind the feature of that name) is
+#     built and linked, so CI builds the feature. It has no snapshot and draws no figure. Built
+#     with the unoptimised profile `feature-build` (Cargo.toml), about 3 minutes from cold, in a
+#     target folder of its own. (Built in the background beside the later checks, it slowed
+#     them as much as it saved: they keep both cores busy too.)
+feature_build() {
+  CARGO_TARGET_DIR="$ROOT/target/feature-build" \
+    cargo build --profile feature-build --example crazyflie --features crazyflie
+}
+run_check "the crazyflie feature builds (cargo build --features crazyflie)" feature_build
 
 # 1b. The stub proof: a trivial stub (empty trace, zeros, no runs) of every exercise function
 #     fails its answer check (scripts/stub_proof.sh, the table tests/stubs/stubs.toml). Builds a
