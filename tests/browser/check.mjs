@@ -1,7 +1,7 @@
 // Opens every page of the built book from disk in headless Chromium and checks what a reader
 // would see: math rendered by KaTeX with its fonts loaded, every image loaded, no code block
 // empty, no page error, and no request that leaves the machine; every step-through explorer
-// replays its pinned trace (explorers.mjs). Saves a screenshot per page and per explorer.
+// replays its pinned trace (explorers.mjs). Saves a screenshot per page (its first screen) and per explorer.
 //
 //   node tests/browser/check.mjs BOOK_HTML_DIR SCREENSHOT_DIR [SNAPSHOT_DIR]
 // SNAPSHOT_DIR defaults to snapshots/ of the project the book was built in (BOOK_HTML_DIR/../../..).
@@ -102,7 +102,9 @@ async function checkPage(file) {
   await page.waitForTimeout(LATE_ERROR_MS);
   if (rel !== 'print.html' && rel !== '404.html') {
     const shot = path.join(shotDir, rel.replace(/\.html$/, '.png').replaceAll(path.sep, '__'));
-    await page.screenshot({ path: shot, fullPage: true });
+    // The first screen, as a reader opens the page; BROWSER_FULL_SCREENSHOTS=1 takes whole pages
+    // (encoding them took about a quarter of this check's time: 131 s against 100 s here).
+    await page.screenshot({ path: shot, fullPage: process.env.BROWSER_FULL_SCREENSHOTS === '1' });
   }
   await page.close();
 }
