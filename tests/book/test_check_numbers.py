@@ -163,7 +163,7 @@ fn greedy_matches_the_report_path() {}
 
 /// A documented test.
 #[test]
-#[ignore]
+#[should_panic(expected = "an attribute between #[test] and fn")]
 fn astar_values_match_the_report_table() {}
 
 fn a_helper_not_a_test() {}
