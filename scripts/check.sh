@@ -9,17 +9,22 @@ cd "$ROOT"
 start_all=$(date +%s)
 failures=()
 timing=()
+# record NAME STATUS SECONDS [NOTE]: a check's result and time among the others (STATUS 0: ok).
+record() {
+  if [ "$2" = 0 ]; then
+    timing+=("ok    ${3}s  $1${4:+ $4}")
+  else
+    timing+=("FAIL  ${3}s  $1${4:+ $4}")
+    failures+=("$1")
+  fi
+}
 # run_check NAME COMMAND...: runs one check, records its time, keeps going on failure.
 run_check() {
   local name=$1; shift
-  local t0; t0=$(date +%s)
+  local t0 status=0; t0=$(date +%s)
   step "check: $name"
-  if "$@"; then
-    timing+=("ok    $(( $(date +%s) - t0 ))s  $name")
-  else
-    timing+=("FAIL  $(( $(date +%s) - t0 ))s  $name")
-    failures+=("$name")
-  fi
+  "$@" || status=$?
+  record "$name" "$status" "$(( $(date +%s) - t0 ))"
 }
 
 # background NAME COMMAND...: runs a setup step in the background, its output in
@@ -222,21 +227,11 @@ wait "$stub_pid" || flows_status=$?
 stub_status=$(cat "$ROOT/target/stub-proof.rc" 2>/dev/null || echo 1)
 stub_t1=$(cat "$ROOT/target/stub-proof.end" 2>/dev/null || date +%s)
 cat "$stub_log"
-stub_name="a stub of every exercise function fails its answer check"
-if [ "$stub_status" = 0 ]; then
-  timing+=("ok    $(( stub_t1 - stub_t0 ))s  $stub_name (in the background)")
-else
-  timing+=("FAIL  $(( stub_t1 - stub_t0 ))s  $stub_name (in the background)")
-  failures+=("$stub_name")
-fi
+record "a stub of every exercise function fails its answer check" "$stub_status" \
+  "$(( stub_t1 - stub_t0 ))" "(in the background)"
 cat "$flows_log"
-flows_name="the pages' transcripts are what the programs print (snapshots/flows/)"
-if [ "$flows_status" = 0 ]; then
-  timing+=("ok    $(( $(date +%s) - stub_t1 ))s  $flows_name (in the background)")
-else
-  timing+=("FAIL  $(( $(date +%s) - stub_t1 ))s  $flows_name (in the background)")
-  failures+=("$flows_name")
-fi
+record "the pages' transcripts are what the programs print (snapshots/flows/)" "$flows_status" \
+  "$(( $(date +%s) - stub_t1 ))" "(in the background)"
 
 # 6. Every page in headless Chromium, from disk: math rendered with KaTeX's fonts, every image
 #    loaded, no request off the machine, no page error. Screenshots in book/book/screenshots/.

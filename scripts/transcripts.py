@@ -109,9 +109,14 @@ def excerpt(diff):
     return "".join(out)
 
 
+def unswitched_env():
+    """This process's environment without the stub proof's switches: the library's own code."""
+    return {k: v for k, v in os.environ.items() if k not in ("UAS_STUB", "UAS_WRONG")}
+
+
 def answer(exercise, env_name, figures):
     """`$ scripts/answer.sh EXERCISE` and what it prints, run on the copy's program; its exit code."""
-    env = {k: v for k, v in os.environ.items() if k not in ("UAS_STUB", "UAS_WRONG")}
+    env = unswitched_env()
     env.update(UAS_ANSWER_EXAMPLES=str(BIN), CARGO_TARGET_DIR=str(figures))
     if env_name:
         env[env_name] = exercise
@@ -223,7 +228,7 @@ def instructor_flow(figures):
             data = Path(d) / Path(data_file).name
             data.write_text(text)
             p = subprocess.run([str(BIN / name), flag, str(data), "--figures", str(figures / "instructor")],
-                               capture_output=True, env={k: v for k, v in os.environ.items() if k not in ("UAS_STUB", "UAS_WRONG")})
+                               capture_output=True, env=unswitched_env())
             if p.returncode != 0:
                 fail(f"{name} {flag} (the changed {data_file}) stops with exit code {p.returncode}:\n"
                      + scrub(p.stderr.decode(errors="replace"), Path(d)))
