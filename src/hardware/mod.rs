@@ -12,6 +12,7 @@ pub mod setpoint;
 pub mod stats;
 pub mod thrust_map;
 pub mod thrust_pwm;
+pub mod wire;
 
 pub use acceptance::{AcceptanceProblem, AcceptanceStudy, ReportCascade, acceptance_tests, judge_hover, judge_step};
 pub use hoops::{HoopsProblem, HoopsStudy, LoadedHoops, hoops_flight};
