@@ -178,6 +178,16 @@ pages_in_summary() {
 }
 run_check "every page is in SUMMARY.md" pages_in_summary
 
+# 4a. The exercise table (exercises.toml) agrees with what it names: each task's function is
+#     found once in its chapter's file with its **Task** doc paragraph, its named checks are a
+#     module of tests/tasks/CHAPTER.rs, it shows in exercises that have pinned answers, and its
+#     page's "Your turn" box poses it with the table's hint; no page poses a task the table lacks
+#     (scripts/task.py --check-table). The stub proof shows each task's stub failing its checks.
+task_table() {
+  python3 "$ROOT/scripts/task.py" --check-table
+}
+run_check "the exercise table agrees with the code, the named checks and the pages" task_table
+
 # 4a. The book's own checkers and preprocessor pass their tests (tests/book/test_*.py): a number
 #     by hand, a broken link, a broken #anchor and bad TeX must each be caught.
 book_checkers() {
@@ -227,7 +237,7 @@ wait "$stub_pid" || flows_status=$?
 stub_status=$(cat "$ROOT/target/stub-proof.rc" 2>/dev/null || echo 1)
 stub_t1=$(cat "$ROOT/target/stub-proof.end" 2>/dev/null || date +%s)
 cat "$stub_log"
-record "a stub of every exercise function fails its answer check" "$stub_status" \
+record "a stub of every exercise function and task fails its answer check" "$stub_status" \
   "$(( stub_t1 - stub_t0 ))" "(in the background)"
 cat "$flows_log"
 record "the pages' transcripts are what the programs print (snapshots/flows/)" "$flows_status" \

@@ -1,6 +1,6 @@
 """Puts the stub switches of tests/stubs/stubs.toml into a copy of the crate (scripts/stub_proof.sh).
 
-    python3 scripts/stub_proof.py TABLE TREE EXERCISE...
+    python3 scripts/stub_proof.py [--tasks TASKS ROWS] TABLE TREE EXERCISE...
     python3 scripts/stub_proof.py --stamp ROOT    (what the copy is built from: see source_stamp)
     python3 scripts/stub_proof.py --self-test
 
@@ -20,6 +20,10 @@ body, becomes, on the same line,
 
 so the unswitched copy keeps the library's code and a wrong version never calls itself (WITH may
 not call FUNCTION: with the switch still set, that would recurse for ever).
+
+With `--tasks TASKS ROWS`, the `[[task]]` rows of the exercise table TASKS (exercises.toml) get a
+switch too, `UAS_STUB=TASK` returning the task's `stub`, and ROWS receives one line per task,
+tab-separated: task, the exercises it shows in (comma-separated).
 
 Prints one line per stub row for the shell script, tab-separated: exercise, entry, slow (0 or 1).
 Exits 1 with the reason on any problem.
@@ -248,7 +252,7 @@ def self_test():
 
 # What the copy's examples are built from (scripts/stub_proof.sh copies these, and snapshots/,
 # which no example reads): the copy's build is current while their stamp is unchanged.
-STAMPED = ("Cargo.toml", "Cargo.lock", "rustfmt.toml", "src", "examples", "benches")
+STAMPED = ("Cargo.toml", "Cargo.lock", "rustfmt.toml", "src", "examples", "benches", "tests/tasks.rs", "tests/tasks")
 
 
 def source_stamp(root):
@@ -271,12 +275,23 @@ def main():
         return self_test()
     if sys.argv[1:2] == ["--stamp"] and len(sys.argv) == 3:
         return print(source_stamp(sys.argv[2]))
-    if len(sys.argv) < 3:
-        fail("usage: stub_proof.py TABLE TREE EXERCISE...")
-    table, tree, exercises = Path(sys.argv[1]), Path(sys.argv[2]), sys.argv[3:]
+    args = sys.argv[1:]
+    tasks, task_rows_out = [], None
+    if args[:1] == ["--tasks"]:
+        if len(args) < 3:
+            fail("usage: stub_proof.py --tasks TASKS ROWS TABLE TREE EXERCISE...")
+        tasks = tomllib.loads(Path(args[1]).read_text()).get("task", [])
+        task_rows_out, args = Path(args[2]), args[3:]
+    if len(args) < 2:
+        fail("usage: stub_proof.py [--tasks TASKS ROWS] TABLE TREE EXERCISE...")
+    table, tree, exercises = Path(args[0]), Path(args[1]), args[2:]
     rows, wrong = read_table(table, exercises)
+    for t in tasks:
+        if t["name"] in exercises:
+            fail(f"task {t['name']} has an exercise's name: the switch would stub both")
+    task_stubs = [{"exercise": t["name"], "file": t["file"], "function": t["function"], "stub": t["stub"]} for t in tasks]
     files = {}
-    for kind, table_rows in enumerate((rows, wrong)):
+    for kind, table_rows in enumerate((rows + task_stubs, wrong)):
         for r in table_rows:
             files.setdefault(r["file"], ([], []))[kind].append(r)
     for file, (stubs, wrongs) in files.items():
@@ -286,6 +301,8 @@ def main():
         path.write_text(apply_switches(path.read_text(), file, stubs, wrongs))
     for r in rows:
         print(f"{r['exercise']}\t{r['entry']}\t{1 if r.get('slow') else 0}")
+    if task_rows_out:
+        task_rows_out.write_text("".join(f"{t['name']}\t{','.join(t['shows_in'])}\n" for t in tasks))
 
 
 if __name__ == "__main__":

@@ -16,6 +16,10 @@
 #     only difference), except for the rows marked slow, which are said to be skipped.
 # The table's [[wrong]] rows put a second switch, UAS_WRONG=NAME, into the same copy: a plausible
 # mistake, which scripts/transcripts.py runs through scripts/answer.sh for the book's pages.
+# The tasks of the exercise table (exercises.toml) get a switch too, UAS_STUB=TASK returning the
+# task's stub: with it, the task's named checks (tests/tasks.rs, built in the copy) must fail and
+# every exercise the task shows in must differ from its pinned answer; without it, every named
+# check must pass.
 # After a successful build, target/stub-proof/source.stamp records what the copy was made from.
 # Exits 1 if a stub passes, an unswitched run fails, or an exercise has no row in the table.
 set -euo pipefail
@@ -43,13 +47,15 @@ rm -rf "$tree" "$out" "$work/source.stamp"
 mkdir -p "$tree" "$out"
 stamp=$("$python" "$ROOT/scripts/stub_proof.py" --stamp "$ROOT")
 cp -r Cargo.toml Cargo.lock src examples benches snapshots "$tree"/
+mkdir -p "$tree/tests" && cp -r tests/tasks.rs tests/tasks "$tree/tests/"
 [ -f rustfmt.toml ] && cp rustfmt.toml "$tree"/
 
 # 2. The switches, in the copy only; every exercise must have its row.
 mapfile -t exercises < <(scripts/answer.sh --list | tail -n +2 | tr ' ' '\n' | sed '/^$/d')
 [ ${#exercises[@]} -gt 0 ] || { echo "stub proof: scripts/answer.sh --list lists no exercise" >&2; exit 1; }
 rows="$work/rows.tsv"
-"$python" "$ROOT/scripts/stub_proof.py" "$table" "$tree" "${exercises[@]}" > "$rows"
+task_rows="$work/task-rows.tsv"
+"$python" "$ROOT/scripts/stub_proof.py" --tasks "$ROOT/exercises.toml" "$task_rows" "$table" "$tree" "${exercises[@]}" > "$rows"
 
 # 3. One build of every exercise's example of the copy, unoptimised, in the target folder of
 #    check.sh's feature build and with that feature (it adds only the radio library's
@@ -63,6 +69,19 @@ for e in "${exercises[@]}"; do examples+=(--example "$e"); done
 t_build=$(date +%s)
 if ! (cd "$tree" && CARGO_TARGET_DIR="$target" cargo build --quiet --profile feature-build --features crazyflie "${examples[@]}"); then
   echo "stub proof: the copy with the stubs does not build (a stub of tests/stubs/stubs.toml no longer fits its function's type?)" >&2
+  exit 1
+fi
+# The tasks' named checks, from the same build (the examples built every dependency they need).
+tasks_bin=$(cd "$tree" && CARGO_TARGET_DIR="$target" cargo test --quiet --no-run --profile feature-build \
+  --features crazyflie --test tasks --message-format=json 2> "$work/tasks-build.err" |
+  "$python" -c 'import json, sys
+for line in sys.stdin:
+    m = json.loads(line)
+    if m.get("reason") == "compiler-artifact" and m.get("executable") and m["target"]["name"] == "tasks":
+        print(m["executable"])') || true
+if [ -z "$tasks_bin" ]; then
+  echo "stub proof: the copy's task checks (tests/tasks.rs) do not build (a task's stub no longer fits its function's type?):" >&2
+  cat "$work/tasks-build.err" >&2
   exit 1
 fi
 build_time=$(( $(date +%s) - t_build ))
@@ -102,10 +121,19 @@ while IFS=$'\t' read -r name entry slow; do
   jobs_list+=("$name $name")
   [ "$slow" = 1 ] || jobs_list+=("$name -")
 done < "$rows"
-export -f run
+# A task's stub, in every exercise it shows in: into $out/EXERCISE.task-TASK.{out,rc}.
+while IFS=$'\t' read -r task shows; do
+  for e in ${shows//,/ }; do jobs_list+=("$e task:$task"); done
+done < "$task_rows"
+run_task_stub() {
+  local name=$1 task=$2 base="$out/$1.task-$2" rc=0
+  UAS_STUB="$task" "$bin/$name" --figures "$out/figures-$name-$task" > "$base.out" 2> "$base.err" < /dev/null || rc=$?
+  echo "$rc" > "$base.rc"
+}
+export -f run run_task_stub
 export bin out
 printf '%s\n' "${jobs_list[@]}" | xargs -P "$(nproc 2>/dev/null || echo 2)" -L 1 \
-  bash -c 'run "$0" "$( [ "$1" = - ] || echo "$1" )"'
+  bash -c 'case "$1" in task:*) run_task_stub "$0" "${1#task:}" ;; *) run "$0" "$( [ "$1" = - ] || echo "$1" )" ;; esac'
 runs_time=$(( $(date +%s) - t_runs ))
 
 failed=0; proved=0; total=0; skipped=()
@@ -148,8 +176,40 @@ while IFS=$'\t' read -r name entry slow; do
   proved=$((proved + 1))
 done < "$rows"
 
+# The tasks: the library's version passes every named check; each stub fails its own and
+# changes every answer it shows in.
+task_total=0; task_proved=0
+if ! "$tasks_bin" --test-threads=2 > "$out/tasks.out" 2>&1; then
+  echo "task checks: the library's own functions fail a named check ✘ (tests/tasks.rs):"
+  grep -E '^test .* FAILED$' "$out/tasks.out" || tail -20 "$out/tasks.out"
+  failed=1
+fi
+while IFS=$'\t' read -r task shows; do
+  task_total=$((task_total + 1))
+  ok=1; why=()
+  rc=0; UAS_STUB="$task" "$tasks_bin" "::$task::" --test-threads=2 > "$out/task-$task.out" 2>&1 || rc=$?
+  n=$(grep -cE '^test .* FAILED$' "$out/task-$task.out" || true)
+  if [ "$rc" -eq 0 ]; then ok=0; why+=("PASSES its named checks"); else why+=("fails $n named checks"); fi
+  for e in ${shows//,/ }; do
+    tail -n +4 "snapshots/$e.snap" > "$out/$e.pinned"
+    if [ "$(cat "$out/$e.task-$task.rc")" -eq 0 ] && same "$out/$e.pinned" "$out/$e.task-$task.out"; then
+      ok=0; why+=("gives $e's pinned answer")
+    else
+      why+=("changes $e")
+    fi
+  done
+  if [ "$ok" = 1 ]; then
+    task_proved=$((task_proved + 1))
+    echo "stub of task $task: $(IFS=";"; echo "${why[*]}" | sed "s/;/, /g") ✔"
+  else
+    echo "stub of task $task: $(IFS=";"; echo "${why[*]}" | sed "s/;/, /g") ✘ — the task's checks cannot tell this stub from the answer"
+    failed=1
+  fi
+done < "$task_rows"
+
 echo
+echo "stub proof: $task_proved of $task_total task stubs fail their named checks and change their answers"
 echo "stub proof: $proved of $total stubs fail their answer check" \
   "(build ${build_time}s, runs ${runs_time}s, $(( $(date +%s) - t_start ))s in all)"
 [ ${#skipped[@]} -eq 0 ] || echo "  unswitched runs skipped as slow (table's slow = true): ${skipped[*]}"
-[ "$failed" -eq 0 ] && [ "$proved" -eq "$total" ]
+[ "$failed" -eq 0 ] && [ "$proved" -eq "$total" ] && [ "$task_proved" -eq "$task_total" ]

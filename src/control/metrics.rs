@@ -62,7 +62,20 @@ impl std::fmt::Display for MetricsError {
 impl std::error::Error for MetricsError {}
 
 // ANCHOR: step_metrics
-/// The metrics of the response `values` (at `times`, starting at the step) towards `reference`.
+/// The metrics of the response `values` (at `times` [s], starting at the step) towards `reference`.
+///
+/// **Task** `step_metrics` (`scripts/task.sh start step_metrics`). With the step Δ = r − y₀ and
+/// the progress p = (y − y₀)/Δ (0 at the start, 1 at r, for steps up and down alike), return
+/// - `rise_time`: from the first sample with p ≥ 0.1 to the first with p ≥ 0.9 (`None`: never 0.9);
+/// - `peak`, `peak_time`: the value y and the time (from `times[0]`) of the first sample of largest p;
+/// - `overshoot` [%]: 100 (p_peak − 1), and 0 when the peak never passes r;
+/// - `settling_time`: from `times[0]` to the first sample after which |p − 1| ≤ [`SETTLING_BAND`]
+///   holds to the end (0 when it always holds, `None` when the last sample is outside);
+/// - `steady_state_error`: r − y at the last sample.
+///
+/// Errors: fewer than two samples, or times and values of different lengths: `TooFewSamples`; a
+/// time or value that is NaN or infinite: `NotFinite` with its sample's index; r = y₀: `NoStep`.
+/// Checked by `tests/tasks/control.rs` and the attitude and position steps' pinned answers.
 pub fn step_metrics(times: &[f64], values: &[f64], reference: f64) -> Result<StepMetrics, MetricsError> {
     if times.len() < 2 || times.len() != values.len() {
         return Err(MetricsError::TooFewSamples);

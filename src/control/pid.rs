@@ -90,9 +90,22 @@ impl Pid {
         Self { settings, integral: 0.0, filtered_rate: None, previous_error: None, saturated: false }
     }
 
-    /// One update: the output for error `error = r − y` and measured rate `rate = ẏ`, to be held
-    /// for `dt` seconds; the integral then advances by `error · dt` unless the output is
-    /// saturated and the error would drive it further out (conditional integration).
+    /// One update: the output for error `error = r − y` and measured rate `rate = ẏ` (units of y
+    /// per second), to be held for `dt` [s]; the integral then advances by `error · dt` unless the
+    /// output is saturated and the error would drive it further out (conditional integration).
+    ///
+    /// **Task** `pid_update` (`scripts/task.sh start pid_update`). Return
+    /// u = K_p e + K_i I − K_d ẏ_f, where I is the integral of the error *before* this sample, and
+    /// - the rate of the D term is `rate` when `derivative_of` is `Measurement`, and −(e − e_prev)/dt
+    ///   when it is `Error` (0 on the first update: there is no previous error yet);
+    /// - with `derivative_filter` T_f > 0 that rate is filtered, ẏ_f ← ẏ_f + dt/(T_f + dt)·(ẏ − ẏ_f),
+    ///   the first sample taken as it is;
+    /// - with an `output_limit` the output is clamped to ±limit, and `saturated` records whether
+    ///   the clamp acted;
+    /// - then I ← I + e·dt, except when saturated with e of the sign of the unclamped output.
+    ///
+    /// Keep `previous_error` and `filtered_rate` for the next call. Checked by
+    /// `tests/tasks/control.rs` and the attitude and position steps' pinned answers.
     pub fn update(&mut self, error: f64, rate: f64, dt: f64) -> f64 {
         let PidSettings { gains, derivative_of, output_limit, derivative_filter } = self.settings;
         // The rate the derivative term opposes: ẏ, or −ė (so both read "− K_d · rate").

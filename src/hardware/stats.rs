@@ -55,6 +55,17 @@ pub enum FitError {
 }
 
 /// Fits y ≈ X β by least squares (SVD), with [`CONFIDENCE`] intervals from Student's t.
+///
+/// **Task** `least_squares` (`scripts/task.sh start least_squares`). X has n rows (samples) and
+/// k columns (unknowns). Return every field of [`LeastSquares`]: β minimising |y − Xβ|; the
+/// residuals r = y − Xβ; s² = Σr²/(n − k) and `residual_std` s; the standard errors √(s² (XᵀX)⁻¹ᵢᵢ),
+/// computed without forming XᵀX (it squares the conditioning); the half-widths t · SE with
+/// t = [`student_t_quantile`]`(0.5 + CONFIDENCE / 2, n − k)`; the RMS and the largest |residual|;
+/// R² = 1 − Σr²/Σ(y − ȳ)² (1 when y is constant); the degrees of freedom n − k.
+///
+/// Errors: n ≤ k: `TooFewPoints`; a singular value at most 1e-12 of the largest (dependent
+/// columns, or X all zero): `RankDeficient`. Checked by `tests/tasks/hardware.rs` and the
+/// thrust-to-PWM and motion-capture pages' pinned answers.
 pub fn least_squares(x: &DMatrix<f64>, y: &DVector<f64>) -> Result<LeastSquares, FitError> {
     let (n, k) = x.shape();
     if n <= k {

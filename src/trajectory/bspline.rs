@@ -95,6 +95,17 @@ fn ratio(a: f64, b: f64) -> f64 {
 
 // ANCHOR: basis
 /// N_{k,p}(u): the k-th B-spline basis function of degree p on `knots` (Cox–de Boor).
+///
+/// **Task** `bspline_basis` (`scripts/task.sh start bspline_basis`). Return
+/// - for degree 0: 1 when u_k ≤ u < u_(k+1), else 0; the last non-empty knot interval is closed,
+///   so that u = u_max belongs to it;
+/// - for degree p > 0: (u − u_k)/(u_(k+p) − u_k) · N_(k,p−1)(u)
+///   + (u_(k+p+1) − u)/(u_(k+p+1) − u_(k+1)) · N_(k+1,p−1)(u), where a ratio whose denominator is
+///   0 (repeated knots) counts as 0;
+/// - 0 when no such function exists on these knots (k + p + 1 ≥ the number of knots).
+///
+/// The knots are finite and non-decreasing (the callers check). Checked by
+/// `tests/tasks/trajectory.rs` and the B-spline page's pinned answer.
 pub fn basis(knots: &[f64], k: usize, degree: usize, u: f64) -> f64 {
     if k + degree + 1 >= knots.len() {
         return 0.0;

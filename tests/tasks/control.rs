@@ -1,0 +1,214 @@
+//! Checks of the Control chapter's tasks.
+
+mod pid_update {
+    use crate::close;
+    use uas::control::pid::{DerivativeOf, Pid, PidGains, PidSettings};
+
+    fn pid(kp: f64, ki: f64, kd: f64) -> Pid {
+        Pid::new(PidSettings::plain(PidGains::new(kp, ki, kd)))
+    }
+
+    #[test]
+    fn proportional_term_is_kp_times_the_error() {
+        let mut p = pid(2.0, 0.0, 0.0);
+        close(p.update(0.5, 0.0, 0.1), 1.0, 1e-12, "K_p = 2, e = 0.5: the output must be K_p·e");
+        close(p.update(-0.25, 0.0, 0.1), -0.5, 1e-12, "K_p = 2, e = −0.25: the output must be K_p·e");
+    }
+
+    #[test]
+    fn integral_uses_the_errors_before_this_sample() {
+        let mut p = pid(0.0, 1.0, 0.0);
+        close(
+            p.update(1.0, 0.0, 0.1),
+            0.0,
+            1e-12,
+            "K_i = 1, first update: the integral is still 0 when the output is computed",
+        );
+        close(
+            p.update(1.0, 0.0, 0.1),
+            0.1,
+            1e-12,
+            "K_i = 1, second update after e = 1 for 0.1 s: the integral must be e·dt = 0.1",
+        );
+        close(
+            p.update(2.0, 0.0, 0.5),
+            0.2,
+            1e-12,
+            "K_i = 1, third update: the integral must be 0.1 + 0.1 = 0.2",
+        );
+        close(p.integral(), 1.2, 1e-12, "after e = 2 for 0.5 s more, integral()");
+    }
+
+    #[test]
+    fn derivative_on_the_measurement_opposes_the_rate() {
+        let mut p = pid(0.0, 0.0, 0.5);
+        close(p.update(1.0, 2.0, 0.1), -1.0, 1e-12, "K_d = 0.5, measured rate 2: the D term must be −K_d·ẏ");
+    }
+
+    #[test]
+    fn derivative_on_the_error_has_no_kick_at_the_first_update() {
+        let mut p = Pid::new(PidSettings {
+            derivative_of: DerivativeOf::Error,
+            ..PidSettings::plain(PidGains::new(0.0, 0.0, 0.5))
+        });
+        close(
+            p.update(1.0, 99.0, 0.1),
+            0.0,
+            1e-12,
+            "derivative on the error, first update: no previous error, so the D term must be 0 (and the measured rate is not used)",
+        );
+        close(
+            p.update(0.5, 99.0, 0.1),
+            -2.5,
+            1e-12,
+            "derivative on the error, e from 1 to 0.5 in 0.1 s: the D term must be K_d·ė = 0.5·(−5)",
+        );
+    }
+
+    #[test]
+    fn the_filter_moves_the_rate_part_way() {
+        let mut p = Pid::new(PidSettings {
+            derivative_filter: 0.1,
+            ..PidSettings::plain(PidGains::new(0.0, 0.0, 1.0))
+        });
+        close(p.update(0.0, 0.0, 0.1), 0.0, 1e-12, "filtered D term, first sample (rate 0): taken as it is");
+        close(
+            p.update(0.0, 2.0, 0.1),
+            -1.0,
+            1e-12,
+            "T_f = dt = 0.1 s, rate from 0 to 2: the filtered rate must move half way, to 1",
+        );
+    }
+
+    #[test]
+    fn the_output_is_clamped_and_stops_the_integral_winding_up() {
+        let mut p = Pid::new(PidSettings {
+            output_limit: Some(1.0),
+            ..PidSettings::plain(PidGains::new(10.0, 1.0, 0.0))
+        });
+        close(
+            p.update(1.0, 0.0, 0.1),
+            1.0,
+            1e-12,
+            "K_p·e = 10 with a limit of 1: the output must be clamped to 1",
+        );
+        assert!(p.saturated(), "the clamp acted, so saturated() must be true");
+        close(
+            p.integral(),
+            0.0,
+            1e-12,
+            "saturated with the error pushing further out: the integral must not advance",
+        );
+        close(
+            p.update(-0.05, 0.0, 0.1),
+            -0.5,
+            1e-12,
+            "e = −0.05 inside the limit: the output is K_p·e + K_i·I",
+        );
+        assert!(!p.saturated(), "the clamp did not act, so saturated() must be false");
+        close(p.integral(), -0.005, 1e-12, "unsaturated: the integral advances by e·dt");
+    }
+}
+
+mod step_metrics {
+    use crate::close;
+    use uas::control::metrics::{MetricsError, step_metrics};
+
+    #[test]
+    fn a_first_order_response_has_the_textbook_metrics() {
+        // y = 1 − e^(−t): rise ln 9, settles (2 %) at ln 50, never passes 1.
+        let times: Vec<f64> = (0..=10_000).map(|i| i as f64 * 0.001).collect();
+        let values: Vec<f64> = times.iter().map(|t| 1.0 - (-t).exp()).collect();
+        let m = step_metrics(&times, &values, 1.0).expect("a valid response");
+        close(
+            m.rise_time.expect("rise time: the response reaches 90 %"),
+            9f64.ln(),
+            2e-3,
+            "rise time of 1 − e^(−t): 10 % to 90 % is ln 9 s",
+        );
+        close(
+            m.settling_time.expect("settling time: the response settles"),
+            50f64.ln(),
+            2e-3,
+            "settling time of 1 − e^(−t): within 2 % from ln 50 s",
+        );
+        close(m.overshoot, 0.0, 0.0, "overshoot of a response that never passes r");
+        close(m.steady_state_error, (-10f64).exp(), 1e-12, "steady-state error: r − y at the last sample");
+    }
+
+    #[test]
+    fn overshoot_is_the_peak_past_the_reference_in_percent_of_the_step() {
+        let times = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        let m = step_metrics(&times, &[2.0, 2.6, 3.2, 2.95, 3.01, 3.0], 3.0).expect("a valid response");
+        close(m.overshoot, 20.0, 1e-9, "a step from 2 to 3 peaking at 3.2: overshoot in % of the step");
+        close(m.peak, 3.2, 0.0, "peak: the value of the sample of largest progress");
+        close(m.peak_time, 2.0, 0.0, "peak time");
+        assert_eq!(
+            m.rise_time,
+            Some(1.0),
+            "rise time: first sample at 10 % (t = 1) to first at 90 % (t = 2) is 1 s"
+        );
+        assert_eq!(
+            m.settling_time,
+            Some(4.0),
+            "settling time: 2.95 at t = 3 is outside the 2 % band, so the response settles at t = 4"
+        );
+    }
+
+    #[test]
+    fn a_downward_step_is_measured_the_same_way() {
+        let times = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let m = step_metrics(&times, &[1.0, 0.5, -0.2, 0.01, 0.0], 0.0).expect("a valid response");
+        close(
+            m.overshoot,
+            20.0,
+            1e-9,
+            "a step from 1 down to 0 reaching −0.2: overshoot 20 % (measured in the step's direction)",
+        );
+        assert_eq!((m.peak, m.peak_time), (-0.2, 2.0), "peak of a downward step: its lowest sample");
+        assert_eq!(m.rise_time, Some(1.0), "rise time of a downward step");
+    }
+
+    #[test]
+    fn times_count_from_the_first_sample() {
+        let times = [10.0, 11.0, 12.0, 13.0];
+        let m = step_metrics(&times, &[0.0, 0.5, 1.0, 1.0], 1.0).expect("a valid response");
+        assert_eq!(m.peak_time, 2.0, "peak time counts from times[0] = 10 s");
+        assert_eq!(m.settling_time, Some(2.0), "settling time counts from times[0] = 10 s");
+    }
+
+    #[test]
+    fn settling_is_zero_when_always_inside_and_none_when_the_end_is_outside() {
+        let times = [0.0, 1.0, 2.0];
+        let m = step_metrics(&times, &[0.0, 0.5, 0.8], 1.0).expect("a valid response");
+        assert_eq!(m.rise_time, None, "never at 90 %: no rise time");
+        assert_eq!(m.settling_time, None, "last sample outside the band: no settling time");
+        let m = step_metrics(&times, &[0.0, 1.0, 1.0], 1.0).expect("a valid response");
+        assert_eq!(m.settling_time, Some(1.0), "inside the band from t = 1 on");
+    }
+
+    #[test]
+    fn bad_responses_get_their_error() {
+        assert_eq!(
+            step_metrics(&[0.0], &[0.0], 1.0),
+            Err(MetricsError::TooFewSamples),
+            "one sample: TooFewSamples"
+        );
+        assert_eq!(
+            step_metrics(&[0.0, 1.0, 2.0], &[0.0, 1.0], 1.0),
+            Err(MetricsError::TooFewSamples),
+            "3 times but 2 values: TooFewSamples"
+        );
+        assert_eq!(
+            step_metrics(&[0.0, 1.0, 2.0], &[0.0, f64::NAN, 1.0], 1.0),
+            Err(MetricsError::NotFinite { index: 1 }),
+            "value 1 is NaN: NotFinite at index 1"
+        );
+        assert_eq!(
+            step_metrics(&[0.0, f64::INFINITY, 2.0], &[0.0, 0.5, 1.0], 1.0),
+            Err(MetricsError::NotFinite { index: 1 }),
+            "time 1 is infinite: NotFinite at index 1"
+        );
+        assert_eq!(step_metrics(&[0.0, 1.0], &[1.0, 2.0], 1.0), Err(MetricsError::NoStep), "r = y0: NoStep");
+    }
+}
