@@ -52,7 +52,9 @@ pub enum MetricsError {
 impl std::fmt::Display for MetricsError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Self::TooFewSamples => write!(f, "a step response needs at least two samples (and one time per sample)"),
+            Self::TooFewSamples => {
+                write!(f, "a step response needs at least two samples (and one time per sample)")
+            }
             Self::NoStep => write!(f, "the reference equals the initial value: there is no step to measure"),
             Self::NotFinite { index } => write!(f, "sample {index} of the response is not finite"),
         }
@@ -96,8 +98,11 @@ pub fn step_metrics(times: &[f64], values: &[f64], reference: f64) -> Result<Ste
         (Some(i), Some(j)) => Some(times[j] - times[i]),
         _ => None,
     };
-    let (peak_index, peak_progress) =
-        progress.iter().copied().enumerate().fold((0, f64::NEG_INFINITY), |best, (i, p)| if p > best.1 { (i, p) } else { best });
+    let (peak_index, peak_progress) = progress
+        .iter()
+        .copied()
+        .enumerate()
+        .fold((0, f64::NEG_INFINITY), |best, (i, p)| if p > best.1 { (i, p) } else { best });
     let last_outside = progress.iter().rposition(|p| (p - 1.0).abs() > SETTLING_BAND);
     let settling_time = match last_outside {
         None => Some(0.0),
@@ -148,6 +153,9 @@ mod tests {
         let m = step_metrics(&times, &[0.0, 0.5, 0.8], 1.0).unwrap();
         assert_eq!((m.rise_time, m.settling_time), (None, None));
         assert_eq!(step_metrics(&times, &[0.0, 1.0, 2.0], 0.0), Err(MetricsError::NoStep));
-        assert_eq!(step_metrics(&times, &[0.0, f64::NAN, 2.0], 1.0), Err(MetricsError::NotFinite { index: 1 }));
+        assert_eq!(
+            step_metrics(&times, &[0.0, f64::NAN, 2.0], 1.0),
+            Err(MetricsError::NotFinite { index: 1 })
+        );
     }
 }

@@ -181,7 +181,10 @@ mod tests {
 
     #[test]
     fn the_output_is_clamped_and_the_integral_does_not_wind_up() {
-        let mut c = Pid::new(PidSettings { output_limit: Some(1.0), ..PidSettings::plain(PidGains::new(10.0, 1.0, 0.0)) });
+        let mut c = Pid::new(PidSettings {
+            output_limit: Some(1.0),
+            ..PidSettings::plain(PidGains::new(10.0, 1.0, 0.0))
+        });
         for _ in 0..100 {
             assert_eq!(c.update(1.0, 0.0, 0.1), 1.0);
         }
@@ -194,7 +197,10 @@ mod tests {
 
     #[test]
     fn on_the_error_the_derivative_follows_the_reference() {
-        let mut c = Pid::new(PidSettings { derivative_of: DerivativeOf::Error, ..PidSettings::plain(PidGains::new(0.0, 0.0, 2.0)) });
+        let mut c = Pid::new(PidSettings {
+            derivative_of: DerivativeOf::Error,
+            ..PidSettings::plain(PidGains::new(0.0, 0.0, 2.0))
+        });
         assert_eq!(c.update(0.0, 123.0, 0.1), 0.0, "the measured rate is not used");
         // The error ramps by 0.5 per 0.1 s: ė = 5, u = K_d ė = 10.
         assert!((c.update(0.5, 0.0, 0.1) - 10.0).abs() < 1e-12);
@@ -203,7 +209,10 @@ mod tests {
 
     #[test]
     fn the_filter_lags_the_rate() {
-        let mut c = Pid::new(PidSettings { derivative_filter: 0.09, ..PidSettings::plain(PidGains::new(0.0, 0.0, 1.0)) });
+        let mut c = Pid::new(PidSettings {
+            derivative_filter: 0.09,
+            ..PidSettings::plain(PidGains::new(0.0, 0.0, 1.0))
+        });
         assert_eq!(c.update(0.0, 0.0, 0.01), 0.0);
         // α = 0.01 / (0.09 + 0.01) = 0.1 of the way to the new rate.
         assert!((c.update(0.0, 1.0, 0.01) + 0.1).abs() < 1e-15);
