@@ -184,7 +184,7 @@ run_check "every page is in SUMMARY.md" pages_in_summary
 #     page's "Your turn" box poses it with the table's hint; no page poses a task the table lacks
 #     (scripts/task.py --check-table). The stub proof shows each task's stub failing its checks.
 task_table() {
-  python3 "$ROOT/scripts/task.py" --check-table
+  python3 "$ROOT/scripts/task.py" --self-test && python3 "$ROOT/scripts/task.py" --check-table
 }
 run_check "the exercise table agrees with the code, the named checks and the pages" task_table
 

@@ -9,6 +9,8 @@
     scripts/task.sh reset NAME           the library's version back
     python3 scripts/task.py --check-table   (the check command) the table against the code, the
                                          named checks, the pages and the exercises
+    python3 scripts/task.py --self-test     (the check command, first) that --check-table fails
+                                         on each kind of disagreement
 
 A task's named checks are the module `NAME` of tests/tasks/CHAPTER.rs (`cargo test --test tasks
 NAME::`): small inputs worked by hand, each failure saying in the task's words what is wrong.
@@ -50,7 +52,8 @@ class TaskError(Exception):
     """A problem with the table or a command's argument: printed, exit code 2."""
 
 
-def load_table(path=TABLE):
+def load_table(path=None):
+    path = path or TABLE
     try:
         data = tomllib.loads(path.read_text())
     except (OSError, tomllib.TOMLDecodeError) as e:
@@ -527,9 +530,65 @@ def check_table():
     return 1 if problems else 0
 
 
+def self_test():
+    """Proof that --check-table fails on each kind of disagreement, on a small tree of its own."""
+    global ROOT, TABLE
+    import contextlib
+    import io
+    import shutil
+
+    files = {
+        "exercises.toml": '[[task]]\nname = "t1"\nchapter = "control"\npage = "control/p.md"\n'
+                          'file = "src/control/a.rs"\nfunction = "f"\nshows_in = ["ex"]\nstub = "0"\nhint = "Hint H."\n',
+        "src/control/a.rs": "/// **Task** `t1`: return 1.\npub fn f() -> u8 {\n    1\n}\n",
+        "tests/tasks/control.rs": "mod t1 {\n}\n",
+        "book/src/SUMMARY.md": "- [P](control/p.md)\n",
+        "book/src/control/p.md": "# P\n\n## Your turn\n\n> scripts/task.sh start t1\n>\n> Hint H.\n",
+        "examples/ex.rs": "fn main() {}\n",
+        "snapshots/ex.snap": "---\nsource: x\n---\n1\n",
+    }
+    cases = [
+        (None, None, None, ""),
+        ("src/control/a.rs", "fn f()", "fn g()", "cannot find the one body of `fn f`"),  # renamed
+        ("src/control/a.rs", "**Task** `t1`", "Task", "has no '**Task** `t1`' paragraph"),
+        ("tests/tasks/control.rs", "mod t1", "mod t2", "`mod t2` is no task"),          # checks missing
+        ("book/src/control/p.md", "start t1", "start t9", "names task t9"),               # another task
+        ("book/src/control/p.md", "Hint H.", "Another hint.", "does not give the table's hint"),
+        ("book/src/control/p.md", "## Your turn", "## Notes", "has no 'Your turn' section"),
+        ("exercises.toml", '["ex"]', '["gone"]', "shows_in names gone"),
+        ("exercises.toml", '"src/control/a.rs"', '"src/search/a.rs"', "not in the chapter's module"),
+        ("book/src/SUMMARY.md", "control/p.md", "control/q.md", "is not in SUMMARY.md"),
+        ("exercises.toml", 'name = "t1"', 'name = "ex"', "the name is an exercise's too"),
+    ]
+    saved = ROOT, TABLE
+    try:
+        for file, old, new, expect in cases:
+            with tempfile.TemporaryDirectory() as d:
+                root = Path(d)
+                for name, text in files.items():
+                    (root / name).parent.mkdir(parents=True, exist_ok=True)
+                    (root / name).write_text(text.replace(old, new) if name == file else text)
+                ROOT, TABLE = root, root / "exercises.toml"
+                out = io.StringIO()
+                with contextlib.redirect_stdout(out):
+                    try:
+                        code = check_table()
+                    except TaskError as e:
+                        code, _ = 1, print(e)
+                if file is None:
+                    assert code == 0, out.getvalue()
+                else:
+                    assert code == 1 and expect in out.getvalue(), (file, old, new, expect, out.getvalue())
+    finally:
+        ROOT, TABLE = saved
+    print(f"task table: the check's self-test passes ({len(cases) - 1} kinds of disagreement caught, the good table passes)")
+
+
 def main(argv):
     if argv[:1] == ["--check-table"]:
         return check_table()
+    if argv[:1] == ["--self-test"]:
+        return self_test()
     usage = ("usage: scripts/task.sh list | start NAME | check NAME [--show] | status | watch NAME | reset NAME\n"
              "  (the tasks: scripts/task.sh list; each is posed in the 'Your turn' box of its page)")
     if not argv or argv[0] in ("-h", "--help", "help"):
