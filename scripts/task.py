@@ -279,7 +279,7 @@ def quantity(pinned, printed):
     return "its words", None
 
 
-def compare_answer(exercise, show):
+def compare_answer(exercise, show, name="NAME"):
     """None if the program reproduces its pinned answer, else what differs (a few lines)."""
     snap = ROOT / "snapshots" / f"{exercise}.snap"
     pinned = snap.read_text().splitlines()[3:]
@@ -294,13 +294,14 @@ def compare_answer(exercise, show):
     for i, (a, b) in enumerate(zip(pinned, printed), 1):
         if a != b:
             words, position = quantity(a, b)
-            where = f"number {position} after '{words}'" if position else words
+            ordinal = {1: "1st", 2: "2nd", 3: "3rd"}.get(position, f"{position}th")
+            where = f"its {ordinal} number, after '{words}'" if position else words
             out = [f"{exercise}: line {i} of {len(pinned)} differs from the pinned answer, at {where}:",
                    f"    yours:  {b}"]
             if show:
                 out.append(f"    pinned: {a}")
             else:
-                out.append("    (scripts/task.sh check NAME --show prints the pinned line)")
+                out.append(f"    (scripts/task.sh check {name} --show prints the pinned line)")
             return out
     if len(pinned) != len(printed):
         out = [f"{exercise}: printed {len(printed)} lines where the pinned answer has {len(pinned)}"]
@@ -348,7 +349,7 @@ def verdict(name, show=False, quiet=False):
     for exercise in row["shows_in"]:
         progress(f"  running {exercise} …")
         try:
-            diff = compare_answer(exercise, show)
+            diff = compare_answer(exercise, show, name)
         except BuildFailed as e:
             say(f"✘ {name}: {exercise} does not build. The compiler's first error:\n{e}")
             return "wrong"

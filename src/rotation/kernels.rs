@@ -37,6 +37,12 @@ pub fn cross<T: Real>(a: &Vec3<T>, b: &Vec3<T>) -> Vec3<T> {
 
 // ANCHOR: hamilton
 /// The Hamilton product p ⊗ q (ij = k): the rotation q first, then p.
+///
+/// **Task** `hamilton_product` (`scripts/task.sh start hamilton_product`). Return p ⊗ q for
+/// quaternions written w + x i + y j + z k (scalar first), multiplied out term by term with
+/// i² = j² = k² = ijk = −1, so ij = k, jk = i, ki = j and the reversed products negated. Use
+/// only `+`, `−` and `*` of `T`: the operation counts of §1.6 count them, so your product shows in
+/// that table too. Checked by `tests/tasks/rotation.rs` and the pinned answers of §1.5 and §1.6.
 pub fn hamilton<T: Real>(p: &Quat<T>, q: &Quat<T>) -> Quat<T> {
     Quat {
         w: p.w * q.w - p.x * q.x - p.y * q.y - p.z * q.z,
