@@ -14,7 +14,9 @@ pub mod thrust_map;
 pub mod thrust_pwm;
 pub mod wire;
 
-pub use acceptance::{AcceptanceProblem, AcceptanceStudy, ReportCascade, acceptance_tests, judge_hover, judge_step};
+pub use acceptance::{
+    AcceptanceProblem, AcceptanceStudy, ReportCascade, acceptance_tests, judge_hover, judge_step,
+};
 pub use hoops::{HoopsProblem, HoopsStudy, LoadedHoops, hoops_flight};
 pub use mocap::{MocapProblem, MocapStudy, mocap_calibration};
 pub use pilot::{Pilot, TimedSetpoint, dry_run};
