@@ -18,12 +18,8 @@ mod trajectory;
 /// `got` within `tol` of `want`, or a failure naming the quantity in the task's words.
 #[track_caller]
 fn close(got: f64, want: f64, tol: f64, what: &str) {
-    assert!(
-        (got - want).abs() <= tol,
-        "{what}: got {}, expected {} (within {tol:e})",
-        short(got),
-        short(want)
-    );
+    let within = if tol == 0.0 { "exactly".to_string() } else { format!("within {tol:e}") };
+    assert!((got - want).abs() <= tol, "{what}: got {}, expected {} ({within})", short(got), short(want));
 }
 
 /// A number as a reader writes it: at most 9 decimals, no trailing zeros (0.2, not 0.20000000000000018).
