@@ -8,6 +8,10 @@
 //! cargo run --example crazyflie --features crazyflie -- --uri radio://0/80/2M/E7E7E7E7E7
 //! ```
 //!
+//! Both fly the plan of `examples/data/flight_plan.toml`: take-off from the floor, the route, a
+//! descent ramp to the floor, the motors cut only on the ground; a plan that leaves the cage is
+//! refused before take-off.
+//!
 //! A real flight needs a positioning system (motion capture, Lighthouse or Loco) feeding the
 //! Crazyflie's estimator: the pilot reads `stateEstimate.*` at the setpoint rate.
 
@@ -18,9 +22,12 @@ use std::time::{Duration, Instant};
 use clap::Parser;
 use uas::cli;
 use uas::fixed::fixed;
-use uas::hardware::mocap::{MocapProblem, Waypoint};
-use uas::hardware::pilot::{Pilot, route_reference, state_from_estimate};
-use uas::hardware::{AcceptanceProblem, CrazyflieSetpoint, ThrustPwmProblem, dry_run, mocap_calibration};
+use uas::hardware::mocap::MocapProblem;
+use uas::hardware::flight_plan::Phase;
+use uas::hardware::pilot::{MOTORS_OFF, Pilot, state_from_estimate};
+use uas::hardware::{
+    AcceptanceProblem, CrazyflieSetpoint, FlightPlan, FlightPlanProblem, ThrustPwmProblem, dry_run, mocap_calibration,
+};
 use uas::model::Vehicle;
 
 /// Fly the calibrated maze route on a Crazyflie (report §7.1–7.2).
@@ -37,8 +44,11 @@ struct Args {
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("thrust_pwm.toml"))]
     thrust: PathBuf,
     /// The aircraft.
-    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("crazyflie.toml"))]
+    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("crazyflie-with-markers.toml"))]
     vehicle: PathBuf,
+    /// The flight area (the cage) and the landing.
+    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("flight_plan.toml"))]
+    plan: PathBuf,
     /// Radio URI; without one the first Crazyflie a scan finds.
     #[arg(long)]
     uri: Option<String>,
@@ -58,11 +68,15 @@ struct Args {
     output: cli::FigureArgs,
 }
 
-fn print_setpoint(t: f64, waypoint: usize, s: &CrazyflieSetpoint) {
+const HEADER: &str = "  t [s]    wp  z [m] roll [°] pitch [°] yaw [°/s] thrust";
+
+fn print_setpoint(t: f64, phase: Phase, z: f64, s: &CrazyflieSetpoint) {
     let f = |v: f32| fixed(v as f64, 3);
     println!(
-        "{:>7} {waypoint:>3} {:>8} {:>8} {:>8} {:>6}",
+        "{:>7} {:>5} {:>6} {:>8} {:>8} {:>8} {:>6}",
         fixed(t, 2),
+        phase.to_string(),
+        fixed(z, 3),
         f(s.roll),
         f(s.pitch),
         f(s.yaw_rate),
@@ -87,6 +101,8 @@ fn main() -> ExitCode {
         let (thrust, _) = ThrustPwmProblem::load(&args.thrust)?;
         let (problem, pairs, maze) = MocapProblem::load(&args.data)?;
         let route = mocap_calibration(&problem, &pairs, &maze)?.route;
+        // Refused here, before any radio: a plan with a point outside the cage.
+        let plan = FlightPlan::from_route(&route, args.segment, &FlightPlanProblem::load(&args.plan)?)?;
         let runtime = tokio::runtime::Builder::new_current_thread().enable_all().build()?;
         let link = crazyflie_lib::crazyflie_link::LinkContext::new();
         let uri = match (&args.uri, args.dry_run) {
@@ -103,32 +119,33 @@ fn main() -> ExitCode {
                     "dry run: no radio flight; the setpoints a flight would send, {} per second:",
                     args.rate
                 );
-                println!("  t [s]  wp roll [°] pitch [°] yaw [°/s] thrust");
-                let setpoints = dry_run(&vehicle, &gains, thrust.firmware, &route, args.segment, args.rate)?;
+                println!("{HEADER}");
+                let run = dry_run(&vehicle, &gains, thrust.firmware, &plan, args.rate)?;
                 let start = Instant::now();
-                for s in &setpoints {
+                for s in &run.setpoints {
                     if !args.no_wait {
                         let due = Duration::from_secs_f64(s.time);
                         std::thread::sleep(due.saturating_sub(start.elapsed()));
                     }
-                    print_setpoint(s.time, s.waypoint, &s.setpoint);
+                    print_setpoint(s.time, s.phase, s.position[2], &s.setpoint);
                 }
                 Ok(())
             }
-            Some(uri) => runtime.block_on(fly(&link, &uri, &vehicle, &gains, &thrust, &route, &args)),
+            Some(uri) => runtime.block_on(fly(&link, &uri, &vehicle, &gains, &thrust, &plan, &args)),
         }
     })
 }
 
 /// The real flight: unlock the thrust, then every 1/rate s read the estimate and send the
-/// pilot's setpoint; a zero-thrust setpoint and a stop notification at the end, or on any error.
+/// pilot's setpoint, until the plan's landing has put the aircraft on the ground; then the
+/// motors off and a stop notification, also on any error or when the plan's time is up.
 async fn fly(
     link: &crazyflie_lib::crazyflie_link::LinkContext,
     uri: &str,
     vehicle: &Vehicle,
     gains: &AcceptanceProblem,
     thrust: &ThrustPwmProblem,
-    route: &[Waypoint],
+    plan: &FlightPlan,
     args: &Args,
 ) -> Result<(), Box<dyn std::error::Error>> {
     use crazyflie_lib::subsystems::log::LogPeriod;
@@ -151,13 +168,11 @@ async fn fly(
     }
     let period_ms = (1000.0 / args.rate).round().max(10.0) as u64;
     let stream = block.start(LogPeriod::from_millis(period_ms)?).await?;
-    let reference = route_reference(route, args.segment);
     let mut pilot = Pilot::new(vehicle, gains, thrust.firmware);
     cf.commander.setpoint_rpyt(0.0, 0.0, 0.0, 0).await?; // unlocks the thrust
     let start = Instant::now();
-    let horizon = args.segment * route.len() as f64;
     let result: Result<(), Box<dyn std::error::Error>> = async {
-        while start.elapsed().as_secs_f64() < horizon {
+        while start.elapsed().as_secs_f64() < plan.deadline() {
             let sample = stream.next().await?;
             let v = |n: &str| sample.data.get(n).map(|x| x.to_f64_lossy()).unwrap_or(f64::NAN);
             let state = state_from_estimate(
@@ -168,14 +183,19 @@ async fn fly(
                 v(names[8]),
             );
             let t = start.elapsed().as_secs_f64();
-            let s = pilot.setpoint(&state, &reference(t), period_ms as f64 / 1000.0);
+            if plan.touched_down(t, state[2]) {
+                print_setpoint(t, Phase::Landed, state[2], &MOTORS_OFF);
+                return Ok(());
+            }
+            let s = pilot.setpoint(&state, &plan.reference(t), period_ms as f64 / 1000.0);
             cf.commander.setpoint_rpyt(s.roll, s.pitch, s.yaw_rate, s.thrust).await?;
-            print_setpoint(t, ((t / args.segment) as usize).min(route.len() - 1), &s);
+            print_setpoint(t, plan.phase(t), state[2], &s);
         }
-        Ok(())
+        Err("the plan's time was up before touchdown: motors cut in the air".into())
     }
     .await;
-    cf.commander.setpoint_rpyt(0.0, 0.0, 0.0, 0).await?;
+    let m = MOTORS_OFF;
+    cf.commander.setpoint_rpyt(m.roll, m.pitch, m.yaw_rate, m.thrust).await?;
     cf.commander.notify_setpoint_stop(0).await?;
     cf.disconnect().await;
     let _ = &args.output;

@@ -25,7 +25,7 @@ struct Args {
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("hoops.toml"))]
     data: PathBuf,
     /// The aircraft.
-    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("crazyflie.toml"))]
+    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("crazyflie-with-markers.toml"))]
     vehicle: PathBuf,
     #[command(flatten)]
     output: cli::FigureArgs,

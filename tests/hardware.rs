@@ -153,7 +153,7 @@ fn mocap_calibration_answer_is_pinned() {
 /// §7.2's tests on the simulated Crazyflie: both pass, with the numbers behind them.
 #[test]
 fn acceptance_answer_is_pinned() {
-    let vehicle = uas::model::Vehicle::bundled("crazyflie.toml").unwrap();
+    let vehicle = uas::model::Vehicle::bundled("crazyflie-with-markers.toml").unwrap();
     let problem = AcceptanceProblem::load(uas::cli::bundled_data("acceptance.toml")).unwrap();
     let study = acceptance_tests(&vehicle, &problem).unwrap();
     pin_text!("acceptance", study.to_string());
@@ -220,32 +220,105 @@ fn bad_thrust_logs_are_refused_with_their_line() {
     assert!(e.contains("few.toml:") && e.contains("expected from 4"), "{e}");
 }
 
-/// The crazyflie example's dry run, through the library: the route flown on the simulated
-/// aircraft and the setpoints sent at 50 Hz, summarised (the example prints all of them).
+/// The crazyflie example's dry run, through the library: the plan flown on the simulated
+/// aircraft and the setpoints sent at 50 Hz, summarised (the example prints all of them). The
+/// stream is read as the firmware would: it starts and ends on the floor, inside the cage, never
+/// below the idle thrust in the air, and cuts the motors only on the ground.
 #[test]
 fn crazyflie_dry_run_is_pinned() {
-    use uas::hardware::setpoint::THRUST_MAX;
-    let vehicle = uas::model::Vehicle::bundled("crazyflie.toml").unwrap();
+    use uas::hardware::pilot::{AIRBORNE_MIN_THRUST, MOTORS_OFF};
+    use uas::hardware::flight_plan::Phase;
+    let vehicle = uas::model::Vehicle::bundled("crazyflie-with-markers.toml").unwrap();
     let gains = AcceptanceProblem::load(uas::cli::bundled_data("acceptance.toml")).unwrap();
     let (thrust, _) = ThrustPwmProblem::bundled().unwrap();
     let (problem, pairs, maze) = MocapProblem::bundled().unwrap();
     let route = mocap_calibration(&problem, &pairs, &maze).unwrap().route;
-    let setpoints = dry_run(&vehicle, &gains, thrust.firmware, &route, 3.0, 50.0).unwrap();
-    let mut text = format!("{} setpoints over {} waypoints, 50 per second\n", setpoints.len(), route.len());
-    text += "  t [s]  wp roll [°] pitch [°] yaw [°/s] thrust\n";
-    for s in setpoints.iter().step_by(150) {
-        let p = s.setpoint;
-        let f = |v: f32| uas::fixed::fixed(v as f64, 3);
-        text += &format!("{:>7} {:>3} {:>8} {:>8} {:>8} {:>6}\n", uas::fixed::fixed(s.time, 2), s.waypoint, f(p.roll), f(p.pitch), f(p.yaw_rate), p.thrust);
+    let plan = FlightPlan::from_route(&route, 3.0, &FlightPlanProblem::bundled().unwrap()).unwrap();
+    let run = dry_run(&vehicle, &gains, thrust.firmware, &plan, 50.0).unwrap();
+    let s = &run.setpoints;
+    let f = |v: f64, d: usize| uas::fixed::fixed(v, d);
+    let mut text = format!(
+        "{} setpoints, 50 per second: {} waypoints, the landing ramp from t = {} s, touchdown at t = {} s\n",
+        s.len(), plan.waypoints.len(), f(plan.landing_start(), 2), f(run.touchdown, 2)
+    );
+    if let Some(p) = plan.report_landing {
+        text += &format!("the report's landing point ({}, {}, {}) m, {} m above the floor: left out, the plan ramps down to the floor\n",
+            f(p[0], 3), f(p[1], 3), f(p[2], 3), f(p[2] - plan.floor(), 3));
     }
-    let max = |f: fn(&CrazyflieSetpoint) -> f32| setpoints.iter().map(|s| f(&s.setpoint).abs()).fold(0.0f32, f32::max);
-    text += &format!("largest |roll| {:.3}°, |pitch| {:.3}°, thrust {}..{}\n", max(|s| s.roll), max(|s| s.pitch),
-        setpoints.iter().map(|s| s.setpoint.thrust).min().unwrap(), setpoints.iter().map(|s| s.setpoint.thrust).max().unwrap());
+    text += "  t [s]    wp  z [m] roll [°] pitch [°] yaw [°/s] thrust\n";
+    let line = |p: &uas::hardware::TimedSetpoint| {
+        let c = p.setpoint;
+        format!("{:>7} {:>5} {:>6} {:>8} {:>8} {:>8} {:>6}\n", f(p.time, 2), p.phase.to_string(), f(p.position[2], 3),
+            f(c.roll as f64, 3), f(c.pitch as f64, 3), f(c.yaw_rate as f64, 3), c.thrust)
+    };
+    for p in s.iter().step_by(150) {
+        text += &line(p);
+    }
+    text += "...\n";
+    for p in &s[s.len() - 3..] {
+        text += &line(p);
+    }
+    let airborne = &s[..s.len() - 1];
+    let max = |g: fn(&CrazyflieSetpoint) -> f32| airborne.iter().map(|p| g(&p.setpoint).abs()).fold(0.0f32, f32::max);
+    let (lo, hi) = (airborne.iter().map(|p| p.setpoint.thrust).min().unwrap(), airborne.iter().map(|p| p.setpoint.thrust).max().unwrap());
+    let (zlo, zhi) = s.iter().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.position[2]), b.max(p.position[2])));
+    text += &format!("in the air: largest |roll| {}°, |pitch| {}°, thrust {lo}..{hi}; height {} to {} m\n",
+        f(max(|c| c.roll) as f64, 3), f(max(|c| c.pitch) as f64, 3), f(zlo, 3), f(zhi, 3));
     pin_text!("crazyflie_dry_run", text);
-    assert_eq!(setpoints.len(), 50 * 3 * route.len() + 1, "one setpoint every 20 ms, both ends included");
-    let hover = thrust.firmware.pwm_for(vehicle.mass * vehicle.gravity).unwrap();
-    let last = setpoints.last().unwrap().setpoint.thrust as f64;
-    assert!(last > 0.0 && last <= THRUST_MAX as f64 && (last - hover).abs() < 0.2 * hover, "{last} vs hover {hover}");
+
+    let (first, last) = (s[0], s[s.len() - 1]);
+    assert_eq!((first.phase, first.position), (Phase::Waypoint(0), plan.take_off()), "starts on the floor under the first waypoint");
+    assert_eq!((last.phase, last.setpoint), (Phase::Landed, MOTORS_OFF), "ends with the motors cut");
+    assert!(last.position[2] <= plan.floor() + plan.landing.touchdown_height, "cut on the ground, at z = {}", last.position[2]);
+    for p in airborne {
+        assert!(p.setpoint.thrust >= AIRBORNE_MIN_THRUST, "thrust {} in the air at t = {} s", p.setpoint.thrust, p.time);
+        assert!(p.phase != Phase::Landed && plan.inside(p.position), "{p:?}");
+    }
+    assert!(s.windows(2).all(|w| (w[1].time - w[0].time - 0.02).abs() < 1e-9), "one setpoint every 20 ms");
+    assert!(run.touchdown > plan.ramp_end() - 1.0 && run.touchdown < plan.deadline(), "touchdown at {} s", run.touchdown);
+}
+
+/// The report's aircraft (`crazyflie-with-markers.toml`, flown by acceptance, hoops and the dry
+/// run) weighs what Bitcraze's map holds up at the report's measured hover PWM, the Thrust to
+/// PWM page's answer; it is the bare airframe otherwise, its inertia scaled with the mass.
+#[test]
+fn the_report_aircraft_weighs_what_its_hover_pwm_holds_up() {
+    let marked = uas::model::Vehicle::bundled("crazyflie-with-markers.toml").unwrap();
+    let bare = uas::model::Vehicle::bundled("crazyflie.toml").unwrap();
+    let (problem, samples) = ThrustPwmProblem::bundled().unwrap();
+    let held = thrust_pwm(&problem, &samples).unwrap().firmware_mass_at_anchor;
+    assert!((marked.mass - held).abs() < 5e-5, "{} kg in the file, the map holds up {held} kg", marked.mass);
+    assert!((problem.vehicle.mass - marked.mass).abs() < 1e-12, "the thrust log is read with the same mass");
+    let ratio = marked.mass / bare.mass;
+    for a in 0..3 {
+        assert!((marked.inertia[a] / bare.inertia[a] - ratio).abs() < 1e-4, "inertia {a}: {:?} vs {:?}", marked.inertia, bare.inertia);
+    }
+    assert_eq!(
+        (marked.thrust_coefficient, marked.arm_length, marked.max_rotor_speed, marked.rotors, marked.gravity),
+        (bare.thrust_coefficient, bare.arm_length, bare.max_rotor_speed, bare.rotors, bare.gravity)
+    );
+}
+
+/// A plan that leaves the cage is refused before take-off, with its first point outside and the
+/// line of `[cage]`: a cage 1 m lower than the route's top floor.
+#[test]
+fn a_plan_outside_the_cage_is_refused_before_take_off() {
+    let text = std::fs::read_to_string(uas::cli::bundled_data("flight_plan.toml")).unwrap();
+    let mut table: toml::Table = text.parse().unwrap();
+    let cage = table.get_mut("cage").and_then(|c| c.as_table_mut()).unwrap();
+    let top = cage["max"].as_array().unwrap()[2].as_float().unwrap();
+    let max: Vec<toml::Value> = cage["max"].as_array().unwrap()[..2].iter().cloned().chain([toml::Value::Float(top - 1.0)]).collect();
+    cage.insert("max".into(), toml::Value::Array(max));
+    let path = common::scratch_dir("low_cage").join("flight_plan.toml");
+    let written = toml::to_string(&table).unwrap();
+    std::fs::write(&path, &written).unwrap();
+    let cage_line = written.lines().position(|l| l.trim() == "[cage]").unwrap() + 1;
+    let (problem, pairs, maze) = MocapProblem::bundled().unwrap();
+    let route = mocap_calibration(&problem, &pairs, &maze).unwrap().route;
+    let e = FlightPlan::from_route(&route, 3.0, &FlightPlanProblem::load(&path).unwrap()).unwrap_err().to_string();
+    let top_floor = route.iter().position(|w| w.position[2] > top - 1.0 - 0.2).unwrap();
+    assert!(e.contains(&format!("flight_plan.toml:{cage_line}: field `cage`: the flight plan leaves the cage")), "{e}");
+    assert!(e.contains(&format!("waypoint {top_floor} at")) && e.contains("outside z ∈"), "{e}");
 }
 
 /// The hoops file's text with `edit` applied to its parsed table, in a scratch folder beside
@@ -271,7 +344,7 @@ fn hoop_tables(table: &mut toml::Table) -> &mut Vec<toml::Value> {
 /// alone (the report's model) lags it by far more.
 #[test]
 fn hoops_answer_is_pinned() {
-    let vehicle = uas::model::Vehicle::bundled("crazyflie.toml").unwrap();
+    let vehicle = uas::model::Vehicle::bundled("crazyflie-with-markers.toml").unwrap();
     let mission = HoopsProblem::load(uas::cli::bundled_data("hoops.toml")).unwrap();
     let study = hoops_flight(&vehicle, &mission).unwrap();
     pin_text!("hoops", study.to_string());
@@ -317,7 +390,7 @@ fn a_rim_in_the_way_ends_the_flight_at_the_hoop() {
         let hoop = hoop_tables(t)[1].as_table_mut().unwrap();
         hoop.insert("radius".into(), toml::Value::Float(0.08));
     });
-    let vehicle = uas::model::Vehicle::bundled("crazyflie.toml").unwrap();
+    let vehicle = uas::model::Vehicle::bundled("crazyflie-with-markers.toml").unwrap();
     let study = hoops_flight(&vehicle, &HoopsProblem::load(&path).unwrap()).unwrap();
     for f in &study.flights {
         let (hoop, t, _) = f.contact.unwrap_or_else(|| panic!("{} flies through an 8 cm hoop", f.name));

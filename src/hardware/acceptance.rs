@@ -1,7 +1,7 @@
 //! Exercise 7.2's acceptance tests: functions that judge a flight log (hover within 10 cm of the
 //! reference for 10 s; a 1 m step in x with under 30 cm of overshoot), run here on simulated
 //! Crazyflie flights with the report's §7.2 gains through the Control chapter's cascade.
-//! Input: `examples/data/acceptance.toml` and the airframe `examples/data/crazyflie.toml`.
+//! Input: `examples/data/acceptance.toml` and the report's airframe `examples/data/crazyflie-with-markers.toml`.
 
 use std::fmt;
 use std::path::Path;

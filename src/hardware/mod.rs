@@ -4,6 +4,7 @@
 //! in `examples/crazyflie.rs`.
 
 pub mod acceptance;
+pub mod flight_plan;
 pub mod hoops;
 pub mod log;
 pub mod mocap;
@@ -19,7 +20,8 @@ pub use acceptance::{
 };
 pub use hoops::{HoopsProblem, HoopsStudy, LoadedHoops, hoops_flight};
 pub use mocap::{MocapProblem, MocapStudy, mocap_calibration};
-pub use pilot::{Pilot, TimedSetpoint, dry_run};
+pub use flight_plan::{FlightPlan, FlightPlanProblem};
+pub use pilot::{DryRun, Pilot, TimedSetpoint, dry_run};
 pub use setpoint::{AttitudeCommand, CrazyflieSetpoint, SetpointLimits, THRUST_MAX, to_setpoint};
 pub use stats::{FitError, LeastSquares, least_squares};
 pub use thrust_map::{FirmwareMap, LinearMapping, PWM_FULL};

@@ -5,8 +5,10 @@
 //! report:                PWM = c0 + c1 u
 //! ```
 //!
-//! The firmware map is from Bitcraze's crazyflie-firmware,
-//! `src/modules/src/power_distribution_quadrotor.c` (a = 0.091492681, b = 0.067673604).
+//! The firmware map is from Bitcraze's crazyflie-firmware release 2025.02,
+//! `src/modules/src/power_distribution_quadrotor.c` (a = 0.091492681, b = 0.067673604). Commit
+//! 3893c67f removed it; from release 2025.09 the firmware models a motor's thrust from its
+//! voltage instead (`VMOTOR2THRUST*` in `platform_defaults_cf2.h`).
 
 use serde::{Deserialize, Serialize};
 

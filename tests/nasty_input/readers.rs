@@ -188,7 +188,7 @@ pub fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
             "acceptance",
             "acceptance.toml",
             |p| {
-                let v = Vehicle::load(bundled_data("crazyflie.toml")).unwrap();
+                let v = Vehicle::load(bundled_data("crazyflie-with-markers.toml")).unwrap();
                 Ok(shown(uas::hardware::acceptance_tests(&v, &uas::hardware::AcceptanceProblem::load(p)?)))
             },
             8,
@@ -197,8 +197,27 @@ pub fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
             "hoops",
             "hoops.toml",
             |p| {
-                let v = Vehicle::load(bundled_data("crazyflie.toml")).unwrap();
+                let v = Vehicle::load(bundled_data("crazyflie-with-markers.toml")).unwrap();
                 Ok(shown(uas::hardware::hoops_flight(&v, &uas::hardware::HoopsProblem::load(p)?)))
+            },
+            8,
+        ),
+        (
+            "flight plan",
+            "flight_plan.toml",
+            |p| {
+                use uas::hardware::{FlightPlan, FlightPlanProblem};
+                let problem = FlightPlanProblem::load(p)?;
+                let (mocap, pairs, maze) = uas::hardware::MocapProblem::bundled().unwrap();
+                let route = uas::hardware::mocap_calibration(&mocap, &pairs, &maze).unwrap().route;
+                let v = Vehicle::load(bundled_data("crazyflie-with-markers.toml")).unwrap();
+                let gains = uas::hardware::AcceptanceProblem::load(bundled_data("acceptance.toml")).unwrap();
+                let (thrust, _) = uas::hardware::ThrustPwmProblem::bundled().unwrap();
+                Ok(FlightPlan::from_route(&route, 3.0, &problem).map_err(|e| e.to_string()).and_then(|plan| {
+                    let run = uas::hardware::dry_run(&v, &gains, thrust.firmware, &plan, 50.0).map_err(|e| e.to_string())?;
+                    let last = run.setpoints.last().map(|s| s.position[2]).unwrap_or_default();
+                    Ok(format!("{} setpoints, touchdown at t = {:.3} s, z = {last:.3} m", run.setpoints.len(), run.touchdown))
+                }))
             },
             8,
         ),
