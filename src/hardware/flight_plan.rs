@@ -87,7 +87,9 @@ impl FlightPlanProblem {
         ] {
             positive(&file, field, v)?;
             if v > hi {
-                return Err(file.error(field, format!("expected a value above 0 and at most {hi}, found {v}")));
+                return Err(
+                    file.error(field, format!("expected a value above 0 and at most {hi}, found {v}"))
+                );
             }
         }
         problem.origin = Some((file.path().to_path_buf(), file.line_of("cage")));
@@ -179,12 +181,22 @@ impl FlightPlan {
                 }
             }
         }
-        Ok(Self { waypoints: waypoints.to_vec(), segment, cage, landing: problem.landing, report_landing: None })
+        Ok(Self {
+            waypoints: waypoints.to_vec(),
+            segment,
+            cage,
+            landing: problem.landing,
+            report_landing: None,
+        })
     }
 
     /// The plan through a calibrated route's corners. The report's own landing point, 1 m below
     /// the last corner (still in the air), is left out: the plan lands on the floor instead.
-    pub fn from_route(route: &[Waypoint], segment: f64, problem: &FlightPlanProblem) -> Result<Self, DataError> {
+    pub fn from_route(
+        route: &[Waypoint],
+        segment: f64,
+        problem: &FlightPlanProblem,
+    ) -> Result<Self, DataError> {
         let corners = &route[..route.len().saturating_sub(1)];
         let mut plan = Self::new(&corners.iter().map(|w| w.position).collect::<Vec<_>>(), segment, problem)?;
         plan.report_landing = route.last().map(|w| w.position);
@@ -319,15 +331,23 @@ mod tests {
         assert!((plan.reference(7.0)[2] - 1.0).abs() < 1e-12, "0.5 m/s for 1 s from 1.5 m");
         assert_eq!(plan.reference(100.0)[2], 0.0, "the ramp stops at the floor");
         assert_eq!((plan.ramp_end(), plan.deadline()), (9.0, 14.0));
-        assert!(!plan.touched_down(5.0, 0.0) && plan.touched_down(6.5, 0.02) && !plan.touched_down(6.5, 0.04));
+        assert!(
+            !plan.touched_down(5.0, 0.0) && plan.touched_down(6.5, 0.02) && !plan.touched_down(6.5, 0.04)
+        );
         assert_eq!(plan.take_off(), [1.0, 1.0, 0.0]);
     }
 
     #[test]
     fn a_plan_leaving_the_cage_is_refused_with_its_first_point_outside() {
         let p = problem(CAGE).unwrap();
-        let e = FlightPlan::new(&[[1.0, 1.0, 0.5], [3.9, 1.0, 1.5], [1.0, 1.0, 2.6]], 3.0, &p).unwrap_err().to_string();
-        assert!(e.contains("plan.toml:1:") && e.contains("waypoint 1 at (3.900, 1.000, 1.500) m is outside x ∈ [0.200, 3.800] m"), "{e}");
+        let e = FlightPlan::new(&[[1.0, 1.0, 0.5], [3.9, 1.0, 1.5], [1.0, 1.0, 2.6]], 3.0, &p)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("plan.toml:1:")
+                && e.contains("waypoint 1 at (3.900, 1.000, 1.500) m is outside x ∈ [0.200, 3.800] m"),
+            "{e}"
+        );
         assert!(e.contains("by 0.100 m"), "{e}");
         let e = FlightPlan::new(&[[0.1, 1.0, 0.5]], 3.0, &p).unwrap_err().to_string();
         assert!(e.contains("the take-off point at (0.100, 1.000, 0.000)"), "{e}");
@@ -338,11 +358,14 @@ mod tests {
 
     #[test]
     fn bad_cages_and_landings_are_refused_with_their_field() {
-        let e = problem(&CAGE.replace("max = [4.0, 3.0, 2.5]", "max = [4.0, 0.3, 2.5]")).unwrap_err().to_string();
+        let e =
+            problem(&CAGE.replace("max = [4.0, 3.0, 2.5]", "max = [4.0, 0.3, 2.5]")).unwrap_err().to_string();
         assert!(e.contains("cage.max") && e.contains("y max above its min"), "{e}");
         let e = problem(&CAGE.replace("descent_speed = 0.5", "descent_speed = 0.0")).unwrap_err().to_string();
         assert!(e.contains("landing.descent_speed"), "{e}");
-        let e = problem(&CAGE.replace("touchdown_height = 0.03", "touchdown_height = 3.0")).unwrap_err().to_string();
+        let e = problem(&CAGE.replace("touchdown_height = 0.03", "touchdown_height = 3.0"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("landing.touchdown_height") && e.contains("at most 0.5"), "{e}");
     }
 }
