@@ -62,6 +62,25 @@ fn the_poles_are_the_loops_on_paper() {
     }
 }
 
+/// The slow tail is a near pole–zero cancellation: the slow pole lies within 5 % of the PI zero
+/// −K_i/K_p, so its term is a few % of the step, and what it leaves at the end of the run is the
+/// error the flown steps end with (within 3e-4 of the step: the sampling and the allocation).
+#[test]
+fn the_slow_tail_is_a_near_pole_zero_cancellation() {
+    let study = attitude_study();
+    for t in &study.tails {
+        assert!((t.slow_pole / t.zero - 1.0).abs() < 0.05, "{}: pole {} zero {}", t.name, t.slow_pole, t.zero);
+        assert!(t.residue > 0.01 && t.residue < 0.05, "{}: residue {}", t.name, t.residue);
+    }
+    for p in &study.tail_predictions {
+        for r in study.runs.iter().filter(|r| r.step.name == p.step) {
+            let m = r.metrics.iter().find(|c| c.channel == p.channel).and_then(|c| c.metrics).unwrap();
+            let size = r.metrics[0].reference.abs();
+            assert!((m.steady_state_error - p.error).abs() < 3e-4 * size, "{} ({}): flown {}, tail {}", p.step, r.model, m.steady_state_error, p.error);
+        }
+    }
+}
+
 /// Signs: a positive roll tilts the thrust towards −y, a positive pitch towards +x (ÿ = −g φ,
 /// ẍ = g θ at hover), and neither moves the heading; the yaw step moves nothing else. "Nothing"
 /// is round-off: the four rotor speeds come out of a square root, so a rotor pair meant to be equal
@@ -238,6 +257,39 @@ fn position_step_answer_is_pinned() {
     assert!(measured.runs.iter().filter(|r| !r.run.completed()).count() > measured.runs.len() / 2);
 }
 
+/// The start rule: with every PID new at the step (the chapter's rule) the attitude derivative on
+/// the error never sees the step, and x overshoots a little; with the PIDs already running it sees
+/// the step, brakes at once, and x rises later without overshoot. On the measured rate the rule
+/// changes nothing, so that file flies no second set.
+#[test]
+fn the_start_rule_changes_the_step_on_the_error_only() {
+    let study = position_study("position_step.toml");
+    assert_eq!(study.running_start.len(), study.problem.step.len() * 2);
+    for running in &study.running_start {
+        let new = study.runs.iter().find(|r| r.step == running.step && r.model == running.model && r.start == position_step::Start::Hover).unwrap();
+        for (a, b) in new.metrics.iter().zip(&running.metrics) {
+            let (a, b) = (a.metrics.unwrap(), b.metrics.unwrap());
+            assert!(a.overshoot > 0.5 && b.overshoot == 0.0, "{}: {} then {}", running.step.name, a.overshoot, b.overshoot);
+            assert!(b.rise_time.unwrap() > a.rise_time.unwrap() + 1.0 && b.settling_time.unwrap() > a.settling_time.unwrap() + 3.0);
+        }
+    }
+    assert!(position_study("position_step_measured_rate.toml").running_start.is_empty());
+}
+
+/// The inner loop on paper: the same poles whichever the derivative, one zero (−K_i/K_p) on the
+/// measured rate and two on the error, whose bandwidth is wider.
+#[test]
+fn the_derivative_on_the_error_widens_the_inner_loop() {
+    let study = position_study("position_step.toml");
+    let [measured, error] = &study.inner_loops[..] else { panic!("two variants") };
+    assert_eq!(measured.poles, error.poles);
+    assert!(error.flown && !measured.flown);
+    let a = study.problem.attitude;
+    assert!(measured.zeros.len() == 1 && (measured.zeros[0].re + a.ki / a.kp).abs() < 1e-12);
+    assert_eq!(error.zeros.len(), 2);
+    assert!(error.bandwidth.unwrap() > 1.5 * measured.bandwidth.unwrap(), "{:?} vs {:?}", error.bandwidth, measured.bandwidth);
+}
+
 /// The dip the report attributes to not starting from hover: from hover the altitude hardly
 /// moves (the tilt is compensated); dropped, it falls by metres before the loop catches it.
 #[test]
@@ -248,6 +300,7 @@ fn the_dip_in_z_comes_from_the_drop() {
         match (r.start, r.model) {
             (Start::Hover, _) => assert!(r.lowest_z() > -0.01, "{}: {}", r.step.name, r.lowest_z()),
             (Start::Dropped, _) => assert!(r.lowest_z() < -1.0, "{}: {}", r.step.name, r.lowest_z()),
+            (Start::HoverRunning, _) => panic!("{}: the running start is not among the runs", r.step.name),
         }
     }
 }

@@ -55,6 +55,13 @@ impl<'a> AttitudeController<'a> {
         Self { vehicle, pids, clamped: false }
     }
 
+    /// This controller with every PID running at rest before its first update
+    /// ([`Pid::running_at_rest`]): the other start rule.
+    pub fn running_at_rest(mut self) -> Self {
+        self.pids = self.pids.map(Pid::running_at_rest);
+        self
+    }
+
     /// The rotor speeds for reference `r` = (φ*, θ*, ψ*, z*) in state `x`, held for `dt`.
     pub fn rotor_speeds(&mut self, x: &EulerState, r: &AttitudeReference, dt: f64) -> RotorSpeeds {
         let [roll, pitch, yaw] = self.angular_accelerations(x, [r[0], r[1], r[2]], dt);

@@ -12,6 +12,7 @@ use super::attitude::{AttitudeController, AttitudeSettings};
 use super::flight::{ModelKind, fly, step_reference};
 use super::metrics::{StepMetrics, step_metrics};
 use super::poles::{ContinuousLoop, Poles, closed_loop_poles};
+use super::slow_tail::{SlowTail, TailPrediction, write_slow_tails};
 use super::spec::{LoopSpec, PidSpec, attitude_settings};
 use crate::data::{DataError, DataFile, check_names, require_finite};
 use crate::fixed::{bound, fixed};
@@ -165,6 +166,10 @@ pub struct AttitudeStepStudy {
     pub runs: Vec<AttitudeStepRun>,
     /// The continuous closed loop's poles at hover, on each model.
     pub poles: Vec<Poles>,
+    /// The angle loops' and the altitude loop's slow pole, on paper: why the steps creep.
+    pub tails: Vec<SlowTail>,
+    /// What those predict for each step's channel at the end of its run.
+    pub tail_predictions: Vec<TailPrediction>,
 }
 
 /// One run's stepped channel as sampled, with the metrics computed from it.
@@ -243,9 +248,27 @@ pub fn attitude_steps(vehicle: &Vehicle, problem: &AttitudeStepProblem) -> Resul
     let poles = ModelKind::BOTH
         .map(|model| closed_loop_poles(&ContinuousLoop { vehicle, model, attitude: problem.settings(), horizontal: None }))
         .to_vec();
-    Ok(AttitudeStepStudy { vehicle: vehicle.name.clone(), problem: problem.clone(), runs, poles })
+    let tails = SlowTail::of_controller(vehicle, &problem.attitude, &problem.altitude, problem.flight.horizon);
+    let tail_predictions = tail_predictions(problem, &tails);
+    Ok(AttitudeStepStudy { vehicle: vehicle.name.clone(), problem: problem.clone(), runs, poles, tails, tail_predictions })
 }
 // ANCHOR_END: attitude_steps
+
+/// Each stepped channel's r − y at the horizon, by its loop's tail (angles: `tails[0]`, z: `tails[1]`).
+fn tail_predictions(problem: &AttitudeStepProblem, tails: &[SlowTail]) -> Vec<TailPrediction> {
+    problem
+        .step
+        .iter()
+        .flat_map(|step| {
+            let reference = step.reference();
+            CHANNELS.iter().enumerate().filter(move |(i, _)| reference[*i] != 0.0).map(move |(i, (_, channel, _))| TailPrediction {
+                step: step.name.clone(),
+                channel: channel.to_string(),
+                error: reference[i] * tails[usize::from(i == 3)].error_at_horizon,
+            })
+        })
+        .collect()
+}
 
 /// Shows a channel's value in its table unit (degrees for angles).
 fn scale_of(channel: &str) -> (f64, &'static str) {
@@ -332,7 +355,15 @@ impl fmt::Display for AttitudeStepStudy {
             write_outcome(f, &r.step.name, r.model, &r.run)?;
         }
         writeln!(f)?;
-        write_poles(f, &self.poles)
+        write_poles(f, &self.poles)?;
+        writeln!(f)?;
+        write_slow_tails(f, &self.tails)?;
+        writeln!(f, "step             channel   r - y at the end, as the tail predicts")?;
+        for p in &self.tail_predictions {
+            let (scale, unit) = scale_of(&p.channel);
+            writeln!(f, "{:<16} {:<7} {:>15} {unit}", p.step, p.channel, fixed(p.error * scale, 4))?;
+        }
+        Ok(())
     }
 }
 

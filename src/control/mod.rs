@@ -5,12 +5,15 @@
 pub mod attitude;
 pub mod attitude_step;
 pub mod flight;
+pub mod inner_loop;
 pub mod metrics;
 pub mod pid;
 pub mod poles;
 pub mod position;
 pub mod position_step;
+pub mod slow_tail;
 pub mod spec;
+pub mod transfer;
 pub mod tuning;
 pub mod ziegler_nichols;
 

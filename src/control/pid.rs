@@ -137,6 +137,17 @@ impl Pid {
     }
     // ANCHOR_END: pid
 
+    /// This PID as if it had been running at rest, with zero error and zero rate, before its
+    /// first update: the other start rule (the conventions page). The chapter's runs start a new
+    /// PID at the step, whose first update has no previous error, so a derivative on the error
+    /// never sees the step; Simulink's continuous loop has no first sample, and with this start
+    /// the derivative on the error sees the step at the first update, as (e − 0)/dt.
+    pub fn running_at_rest(mut self) -> Self {
+        self.previous_error = Some(0.0);
+        self.filtered_rate = Some(0.0);
+        self
+    }
+
     /// ∫e dt so far.
     pub fn integral(&self) -> f64 {
         self.integral
@@ -205,6 +216,23 @@ mod tests {
         // The error ramps by 0.5 per 0.1 s: ė = 5, u = K_d ė = 10.
         assert!((c.update(0.5, 0.0, 0.1) - 10.0).abs() < 1e-12);
         assert!((c.update(1.0, 0.0, 0.1) - 10.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn running_at_rest_the_derivative_on_the_error_sees_the_first_step() {
+        let settings = PidSettings {
+            derivative_of: DerivativeOf::Error,
+            ..PidSettings::plain(PidGains::new(0.0, 0.0, 2.0))
+        };
+        // A new PID: no previous error, no kick. Running at rest: ė = (0.5 − 0) / 0.1 = 5.
+        assert_eq!(Pid::new(settings).update(0.5, 0.0, 0.1), 0.0);
+        assert!((Pid::new(settings).running_at_rest().update(0.5, 0.0, 0.1) - 10.0).abs() < 1e-12);
+        // On the measurement the start rule changes nothing.
+        let measured = PidSettings::plain(PidGains::new(1.0, 0.0, 2.0));
+        assert_eq!(
+            Pid::new(measured).update(0.5, 0.25, 0.1),
+            Pid::new(measured).running_at_rest().update(0.5, 0.25, 0.1)
+        );
     }
 
     #[test]

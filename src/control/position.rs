@@ -57,6 +57,14 @@ impl<'a> PositionController<'a> {
         Self { attitude: AttitudeController::new(vehicle, attitude), heading: HeadingRotation::Transposed, pids: [Pid::new(x), Pid::new(y)] }
     }
 
+    /// This controller with both loops' PIDs running at rest before the first update
+    /// ([`Pid::running_at_rest`]): the other start rule.
+    pub fn running_at_rest(mut self) -> Self {
+        self.attitude = self.attitude.running_at_rest();
+        self.pids = self.pids.map(Pid::running_at_rest);
+        self
+    }
+
     /// The attitude reference (φ*, θ*, ψ*, z*) for position reference `r` in state `x`.
     pub fn attitude_reference(&mut self, x: &EulerState, r: &PositionReference, dt: f64) -> AttitudeReference {
         let ax = self.pids[0].update(r[0] - x[0], x[3], dt);

@@ -12,7 +12,9 @@ use serde::{Deserialize, Serialize};
 use super::attitude::AttitudeSettings;
 use super::attitude_step::{ChannelMetrics, METRICS_HEADER, write_metrics_row, write_outcome};
 use super::flight::{ModelKind, fly, step_reference};
+use super::inner_loop::{InnerLoop, inner_loops, write_inner_loops};
 use super::metrics::step_metrics;
+use super::pid::DerivativeOf;
 use super::position::PositionController;
 use super::spec::{LoopSpec, PidSpec, attitude_settings};
 use crate::data::{DataError, DataFile, check_names, require_finite};
@@ -49,7 +51,7 @@ pub struct PositionStepProblem {
     /// Horizon, control period, integrator step and log step (data file key `loop`).
     #[serde(rename = "loop")]
     pub flight: LoopSpec,
-    /// The x and y loops (output: a tilt reference in rad).
+    /// The x and y loops (output: a horizontal acceleration in m/s², per metre of error).
     pub position: PidSpec,
     /// The roll, pitch and yaw PIDs.
     pub attitude: PidSpec,
@@ -137,6 +139,8 @@ pub enum Start {
     Hover,
     /// Dropped: rotors stopped for `dropped.free_fall` seconds first.
     Dropped,
+    /// From hover, every PID running at rest before the step (the other start rule).
+    HoverRunning,
 }
 
 impl fmt::Display for Start {
@@ -144,6 +148,7 @@ impl fmt::Display for Start {
         f.pad(match self {
             Start::Hover => "hover",
             Start::Dropped => "dropped",
+            Start::HoverRunning => "running",
         })
     }
 }
@@ -184,39 +189,64 @@ pub struct PositionStepStudy {
     pub vehicle: String,
     /// The data the study ran.
     pub problem: PositionStepProblem,
-    /// Every step on each model from each start.
+    /// Every step on each model from hover and dropped, each PID new at the step.
     pub runs: Vec<PositionStepRun>,
+    /// Every step from hover on each model with the PIDs already running (empty when no PID
+    /// differentiates the error: then the start rule changes nothing).
+    pub running_start: Vec<PositionStepRun>,
+    /// The attitude loop on paper with its derivative on the measured rate and on the error.
+    pub inner_loops: Vec<InnerLoop>,
 }
 
 // ANCHOR: position_steps
 /// Exercise 3.3: every step of `problem` on both models of `vehicle`, from hover and dropped, with
-/// the cascaded position controller; the metrics of x and y where they are stepped.
+/// the cascaded position controller; the metrics of x and y where they are stepped. Then the
+/// hover runs again with the controller already running before the step, and the inner loop on
+/// paper.
 pub fn position_steps(vehicle: &Vehicle, problem: &PositionStepProblem) -> Result<PositionStepStudy, SimulationError> {
     let mut runs = Vec::new();
     for step in &problem.step {
-        let reference = SVector::<f64, 4>::new(step.x, step.y, 0.0, 0.0);
         for start in [Start::Hover, Start::Dropped] {
             for model in ModelKind::BOTH {
-                let controller = PositionController::new(vehicle, problem.position.settings(), problem.attitude_settings());
-                let until = if start == Start::Dropped { problem.dropped.free_fall } else { 0.0 };
-                let mut controller = Dropped { inner: controller, until };
-                let run = fly(model, vehicle, &mut controller, &step_reference(reference), EulerState::zeros(), problem.flight.settings())?;
-                let metrics = [("x", step.x), ("y", step.y)]
-                    .into_iter()
-                    .filter(|(_, r)| *r != 0.0)
-                    .map(|(channel, r)| ChannelMetrics {
-                        channel: channel.to_string(),
-                        reference: r,
-                        metrics: step_metrics(&run.log.times, &run.log.channel(channel).unwrap_or_default(), r).ok(),
-                    })
-                    .collect();
-                runs.push(PositionStepRun { step: step.clone(), model, start, run, metrics });
+                runs.push(position_step(vehicle, problem, step, model, start)?);
             }
         }
     }
-    Ok(PositionStepStudy { vehicle: vehicle.name.clone(), problem: problem.clone(), runs })
+    let mut running_start = Vec::new();
+    let pids = [&problem.position, &problem.attitude, &problem.altitude];
+    if pids.iter().any(|p| p.derivative_of == DerivativeOf::Error) {
+        for step in &problem.step {
+            for model in ModelKind::BOTH {
+                running_start.push(position_step(vehicle, problem, step, model, Start::HoverRunning)?);
+            }
+        }
+    }
+    let inner_loops = inner_loops(&problem.attitude);
+    Ok(PositionStepStudy { vehicle: vehicle.name.clone(), problem: problem.clone(), runs, running_start, inner_loops })
 }
 // ANCHOR_END: position_steps
+
+/// One step on one model from one start, with the metrics of x and y where they are stepped.
+fn position_step(vehicle: &Vehicle, problem: &PositionStepProblem, step: &PositionStepSpec, model: ModelKind, start: Start) -> Result<PositionStepRun, SimulationError> {
+    let reference = SVector::<f64, 4>::new(step.x, step.y, 0.0, 0.0);
+    let mut controller = PositionController::new(vehicle, problem.position.settings(), problem.attitude_settings());
+    if start == Start::HoverRunning {
+        controller = controller.running_at_rest();
+    }
+    let until = if start == Start::Dropped { problem.dropped.free_fall } else { 0.0 };
+    let mut controller = Dropped { inner: controller, until };
+    let run = fly(model, vehicle, &mut controller, &step_reference(reference), EulerState::zeros(), problem.flight.settings())?;
+    let metrics = [("x", step.x), ("y", step.y)]
+        .into_iter()
+        .filter(|(_, r)| *r != 0.0)
+        .map(|(channel, r)| ChannelMetrics {
+            channel: channel.to_string(),
+            reference: r,
+            metrics: step_metrics(&run.log.times, &run.log.channel(channel).unwrap_or_default(), r).ok(),
+        })
+        .collect();
+    Ok(PositionStepRun { step: step.clone(), model, start, run, metrics })
+}
 
 impl fmt::Display for PositionStepStudy {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -259,6 +289,24 @@ impl fmt::Display for PositionStepStudy {
         for r in &self.runs {
             write_outcome(f, &format!("{} ({})", r.step.name, r.start), r.model, &r.run)?;
         }
-        Ok(())
+        writeln!(f)?;
+        writeln!(f, "The start rule (conventions page): above, every PID is new at the step, so a derivative on the error")?;
+        writeln!(f, "has no previous error at its first update and never sees the step. 'hover, running': the same steps")?;
+        writeln!(f, "with every PID already running at rest before it (as in a continuous loop), which it then sees.")?;
+        if self.running_start.is_empty() {
+            writeln!(f, "(No PID of this file differentiates the error: the start rule changes nothing.)")?;
+        } else {
+            writeln!(f, "{METRICS_HEADER}")?;
+            for r in &self.running_start {
+                for c in &r.metrics {
+                    write_metrics_row(f, &format!("{} ({})", r.step.name, r.start), r.model, c)?;
+                }
+            }
+            for r in &self.running_start {
+                write_outcome(f, &format!("{} ({})", r.step.name, r.start), r.model, &r.run)?;
+            }
+        }
+        writeln!(f)?;
+        write_inner_loops(f, &self.inner_loops)
     }
 }

@@ -23,6 +23,8 @@ is the pinned text). Everything compared against is rebuilt here:
 3. CasADi: the continuous closed loop's Jacobian at hover against our pinned poles; the
    Ziegler–Nichols results against where eigenvalues cross the imaginary axis (continuous) or the
    unit circle (ZOH-discretized), and the search's last decisions re-flown.
+4. The attitude steps' slow tail: each loop cut out of CasADi's Jacobian, its slow pole, zero and
+   step residue against the pinned ones, and the r − y they predict against the flown runs'.
 
 Every tolerance is stated where it is used, with the difference measured when it was set.
 """
@@ -631,3 +633,71 @@ def test_the_searches_decisions_reproduce(vehicle, hover, tuning, found):
             expected = pinned["oscillation"]
             assert peaks == expected["peaks"] and abs(t_u - expected["period"]) < 1e-8
             assert abs(ratio - expected["ratio_per_cycle"]) < RATIO_TOL and ratio > 1.0
+
+
+# ---------------------------------------------------------------------------------------------
+# 4. The slow tail of the attitude steps: a pole next to a zero (src/control/slow_tail.rs)
+
+# Each stepped loop cut out of CasADi's Jacobian of the whole closed loop at hover: roll (φ, ω_x,
+# ∫e_φ) from φ*, altitude (z, ż, ∫e_z) from z*, after checking the rest feeds nothing into it.
+# Its step response is y(t) = T(0) + Σ r_i e^(λ_i t) with r_i = (C v_i)(w_i B) / λ_i (v_i, w_i
+# the right and left eigenvectors of its 3×3 matrix: three simple poles); its zero is
+# python-control's. Against the pinned tails: the same loop, so to the JSON's 9 decimals (TAIL_TOL;
+# measured 5e-10). The prediction against the flown runs' pinned r − y at 30 s: the runs are
+# sampled with a hold (h/2 of delay) and, on the linear model, nonlinear in the allocation;
+# measured 2.8e-7 of the step (nonlinear) to 1.9e-5 (roll, linear) and 2.6e-4 (altitude,
+# linear): TAIL_FLOWN_TOL.
+TAIL_LOOPS = {"roll, pitch, yaw": ((6, 9, 12), 3, "φ"), "altitude": ((2, 5, 15), 2, "z")}
+TAIL_TOL = 1e-8
+TAIL_FLOWN_TOL = 4e-4
+
+
+def loop_on_paper(v, hover, model, gains, states, reference):
+    """(A, B, C) of one loop cut out of the closed loop's Jacobian at hover."""
+    s, r, g, f = continuous_loop(v, hover, model, False)
+    jac = ca.Function("J", [s, r, g], [ca.jacobian(f, s), ca.jacobian(f, r)])
+    a_full, b_full = (np.array(m) for m in jac(np.zeros(STATES), np.zeros(6), gains))
+    keep, rest = list(states), [i for i in range(STATES) if i not in states]
+    assert np.max(np.abs(a_full[np.ix_(keep, rest)])) < 1e-9 * np.max(np.abs(a_full[np.ix_(keep, keep)]))
+    return a_full[np.ix_(keep, keep)], b_full[keep, reference][:, None], np.eye(3)[[0]]
+
+
+def test_the_slow_tail_is_a_near_cancellation(vehicle, hover, steps):
+    pinned = snapshot_json("attitude_step")
+    gains = gains_vector(steps["attitude"], steps["altitude"])
+    horizon = steps["loop"]["horizon"]
+    for tail in pinned["tails"]:
+        states, reference, _ = TAIL_LOOPS[tail["name"]]
+        for model in ("linear", "nonlinear"):
+            a, b, c = loop_on_paper(vehicle, hover, model, gains, states, reference)
+            lam, right = np.linalg.eig(a)
+            left = np.linalg.inv(right)
+            residues = (c @ right).ravel() * (left @ b).ravel() / lam
+            slow = int(np.argmin(np.abs(lam)))
+            assert abs(lam[slow].imag) < 1e-12
+            assert abs(lam[slow].real - tail["slow_pole"]) < TAIL_TOL, (tail["name"], model, lam)
+            assert abs(residues[slow].real - tail["residue"]) < TAIL_TOL, (tail["name"], model, residues)
+            (zero,) = control.ss(a, b, c, 0).zeros()
+            assert abs(zero - tail["zero"]) < TAIL_TOL
+            dc = (-c @ np.linalg.solve(a, b)).item()
+            error = 1.0 - dc - np.sum(residues * np.exp(lam * horizon)).real
+            assert abs(error - tail["error_at_horizon"]) < TAIL_TOL, (tail["name"], model, error)
+            # A near cancellation: the slow pole is within 5 % of the zero, and its residue is a
+            # few % of the step although it decays 5 times slower than the pair.
+            assert abs(lam[slow].real / zero - 1) < 0.05 and 0.01 < abs(residues[slow]) < 0.05
+
+
+def test_the_tail_predicts_the_flown_error_at_the_end(steps):
+    pinned = snapshot_json("attitude_step")
+    tails = {t["name"]: t for t in pinned["tails"]}
+    for prediction in pinned["tail_predictions"]:
+        loop = "altitude" if prediction["channel"] == "z" else "roll, pitch, yaw"
+        run_step = next(s for s in steps["step"] if s["name"] == prediction["step"])
+        size = run_step.get("z", 0.0) if loop == "altitude" else math.radians(
+            run_step.get({"φ": "roll", "θ": "pitch", "ψ": "yaw"}[prediction["channel"]], 0.0))
+        assert abs(prediction["error"] - size * tails[loop]["error_at_horizon"]) < 1e-9 * max(1.0, abs(size))
+        for run in pinned["runs"]:
+            if run["step"]["name"] != prediction["step"]:
+                continue
+            (flown,) = [m["metrics"]["steady_state_error"] for m in run["metrics"] if m["channel"] == prediction["channel"]]
+            assert abs(flown - prediction["error"]) < TAIL_FLOWN_TOL * abs(size), (prediction, run["model"], flown)

@@ -120,7 +120,7 @@ def pinned_table(name):
     value, min, max)}, 'header': lines}. Rows are matched by their fields, not by columns."""
     text = (ROOT / "snapshots" / f"{name}.snap").read_text(encoding="utf-8")
     body = text[text.index("\n---\n", 4) + len("\n---\n"):]
-    label = r"(?P<label>.+?\((?:hover|dropped)\))"
+    label = r"(?P<label>.+?\((?:hover|dropped|running)\))"
     model = r"(?P<model>linear|nonlinear)"
     metrics_row = re.compile(
         rf"^{label}\s+{model}\s+(?P<channel>[xy]) \[m\]\s+(?P<rise>{NUMBER}|never)\s+(?P<overshoot>{NUMBER})"
@@ -235,11 +235,14 @@ def sampled_loop(v, hover, model, derivative_of, period):
     return ca.Function("F", [s, r, g, flags], [nxt])
 
 
-def fly(step, n, reference, gains, takeover):
-    """s_0 … s_n (columns) from hover, the controller off before instant `takeover`."""
+def fly(step, n, reference, gains, takeover, running=False):
+    """s_0 … s_n (columns) from hover, the controller off before instant `takeover`. `running`:
+    the PIDs already running at rest before instant 0 (the other start rule): a previous error
+    of 0 (the state's initial zeros) at the first update, so the derivative on the error sees
+    the step there."""
     flags = np.zeros((2, n))
     flags[0, takeover:] = 1.0
-    flags[1, takeover + 1:] = 1.0
+    flags[1, takeover if running else takeover + 1:] = 1.0
     chunk = math.gcd(n, 100)
     s, r, g, f = ca.MX.sym("s", NS), ca.MX.sym("r", 6), ca.MX.sym("g", 18), ca.MX.sym("f", 2, chunk)
     inner = step.mapaccum(chunk)(s, r, g, f)
@@ -269,13 +272,16 @@ def flights(v, hover, kind):
     # The first control instant not before free_fall (t_k = k h as our runner computes it).
     takeover = next(k for k in range(n) if k * period >= problem["dropped"]["free_fall"])
     gains = file_gains(problem)
+    # As our side: the hover runs again with the PIDs already running, when a PID of the file
+    # differentiates the error (otherwise the start rule changes nothing).
+    starts = STARTS + (("running",) if derivative_of == "error" else ())
     runs = {}
     for model in MODELS:
         step = sampled_loop(v, hover, model, derivative_of, period)
         for spec in problem["step"]:
             reference = np.array([spec.get("x", 0.0), spec.get("y", 0.0), 0, 0, 0, 0], dtype=float)
-            for start in STARTS:
-                states = fly(step, n, reference, gains, takeover if start == "dropped" else 0)
+            for start in starts:
+                states = fly(step, n, reference, gains, takeover if start == "dropped" else 0, running=start == "running")
                 times = np.arange(n + 1) * period
                 tilt = np.abs(states[6:8]) > TILT_BOUND
                 left = np.nonzero(tilt.any(axis=0) | ~np.isfinite(states[:12]).all(axis=0))[0]
@@ -358,7 +364,8 @@ def compare_with_table(problem, runs, table):
         for ch in ("x", "y") if run["spec"].get(ch, 0.0) != 0.0
     }
     assert set(table["metrics"]) == expected_rows
-    assert set(table["altitude"]) == set(runs)
+    # The altitude table lists the runs from hover and dropped, not the running start's.
+    assert set(table["altitude"]) == {key for key in runs if not key[0].endswith("(running)")}
     for (label, model, ch), pinned in table["metrics"].items():
         run = runs[(label, model)]
         y = run["states"][{"x": 0, "y": 1}[ch]]
@@ -402,8 +409,18 @@ def test_pinned_tables_are_for_the_data_files():
 def test_error_derivative_runs_match_pinned(error_runs):
     problem, runs = error_runs
     table = pinned_table(FILES["error"])
-    assert len(runs) == len(problem["step"]) * len(STARTS) * len(MODELS)
+    assert len(runs) == len(problem["step"]) * (len(STARTS) + 1) * len(MODELS)
     compare_with_table(problem, runs, table)
+    # The start rule: with the PIDs running before the step, x has no overshoot and rises and
+    # settles later than with PIDs new at the step (measured: 12.02 s and 22.13 s against 10.09 s
+    # and 16.91 s; overshoot 0 against 1.1 %).
+    for (label, model), run in runs.items():
+        if not label.endswith("(running)"):
+            continue
+        new = table["metrics"][(label.replace("(running)", "(hover)"), model, "x" if run["spec"].get("x") else "y")]
+        ours = table["metrics"][(label, model, "x" if run["spec"].get("x") else "y")]
+        assert ours["overshoot"] == 0.0 < new["overshoot"]
+        assert ours["rise"] > new["rise"] + 1.0 and ours["settling"] > new["settling"] + 3.0, (label, model)
     # Every run completes and settles; the tilt stays small (measured: 1.0°), so the tilt clamp
     # never acts.
     for key, run in runs.items():
@@ -591,3 +608,58 @@ def test_errors_and_attitude_altitude_are_make_controller_on_the_measured_rate(v
         their_speeds, their_e = theirs(state, integral, reference, gains)
         np.testing.assert_allclose(np.array(e), np.array(their_e), rtol=0, atol=1e-14)
         np.testing.assert_allclose(np.array(speeds), np.array(their_speeds), rtol=1e-12, atol=0)
+
+
+# ---------------------------------------------------------------------------------------------
+# 4. The inner loop on paper, both derivative variants (src/control/inner_loop.rs)
+
+
+def pinned_inner_loops(name):
+    """{variant: (flown, zeros, poles, bandwidth)} from the table under 'The attitude loop as the
+    position loop sees it' (columns two or more spaces apart; a + bi written out)."""
+    text = (ROOT / "snapshots" / f"{name}.snap").read_text(encoding="utf-8")
+    lines = text[text.index("\n---\n", 4) + len("\n---\n"):].splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("The attitude loop as the position loop sees it"))
+
+    def numbers(cell):
+        out = []
+        for item in cell.split(", "):
+            m = re.fullmatch(rf"({NUMBER})(?: ([+-]) ({NUMBER})i)?", item)
+            out.append(complex(float(m[1]), 0.0 if m[2] is None else float(m[3]) * (1 if m[2] == "+" else -1)))
+        return out
+
+    table = {}
+    for line in lines[start + 3:]:
+        if not line.strip():
+            break
+        variant, zeros, poles, bandwidth = re.split(r"\s{2,}", line.strip())
+        key = "measurement" if variant.startswith("measured rate") else "error"
+        table[key] = (variant.endswith("(flown)"), numbers(zeros), numbers(poles), float(bandwidth))
+    return table
+
+
+# Printed to 4 decimals: half a unit, plus python-control's bandwidth search (it brackets the
+# crossing on a frequency grid and refines it with scipy's root finder: measured 1e-12 rad/s).
+INNER_TOL = 0.5e-4 + 1e-9
+
+
+def test_inner_loop_both_variants_by_python_control(vehicle):
+    s = control.tf("s")
+    half_power_db = 20 * math.log10(1 / math.sqrt(2))
+    for name in FILES.values():
+        problem = exercise_data(name + ".toml")
+        att = problem["attitude"]
+        den = s ** 3 + att["kd"] * s ** 2 + att["kp"] * s + att["ki"]
+        numerators = {"measurement": att["kp"] * s + att["ki"], "error": att["kd"] * s ** 2 + att["kp"] * s + att["ki"]}
+        pinned = pinned_inner_loops(name)
+        assert set(pinned) == set(numerators)
+        for variant, num in numerators.items():
+            flown, zeros, poles, bandwidth = pinned[variant]
+            assert flown == (att.get("derivative_of", "measurement") == variant), (name, variant)
+            loop = num / den
+            assert nearest_match(loop.poles(), poles) < INNER_TOL and len(poles) == 3, (name, variant, loop.poles())
+            assert nearest_match(loop.zeros(), zeros) < INNER_TOL and len(zeros) == len(loop.zeros()), (name, variant)
+            assert abs(control.bandwidth(loop, dbdrop=half_power_db) - bandwidth) < INNER_TOL, (name, variant)
+    # The trade-off: the same poles, and on the error a wider bandwidth (1.94 against 1.17 rad/s).
+    table = pinned_inner_loops(FILES["error"])
+    assert table["error"][3] > 1.5 * table["measurement"][3]
