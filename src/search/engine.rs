@@ -132,6 +132,123 @@ impl Outcome {
     }
 }
 
+/// Where a node stands when a successor of the expanded node reaches it: what [`relax`] and
+/// [`stack_push`] decide from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Seen {
+    /// Never reached before.
+    Unseen,
+    /// Waiting in the frontier, with the g of its entry (on a stack: of its latest entry).
+    Open {
+        /// Its g.
+        g: f64,
+    },
+    /// Already expanded, with the g it was expanded with.
+    Closed {
+        /// Its g.
+        g: f64,
+    },
+}
+
+/// What a queue or a priority frontier does with one successor reached with path cost `g`.
+///
+/// **Task** `relax` (`scripts/task.sh start relax`). The successor stands as `seen`; `g` is the
+/// cost of the new way to it, g(parent) + c(parent, successor). Return
+/// - `New` when it was never seen: it goes into the frontier;
+/// - with `improve` (Dijkstra and A*), when the new way is strictly cheaper than the g it has:
+///   `Improved { old_g }` if it waits in the frontier (its entry is replaced), `Reopened { old_g }`
+///   if it was expanded (it goes back into the frontier; with costs ≥ 0 only an inconsistent
+///   heuristic makes that happen);
+/// - otherwise nothing changes: `InFrontier { g }` with the g of the entry that stays, or
+///   `Expanded`. Without `improve` (breadth-first, greedy) a node is never replaced.
+///
+/// "Strictly cheaper" is decided on the grid of 1e-9 that the priority keys use
+/// (`quantise(g) < quantise(old_g)`): 1.1 + 2.2 and 3.3 are a tie, and a tie keeps the older
+/// entry. Checked by `tests/tasks/search.rs` and the pinned traces of Dijkstra and A*.
+pub fn relax(seen: Seen, g: f64, improve: bool) -> Outcome {
+    match seen {
+        Seen::Unseen => Outcome::New,
+        Seen::Open { g: old_g } if improve && quantise(g) < quantise(old_g) => Outcome::Improved { old_g },
+        Seen::Closed { g: old_g } if improve && quantise(g) < quantise(old_g) => Outcome::Reopened { old_g },
+        Seen::Open { g: old_g } => Outcome::InFrontier { g: old_g },
+        Seen::Closed { .. } => Outcome::Expanded,
+    }
+}
+
+/// What depth-first search does with the successors of the node it expands, in the order they go
+/// onto the stack.
+///
+/// **Task** `stack_push` (`scripts/task.sh start stack_push`). `successors` are `(node, edge cost)`
+/// in the space's order (on the course map: ascending node number); `seen(node)` says where a node
+/// stands. Return every successor once, as `(node, edge cost, outcome)`, in the order they are
+/// pushed: the entry pushed last is taken first, so with [`Order::Lowest`] the first successor of
+/// the list must be pushed last (the list reversed), with [`Order::Highest`] the last one (the
+/// list as it is). The outcome of each: `New` if it was never seen, `Repushed` if it is on the
+/// stack already (pushed again, its older entry is superseded), `Expanded` if it was expanded
+/// (it stays in the list, in its place, but is not pushed). Checked by `tests/tasks/search.rs` and
+/// the pinned depth-first trace.
+pub fn stack_push(
+    successors: &[(usize, f64)],
+    order: Order,
+    seen: impl Fn(usize) -> Seen,
+) -> Vec<(usize, f64, Outcome)> {
+    let outcome = |v: usize| match seen(v) {
+        Seen::Unseen => Outcome::New,
+        Seen::Open { .. } => Outcome::Repushed,
+        Seen::Closed { .. } => Outcome::Expanded,
+    };
+    let pushes = successors.iter().map(|&(v, c)| (v, c, outcome(v)));
+    match order {
+        Order::Lowest => pushes.rev().collect(),
+        Order::Highest => pushes.collect(),
+    }
+}
+
+/// The marker of "no parent" in a parent array: the start's.
+pub const NO_PARENT: u32 = u32::MAX;
+
+/// The path from the start to `goal`, read back along the parents.
+///
+/// **Task** `walk_back` (`scripts/task.sh start walk_back`). `parent[n]` is the node n was
+/// reached from when it was expanded, or [`NO_PARENT`] for the start (node numbers are `u32`
+/// here). Follow the parents from `goal` until `NO_PARENT` and return the nodes from the start to
+/// the goal, both included (just `[goal]` when the goal is the start). The parents of nodes off the
+/// path are there too: they must not appear. Checked by `tests/tasks/search.rs` and the pinned
+/// breadth-first trace.
+pub fn walk_back(parent: &[u32], goal: usize) -> Vec<usize> {
+    let mut path = vec![goal];
+    let mut p = parent[goal];
+    while p != NO_PARENT {
+        path.push(p as usize);
+        p = parent[p as usize];
+    }
+    path.reverse();
+    path
+}
+
+/// An entry of a priority frontier as [`open_list_order`] compares them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Candidate {
+    /// The node.
+    pub node: usize,
+    /// Its path cost g.
+    pub g: f64,
+    /// Its priority key: g, h or f = g + h.
+    pub key: f64,
+}
+
+/// Which of two entries a priority frontier gives back first.
+///
+/// **Task** `open_list_order` (`scripts/task.sh start open_list_order`). Return `Less` when `a`
+/// is taken before `b`, `Greater` when `b` is taken before `a` (`Equal` only for the same node with
+/// the same key and g): the smaller key first; on equal keys the larger g (the deeper node); on
+/// equal keys and g the lower node number. Keys and g are compared on the grid of 1e-9
+/// (`quantise`), so that 1.1 + 2.2 and 3.3 are equal. Checked by `tests/tasks/search.rs` and the
+/// pinned traces of greedy search and A*.
+pub fn open_list_order(a: &Candidate, b: &Candidate) -> Ordering {
+    quantise(a.key).cmp(&quantise(b.key)).then(quantise(b.g).cmp(&quantise(a.g))).then(a.node.cmp(&b.node))
+}
+
 /// One successor as the trace shows it.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Generated {
@@ -202,7 +319,6 @@ pub struct SearchResult {
     pub max_frontier: usize,
 }
 
-const NONE: u32 = u32::MAX;
 const UNSEEN: u8 = 0;
 const OPEN: u8 = 1;
 const CLOSED: u8 = 2;
@@ -215,16 +331,30 @@ struct Entry {
     g: f64,
 }
 
-/// Keys are compared on a grid of 1e-9, so that 2.2 + 2.2 and 4.4 tie as a person expects.
+/// Where node `v` stands, from the loop's arrays.
+fn seen(state: &[u8], best_g: &[f64], v: usize) -> Seen {
+    match state[v] {
+        UNSEEN => Seen::Unseen,
+        OPEN => Seen::Open { g: best_g[v] },
+        _ => Seen::Closed { g: best_g[v] },
+    }
+}
+
+/// Keys are compared on a grid of 1e-9, so that 1.1 + 2.2 and 3.3 tie as a person expects.
 fn quantise(x: f64) -> i64 {
     (x * 1e9).round() as i64
 }
 
 #[derive(Debug, Clone, Copy)]
 struct Ranked {
-    key: i64,
-    gq: i64,
+    key: f64,
     entry: Entry,
+}
+
+impl Ranked {
+    fn candidate(&self) -> Candidate {
+        Candidate { node: self.entry.node as usize, g: self.entry.g, key: self.key }
+    }
 }
 
 impl PartialEq for Ranked {
@@ -239,9 +369,9 @@ impl PartialOrd for Ranked {
     }
 }
 impl Ord for Ranked {
-    /// "Greater" pops first from the max-heap: smaller key, then larger g, then lower node.
+    /// "Greater" pops first from the max-heap: the entry [`open_list_order`] takes first.
     fn cmp(&self, other: &Self) -> Ordering {
-        other.key.cmp(&self.key).then(self.gq.cmp(&other.gq)).then(other.entry.node.cmp(&self.entry.node))
+        open_list_order(&other.candidate(), &self.candidate())
     }
 }
 
@@ -307,7 +437,7 @@ where
     let n = space.node_count();
     let mut state = vec![UNSEEN; n];
     let mut best_g = vec![f64::INFINITY; n];
-    let mut parent = vec![NONE; n];
+    let mut parent = vec![NO_PARENT; n];
     let key_of = |g: f64, node: usize| -> f64 {
         match frontier {
             Frontier::Priority { key, .. } => key(g, space.heuristic(node), node),
@@ -323,14 +453,12 @@ where
     let push = |store: &mut Store, e: Entry| match store {
         Store::Stack(s) => s.push(e),
         Store::Queue(q) => q.push_back(e),
-        Store::Heap(h) => {
-            h.push(Ranked { key: quantise(key_of(e.g, e.node as usize)), gq: quantise(e.g), entry: e })
-        }
+        Store::Heap(h) => h.push(Ranked { key: key_of(e.g, e.node as usize), entry: e }),
     };
 
     let mut result =
         SearchResult { path: None, cost: 0.0, expanded: 0, generated: 1, reopened: 0, max_frontier: 1 };
-    push(&mut store, Entry { node: start as u32, parent: NONE, depth: 0, g: 0.0 });
+    push(&mut store, Entry { node: start as u32, parent: NO_PARENT, depth: 0, g: 0.0 });
     state[start] = OPEN;
     best_g[start] = 0.0;
     let mut open_nodes: usize = 1;
@@ -349,7 +477,7 @@ where
         best_g[u] = e.g;
         let mut step = trace.as_ref().map(|_| Step {
             node: u,
-            parent: (e.parent != NONE).then_some(e.parent as usize),
+            parent: (e.parent != NO_PARENT).then_some(e.parent as usize),
             g: e.g,
             layer: e.depth as usize,
             value: match frontier {
@@ -361,14 +489,7 @@ where
             frontier: Vec::new(),
         });
         if u == goal {
-            let mut path = vec![u];
-            let mut p = parent[u];
-            while p != NONE {
-                path.push(p as usize);
-                p = parent[p as usize];
-            }
-            path.reverse();
-            result.path = Some(path);
+            result.path = Some(walk_back(&parent, u));
             result.cost = e.g;
             if let (Some(t), Some(s)) = (trace.as_mut(), step) {
                 t.push(Step { frontier: snapshot(&store, &state, &best_g, improve, &key_of), ..s });
@@ -379,49 +500,34 @@ where
 
         scratch.clear();
         space.successors(u, |v, c| scratch.push((v, c)));
-        if let Frontier::Stack(order) = frontier {
-            // The entry pushed last is taken first.
-            if *order == Order::Lowest {
-                scratch.reverse();
-            }
-        }
-        for &(v, c) in &scratch {
-            let g = e.g + c;
-            let outcome = match (frontier, state[v]) {
-                (Frontier::Stack(_), CLOSED) => Outcome::Expanded,
-                (Frontier::Stack(_), s) => {
-                    open_nodes += usize::from(s != OPEN);
-                    state[v] = OPEN;
-                    push(&mut store, Entry { node: v as u32, parent: e.node, depth: e.depth + 1, g });
-                    if s == UNSEEN { Outcome::New } else { Outcome::Repushed }
+        // A stack decides for all successors at once (the entry pushed last is taken first);
+        // a queue or a priority frontier relaxes them one by one, in order.
+        let stacked = match frontier {
+            Frontier::Stack(order) => Some(stack_push(&scratch, *order, |v| seen(&state, &best_g, v))),
+            _ => None,
+        };
+        for k in 0..stacked.as_ref().map_or(scratch.len(), Vec::len) {
+            let (v, c, outcome) = match &stacked {
+                Some(pushes) => pushes[k],
+                None => {
+                    let (v, c) = scratch[k];
+                    (v, c, relax(seen(&state, &best_g, v), e.g + c, improve))
                 }
-                (_, UNSEEN) => {
-                    open_nodes += 1;
-                    state[v] = OPEN;
-                    best_g[v] = g;
-                    parent[v] = e.node;
-                    push(&mut store, Entry { node: v as u32, parent: e.node, depth: e.depth + 1, g });
-                    Outcome::New
-                }
-                (_, s) if improve && quantise(g) < quantise(best_g[v]) => {
-                    let old_g = best_g[v];
-                    best_g[v] = g;
-                    parent[v] = e.node;
-                    open_nodes += usize::from(s == CLOSED);
-                    state[v] = OPEN;
-                    push(&mut store, Entry { node: v as u32, parent: e.node, depth: e.depth + 1, g });
-                    if s == CLOSED {
-                        result.reopened += 1;
-                        Outcome::Reopened { old_g }
-                    } else {
-                        Outcome::Improved { old_g }
-                    }
-                }
-                (_, CLOSED) => Outcome::Expanded,
-                (_, _) => Outcome::InFrontier { g: best_g[v] },
             };
+            let g = e.g + c;
             if outcome.inserted() {
                 result.generated += 1;
+                open_nodes += usize::from(state[v] != OPEN);
+                state[v] = OPEN;
+                best_g[v] = g;
+                if !matches!(frontier, Frontier::Stack(_)) {
+                    // A stack's entry keeps its parent; the node learns it when it is taken.
+                    parent[v] = e.node;
+                }
+                if let Outcome::Reopened { .. } = outcome {
+                    result.reopened += 1;
+                }
+                push(&mut store, Entry { node: v as u32, parent: e.node, depth: e.depth + 1, g });
             }
             if let Some(s) = step.as_mut() {
                 let value = match frontier {
@@ -454,7 +560,7 @@ fn snapshot(
 ) -> Vec<FrontierEntry> {
     let entry = |e: &Entry, value: f64| FrontierEntry {
         node: e.node as usize,
-        parent: (e.parent != NONE).then_some(e.parent as usize),
+        parent: (e.parent != NO_PARENT).then_some(e.parent as usize),
         value,
     };
     match store {

@@ -254,6 +254,14 @@ impl Grid {
     }
 
     /// Calls `visit(neighbour)` for each free neighbour in the order −x, +x, −y, +y, −z, +z.
+    ///
+    /// **Task** `grid_neighbours` (`scripts/task.sh start grid_neighbours`). `i` is the index of
+    /// a cell, x + nx (y + ny z) ([`Grid::index`]). Call `visit(j)` with the index j of each cell
+    /// one move away along ±x, ±y or ±z (no diagonal moves: a flat maze, nz = 1, is 4-connected,
+    /// a layered one 6-connected) that is inside the grid and not a wall (`self.walls[j]`), in the
+    /// order −x, +x, −y, +y, −z, +z. A cell on an edge of the grid has no neighbour beyond it: the
+    /// index must not wrap round to the other side. Checked by `tests/tasks/search.rs` and the
+    /// pinned answers of the 2D and 3D mazes.
     #[inline]
     pub fn neighbours(&self, i: usize, mut visit: impl FnMut(usize)) {
         let (nx, nxy) = (self.nx, self.nx * self.ny);

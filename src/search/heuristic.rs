@@ -71,6 +71,14 @@ impl HeuristicCheck {
 }
 
 /// h*(n) for every node: Dijkstra from the goal over the reversed edges.
+///
+/// **Task** `true_costs` (`scripts/task.sh start true_costs`). Return, for every node n of
+/// `graph` (in node order), the cost of the cheapest path from n to `graph.goal` along the edges
+/// of `graph.adjacency` (`adjacency[u]` holds `(v, cost)` for each edge u → v; an undirected graph
+/// lists each edge both ways, a directed one only its own way), `Some(0.0)` for the goal itself
+/// and `None` for a node from which the goal cannot be reached. Costs are finite and ≥ 0. One
+/// search from the goal over the reversed edges gives them all. Checked by `tests/tasks/search.rs`
+/// and the pinned heuristic check.
 pub fn true_costs_to_goal(graph: &Graph) -> Vec<Option<f64>> {
     let n = graph.names.len();
     let mut reverse = vec![Vec::new(); n];
@@ -122,12 +130,31 @@ pub fn check_heuristic(graph: &Graph) -> HeuristicCheck {
             NodeCheck { node: i, h, true_cost: truth[i], admissible: truth[i].is_none_or(|t| h <= t + EPS) }
         })
         .collect();
-    let mut inconsistent_edges = Vec::new();
+    HeuristicCheck {
+        names: graph.names.clone(),
+        goal: graph.goal,
+        nodes,
+        inconsistent_edges: inconsistent_edges(graph),
+    }
+}
+
+/// Every edge across which the graph's heuristic is not consistent.
+///
+/// **Task** `consistency` (`scripts/task.sh start consistency`). The heuristic h =
+/// `graph.heuristic` is consistent across the edge u → v of cost c when h(u) ≤ c + h(v). Return an
+/// `EdgeViolation` for every edge where it is not, i.e. where the excess h(u) − c − h(v) is above
+/// the rounding slack `EPS` (1e-9), with that excess; an excess of `EPS` or less is no violation.
+/// The edges are those of `graph.adjacency` (`adjacency[u]` holds `(v, cost)`; an undirected
+/// graph lists each edge both ways, and each direction is checked on its own), listed by u
+/// ascending, then in the order of `adjacency[u]`. Checked by `tests/tasks/search.rs` and the
+/// pinned heuristic check.
+pub fn inconsistent_edges(graph: &Graph) -> Vec<EdgeViolation> {
+    let mut violations = Vec::new();
     for u in 0..graph.names.len() {
         for &(v, c) in &graph.adjacency[u] {
             let excess = graph.heuristic[u] - c - graph.heuristic[v];
             if excess > EPS {
-                inconsistent_edges.push(EdgeViolation {
+                violations.push(EdgeViolation {
                     from: u,
                     to: v,
                     cost: c,
@@ -138,7 +165,7 @@ pub fn check_heuristic(graph: &Graph) -> HeuristicCheck {
             }
         }
     }
-    HeuristicCheck { names: graph.names.clone(), goal: graph.goal, nodes, inconsistent_edges }
+    violations
 }
 
 impl fmt::Display for HeuristicCheck {

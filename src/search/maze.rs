@@ -252,6 +252,12 @@ pub fn compare_planners(grid: &Grid, start: [i64; 3], goal: [i64; 3]) -> Result<
 }
 
 /// The start, every cell where the direction changes, and the goal.
+///
+/// **Task** `path_corners` (`scripts/task.sh start path_corners`). `path` holds the indices of
+/// the cells of a path from start to goal, each one move from the next (at least one cell). Return,
+/// as cells ([`Grid::cell`]), the first cell, every cell where the move into it and the move out
+/// of it differ (a turn, or a climb to another layer), and the last cell; a path of one cell gives
+/// that cell once. Checked by `tests/tasks/search.rs` and the corners of the pinned maze answers.
 pub fn corners(grid: &Grid, path: &[usize]) -> Vec<Cell> {
     let cells: Vec<Cell> = path.iter().map(|&i| grid.cell(i)).collect();
     let dir =

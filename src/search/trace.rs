@@ -145,6 +145,20 @@ impl Trace {
 
     /// After each step: the closed set as (node, parent) in the order it grew, and the terminal
     /// nodes, as the text lists them (one function, so the text and the JSON trace agree).
+    ///
+    /// **Task** `closed_and_terminal` (`scripts/task.sh start closed_and_terminal`). Return one
+    /// `Bookkeeping` per step of `self.steps`, in order, each holding the lists as they stand after
+    /// that step:
+    /// - `closed`: the expanded nodes with the parent they were expanded from, `(node, parent)`, in
+    ///   the order they were expanded. The goal step adds nothing (the goal is taken, not
+    ///   expanded). A reopened node expanded again from another parent is listed once more; from
+    ///   the same parent, not again.
+    /// - `terminal`: the expanded nodes none of whose successors went into the frontier
+    ///   ([`Outcome::inserted`] false for every one of them, or no successors at all), in the
+    ///   order they were expanded.
+    ///
+    /// Checked by `tests/tasks/search.rs` and the closed and terminal lists of the pinned
+    /// depth-first trace.
     pub fn bookkeeping(&self) -> Vec<Bookkeeping> {
         let mut closed: Vec<(usize, Option<usize>)> = Vec::new();
         let mut terminal: Vec<usize> = Vec::new();
