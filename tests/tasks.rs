@@ -12,6 +12,8 @@ mod control;
 mod hardware;
 #[path = "tasks/rotation.rs"]
 mod rotation;
+#[path = "tasks/search.rs"]
+mod search;
 #[path = "tasks/trajectory.rs"]
 mod trajectory;
 
