@@ -5,6 +5,7 @@
 //!
 //! ```text
 //! cargo run --example crazyflie --features crazyflie -- --dry-run          # no aircraft needed
+//! cargo run --example crazyflie --features crazyflie -- --dry-run --firmware   # the firmware in the loop
 //! cargo run --example crazyflie --features crazyflie -- --uri radio://0/80/2M/E7E7E7E7E7
 //! ```
 //!
@@ -23,6 +24,8 @@ use clap::Parser;
 use uas::cli;
 use uas::fixed::fixed;
 use uas::hardware::mocap::MocapProblem;
+use uas::hardware::firmware::flight::Tamper;
+use uas::hardware::firmware::{FirmwareGains, firmware_in_the_loop};
 use uas::hardware::flight_plan::Phase;
 use uas::hardware::pilot::{MOTORS_OFF, Pilot, state_from_estimate};
 use uas::hardware::{
@@ -55,6 +58,13 @@ struct Args {
     /// Simulate and print the setpoints instead of flying, radio or not.
     #[arg(long)]
     dry_run: bool,
+    /// In the dry run, fly the setpoints through the Crazyflie firmware's own controller (ported)
+    /// and print how the flight went, instead of the setpoints.
+    #[arg(long)]
+    firmware: bool,
+    /// The firmware's PID defaults and the motors' lag, for `--firmware`.
+    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("crazyflie_firmware.toml"))]
+    firmware_gains: PathBuf,
     /// In the dry run, print without waiting between setpoints.
     #[arg(long)]
     no_wait: bool,
@@ -115,6 +125,20 @@ fn main() -> ExitCode {
         };
         match uri {
             None => {
+                if args.firmware {
+                    eprintln!("dry run: no radio flight; the plan flown by the firmware's own controller, ported:");
+                    let gains_fw = FirmwareGains::load(&args.firmware_gains)?;
+                    let flight = firmware_in_the_loop(
+                        &vehicle,
+                        &gains,
+                        thrust.firmware,
+                        &gains_fw,
+                        &plan,
+                        args.rate,
+                        Tamper::NONE,
+                    )?;
+                    return Ok(cli::print_answer(&flight)?);
+                }
                 eprintln!(
                     "dry run: no radio flight; the setpoints a flight would send, {} per second:",
                     args.rate

@@ -6,6 +6,9 @@ use common::{pin_json, pin_text};
 use uas::hardware::mocap::{MocapProblem, synthetic_pairs};
 use uas::hardware::thrust_pwm::{ThrustPwmProblem, synthetic_rows};
 use uas::hardware::*;
+use uas::hardware::firmware::flight::{REACHED, Tamper};
+use uas::hardware::firmware::{FirmwareGains, firmware_in_the_loop};
+use uas::hardware::wire::RpytPacket;
 
 /// The rows block of the bundled log as the generator writes it.
 fn synthetic_block(problem: &ThrustPwmProblem) -> String {
@@ -417,5 +420,58 @@ fn bad_hoop_files_are_refused_with_their_field() {
         let path = hoops_file(&format!("bad_hoops_{i}"), edit);
         let e = HoopsProblem::load(&path).unwrap_err().to_string();
         assert!(e.starts_with(&path.display().to_string()) && e.contains(expected), "{what}: {e}");
+    }
+}
+
+/// The dry run's plan with the firmware in the loop: our pilot's setpoints through the wire
+/// conventions into the ported firmware controller, flying the simulated report aircraft.
+fn firmware_flight(tamper: Tamper, motor_time_constant: Option<f32>) -> uas::hardware::firmware::FirmwareFlight {
+    let vehicle = uas::model::Vehicle::bundled("crazyflie-with-markers.toml").unwrap();
+    let gains = AcceptanceProblem::load(uas::cli::bundled_data("acceptance.toml")).unwrap();
+    let (thrust, _) = ThrustPwmProblem::bundled().unwrap();
+    let (problem, pairs, maze) = MocapProblem::bundled().unwrap();
+    let route = mocap_calibration(&problem, &pairs, &maze).unwrap().route;
+    let plan = FlightPlan::from_route(&route, 3.0, &FlightPlanProblem::bundled().unwrap()).unwrap();
+    let mut firmware = FirmwareGains::bundled().unwrap();
+    if let Some(tau) = motor_time_constant {
+        firmware.motors.time_constant = tau;
+    }
+    firmware_in_the_loop(&vehicle, &gains, thrust.firmware, &firmware, &plan, 50.0, tamper).unwrap()
+}
+
+fn flew_the_route(f: &uas::hardware::firmware::FirmwareFlight) -> bool {
+    f.touchdown.is_some() && f.end_of_hold.len() == 17 && f.reached(REACHED) == 17 && f.final_yaw.abs() < 0.5
+        && f.largest_yaw <= f.initial_yaw + 0.5
+}
+
+#[test]
+fn the_firmware_in_the_loop_flies_the_route() {
+    let f = firmware_flight(Tamper::NONE, None);
+    pin_text!("crazyflie_firmware_in_the_loop", f.to_string());
+    assert!(flew_the_route(&f), "{f}");
+}
+
+/// Either sign error of earlier editions, put back on our side of the wire, and one on the
+/// library's side, spoil the flight: the route is not flown, or the aircraft turns away.
+#[test]
+fn a_sign_error_anywhere_in_the_chain_spoils_the_flight() {
+    let old_pitch = firmware_flight(Tamper { arguments: |s| CrazyflieSetpoint { pitch: -s.pitch, ..s }, packet: |p| p }, None);
+    assert!(!flew_the_route(&old_pitch) && old_pitch.touchdown.is_none(), "pitch negated twice still flies: {old_pitch}");
+    let old_yaw = firmware_flight(Tamper { arguments: |s| CrazyflieSetpoint { yaw_rate: -s.yaw_rate, ..s }, packet: |p| p }, None);
+    assert!(!flew_the_route(&old_yaw) && old_yaw.largest_yaw > 90.0, "yaw rate not inverted still faces +x: {old_yaw}");
+    // A library that stopped negating the pitch.
+    let library = firmware_flight(Tamper { arguments: |s| s, packet: |p| RpytPacket { pitch: -p.pitch, ..p } }, None);
+    assert!(!flew_the_route(&library), "{library}");
+}
+
+/// The firmware's rate PIDs need the motors' lag: with instant rotors the rate loop's derivative
+/// at 500 Hz is unstable and the flight stops; from 5 ms to 20 ms the route is flown alike.
+#[test]
+fn the_firmware_needs_the_motors_lag() {
+    let instant = firmware_flight(Tamper::NONE, Some(0.0));
+    assert!(instant.touchdown.is_none() && instant.end_of_hold.len() < 3, "{instant}");
+    for tau in [0.005, 0.01] {
+        let f = firmware_flight(Tamper::NONE, Some(tau));
+        assert!(flew_the_route(&f), "τ = {tau} s: {f}");
     }
 }

@@ -41,6 +41,15 @@ pub struct Landing {
     pub allowance: f64,
 }
 
+/// How the aircraft stands before take-off.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TakeOff {
+    /// Its yaw [deg] (counter-clockwise from the cage's x axis): put down by hand, not exactly
+    /// facing +x.
+    pub yaw: f64,
+}
+
 /// The flight plan file.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -49,6 +58,8 @@ pub struct FlightPlanProblem {
     pub cage: Cage,
     /// The landing.
     pub landing: Landing,
+    /// Before take-off.
+    pub take_off: TakeOff,
     /// The file it was read from and the line of its `[cage]`, for the refusal of a plan.
     #[serde(skip)]
     origin: Option<(PathBuf, Option<usize>)>,
@@ -78,6 +89,12 @@ impl FlightPlanProblem {
                     ),
                 ));
             }
+        }
+        require_finite(&file, "take_off.yaw", problem.take_off.yaw)?;
+        if problem.take_off.yaw.abs() > 90.0 {
+            return Err(
+                file.error("take_off.yaw", format!("expected −90 to 90°, found {}", problem.take_off.yaw))
+            );
         }
         let l = problem.landing;
         for (field, v, hi) in [
@@ -147,6 +164,8 @@ pub struct FlightPlan {
     pub landing: Landing,
     /// The report's landing point, where the route had one: left out of the plan.
     pub report_landing: Option<[f64; 3]>,
+    /// The aircraft's yaw before take-off [rad].
+    pub initial_yaw: f64,
 }
 
 impl FlightPlan {
@@ -187,6 +206,7 @@ impl FlightPlan {
             cage,
             landing: problem.landing,
             report_landing: None,
+            initial_yaw: problem.take_off.yaw.to_radians(),
         })
     }
 
@@ -311,14 +331,17 @@ mod tests {
     use super::*;
 
     fn problem(text: &str) -> Result<FlightPlanProblem, DataError> {
-        let dir = std::env::temp_dir().join(format!("uas-flight-plan-{}", std::process::id()));
+        // One file per call: the tests run in parallel in one process.
+        static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let dir = std::env::temp_dir().join(format!("uas-flight-plan-{}-{n}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("plan.toml");
         std::fs::write(&path, text).unwrap();
         FlightPlanProblem::load(&path)
     }
     const CAGE: &str = "[cage]\nmin = [0.0, 0.0, 0.0]\nmax = [4.0, 3.0, 2.5]\nmargin = 0.2\n\
-        [landing]\ndescent_speed = 0.5\ntouchdown_height = 0.03\nallowance = 5.0\n";
+        [landing]\ndescent_speed = 0.5\ntouchdown_height = 0.03\nallowance = 5.0\n[take_off]\nyaw = 10.0\n";
 
     #[test]
     fn the_reference_holds_each_waypoint_then_ramps_to_the_floor() {

@@ -4,6 +4,7 @@
 //! in `examples/crazyflie.rs`.
 
 pub mod acceptance;
+pub mod firmware;
 pub mod flight_plan;
 pub mod hoops;
 pub mod log;

@@ -179,6 +179,7 @@ pub fn dry_run(
     );
     let mut x0 = EulerState::zeros();
     x0.fixed_rows_mut::<3>(0).copy_from_slice(&plan.take_off());
+    x0[8] = plan.initial_yaw;
     let mut settings = problem.flight.settings();
     settings.horizon = plan.deadline();
     let mut watch = PlanWatch::new(plan);

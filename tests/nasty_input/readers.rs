@@ -221,6 +221,23 @@ pub fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
             },
             8,
         ),
+        (
+            "firmware in the loop",
+            "crazyflie_firmware.toml",
+            |p| {
+                use uas::hardware::firmware::{FirmwareGains, firmware_in_the_loop, flight::Tamper};
+                use uas::hardware::{FlightPlan, FlightPlanProblem};
+                let firmware = FirmwareGains::load(p)?;
+                let (mocap, pairs, maze) = uas::hardware::MocapProblem::bundled().unwrap();
+                let route = uas::hardware::mocap_calibration(&mocap, &pairs, &maze).unwrap().route;
+                let plan = FlightPlan::from_route(&route, 3.0, &FlightPlanProblem::bundled().unwrap()).unwrap();
+                let v = Vehicle::load(bundled_data("crazyflie-with-markers.toml")).unwrap();
+                let gains = uas::hardware::AcceptanceProblem::load(bundled_data("acceptance.toml")).unwrap();
+                let (thrust, _) = uas::hardware::ThrustPwmProblem::bundled().unwrap();
+                Ok(shown(firmware_in_the_loop(&v, &gains, thrust.firmware, &firmware, &plan, 50.0, Tamper::NONE)))
+            },
+            8,
+        ),
     ]
 }
 
