@@ -451,6 +451,33 @@ fn the_firmware_in_the_loop_flies_the_route() {
     assert!(flew_the_route(&f), "{f}");
 }
 
+/// One step of the ported firmware, for the independent re-simulation of
+/// tests/casadi/test_firmware.py: the hovering report aircraft given a roll, a (legacy) pitch
+/// and a yaw rate at its hover thrust, held for a second.
+#[test]
+fn a_step_of_the_firmware_is_pinned_for_the_cross_check() {
+    use uas::hardware::firmware::step::firmware_step;
+    use uas::hardware::wire::FirmwareSetpoint;
+    let vehicle = uas::model::Vehicle::bundled("crazyflie-with-markers.toml").unwrap();
+    let (thrust, _) = ThrustPwmProblem::bundled().unwrap();
+    let hover = thrust.firmware.pwm_for(vehicle.mass * vehicle.gravity).unwrap().round() as f32;
+    let setpoint = FirmwareSetpoint { roll: 10.0, pitch: -5.0, yaw_rate: 30.0, thrust: hover };
+    let step = firmware_step(&vehicle, thrust.firmware, &FirmwareGains::bundled().unwrap(), setpoint, [0.0, 0.0, 1.0], 1.0).unwrap();
+    let log = &step.run.log;
+    let deg = |n: &str| log.channel(n).unwrap().iter().map(|v| v.to_degrees()).collect::<Vec<f64>>();
+    pin_json!("crazyflie_firmware_step", serde_json::json!({
+        "vehicle": "crazyflie-with-markers.toml", "firmware": "crazyflie_firmware.toml", "thrust_map": "thrust_pwm.toml",
+        "setpoint": step.setpoint, "duration": step.duration, "start": step.start, "times": log.times,
+        "roll": deg("φ"), "pitch": deg("θ"), "yaw": deg("ψ"),
+        "rate_x": deg("ωx"), "rate_y": deg("ωy"), "rate_z": deg("ωz"), "z": log.channel("z").unwrap(),
+    }));
+    // What the firmware is asked for, in our terms: φ = roll, θ = −(legacy pitch), ψ̇ = yaw rate.
+    let (roll, pitch, yaw) = (deg("φ"), deg("θ"), deg("ψ"));
+    let end = roll.len() - 1;
+    assert!((roll[end] - 10.0).abs() < 1.0 && (pitch[end] - 5.0).abs() < 1.0, "ends at φ {} θ {}", roll[end], pitch[end]);
+    assert!(yaw[end] > 15.0 && yaw[end] < 30.0, "yaw after a second of 30°/s: {}", yaw[end]);
+}
+
 /// Either sign error of earlier editions, put back on our side of the wire, and one on the
 /// library's side, spoil the flight: the route is not flown, or the aircraft turns away.
 #[test]

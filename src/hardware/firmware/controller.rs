@@ -33,13 +33,23 @@ pub struct FirmwareState {
     pub attitude: [f32; 3],
     /// `sensors->gyro` x, y, z: body rates [deg/s], right-handed.
     pub gyro: [f32; 3],
+    /// `state->position` [m], the cage's frame.
+    pub position: [f32; 3],
+    /// `state->velocity` [m/s], the cage's frame.
+    pub velocity: [f32; 3],
 }
 
 impl FirmwareState {
     /// Our state as the firmware would measure it (a perfect estimator): roll φ, pitch −θ, yaw ψ.
     pub fn from_ours(x: &EulerState) -> Self {
         let d = |v: f64| v.to_degrees() as f32;
-        Self { attitude: [d(x[6]), -d(x[7]), d(x[8])], gyro: [d(x[9]), d(x[10]), d(x[11])] }
+        let f = |i: usize| x[i] as f32;
+        Self {
+            attitude: [d(x[6]), -d(x[7]), d(x[8])],
+            gyro: [d(x[9]), d(x[10]), d(x[11])],
+            position: [f(0), f(1), f(2)],
+            velocity: [f(3), f(4), f(5)],
+        }
     }
 }
 
@@ -96,8 +106,9 @@ impl LegacyPidController {
         Self { dt, angle: pids(attitude), rate: pids(rate_pid), desired_yaw: 0.0, started: false }
     }
 
-    /// `controllerPidReinitialize` and the yaw reset of a zero thrust.
-    fn reinitialize(&mut self, state: &FirmwareState) {
+    /// `controllerPidReinitialize` (the attitude part), and the yaw setpoint set to the current
+    /// yaw as the zero-thrust branch of `controllerPid` does (controller_pid.c line 178).
+    pub fn reinitialize(&mut self, state: &FirmwareState) {
         for (pid, &a) in self.angle.iter_mut().zip(&state.attitude) {
             pid.reset(a);
         }
@@ -110,13 +121,30 @@ impl LegacyPidController {
     /// One attitude tick (`controllerPid` with roll, pitch absolute, yaw velocity, x, y, z
     /// disabled) for `setpoint`, as decoded by `crtp_commander_rpyt.c`.
     pub fn update(&mut self, setpoint: &FirmwareSetpoint, state: &FirmwareState) -> LegacyControl {
+        let demand = AttitudeDemand {
+            roll: setpoint.roll,
+            pitch: setpoint.pitch,
+            yaw: YawSetpoint::Rate(setpoint.yaw_rate),
+            thrust: setpoint.thrust,
+        };
+        self.attitude_tick(&demand, state)
+    }
+
+    /// One attitude tick of `controllerPid` for `demand`: the yaw setpoint (integrated from a
+    /// rate or set), the attitude PIDs, the rate PIDs, the zero-thrust reset.
+    pub fn attitude_tick(&mut self, demand: &AttitudeDemand, state: &FirmwareState) -> LegacyControl {
         if !self.started {
             // The first setpoint is a change of mode: reinitialised "to prevent control bump".
+            // A radio flight sends the thrust unlock (thrust 0) first, whose zero-thrust branch
+            // also sets the yaw setpoint to the current yaw: this first tick stands for both.
             self.reinitialize(state);
             self.started = true;
         }
-        self.desired_yaw = cap_angle(cap_angle(self.desired_yaw + setpoint.yaw_rate * self.dt));
-        let desired = [setpoint.roll, setpoint.pitch, self.desired_yaw];
+        self.desired_yaw = match demand.yaw {
+            YawSetpoint::Rate(rate) => cap_angle(self.desired_yaw + rate * self.dt),
+            YawSetpoint::Angle(angle) => cap_angle(angle),
+        };
+        let desired = [demand.roll, demand.pitch, self.desired_yaw];
         let mut rate_desired = [0.0f32; 3];
         for axis in 0..3 {
             self.angle[axis].set_desired(desired[axis]);
@@ -128,13 +156,35 @@ impl LegacyPidController {
             self.rate[axis].set_desired(rate_desired[axis]);
             out[axis] = saturate_i16(self.rate[axis].update(gyro[axis], false));
         }
-        let thrust = setpoint.thrust as i32;
+        let thrust = demand.thrust as i32;
         if thrust == 0 {
             self.reinitialize(state);
             return LegacyControl { thrust: 0, roll: 0, pitch: 0, yaw: 0 };
         }
         LegacyControl { thrust, roll: out[0], pitch: out[1], yaw: -out[2] }
     }
+}
+
+/// The yaw the attitude part is asked for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum YawSetpoint {
+    /// A rate [deg/s] (`modeVelocity`: the legacy setpoint's).
+    Rate(f32),
+    /// An angle [deg] (`modeAbs`: a position setpoint's).
+    Angle(f32),
+}
+
+/// What the attitude part is asked for on one tick: roll, legacy pitch [deg], yaw, thrust [PWM].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AttitudeDemand {
+    /// [deg]
+    pub roll: f32,
+    /// [deg], nose up.
+    pub pitch: f32,
+    /// A rate or an angle.
+    pub yaw: YawSetpoint,
+    /// [PWM units]; 0 stops the motors.
+    pub thrust: f32,
 }
 
 #[cfg(test)]
@@ -146,7 +196,7 @@ mod tests {
         AxisGains { roll: g, pitch: g, yaw: g }
     }
     fn level() -> FirmwareState {
-        FirmwareState { attitude: [0.0; 3], gyro: [0.0; 3] }
+        FirmwareState { attitude: [0.0; 3], gyro: [0.0; 3], position: [0.0; 3], velocity: [0.0; 3] }
     }
     fn setpoint(roll: f32, pitch: f32, yaw_rate: f32) -> FirmwareSetpoint {
         FirmwareSetpoint { roll, pitch, yaw_rate, thrust: 30_000.0 }
@@ -165,7 +215,7 @@ mod tests {
         // A body y rate of +10°/s (nose going down) is a legacy pitch rate of −10°/s: the rate
         // PID pushes the nose back up, a positive pitch command.
         let mut c = LegacyPidController::new(&gains(0.0), &gains(1.0), 500.0);
-        let state = FirmwareState { attitude: [0.0; 3], gyro: [0.0, 10.0, 0.0] };
+        let state = FirmwareState { gyro: [0.0, 10.0, 0.0], ..level() };
         assert_eq!(c.update(&setpoint(0.0, 0.0, 0.0), &state).pitch, 10);
     }
 

@@ -38,6 +38,22 @@ impl Tamper {
     pub const NONE: Tamper = Tamper { arguments: |s| s, packet: |p| p };
 }
 
+/// The share of the way to its command a motor goes in one attitude tick, 1 − e^(−dt/τ) (1 for
+/// instant motors).
+pub fn lag_step(firmware: &FirmwareGains) -> f64 {
+    let tau = firmware.motors.time_constant as f64;
+    if tau > 0.0 { 1.0 - (-1.0 / (firmware.rates.attitude as f64 * tau)).exp() } else { 1.0 }
+}
+
+/// The motors' speeds one tick on: each goes `step` of the way from where it was to `target`, a
+/// first-order lag exact for a command held over the tick; at the first tick, at its command.
+pub fn lagged(speeds: Option<[f64; 4]>, target: [f64; 4], step: f64) -> [f64; 4] {
+    match speeds {
+        Some(s) => [0, 1, 2, 3].map(|i| s[i] + step * (target[i] - s[i])),
+        None => target,
+    }
+}
+
 /// Our pilot at the setpoint rate, the firmware at its attitude rate.
 struct FirmwareInTheLoop<'a> {
     pilot: Pilot<'a>,
@@ -68,13 +84,8 @@ impl Controller<12, 4, 4> for FirmwareInTheLoop<'_> {
             self.next += self.period;
         }
         let control = self.firmware.update(&self.current, &FirmwareState::from_ours(x));
-        // The motors follow their command with a first-order lag, exact for a command held over
-        // the tick.
         let target = rotor_speeds(&legacy_motor_pwm(&control), &self.map, self.vehicle);
-        let speeds = match self.speeds {
-            Some(s) => [0, 1, 2, 3].map(|i| s[i] + self.lag_step * (target[i] - s[i])),
-            None => target,
-        };
+        let speeds = lagged(self.speeds, target, self.lag_step);
         self.speeds = Some(speeds);
         SVector::<f64, 4>::from(speeds)
     }
@@ -196,11 +207,7 @@ pub fn firmware_in_the_loop(
         tamper,
         plan,
         speeds: None,
-        lag_step: if firmware.motors.time_constant > 0.0 {
-            1.0 - (-period / firmware.motors.time_constant as f64).exp()
-        } else {
-            1.0
-        },
+        lag_step: lag_step(firmware),
     };
     let mut x0 = EulerState::zeros();
     x0.fixed_rows_mut::<3>(0).copy_from_slice(&plan.take_off());
@@ -223,34 +230,48 @@ pub fn firmware_in_the_loop(
         settings,
         &mut [&mut watch, &mut roll, &mut pitch],
     )?;
-    let touchdown = match run.outcome {
-        Outcome::Stopped { .. } => watch.touchdown.map(|(t, _)| t),
-        Outcome::Completed => None,
-    };
-    let channel = |n: &str| run.log.channel(n).unwrap_or_default();
-    let (xs, ys, zs, yaw) = (channel("x"), channel("y"), channel("z"), channel("ψ"));
-    let last = run.log.times.last().copied().unwrap_or(0.0);
-    let mut end_of_hold = Vec::new();
-    for (k, w) in plan.waypoints.iter().enumerate() {
-        // The last logged sample before the switch to the next waypoint, if the flight got there.
-        let end = plan.segment * (k + 1) as f64;
-        let Some(i) = run.log.times.iter().rposition(|&t| t < end - 1e-9).filter(|_| last >= end - 0.02)
-        else {
-            break;
+    Ok(FirmwareFlight::record(run, watch.touchdown.map(|(t, _)| t), plan, rate, firmware))
+}
+
+impl FirmwareFlight {
+    /// The record of a flight of `plan` that touched down at `touchdown`, if it did.
+    pub(crate) fn record(
+        run: ClosedLoopRun,
+        touchdown: Option<f64>,
+        plan: &FlightPlan,
+        setpoint_rate: f64,
+        firmware: &FirmwareGains,
+    ) -> Self {
+        let touchdown = match run.outcome {
+            Outcome::Stopped { .. } => touchdown,
+            Outcome::Completed => None,
         };
-        end_of_hold.push(((xs[i] - w[0]).powi(2) + (ys[i] - w[1]).powi(2) + (zs[i] - w[2]).powi(2)).sqrt());
+        let channel = |n: &str| run.log.channel(n).unwrap_or_default();
+        let (xs, ys, zs, yaw) = (channel("x"), channel("y"), channel("z"), channel("ψ"));
+        let last = run.log.times.last().copied().unwrap_or(0.0);
+        let mut end_of_hold = Vec::new();
+        for (k, w) in plan.waypoints.iter().enumerate() {
+            // The last logged sample before the switch to the next waypoint, if the flight got there.
+            let end = plan.segment * (k + 1) as f64;
+            let Some(i) = run.log.times.iter().rposition(|&t| t < end - 1e-9).filter(|_| last >= end - 0.02)
+            else {
+                break;
+            };
+            end_of_hold
+                .push(((xs[i] - w[0]).powi(2) + (ys[i] - w[1]).powi(2) + (zs[i] - w[2]).powi(2)).sqrt());
+        }
+        let largest_yaw = yaw.iter().fold(0.0f64, |m, v| m.max(v.abs())).to_degrees();
+        let final_yaw = yaw.last().copied().unwrap_or(plan.initial_yaw).to_degrees();
+        Self {
+            run,
+            touchdown,
+            end_of_hold,
+            largest_yaw,
+            final_yaw,
+            initial_yaw: plan.initial_yaw.to_degrees(),
+            setpoint_rate,
+            attitude_rate: firmware.rates.attitude as f64,
+            motor_time_constant: firmware.motors.time_constant as f64,
+        }
     }
-    let largest_yaw = yaw.iter().fold(0.0f64, |m, v| m.max(v.abs())).to_degrees();
-    let final_yaw = yaw.last().copied().unwrap_or(plan.initial_yaw).to_degrees();
-    Ok(FirmwareFlight {
-        run,
-        touchdown,
-        end_of_hold,
-        largest_yaw,
-        final_yaw,
-        initial_yaw: plan.initial_yaw.to_degrees(),
-        setpoint_rate: rate,
-        attitude_rate: firmware.rates.attitude as f64,
-        motor_time_constant: firmware.motors.time_constant as f64,
-    })
 }

@@ -13,6 +13,8 @@ pub mod controller;
 pub mod flight;
 pub mod motors;
 pub mod pid;
+pub mod position;
+pub mod step;
 
 use std::path::Path;
 
@@ -28,6 +30,8 @@ pub use flight::{FirmwareFlight, firmware_in_the_loop};
 pub struct FirmwareRates {
     /// `ATTITUDE_RATE` [Hz].
     pub attitude: f32,
+    /// `POSITION_RATE` [Hz].
+    pub position: f32,
 }
 
 /// The simulated aircraft's motors, as the firmware in the loop flies them.
@@ -49,6 +53,10 @@ pub struct FirmwareGains {
     pub rate_pid: AxisGains,
     /// The attitude PIDs (`pidRoll`, …).
     pub attitude_pid: AxisGains,
+    /// The position PIDs (`pidX`, …).
+    pub position_pid: position::PositionGains,
+    /// The velocity PIDs (`pidVX`, …).
+    pub velocity_pid: position::VelocityGains,
     /// The motors' lag.
     pub motors: MotorLag,
 }
@@ -68,8 +76,51 @@ impl FirmwareGains {
         if !(0.0..=0.5).contains(&tau) {
             return Err(file.error("motors.time_constant", format!("expected 0 to 0.5 s, found {tau}")));
         }
-        for (table, axes) in [("rate_pid", gains.rate_pid), ("attitude_pid", gains.attitude_pid)] {
-            for (axis, g) in [("roll", axes.roll), ("pitch", axes.pitch), ("yaw", axes.yaw)] {
+        let position = gains.rates.position as f64;
+        require_finite(&file, "rates.position", position)?;
+        if !(position > 0.0 && (rate / position).fract() == 0.0 && position <= rate) {
+            return Err(file.error(
+                "rates.position",
+                format!("expected a rate that divides the attitude rate {rate} Hz, found {position}"),
+            ));
+        }
+        let (p, v) = (gains.position_pid, gains.velocity_pid);
+        let mut limits = vec![("position_pid.velocity_overhead", p.velocity_overhead)];
+        limits.extend(p.velocity_max.iter().map(|&m| ("position_pid.velocity_max", m)));
+        limits.extend([
+            ("velocity_pid.roll_max", v.roll_max),
+            ("velocity_pid.pitch_max", v.pitch_max),
+            ("velocity_pid.tilt_overhead", v.tilt_overhead),
+            ("velocity_pid.thrust_scale", v.thrust_scale),
+        ]);
+        for (field, value) in limits {
+            require_finite(&file, field, value as f64)?;
+            if !(value > 0.0 && value <= 1e5) {
+                return Err(
+                    file.error(field, format!("expected a value above 0 and at most 100000, found {value}"))
+                );
+            }
+        }
+        for (field, value) in
+            [("velocity_pid.thrust_base", v.thrust_base), ("velocity_pid.thrust_min", v.thrust_min)]
+        {
+            require_finite(&file, field, value as f64)?;
+            if !(0.0..=65535.0).contains(&value) {
+                return Err(file.error(field, format!("expected a PWM from 0 to 65535, found {value}")));
+            }
+        }
+        for (table, axes) in [
+            ("rate_pid", gains.rate_pid),
+            ("attitude_pid", gains.attitude_pid),
+            ("position_pid", AxisGains { roll: p.x, pitch: p.y, yaw: p.z }),
+            ("velocity_pid", AxisGains { roll: v.x, pitch: v.y, yaw: v.z }),
+        ] {
+            let names = if table.ends_with("rate_pid") || table == "attitude_pid" {
+                ["roll", "pitch", "yaw"]
+            } else {
+                ["x", "y", "z"]
+            };
+            for (axis, g) in names.into_iter().zip([axes.roll, axes.pitch, axes.yaw]) {
                 for (name, v) in
                     [("kp", g.kp), ("ki", g.ki), ("kd", g.kd), ("integration_limit", g.integration_limit)]
                 {

@@ -28,12 +28,18 @@ pub struct FirmwarePid {
     desired: f32,
     prev_measured: f32,
     integ: f32,
+    output_limit: f32,
 }
 
 impl FirmwarePid {
     /// `pidInit` with these gains, run every `dt` seconds.
     pub fn new(gains: FirmwarePidGains, dt: f32) -> Self {
-        Self { gains, dt, desired: 0.0, prev_measured: 0.0, integ: 0.0 }
+        Self { gains, dt, desired: 0.0, prev_measured: 0.0, integ: 0.0, output_limit: 0.0 }
+    }
+
+    /// `pid->outputLimit`: the output's bound (0: none, the default).
+    pub fn set_output_limit(&mut self, limit: f32) {
+        self.output_limit = limit;
     }
 
     /// `pidSetDesired`.
@@ -74,7 +80,10 @@ impl FirmwarePid {
             self.integ = self.integ.clamp(-g.integration_limit, g.integration_limit);
         }
         output += g.ki * self.integ;
-        // kff is 0 in every default of the stack; outputLimit is 0 (none) for the attitude PIDs.
+        // kff is 0 in every default of the stack.
+        if self.output_limit != 0.0 {
+            output = output.clamp(-self.output_limit, self.output_limit);
+        }
         self.prev_measured = measured;
         output
     }
@@ -106,6 +115,15 @@ mod tests {
         p.set_desired(100.0);
         // A jump of the desired value gives no derivative kick: measurement unchanged.
         assert_eq!(p.update(2.0, false), 196.0);
+    }
+
+    #[test]
+    fn the_output_is_clamped_to_its_limit() {
+        let mut p = pid(10.0, 0.0, 0.0, 0.0);
+        p.set_output_limit(3.0);
+        p.set_desired(1.0);
+        assert_eq!(p.update(0.0, false), 3.0);
+        assert_eq!(p.update(2.0, false), -3.0);
     }
 
     #[test]
