@@ -341,8 +341,20 @@ fn seen(state: &[u8], best_g: &[f64], v: usize) -> Seen {
 }
 
 /// Keys are compared on a grid of 1e-9, so that 1.1 + 2.2 and 3.3 tie as a person expects.
+///
+/// The same as `(x * 1e9).round() as i64` (the unit test below compares them), without the call
+/// into the maths library that `f64::round` makes on x86-64: the open list calls this four times
+/// per comparison. From 0.5 to 2^52, adding ±0.5 to y is exact and the cast truncates towards
+/// zero; below 0.5 the answer is 0; from 2^52 on, every double is a whole number already.
 fn quantise(x: f64) -> i64 {
-    (x * 1e9).round() as i64
+    let y = x * 1e9;
+    if y.abs() < 0.5 {
+        0
+    } else if y.abs() < 4_503_599_627_370_496.0 {
+        (y + 0.5_f64.copysign(y)) as i64
+    } else {
+        y as i64
+    }
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -586,6 +598,50 @@ fn snapshot(
                 .collect();
             live.sort_by(|a, b| b.cmp(a));
             live.iter().map(|r| entry(&r.entry, key_of(r.entry.g, r.entry.node as usize))).collect()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::quantise;
+
+    /// Doubles around `x`, `n` steps of one unit in the last place either way.
+    fn around(x: f64, n: i64) -> impl Iterator<Item = f64> {
+        (-n..=n).map(move |k| f64::from_bits((x.to_bits() as i64 + k) as u64))
+    }
+
+    #[test]
+    fn quantise_is_the_rounded_multiple_of_1e_9() {
+        let mut xs: Vec<f64> =
+            vec![0.0, -0.0, 1.1 + 2.2, 3.3, f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 1e300, -1e300];
+        // Every half-way point of the grid at every magnitude, the edges of the fast path
+        // (y = 0.5 and y = 2^52) and the largest costs a data file can hold.
+        for e in -10..=13 {
+            for m in [0.5, 1.5, 2.5, 7.5, 123.5, 999.5] {
+                for sign in [1.0, -1.0] {
+                    xs.extend(around(sign * m * 10f64.powi(e) * 1e-9, 300));
+                }
+            }
+        }
+        for sign in [1.0, -1.0] {
+            xs.extend(around(sign * 0.5e-9, 3000));
+            xs.extend(around(sign * 4_503_599_627_370_496.0e-9, 3000));
+            xs.extend(around(sign * 9_007_199_254_740_992.0e-9, 300));
+        }
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        for _ in 0..200_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let x = f64::from_bits(state);
+            if x.is_finite() {
+                xs.push(x);
+                xs.push((state % 1_000_000) as f64 * 0.1 - 50_000.0);
+            }
+        }
+        for x in xs {
+            assert_eq!(quantise(x), (x * 1e9).round() as i64, "quantise({x:e})");
         }
     }
 }
