@@ -471,6 +471,19 @@ fn a_step_of_the_firmware_is_pinned_for_the_cross_check() {
         "roll": deg("φ"), "pitch": deg("θ"), "yaw": deg("ψ"),
         "rate_x": deg("ωx"), "rate_y": deg("ωy"), "rate_z": deg("ωz"), "z": log.channel("z").unwrap(),
     }));
+    // The position controller: from rest at 1 m, a setpoint 0.5 m ahead, 0.3 m left, 0.2 m up.
+    let run = uas::hardware::firmware::step::firmware_position_step(&vehicle, thrust.firmware, &FirmwareGains::bundled().unwrap(), [0.5, 0.3, 1.2], [0.0, 0.0, 1.0], 3.0).unwrap();
+    let l = &run.log;
+    let ch = |n: &str| l.channel(n).unwrap();
+    let degs = |n: &str| ch(n).iter().map(|v| v.to_degrees()).collect::<Vec<f64>>();
+    pin_json!("crazyflie_firmware_position_step", serde_json::json!({
+        "vehicle": "crazyflie-with-markers.toml", "firmware": "crazyflie_firmware.toml", "thrust_map": "thrust_pwm.toml",
+        "target": [0.5, 0.3, 1.2], "yaw": 0.0, "start": [0.0, 0.0, 1.0], "duration": 3.0, "times": l.times,
+        "x": ch("x"), "y": ch("y"), "z": ch("z"), "vx": ch("vx"), "vy": ch("vy"), "vz": ch("vz"),
+        "roll": degs("φ"), "pitch": degs("θ"), "yaw_angle": degs("ψ"),
+    }));
+    let last = l.times.len() - 1;
+    assert!(ch("x")[last] > 0.3 && ch("y")[last] > 0.15 && ch("z")[last] > 1.05, "moves toward the setpoint");
     // What the firmware is asked for, in our terms: φ = roll, θ = −(legacy pitch), ψ̇ = yaw rate.
     let (roll, pitch, yaw) = (deg("φ"), deg("θ"), deg("ψ"));
     let end = roll.len() - 1;
@@ -501,4 +514,27 @@ fn the_firmware_needs_the_motors_lag() {
         let f = firmware_flight(Tamper::NONE, Some(tau));
         assert!(flew_the_route(&f), "τ = {tau} s: {f}");
     }
+}
+
+/// Report §7.1 as the report flew it, through its entry point: the onboard position controller
+/// against our cascade, both with the ported firmware on the simulated report aircraft.
+#[test]
+fn onboard_vs_cascade_is_pinned() {
+    let vehicle = uas::model::Vehicle::bundled("crazyflie-with-markers.toml").unwrap();
+    let gains = AcceptanceProblem::load(uas::cli::bundled_data("acceptance.toml")).unwrap();
+    let (thrust, _) = ThrustPwmProblem::bundled().unwrap();
+    let (problem, pairs, maze) = MocapProblem::bundled().unwrap();
+    let mocap = mocap_calibration(&problem, &pairs, &maze).unwrap();
+    let plan = FlightPlan::from_route(&mocap.route, 3.0, &FlightPlanProblem::bundled().unwrap()).unwrap();
+    let study = onboard_vs_cascade(&vehicle, &gains, thrust.firmware, &FirmwareGains::bundled().unwrap(), &plan, 50.0, &maze, &mocap).unwrap();
+    pin_text!("onboard_vs_cascade", study.to_string());
+    let (onboard, cascade) = (&study.runs[0], &study.runs[1]);
+    // Both land; ours settles at every waypoint within its hold, the onboard controller, capped
+    // at its velocity limit, not on the long legs; ours stays farther from the walls.
+    assert!(onboard.flight.touchdown.is_some() && cascade.flight.touchdown.is_some());
+    assert!(cascade.settling.iter().all(Option::is_some) && onboard.settling.iter().any(Option::is_none));
+    assert!(cascade.smallest_clearance.0 > onboard.smallest_clearance.0);
+    assert!(cascade.largest_deviation.0 < onboard.largest_deviation.0);
+    // The cascade run is the firmware-in-the-loop flight pinned above, measured again.
+    assert_eq!(cascade.flight.end_of_hold, firmware_flight(Tamper::NONE, None).end_of_hold);
 }

@@ -270,6 +270,7 @@ const EXAMPLES: &[(&str, Option<(&str, &str)>)] = &[
     ("min_snap_hoops", Some(("--data", "min_snap_hoops.toml"))),
     ("mocap_calibration", Some(("--data", "mocap_calibration.toml"))),
     ("model_terms", Some(("--data", "model_terms.toml"))),
+    ("onboard_vs_cascade", Some(("--data", "mocap_calibration.toml"))),
     ("op_counts", None),
     ("open_loop", Some(("--vehicle", "vehicle.toml"))),
     ("position_step", Some(("--data", "position_step.toml"))),

@@ -9,6 +9,7 @@ pub mod flight_plan;
 pub mod hoops;
 pub mod log;
 pub mod mocap;
+pub mod onboard;
 pub mod pilot;
 pub mod setpoint;
 pub mod stats;
@@ -21,6 +22,7 @@ pub use acceptance::{
 };
 pub use hoops::{HoopsProblem, HoopsStudy, LoadedHoops, hoops_flight};
 pub use mocap::{MocapProblem, MocapStudy, mocap_calibration};
+pub use onboard::{OnboardStudy, onboard_vs_cascade};
 pub use flight_plan::{FlightPlan, FlightPlanProblem};
 pub use pilot::{DryRun, Pilot, TimedSetpoint, dry_run};
 pub use setpoint::{AttitudeCommand, CrazyflieSetpoint, SetpointLimits, THRUST_MAX, to_setpoint};

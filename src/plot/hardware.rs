@@ -5,7 +5,7 @@
 use super::{LegendAt, Series, TimeSeriesFigure, XyFigure};
 use crate::hardware::mocap::{MocapStudy, Pairs};
 use crate::hardware::thrust_map::PWM_FULL;
-use crate::hardware::{AcceptanceStudy, HoopsStudy, ThrustPwmStudy};
+use crate::hardware::{AcceptanceStudy, HoopsStudy, OnboardStudy, ThrustPwmStudy};
 
 /// Samples of a curve pwm(T) over thrust 0 ..= `t_max`, kept inside the PWM range.
 fn curve(label: &str, t_max: f64, pwm: impl Fn(f64) -> f64) -> Series {
@@ -164,4 +164,53 @@ pub fn hoops_over_time(study: &HoopsStudy) -> TimeSeriesFigure {
     TimeSeriesFigure::new("Through the hoops over time (report §7.3)", "t [s]")
         .panel("z [m]", heights)
         .panel("distance from the trajectory [m]", errors)
+}
+
+/// §7.1 seen from above and from the side, in the spirit of the report's figures 43–44: the
+/// route's waypoints and both flights, (a) the onboard position controller, (b) our cascade.
+pub fn onboard_views(study: &OnboardStudy) -> XyFigure {
+    let mut series = Vec::new();
+    let route: Vec<(f64, f64)> = study.waypoints.iter().map(|w| (w[0], w[1])).collect();
+    series.push(Series::line("route (waypoints joined)", route.clone()).coloured(6));
+    series.push(Series::dots("waypoints", route).coloured(6));
+    for (i, run) in study.runs.iter().enumerate() {
+        let log = &run.flight.run.log;
+        let (x, y) = (log.channel("x").unwrap_or_default(), log.channel("y").unwrap_or_default());
+        series.push(Series::line(run.name.clone(), x.into_iter().zip(y).collect()).coloured(i));
+    }
+    let mut figure = XyFigure::new("Report §7.1 from above: the maze route in the cage, flown two ways", "x [m]", "y [m]", series);
+    figure.legend = LegendAt::Below;
+    figure.size = (640, 720);
+    figure
+}
+
+/// §7.1 over time: each flight's height against the plan's, and its distance from the waypoint
+/// it is flying to.
+pub fn onboard_over_time(study: &OnboardStudy) -> TimeSeriesFigure {
+    let end = study.runs.iter().filter_map(|r| r.flight.run.log.times.last().copied()).fold(0.0, f64::max);
+    let waypoint = |t: f64| study.waypoints[((t / study.segment).floor().max(0.0) as usize).min(study.waypoints.len() - 1)];
+    let samples: Vec<f64> = (0..=600).map(|k| end * k as f64 / 600.0).collect();
+    let hold_end = study.segment * study.waypoints.len() as f64;
+    let planned: Vec<(f64, f64)> = samples.iter().filter(|&&t| t < hold_end).map(|&t| (t, waypoint(t)[2])).collect();
+    let mut heights = vec![Series::line("waypoint z", planned).coloured(6)];
+    let mut distances = Vec::new();
+    for (i, run) in study.runs.iter().enumerate() {
+        let log = &run.flight.run.log;
+        let (x, y, z) = (log.channel("x").unwrap_or_default(), log.channel("y").unwrap_or_default(), log.channel("z").unwrap_or_default());
+        heights.push(Series::line(run.name.clone(), log.times.iter().copied().zip(z.iter().copied()).collect()).coloured(i));
+        let d = log
+            .times
+            .iter()
+            .enumerate()
+            .filter(|&(_, &t)| t < hold_end)
+            .map(|(j, &t)| {
+                let w = waypoint(t);
+                (t, ((x[j] - w[0]).powi(2) + (y[j] - w[1]).powi(2) + (z[j] - w[2]).powi(2)).sqrt())
+            })
+            .collect();
+        distances.push(Series::line(run.name.clone(), d).coloured(i));
+    }
+    TimeSeriesFigure::new("Report §7.1 over time: height, and distance from the waypoint flown to", "t [s]")
+        .panel("z [m]", heights)
+        .panel("distance [m]", distances)
 }

@@ -14,6 +14,7 @@ pub mod flight;
 pub mod motors;
 pub mod pid;
 pub mod position;
+pub mod position_flight;
 pub mod step;
 
 use std::path::Path;

@@ -106,3 +106,95 @@ pub fn firmware_step(
     )?;
     Ok(FirmwareStep { setpoint, duration, start, run })
 }
+
+/// The firmware given one position setpoint (x, y, z [m], yaw 0), with the motors' lag.
+struct HeldPosition<'a> {
+    attitude: LegacyPidController,
+    position: super::position::PositionPidController,
+    every: u64,
+    ticks: u64,
+    output: super::position::PositionOutput,
+    target: [f32; 3],
+    map: FirmwareMap,
+    vehicle: &'a Vehicle,
+    speeds: Option<[f64; 4]>,
+    lag_step: f64,
+}
+
+impl Controller<12, 4, 4> for HeldPosition<'_> {
+    fn update(&mut self, _t: f64, x: &EulerState, _r: &SVector<f64, 4>, _dt: f64) -> SVector<f64, 4> {
+        use super::controller::{AttitudeDemand, YawSetpoint};
+        let state = FirmwareState::from_ours(x);
+        if self.ticks == 0 {
+            self.position.reset(&state);
+        }
+        if self.ticks % self.every == 0 {
+            self.output = self.position.update(self.target, &state);
+        }
+        self.ticks += 1;
+        let demand = AttitudeDemand {
+            roll: self.output.roll,
+            pitch: self.output.pitch,
+            yaw: YawSetpoint::Angle(0.0),
+            thrust: self.output.thrust,
+        };
+        let control = self.attitude.attitude_tick(&demand, &state);
+        let target = rotor_speeds(&legacy_motor_pwm(&control), &self.map, self.vehicle);
+        let speeds = super::flight::lagged(self.speeds, target, self.lag_step);
+        self.speeds = Some(speeds);
+        SVector::<f64, 4>::from(speeds)
+    }
+
+    fn tracked(&self, x: &EulerState) -> SVector<f64, 4> {
+        SVector::<f64, 4>::new(x[0], x[1], x[2], x[8])
+    }
+
+    fn tracked_names(&self) -> [&'static str; 4] {
+        ["x", "y", "z", "ψ"]
+    }
+}
+
+/// Flies a position setpoint `target` [m] (yaw 0) from rest at `start` for `duration` seconds
+/// with the firmware's position controller at its rate and the attitude part at its own.
+pub fn firmware_position_step(
+    vehicle: &Vehicle,
+    map: FirmwareMap,
+    gains: &FirmwareGains,
+    target: [f64; 3],
+    start: [f64; 3],
+    duration: f64,
+) -> Result<ClosedLoopRun, SimulationError> {
+    let period = 1.0 / gains.rates.attitude as f64;
+    let mut controller = HeldPosition {
+        attitude: LegacyPidController::new(&gains.attitude_pid, &gains.rate_pid, gains.rates.attitude),
+        position: super::position::PositionPidController::new(
+            gains.position_pid,
+            gains.velocity_pid,
+            gains.rates.position,
+        ),
+        every: (gains.rates.attitude / gains.rates.position).round() as u64,
+        ticks: 0,
+        output: super::position::PositionOutput { roll: 0.0, pitch: 0.0, thrust: 0.0 },
+        target: target.map(|v| v as f32),
+        map,
+        vehicle,
+        speeds: None,
+        lag_step: super::flight::lag_step(gains),
+    };
+    let mut x0 = EulerState::zeros();
+    x0.fixed_rows_mut::<3>(0).copy_from_slice(&start);
+    let settings = LoopSettings {
+        horizon: duration,
+        control_period: period,
+        integrator: Integrator::Rk4 { step: period },
+        log_every: (0.01 / period).round() as usize,
+    };
+    run_closed_loop(
+        &EulerModel { vehicle },
+        &mut controller,
+        &|_t: f64| SVector::<f64, 4>::zeros(),
+        x0,
+        settings,
+        &mut [],
+    )
+}
