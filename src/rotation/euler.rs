@@ -51,6 +51,14 @@ impl Axis {
 
 // ANCHOR: elementary
 /// The active rotation by `angle` about a coordinate axis (counter-clockwise seen from its tip).
+///
+/// **Task** `elementary_rotation` (`scripts/task.sh start elementary_rotation`). Return the
+/// 3 × 3 matrix that turns a vector by `angle` [rad] about the coordinate axis `axis` (`Axis::X`,
+/// `Axis::Y` or `Axis::Z`), counter-clockwise seen from the axis's tip (the right-hand rule): it
+/// leaves the axis itself where it is and, about z, takes +x towards +y; a negative angle turns
+/// the other way. `Matrix3::new` takes the nine entries row by row. No errors. Every Euler
+/// matrix of the chapter is a product of three of these, so your matrix shows in the pinned
+/// answers of §1.1 to §1.3 and of §2.1.1; checked first by `tests/tasks/rotation.rs`.
 pub fn elementary(axis: Axis, angle: f64) -> Matrix3<f64> {
     let (s, c) = angle.sin_cos();
     match axis {
@@ -273,6 +281,16 @@ pub fn zyx_matrix(phi: f64, theta: f64, psi: f64) -> Result<Matrix3<f64>, Rotati
 }
 
 /// W(φ, θ) of report §2.1.2: ω_B = W (φ̇, θ̇, ψ̇). The ZYX body-rate matrix, columns reordered.
+///
+/// **Task** `euler_rate_matrix` (`scripts/task.sh start euler_rate_matrix`). Return the matrix W
+/// that takes the rates of the ZYX angles (φ̇, θ̇, ψ̇) [rad/s] (roll, pitch, yaw of R = Rz(ψ)
+/// Ry(θ) Rx(φ)) to the body angular velocity ω_B = (p, q, r) [rad/s], at roll `phi` φ and pitch
+/// `theta` θ [rad] (ψ does not enter). Each rate turns about its own axis, seen from the body:
+/// φ̇ about body x itself; θ̇ about the y axis before the roll, Rx(φ)ᵀ e_y; ψ̇ about the world
+/// z axis, Rx(φ)ᵀ Ry(θ)ᵀ e_z. Those three vectors are W's columns, in that order. W exists at
+/// every attitude (at cos θ = 0 it is singular, and that is part of the answer, not an error);
+/// a non-finite angle is `Err(RotationError::NotFinite)`. Checked by `tests/tasks/rotation.rs`
+/// and the pinned answer of §2.1.2.
 pub fn euler_rate_matrix(phi: f64, theta: f64) -> Result<Matrix3<f64>, RotationError> {
     let m = EulerSequence::ZYX.body_rate_matrix([0.0, theta, phi])?;
     Ok(Matrix3::from_fn(|i, j| m[(i, 2 - j)]))

@@ -109,6 +109,14 @@ pub fn normalise<T: Real>(q: &Quat<T>) -> Quat<T> {
 
 // ANCHOR: quat_to_matrix
 /// The rotation matrix of a unit quaternion.
+///
+/// **Task** `quaternion_to_matrix` (`scripts/task.sh start quaternion_to_matrix`). Return the
+/// rotation matrix R (row-major, `m[row][column]`) of the unit quaternion `q` = w + x i + y j +
+/// z k: the matrix with R v = q ⊗ (0, v) ⊗ q* for every v, quadratic in the components (for
+/// 90° about z, (cos 45°, 0, 0, sin 45°), it takes +x to +y). q and −q give the same matrix.
+/// Use only `+`, `−` and `*` of `T` and `T::constant`: §1.6 counts the operations of your
+/// version. No errors (q is taken to be unit). Checked by `tests/tasks/rotation.rs` and the
+/// pinned answers of §1.6 and of the matrices the chapter reads off quaternions.
 pub fn quat_to_matrix<T: Real>(q: &Quat<T>) -> Mat3<T> {
     let one = T::constant(1.0);
     let two = T::constant(2.0);

@@ -73,6 +73,17 @@ impl Quat<f64> {
 
     /// Angle in [0, 2π] and axis read straight off this quaternion, sign as it stands:
     /// w = cos(a/2), (x, y, z) = n sin(a/2) with sin(a/2) ≥ 0.
+    ///
+    /// **Task** `quaternion_axis_angle` (`scripts/task.sh start quaternion_axis_angle`). Return
+    /// the angle [rad] and unit axis of this unit quaternion w + (x, y, z), read as it stands
+    /// (q and −q are one orientation, but here −q reads as the turn the other way round): with
+    /// s = |(x, y, z)| = sin(angle/2) ≥ 0 and w = cos(angle/2), the angle is in [0, 2π] and
+    /// the axis is (x, y, z) / s. Use atan2, not acos of w: it is accurate at every angle. Edge
+    /// cases: when s < `HALF_ANGLE_EPS` the quaternion is the identity, every axis is an answer,
+    /// so return `axis: None` and `AxisAngleCase::Identity`; when |w| < `HALF_ANGLE_EPS` it is
+    /// a half turn (`AxisAngleCase::HalfTurn`, axis known up to its sign); otherwise
+    /// `AxisAngleCase::General`. No errors. The axis–angle lines of §1.3 and §1.5 are made with
+    /// it. Checked by `tests/tasks/rotation.rs` and those pinned answers.
     pub fn axis_angle(&self) -> AxisAngle {
         let s = (self.x * self.x + self.y * self.y + self.z * self.z).sqrt();
         let angle = 2.0 * s.atan2(self.w);
@@ -218,6 +229,16 @@ pub enum VectorPairCase {
 /// normalising it is (cos θ/2, n sin θ/2) with no arccos and no division by sin θ. It breaks down
 /// only when v × w = 0: parallel (identity) or antiparallel, where any axis ⟂ v is an answer and
 /// we take the one from v × e, e the coordinate axis least aligned with v.
+///
+/// **Task** `shortest_arc` (`scripts/task.sh start shortest_arc`). Return the unit quaternion
+/// of the smallest rotation that turns the unit vector `v` onto the unit vector `w` (its axis
+/// is ⟂ to both, its angle the angle between them, in [0, π]), and which case it was:
+/// `VectorPairCase::Parallel` when v × w is shorter than `HALF_ANGLE_EPS` and v · w > 0 (return
+/// the identity), `VectorPairCase::Antiparallel` when it is that short and v · w < 0 (a half
+/// turn, w = 0, about the unit axis v × e normalised, with e the coordinate axis of v's
+/// smallest component in size, `v.iamin()`), and `VectorPairCase::General` otherwise. An input
+/// that is not a unit vector is `Err(RotationError::NotUnit)` (`require_unit` checks it; name
+/// the vectors "v" and "w"). Checked by `tests/tasks/rotation.rs` and the pinned answer of §1.4.
 pub fn quaternion_between(
     v: &Vector3<f64>,
     w: &Vector3<f64>,
@@ -242,6 +263,13 @@ pub fn quaternion_between(
 // ANCHOR: euler_to_quaternion
 /// Euler angles (φ, θ, ψ) → quaternion of R = Rz(ψ) Ry(θ) Rx(φ): q = q_ψ ⊗ q_θ ⊗ q_φ, the
 /// Hamilton product of the three axis quaternions in the order of the matrices.
+///
+/// **Task** `euler_to_quaternion` (`scripts/task.sh start euler_to_quaternion`). Return the unit
+/// quaternion of the attitude with roll `phi` φ, pitch `theta` θ and yaw `psi` ψ [rad], the same
+/// rotation as the matrix R = Rz(ψ) Ry(θ) Rx(φ) (`zyx_matrix(phi, theta, psi)`): one
+/// quaternion per axis (`Quat::from_axis_angle`), multiplied in the order the matrices are.
+/// A non-finite angle is `Err(RotationError::NotFinite)`. The attitudes of §2.2.1 are made
+/// with it. Checked by `tests/tasks/rotation.rs` and that pinned answer.
 pub fn zyx_quaternion(phi: f64, theta: f64, psi: f64) -> Result<Quat<f64>, RotationError> {
     let q_phi = Quat::from_axis_angle(&Vector3::x(), phi)?;
     let q_theta = Quat::from_axis_angle(&Vector3::y(), theta)?;

@@ -61,3 +61,427 @@ mod hamilton_product {
         }
     }
 }
+
+/// The largest entry of |a − b|.
+fn gap(a: &nalgebra::Matrix3<f64>, b: &nalgebra::Matrix3<f64>) -> f64 {
+    (a - b).abs().max()
+}
+
+/// A matrix as rows, for a failure message.
+fn rows(m: &nalgebra::Matrix3<f64>) -> String {
+    let r = |i: usize| {
+        format!("[{}, {}, {}]", crate::short(m[(i, 0)]), crate::short(m[(i, 1)]), crate::short(m[(i, 2)]))
+    };
+    format!("[{}, {}, {}]", r(0), r(1), r(2))
+}
+
+mod elementary_rotation {
+    use super::{gap, rows};
+    use nalgebra::{Matrix3, Vector3};
+    use std::f64::consts::FRAC_PI_2;
+    use uas::rotation::euler::{Axis, elementary};
+
+    #[track_caller]
+    fn takes(axis: Axis, angle: f64, from: Vector3<f64>, to: Vector3<f64>, what: &str) {
+        let got = elementary(axis, angle) * from;
+        assert!(
+            (got - to).abs().max() < 1e-12,
+            "{what}: R{}({angle:.4} rad) took {:?} to {:?}, expected {:?} (counter-clockwise seen from the axis's tip)",
+            axis.name(),
+            from.as_slice(),
+            got.as_slice(),
+            to.as_slice(),
+        );
+    }
+
+    #[test]
+    fn a_quarter_turn_about_each_axis_follows_the_right_hand_rule() {
+        let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
+        takes(Axis::Z, FRAC_PI_2, x, y, "a quarter turn about z must take +x to +y");
+        takes(Axis::Z, FRAC_PI_2, y, -x, "a quarter turn about z must take +y to −x");
+        takes(Axis::X, FRAC_PI_2, y, z, "a quarter turn about x must take +y to +z");
+        takes(Axis::X, FRAC_PI_2, z, -y, "a quarter turn about x must take +z to −y");
+        takes(Axis::Y, FRAC_PI_2, z, x, "a quarter turn about y must take +z to +x");
+        takes(Axis::Y, FRAC_PI_2, x, -z, "a quarter turn about y must take +x to −z");
+        for axis in [Axis::X, Axis::Y, Axis::Z] {
+            takes(axis, 0.7, axis.unit(), axis.unit(), "the axis itself must not move");
+            takes(
+                axis,
+                -FRAC_PI_2,
+                Vector3::new(0.3, -0.2, 0.5),
+                elementary(axis, FRAC_PI_2).transpose() * Vector3::new(0.3, -0.2, 0.5),
+                "a negative angle must turn the other way (the transpose)",
+            );
+        }
+    }
+
+    #[test]
+    fn a_worked_angle_about_each_axis() {
+        // 30°: cos = √3/2, sin = 1/2, entries by hand.
+        let (c, s) = (3f64.sqrt() / 2.0, 0.5);
+        let a = std::f64::consts::FRAC_PI_6;
+        for (axis, want) in [
+            (Axis::X, Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)),
+            (Axis::Y, Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)),
+            (Axis::Z, Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)),
+        ] {
+            let got = elementary(axis, a);
+            assert!(
+                gap(&got, &want) < 1e-12,
+                "R{}(30°) row by row: got {}, expected {}",
+                axis.name(),
+                rows(&got),
+                rows(&want)
+            );
+        }
+    }
+}
+
+mod quaternion_axis_angle {
+    use crate::close;
+    use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, PI};
+    use uas::rotation::{AxisAngleCase, Quat};
+
+    fn q(w: f64, x: f64, y: f64, z: f64) -> Quat {
+        Quat { w, x, y, z }
+    }
+
+    #[track_caller]
+    fn case_is(got: AxisAngleCase, want: AxisAngleCase, what: &str) {
+        assert!(got == want, "{what}: got the case {got:?}, expected {want:?}");
+    }
+
+    #[track_caller]
+    fn axis_is(got: Option<[f64; 3]>, want: [f64; 3], what: &str) {
+        let a = got.unwrap_or_else(|| {
+            panic!("{what}: the axis is None, expected {want:?} (None only for the identity)")
+        });
+        assert!(
+            a.iter().zip(&want).all(|(g, w)| (g - w).abs() < 1e-12),
+            "{what}: the axis is {a:?}, expected the unit vector {want:?}"
+        );
+    }
+
+    #[test]
+    fn a_quarter_turn_and_a_turn_read_the_other_way() {
+        let h = FRAC_1_SQRT_2;
+        let a = q(h, 0.0, 0.0, h).axis_angle();
+        close(a.angle, FRAC_PI_2, 1e-12, "the angle of (cos 45°, 0, 0, sin 45°), 90° about z [rad]");
+        axis_is(a.axis, [0.0, 0.0, 1.0], "the axis of 90° about z");
+        case_is(a.case, AxisAngleCase::General, "90° about z is neither the identity nor a half turn");
+        // −q: the same orientation, read as it stands: 270° about z.
+        let b = q(-h, 0.0, 0.0, -h).axis_angle();
+        close(
+            b.angle,
+            3.0 * FRAC_PI_2,
+            1e-12,
+            "the angle of −(cos 45°, 0, 0, sin 45°), read as it stands, in [0, 2π] [rad]",
+        );
+        axis_is(
+            b.axis,
+            [0.0, 0.0, -1.0],
+            "the axis of −(cos 45°, 0, 0, sin 45°): (x, y, z) / sin(angle/2) with sin(angle/2) ≥ 0",
+        );
+    }
+
+    #[test]
+    fn the_axis_is_a_unit_vector() {
+        // 120° about (1, 1, 1)/√3: q = (1/2, 1/2, 1/2, 1/2).
+        let a = q(0.5, 0.5, 0.5, 0.5).axis_angle();
+        close(a.angle, 2.0 * PI / 3.0, 1e-12, "the angle of (1/2, 1/2, 1/2, 1/2) [rad]");
+        let n = 1.0 / 3f64.sqrt();
+        axis_is(a.axis, [n, n, n], "the axis of (1/2, 1/2, 1/2, 1/2): (x, y, z) divided by its length");
+    }
+
+    #[test]
+    fn a_small_angle_is_accurate() {
+        // 2e-7 rad about x: cos(1e-7) is 1 − 5e-15, where acos has lost about half its digits.
+        let (s, c) = 1e-7f64.sin_cos();
+        let a = q(c, s, 0.0, 0.0).axis_angle();
+        close(
+            a.angle / 2e-7,
+            1.0,
+            1e-12,
+            "the angle of (cos 1e-7, sin 1e-7, 0, 0), divided by its true value 2e-7 rad (2 atan2(s, w) keeps every digit; 2 acos(w) does not)",
+        );
+    }
+
+    #[test]
+    fn the_identity_and_the_half_turn() {
+        let a = Quat::IDENTITY.axis_angle();
+        case_is(a.case, AxisAngleCase::Identity, "1 + 0i + 0j + 0k is the identity");
+        assert!(
+            a.axis.is_none(),
+            "the identity has no axis (every axis is an answer): got {:?}, expected None",
+            a.axis
+        );
+        close(a.angle, 0.0, 0.0, "the angle of the identity [rad]");
+        let tiny = q(1.0, 1e-14, 0.0, 0.0).axis_angle();
+        case_is(
+            tiny.case,
+            AxisAngleCase::Identity,
+            "(1, 1e-14, 0, 0): |(x, y, z)| below HALF_ANGLE_EPS counts as the identity",
+        );
+        let half = q(0.0, 0.0, 1.0, 0.0).axis_angle();
+        case_is(half.case, AxisAngleCase::HalfTurn, "(0, 0, 1, 0), w = 0, is a half turn");
+        close(half.angle, PI, 1e-12, "the angle of the half turn (0, 0, 1, 0) [rad]");
+        axis_is(half.axis, [0.0, 1.0, 0.0], "the axis of the half turn (0, 0, 1, 0)");
+        let near = q(1e-13, 1.0, 0.0, 0.0).axis_angle();
+        case_is(
+            near.case,
+            AxisAngleCase::HalfTurn,
+            "(1e-13, 1, 0, 0): |w| below HALF_ANGLE_EPS counts as a half turn",
+        );
+    }
+}
+
+mod shortest_arc {
+    use crate::close;
+    use nalgebra::Vector3;
+    use uas::rotation::RotationError;
+    use uas::rotation::quaternion::VectorPairCase;
+    use uas::rotation::quaternion::quaternion_between;
+
+    #[track_caller]
+    fn turns(v: Vector3<f64>, w: Vector3<f64>, case: VectorPairCase) {
+        let (q, got_case) = quaternion_between(&v, &w).expect("two unit vectors must give a quaternion");
+        let what = format!("v = {:?}, w = {:?}", v.as_slice(), w.as_slice());
+        close(q.norm(), 1.0, 1e-12, &format!("{what}: |q| (the quaternion must be a unit quaternion)"));
+        let r = q.rotate(&v);
+        let why = if v.dot(&w) < -0.5 {
+            "opposite vectors: a half turn about an axis ⟂ v"
+        } else {
+            "the quaternion must turn v onto w, not w onto v"
+        };
+        assert!((r - w).abs().max() < 1e-12, "{what}: q turned v to {:?}, expected w ({why})", r.as_slice());
+        close(
+            q.angle(),
+            v.dot(&w).clamp(-1.0, 1.0).acos(),
+            1e-9,
+            &format!("{what}: the rotation angle of q (the shortest arc is the angle between v and w) [rad]"),
+        );
+        assert!(got_case == case, "{what}: got the case {got_case:?}, expected {case:?}");
+    }
+
+    #[test]
+    fn general_pairs() {
+        turns(Vector3::x(), Vector3::y(), VectorPairCase::General);
+        turns(Vector3::new(0.6, 0.8, 0.0), Vector3::new(0.0, 0.6, -0.8), VectorPairCase::General);
+        turns(Vector3::z(), Vector3::new(0.0, 0.6, -0.8), VectorPairCase::General);
+        // 90° about z from +x to +y is (cos 45°, 0, 0, sin 45°) exactly.
+        let (q, _) = quaternion_between(&Vector3::x(), &Vector3::y()).unwrap();
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        for (got, want, c) in [(q.w, h, "w"), (q.x, 0.0, "x"), (q.y, 0.0, "y"), (q.z, h, "z")] {
+            close(got, want, 1e-12, &format!("the quaternion from +x to +y, its {c} (90° about +z, w ≥ 0)"));
+        }
+    }
+
+    #[test]
+    fn parallel_and_antiparallel() {
+        turns(Vector3::y(), Vector3::y(), VectorPairCase::Parallel);
+        let (q, _) = quaternion_between(&Vector3::y(), &Vector3::y()).unwrap();
+        close(q.w, 1.0, 0.0, "v = w: the identity's w");
+        turns(Vector3::x(), -Vector3::x(), VectorPairCase::Antiparallel);
+        turns(Vector3::new(0.6, 0.0, 0.8), Vector3::new(-0.6, 0.0, -0.8), VectorPairCase::Antiparallel);
+        // v = +x: its smallest component is y (the first of y and z), so the axis is x × y = +z.
+        let (q, _) = quaternion_between(&Vector3::x(), &-Vector3::x()).unwrap();
+        for (got, want, c) in [(q.w, 0.0, "w"), (q.x, 0.0, "x"), (q.y, 0.0, "y"), (q.z, 1.0, "z")] {
+            close(got, want, 1e-12, &format!("v = +x, w = −x: a half turn about v × e_y = +z, its {c}"));
+        }
+    }
+
+    #[test]
+    fn not_a_unit_vector_is_an_error() {
+        let got = quaternion_between(&Vector3::new(2.0, 0.0, 0.0), &Vector3::y());
+        assert!(
+            matches!(got, Err(RotationError::NotUnit { .. })),
+            "v = (2, 0, 0) is not a unit vector: got {got:?}, expected Err(NotUnit)"
+        );
+        let got = quaternion_between(&Vector3::x(), &Vector3::zeros());
+        assert!(
+            matches!(got, Err(RotationError::NotUnit { .. })),
+            "w = 0 is not a unit vector: got {got:?}, expected Err(NotUnit)"
+        );
+    }
+}
+
+mod quaternion_to_matrix {
+    use super::{gap, rows};
+    use nalgebra::{Matrix3, Quaternion, UnitQuaternion};
+    use uas::rotation::{Quat, kernels::quat_to_matrix, to_matrix};
+
+    fn matrix(w: f64, x: f64, y: f64, z: f64) -> Matrix3<f64> {
+        to_matrix(&quat_to_matrix(&Quat { w, x, y, z }))
+    }
+
+    #[test]
+    fn the_identity_and_a_quarter_turn() {
+        let got = matrix(1.0, 0.0, 0.0, 0.0);
+        assert!(
+            gap(&got, &Matrix3::identity()) < 1e-15,
+            "the matrix of 1 + 0i + 0j + 0k: got {}, expected the identity",
+            rows(&got)
+        );
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        let got = matrix(h, 0.0, 0.0, h);
+        let want = Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+        assert!(
+            gap(&got, &want) < 1e-12,
+            "90° about z, (cos 45°, 0, 0, sin 45°), takes +x to +y: got {}, expected {}",
+            rows(&got),
+            rows(&want)
+        );
+    }
+
+    #[test]
+    fn a_general_quaternion_and_its_negative() {
+        let n = 30f64.sqrt();
+        let (w, x, y, z) = (1.0 / n, 2.0 / n, 3.0 / n, 4.0 / n);
+        // nalgebra's own conversion, for reference.
+        let want =
+            UnitQuaternion::new_normalize(Quaternion::new(w, x, y, z)).to_rotation_matrix().into_inner();
+        let got = matrix(w, x, y, z);
+        assert!(
+            gap(&got, &want) < 1e-12,
+            "the matrix of (1, 2, 3, 4)/√30: got {}, expected {}",
+            rows(&got),
+            rows(&want)
+        );
+        let neg = matrix(-w, -x, -y, -z);
+        assert!(
+            gap(&neg, &want) < 1e-12,
+            "q and −q are one rotation, so one matrix: −(1, 2, 3, 4)/√30 gave {}",
+            rows(&neg)
+        );
+    }
+}
+
+mod euler_rate_matrix {
+    use super::{gap, rows};
+    use nalgebra::{Matrix3, Vector3};
+    use std::f64::consts::FRAC_PI_2;
+    use uas::rotation::RotationError;
+    use uas::rotation::euler::{euler_rate_matrix, euler_rate_matrix_inverse, zyx_matrix};
+
+    #[test]
+    fn level_and_rolled_by_a_quarter_turn() {
+        let w = euler_rate_matrix(0.0, 0.0).unwrap();
+        assert!(
+            gap(&w, &Matrix3::identity()) < 1e-15,
+            "W(0, 0): level, each rate is about its own body axis: got {}, expected the identity",
+            rows(&w)
+        );
+        // Rolled 90°: pitching turns about body −z... by hand: columns e_x, (0, cos φ, −sin φ), (−sin θ, sin φ cos θ, cos φ cos θ).
+        let w = euler_rate_matrix(FRAC_PI_2, 0.0).unwrap();
+        let want = Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0);
+        assert!(
+            gap(&w, &want) < 1e-12,
+            "W(φ = 90°, θ = 0): θ̇ turns about body −z, ψ̇ about body +y: got {}, expected {}",
+            rows(&w),
+            rows(&want)
+        );
+        let w = euler_rate_matrix(0.0, FRAC_PI_2).unwrap();
+        let want = Matrix3::new(1.0, 0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0);
+        assert!(
+            gap(&w, &want) < 1e-12,
+            "W(φ = 0, θ = 90°): ψ̇ turns about body −x, like φ̇ (gimbal lock, W singular): got {}, expected {}",
+            rows(&w),
+            rows(&want)
+        );
+    }
+
+    #[test]
+    fn w_agrees_with_the_rotation_it_differentiates() {
+        // ω_B = (Rᵀ Ṙ)^∨, Ṙ by central differences of R = Rz(ψ) Ry(θ) Rx(φ).
+        let (angles, rates) = ([0.4, -0.3, 1.1], [0.3, -0.2, 0.5]);
+        let r = |t: f64| {
+            zyx_matrix(angles[0] + rates[0] * t, angles[1] + rates[1] * t, angles[2] + rates[2] * t).unwrap()
+        };
+        let h = 1e-6;
+        let s = r(0.0).transpose() * (r(h) - r(-h)) / (2.0 * h);
+        let omega = Vector3::new(s[(2, 1)], s[(0, 2)], s[(1, 0)]);
+        let got = euler_rate_matrix(angles[0], angles[1]).unwrap() * Vector3::from(rates);
+        assert!(
+            (got - omega).abs().max() < 1e-8,
+            "W(φ = 0.4, θ = −0.3) (φ̇, θ̇, ψ̇) with rates (0.3, −0.2, 0.5): got ω_B = {:?}, expected {:?} (from R(t) itself)",
+            got.as_slice(),
+            omega.as_slice()
+        );
+        let wi = euler_rate_matrix_inverse(angles[0], angles[1]).unwrap();
+        let back = euler_rate_matrix(angles[0], angles[1]).unwrap() * wi;
+        assert!(
+            gap(&back, &Matrix3::identity()) < 1e-12,
+            "W times the library's closed-form W⁻¹ at (0.4, −0.3): got {}, expected the identity",
+            rows(&back)
+        );
+    }
+
+    #[test]
+    fn a_non_finite_angle_is_an_error() {
+        let got = euler_rate_matrix(f64::NAN, 0.0);
+        assert!(
+            matches!(got, Err(RotationError::NotFinite { .. })),
+            "φ = NaN: got {got:?}, expected Err(NotFinite)"
+        );
+        let got = euler_rate_matrix(0.0, f64::INFINITY);
+        assert!(
+            matches!(got, Err(RotationError::NotFinite { .. })),
+            "θ = ∞: got {got:?}, expected Err(NotFinite)"
+        );
+    }
+}
+
+mod euler_to_quaternion {
+    use super::{gap, rows};
+    use crate::close;
+    use uas::rotation::RotationError;
+    use uas::rotation::euler::zyx_matrix;
+    use uas::rotation::quaternion::zyx_quaternion;
+
+    #[test]
+    fn roll_then_yaw_by_quarter_turns() {
+        // Rz(90°) Rx(90°): q_ψ ⊗ q_φ = (h, 0, 0, h) ⊗ (h, h, 0, 0) = (1/2, 1/2, 1/2, 1/2) by hand.
+        let q = zyx_quaternion(std::f64::consts::FRAC_PI_2, 0.0, std::f64::consts::FRAC_PI_2)
+            .unwrap()
+            .canonical();
+        for (got, c) in [(q.w, "w"), (q.x, "x"), (q.y, "y"), (q.z, "z")] {
+            close(
+                got,
+                0.5,
+                1e-12,
+                &format!(
+                    "φ = 90°, θ = 0, ψ = 90°: the {c} of q_ψ ⊗ q_θ ⊗ q_φ (yaw's quaternion first in the product, like Rz first in the matrix)"
+                ),
+            );
+        }
+    }
+
+    #[test]
+    fn the_same_rotation_as_the_zyx_matrix() {
+        for (phi, theta, psi) in [(0.3, 0.4, 0.5), (-1.2, 0.9, 2.8), (0.0, -0.7, 0.0), (2.0, 0.1, -3.0)] {
+            let q = zyx_quaternion(phi, theta, psi).unwrap();
+            close(
+                q.norm(),
+                1.0,
+                1e-12,
+                &format!("(φ, θ, ψ) = ({phi}, {theta}, {psi}): |q| (a unit quaternion)"),
+            );
+            let (got, want) = (q.to_matrix(), zyx_matrix(phi, theta, psi).unwrap());
+            assert!(
+                gap(&got, &want) < 1e-12,
+                "(φ, θ, ψ) = ({phi}, {theta}, {psi}): the quaternion's matrix is {}, expected Rz(ψ) Ry(θ) Rx(φ) = {}",
+                rows(&got),
+                rows(&want)
+            );
+        }
+    }
+
+    #[test]
+    fn a_non_finite_angle_is_an_error() {
+        let got = zyx_quaternion(0.0, f64::NAN, 0.0);
+        assert!(
+            matches!(got, Err(RotationError::NotFinite { .. })),
+            "θ = NaN: got {got:?}, expected Err(NotFinite)"
+        );
+    }
+}
