@@ -10,6 +10,8 @@
 mod control;
 #[path = "tasks/hardware.rs"]
 mod hardware;
+#[path = "tasks/model.rs"]
+mod model;
 #[path = "tasks/rotation.rs"]
 mod rotation;
 #[path = "tasks/search.rs"]

@@ -84,9 +84,38 @@ fn vec3<const N: usize>(x: &SVector<f64, N>, at: usize) -> Vector3<f64> {
     Vector3::new(x[at], x[at + 1], x[at + 2])
 }
 
+// ANCHOR: newton_euler
+/// The translational acceleration v̇ = −g e3 + R e3 T/m − D v/m − c |v| v/m of the model.
+///
+/// **Task** `translational_acceleration` (`scripts/task.sh start translational_acceleration`).
+/// Return v̇ [m/s²] in the world frame (z up) for the thrust direction `thrust_direction` = R e3
+/// (a unit vector, world frame), the total thrust `thrust` T [N] along it and the velocity
+/// `velocity` v [m/s] (world frame), with the vehicle's mass m = `v.mass` [kg], gravity g =
+/// `v.gravity` [m/s²] (pulling along −z), linear drag D = diag(`v.linear_drag`) [kg/s] (one
+/// coefficient per world axis, opposing each component of v) and the quadratic drag coefficient
+/// c = `v.quadratic_drag_coefficient()` [kg/m] (a force c |v| v against the velocity; c = 0 for
+/// an airframe without it, and then no such term). No errors: every input is finite. Both forms
+/// of the model call it, so your function flies every open-loop run and every airframe. Checked
+/// by `tests/tasks/model.rs` and the pinned answers of §2.1 to §2.3.
+pub fn translational_acceleration(
+    v: &Vehicle,
+    thrust_direction: &Vector3<f64>,
+    thrust: f64,
+    velocity: &Vector3<f64>,
+) -> Vector3<f64> {
+    let gravity = Vector3::new(0.0, 0.0, -v.gravity);
+    // D is diagonal: component-wise products, the same numbers as the matrix product.
+    let drag = velocity.component_mul(&Vector3::from(v.linear_drag));
+    let mut linear = gravity + thrust_direction * (thrust / v.mass) - drag / v.mass;
+    let quadratic = v.quadratic_drag_coefficient();
+    if quadratic != 0.0 {
+        linear -= velocity * (quadratic * velocity.norm() / v.mass);
+    }
+    linear
+}
+
 /// Shared by both forms: the translational acceleration for a thrust direction R e3 and
 /// the body angular acceleration.
-// ANCHOR: newton_euler
 fn accelerations(
     v: &Vehicle,
     rotation_e3: &Vector3<f64>,
@@ -95,14 +124,8 @@ fn accelerations(
     omega: &[f64; 4],
 ) -> (Vector3<f64>, Vector3<f64>) {
     let (thrust, torque) = v.thrust_and_torque(omega);
-    let gravity = Vector3::new(0.0, 0.0, -v.gravity);
-    // D and I are diagonal: component-wise products, the same numbers as the matrix products.
-    let drag = velocity.component_mul(&Vector3::from(v.linear_drag));
-    let mut linear = gravity + rotation_e3 * (thrust / v.mass) - drag / v.mass;
-    let quadratic = v.quadratic_drag_coefficient();
-    if quadratic != 0.0 {
-        linear -= velocity * (quadratic * velocity.norm() / v.mass);
-    }
+    let linear = translational_acceleration(v, rotation_e3, thrust, velocity);
+    // I is diagonal: component-wise products, the same numbers as the matrix products.
     let gyroscopic = rate.cross(&rate.component_mul(&Vector3::from(v.inertia)));
     let angular = Vector3::new(
         (torque.x - gyroscopic.x) / v.inertia[0],

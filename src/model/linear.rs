@@ -4,7 +4,7 @@
 //! Hover: p, ṗ, Θ, ω all zero (yaw ψ0 = 0) and every rotor at Ω0 = √(mg / 4k), so that the
 //! total thrust 4kΩ0² equals the weight. State order [p, ṗ, Θ, ω] as in the Euler form.
 
-use nalgebra::SMatrix;
+use nalgebra::{SMatrix, SVector};
 use serde::Serialize;
 
 use super::dynamics::{EULER_STATE_NAMES, EulerState, Model, ROTOR_NAMES, RotorSpeeds, Sample};
@@ -49,14 +49,33 @@ pub fn hover_matrices(v: &Vehicle) -> (f64, StateMatrix, InputMatrix) {
     }
     a[(3, 7)] = hover_thrust / v.mass; // ẍ from pitch θ
     a[(4, 6)] = -hover_thrust / v.mass; // ÿ from roll φ
-    let mixing = v.mixing_matrix();
     for j in 0..4 {
-        b[(5, j)] = 2.0 * w0 * mixing[(0, j)] / v.mass;
-        for axis in 0..3 {
-            b[(9 + axis, j)] = 2.0 * w0 * mixing[(1 + axis, j)] / v.inertia[axis];
-        }
+        b.set_column(j, &hover_input_column(v, w0, j));
     }
     (w0, a, b)
+}
+
+/// Column `rotor` of B at hover: what a small change of that rotor's speed does to the 12
+/// state derivatives.
+///
+/// **Task** `hover_b_column` (`scripts/task.sh start hover_b_column`). Return ∂ẋ/∂Ω_i at hover
+/// for rotor i = `rotor` (0-based, 0 to 3), the state in the order (x, y, z, vx, vy, vz, φ, θ, ψ,
+/// p, q, r) and Ω_i [rad/s] around the hover speed `hover_speed` Ω0 [rad/s]. Rotor i adds
+/// M₀ᵢ Ω_i² of thrust and M₁ᵢ Ω_i², M₂ᵢ Ω_i², M₃ᵢ Ω_i² of torque about body x, y, z, with M =
+/// `v.mixing_matrix()` (rows T, τx, τy, τz; columns the rotors); the derivative of Ω² at Ω0 is
+/// 2Ω0. At hover the thrust is vertical, so it moves only v̇z (divide by the mass `v.mass`
+/// [kg]), and each torque only its own ṗ, q̇ or ṙ (divide by that axis's moment of inertia
+/// `v.inertia` [kg m²]). Every other entry is 0: a rotor changes no position, velocity or angle
+/// at once. Units: [m/s² per rad/s] and [rad/s² per rad/s]. The B matrix of §2.3 is these four
+/// columns. Checked by `tests/tasks/model.rs` and the pinned answers of §2.3.
+pub fn hover_input_column(v: &Vehicle, hover_speed: f64, rotor: usize) -> SVector<f64, 12> {
+    let mixing = v.mixing_matrix();
+    let mut column = SVector::<f64, 12>::zeros();
+    column[5] = 2.0 * hover_speed * mixing[(0, rotor)] / v.mass;
+    for axis in 0..3 {
+        column[9 + axis] = 2.0 * hover_speed * mixing[(1 + axis, rotor)] / v.inertia[axis];
+    }
+    column
 }
 // ANCHOR_END: hover_ab
 

@@ -215,6 +215,19 @@ pub struct ClosedForm {
 
 // ANCHOR: closed_form
 /// The exact solution of the vertical, yawing motion at time t (None when the thrust tilts).
+///
+/// **Task** `vertical_closed_form` (`scripts/task.sh start vertical_closed_form`). A vehicle
+/// `v` starts at rest, level, at the origin, and holds the rotor speeds `rotor_speeds` Ω [rad/s];
+/// return its height z [m], climb rate ż [m/s], heading ψ [rad] and yaw rate ψ̇ [rad/s] at time
+/// `t` [s], with v∞ [m/s] and τ [s] below. Read the thrust T and torque τ from
+/// `v.thrust_and_torque`. When τx or τy is not exactly 0 the thrust tilts and there is no
+/// closed form: return `None`. Otherwise z̈ = a0 − (D_z/m) ż with a0 = T/m − g (m = `v.mass`,
+/// g = `v.gravity`, D_z = `v.linear_drag[2]`) and ψ̈ = τz/Izz (Izz = `v.inertia[2]`), constant.
+/// Without drag (D_z = 0): z = a0 t²/2, ż = a0 t, τ = +∞ and v∞ = ±∞ with the sign of a0. With
+/// drag: τ = m/D_z, v∞ = a0 τ, ż = v∞ (1 − e^(−t/τ)), z = v∞ τ (x − (1 − e^(−x))) with x = t/τ;
+/// that difference cancels for small x, so there sum its series x²/2 − x³/6 + x⁴/24 − … (below
+/// x = 0.1) and use `f64::exp_m1` above. No errors. The closed-form lines of the open-loop runs
+/// are made with it. Checked by `tests/tasks/model.rs` and that pinned answer.
 pub fn closed_form(v: &Vehicle, rotor_speeds: &[f64; 4], t: f64) -> Option<ClosedForm> {
     let (thrust, torque) = v.thrust_and_torque(rotor_speeds);
     if torque.x != 0.0 || torque.y != 0.0 {

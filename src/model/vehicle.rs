@@ -221,11 +221,7 @@ impl Vehicle {
         let (k, b) = (self.thrust_coefficient, self.drag_torque_coefficient);
         let mut m = Matrix4::zeros();
         for i in 0..4 {
-            let moment = self.rotor_position(i).cross(&Vector3::new(0.0, 0.0, k));
-            m[(0, i)] = k;
-            m[(1, i)] = moment.x;
-            m[(2, i)] = moment.y;
-            m[(3, i)] = moment.z - self.rotors[i].spin.sign() * b;
+            m.set_column(i, &mixing_column(&self.rotor_position(i), self.rotors[i].spin, k, b));
         }
         m
     }
@@ -283,6 +279,32 @@ impl Vehicle {
         a + b >= c && b + c >= a && a + c >= b
     }
 }
+
+// ANCHOR: mixing_column
+/// One rotor's column of the mixing matrix M: the thrust and the three torques it gives per
+/// unit of Ω².
+///
+/// **Task** `mixing_column` (`scripts/task.sh start mixing_column`). Return [T, τx, τy, τz] per
+/// Ω² ([N per (rad/s)²] and [N m per (rad/s)²]) of a rotor at `position` r [m] in the body frame
+/// (x forward, y left, z up), turning `spin` (seen from above), with the thrust coefficient
+/// `thrust_coefficient` k [N/(rad/s)²] and the drag torque coefficient
+/// `drag_torque_coefficient` b [N m/(rad/s)²]. The rotor pushes with k along body +z, so its
+/// moment is r × (0, 0, k); the air's drag on the blades twists the body the other way from
+/// the spin, −s b about z, with s = `spin.sign()` (+1 counter-clockwise, −1 clockwise). No
+/// errors. Every airframe's M is four of these columns (the vehicle file is read with it), so
+/// your column reaches every run of the chapter. Checked by `tests/tasks/model.rs` and the pinned
+/// answers of the
+/// airframes page and of the model terms.
+pub fn mixing_column(
+    position: &Vector3<f64>,
+    spin: Spin,
+    thrust_coefficient: f64,
+    drag_torque_coefficient: f64,
+) -> Vector4<f64> {
+    let moment = position.cross(&Vector3::new(0.0, 0.0, thrust_coefficient));
+    Vector4::new(thrust_coefficient, moment.x, moment.y, moment.z - spin.sign() * drag_torque_coefficient)
+}
+// ANCHOR_END: mixing_column
 
 /// M⁻¹ when the rows of M are independent. Its rows have very different scales (k, Lk, b), so
 /// the test is on M with each row scaled to a largest entry of 1: rank-deficient layouts (all

@@ -1,0 +1,269 @@
+//! Checks of the Modelling chapter's tasks: the course airframe and small states worked by hand.
+
+fn course() -> uas::model::Vehicle {
+    uas::model::Vehicle::course().expect("the course airframe examples/data/vehicle.toml")
+}
+
+mod translational_acceleration {
+    use super::course;
+    use nalgebra::Vector3;
+    use uas::model::dynamics::translational_acceleration;
+    use uas::model::vehicle::QuadraticDrag;
+
+    #[track_caller]
+    fn near(got: Vector3<f64>, want: Vector3<f64>, what: &str) {
+        assert!(
+            (got - want).abs().max() < 1e-12,
+            "{what}: got v̇ = {:?} m/s², expected {:?}",
+            got.as_slice(),
+            want.as_slice()
+        );
+    }
+
+    #[test]
+    fn hover_free_fall_and_a_tilted_thrust() {
+        let v = course();
+        let (m, g, zero) = (v.mass, v.gravity, Vector3::zeros());
+        near(
+            translational_acceleration(&v, &Vector3::z(), m * g, &zero),
+            zero,
+            "at rest, thrust m g straight up: hover",
+        );
+        near(
+            translational_acceleration(&v, &Vector3::z(), 0.0, &zero),
+            Vector3::new(0.0, 0.0, -g),
+            "at rest, no thrust: free fall, gravity along −z",
+        );
+        // Thrust 2 m g along +x: 2 g along x, and gravity still pulls down.
+        near(
+            translational_acceleration(&v, &Vector3::x(), 2.0 * m * g, &zero),
+            Vector3::new(2.0 * g, 0.0, -g),
+            "thrust 2 m g along the thrust direction +x",
+        );
+    }
+
+    #[test]
+    fn linear_drag_opposes_each_component_of_the_velocity() {
+        let mut v = course();
+        v.linear_drag = [0.2, 0.4, 0.8];
+        v.quadratic_drag = None;
+        let (m, g) = (v.mass, v.gravity);
+        let vel = Vector3::new(1.0, -2.0, 3.0);
+        let want = Vector3::new(-0.2 / m, 0.8 / m, -2.4 / m);
+        near(
+            translational_acceleration(&v, &Vector3::z(), m * g, &vel),
+            want,
+            "hovering thrust at v = (1, −2, 3) m/s with D = diag(0.2, 0.4, 0.8) kg/s: −D v / m",
+        );
+    }
+
+    #[test]
+    fn quadratic_drag_opposes_the_velocity() {
+        let mut v = course();
+        v.linear_drag = [0.0; 3];
+        v.quadratic_drag =
+            Some(QuadraticDrag { air_density: 1.0, drag_coefficient: 1.0, reference_area: 2.0 }); // c = 1 kg/m
+        let (m, g) = (v.mass, v.gravity);
+        // |v| = 5 m/s: a force c |v| v = 5 (3, 0, 4) N against it.
+        let want = Vector3::new(-15.0 / m, 0.0, -20.0 / m);
+        near(
+            translational_acceleration(&v, &Vector3::z(), m * g, &Vector3::new(3.0, 0.0, 4.0)),
+            want,
+            "hovering thrust at v = (3, 0, 4) m/s with c = 1 kg/m and no linear drag: −c |v| v / m",
+        );
+    }
+}
+
+mod hover_b_column {
+    use super::course;
+    use crate::close;
+    use uas::model::dynamics::EulerModel;
+    use uas::model::linear::hover_input_column;
+    use uas::sim::Dynamics;
+
+    const NAMES: [&str; 12] = ["x", "y", "z", "vx", "vy", "vz", "φ", "θ", "ψ", "p", "q", "r"];
+
+    #[test]
+    fn the_climb_entry_by_hand() {
+        // 4 k Ω0² = m g, so 2 Ω0 k / m = g / (2 Ω0).
+        let v = course();
+        let w0 = v.hover_speed();
+        for rotor in 0..4 {
+            let col = hover_input_column(&v, w0, rotor);
+            close(
+                col[5],
+                v.gravity / (2.0 * w0),
+                1e-12,
+                &format!("rotor {}: ∂v̇z/∂Ω (2 Ω0 k / m = g / (2 Ω0)) [m/s² per rad/s]", rotor + 1),
+            );
+            for i in 0..9 {
+                if i != 5 {
+                    close(
+                        col[i],
+                        0.0,
+                        0.0,
+                        &format!(
+                            "rotor {}: ∂{}̇/∂Ω at hover (a rotor moves no position, angle, or horizontal velocity at once)",
+                            rotor + 1,
+                            NAMES[i]
+                        ),
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn every_column_is_the_derivative_of_the_model() {
+        let v = course();
+        let w0 = v.hover_speed();
+        let model = EulerModel { vehicle: &v };
+        let x = uas::model::EulerState::zeros();
+        let h = 1e-3 * w0;
+        for rotor in 0..4 {
+            let mut up = uas::model::RotorSpeeds::repeat(w0);
+            let mut down = up;
+            up[rotor] += h;
+            down[rotor] -= h;
+            let numeric = (model.derivative(0.0, &x, &up) - model.derivative(0.0, &x, &down)) / (2.0 * h);
+            let col = hover_input_column(&v, w0, rotor);
+            for i in 0..12 {
+                let tol = 1e-6 * numeric[i].abs().max(1.0);
+                close(
+                    col[i],
+                    numeric[i],
+                    tol,
+                    &format!(
+                        "rotor {}: ∂{}̇/∂Ω, against central differences of the Euler model at hover",
+                        rotor + 1,
+                        NAMES[i]
+                    ),
+                );
+            }
+        }
+    }
+}
+
+mod mixing_column {
+    use crate::close;
+    use nalgebra::Vector3;
+    use uas::model::vehicle::{Spin, mixing_column};
+
+    #[track_caller]
+    fn column(position: Vector3<f64>, spin: Spin, want: [f64; 4], what: &str) {
+        let got = mixing_column(&position, spin, 2.0, 0.5);
+        for (i, name) in ["T", "τx", "τy", "τz"].iter().enumerate() {
+            close(got[i], want[i], 1e-15, &format!("{what}, k = 2, b = 0.5: its {name} per Ω²"));
+        }
+    }
+
+    #[test]
+    fn rotors_on_the_arms_of_a_plus() {
+        // r × (0, 0, k) = (r_y k, −r_x k, 0); the drag reaction −s b about z.
+        column(
+            Vector3::new(1.0, 0.0, 0.0),
+            Spin::CounterClockwise,
+            [2.0, 0.0, -2.0, -0.5],
+            "a counter-clockwise rotor at (1, 0, 0) m (ahead: it lifts the nose, and twists the body clockwise)",
+        );
+        column(
+            Vector3::new(0.0, 1.0, 0.0),
+            Spin::Clockwise,
+            [2.0, 2.0, 0.0, 0.5],
+            "a clockwise rotor at (0, 1, 0) m (left: it rolls right side down, and twists the body counter-clockwise)",
+        );
+    }
+
+    #[test]
+    fn a_rotor_off_the_axes() {
+        column(
+            Vector3::new(0.3, -0.4, 0.1),
+            Spin::Clockwise,
+            [2.0, -0.8, -0.6, 0.5],
+            "a clockwise rotor at (0.3, −0.4, 0.1) m",
+        );
+    }
+}
+
+mod vertical_closed_form {
+    use super::course;
+    use crate::close;
+    use uas::model::closed_form;
+
+    #[test]
+    fn a_tilting_thrust_has_no_closed_form() {
+        let v = course();
+        let w0 = v.hover_speed();
+        let got = closed_form(&v, &[1.1 * w0, w0, w0, w0], 1.0);
+        assert!(
+            got.is_none(),
+            "one rotor faster than the others rolls or pitches the vehicle: got {got:?}, expected None"
+        );
+    }
+
+    #[test]
+    fn without_drag_a_constant_acceleration() {
+        let mut v = course();
+        v.linear_drag = [0.0; 3];
+        let w0 = v.hover_speed();
+        let speeds = [1.1 * w0; 4];
+        let a0 = 1.21 * v.gravity - v.gravity;
+        let c =
+            closed_form(&v, &speeds, 2.0).expect("four equal rotors keep the thrust vertical: a closed form");
+        close(c.z, 2.0 * a0, 1e-9, "no drag, 10 % above hover speed, z(2 s) = a0 t²/2 [m]");
+        close(c.vz, 2.0 * a0, 1e-9, "no drag, ż(2 s) = a0 t [m/s]");
+        assert!(c.time_constant == f64::INFINITY, "no drag: τ must be +∞, got {}", c.time_constant);
+        assert!(
+            c.terminal_velocity == f64::INFINITY,
+            "no drag and climbing: v∞ must be +∞, got {}",
+            c.terminal_velocity
+        );
+        let fall = closed_form(&v, &[0.0; 4], 1.0).unwrap();
+        assert!(
+            fall.terminal_velocity == f64::NEG_INFINITY,
+            "no drag and falling: v∞ must be −∞, got {}",
+            fall.terminal_velocity
+        );
+        close(fall.z, -0.5 * v.gravity, 1e-12, "rotors stopped, no drag: z(1 s) = −g/2 [m]");
+    }
+
+    #[test]
+    fn with_drag_at_one_time_constant_and_just_after_the_start() {
+        let mut v = course();
+        v.linear_drag[2] = 0.5 * v.mass; // τ = 2 s
+        let w0 = v.hover_speed();
+        let speeds = [1.1 * w0; 4];
+        let a0 = 0.21 * v.gravity;
+        let c = closed_form(&v, &speeds, 2.0).unwrap();
+        close(c.time_constant, 2.0, 1e-12, "D_z = m/2: τ = m / D_z [s]");
+        close(c.terminal_velocity, 2.0 * a0, 1e-12, "v∞ = a0 τ [m/s]");
+        let e = (-1.0f64).exp();
+        close(c.vz, 2.0 * a0 * (1.0 - e), 1e-12, "ż(τ) = v∞ (1 − 1/e) [m/s]");
+        close(c.z, 4.0 * a0 * e, 1e-12, "z(τ) = v∞ τ / e [m]");
+        // t = 2 µs, x = 1e-6: z = a0 t² (1/2 − x/6 + …); 1 − e^(−x) by subtraction loses about 4 of the 16 digits left.
+        let t = 2e-6;
+        let c = closed_form(&v, &speeds, t).unwrap();
+        let want = a0 * t * t * (0.5 - 1e-6 / 6.0 + 1e-12 / 24.0);
+        close(
+            c.z / want,
+            1.0,
+            1e-9,
+            "z at t = 2 µs, relative to a0 t² (1/2 − x/6 + x²/24) (the difference x − (1 − e^(−x)) must not cancel)",
+        );
+    }
+
+    #[test]
+    fn the_heading_turns_at_a_constant_yaw_acceleration() {
+        let v = course();
+        let w0 = v.hover_speed();
+        // Faster counter-clockwise rotors: a net drag torque about z, and no roll or pitch.
+        let ccw: Vec<bool> = v.rotors.iter().map(|r| r.spin.sign() > 0.0).collect();
+        let speeds: [f64; 4] = std::array::from_fn(|i| if ccw[i] { 1.05 * w0 } else { w0 });
+        let (_, torque) = v.thrust_and_torque(&speeds);
+        let c = closed_form(&v, &speeds, 3.0)
+            .expect("the two counter-clockwise rotors faster: still no roll or pitch torque");
+        let acc = torque.z / v.inertia[2];
+        close(c.yaw_rate, 3.0 * acc, 1e-12, "ψ̇(3 s) = τz / Izz · t [rad/s]");
+        close(c.psi, 4.5 * acc, 1e-12, "ψ(3 s) = τz / Izz · t²/2 [rad]");
+    }
+}
