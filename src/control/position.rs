@@ -87,6 +87,17 @@ pub fn to_heading_frame(ax: f64, ay: f64, psi: f64, rotation: HeadingRotation) -
 
 /// (φ*, θ*) [rad] for the world-frame horizontal demand (a_x, a_y) [m/s²] at heading ψ: the
 /// demand in the heading frame, by the hover relation ẍ = g θ, ÿ = −g φ.
+///
+/// **Task** `tilt_references` (`scripts/task.sh start tilt_references`). Return the roll and
+/// pitch references (φ*, θ*) [rad] for the horizontal acceleration the position PIDs ask for,
+/// (`ax`, `ay`) [m/s²] in the world frame, at the vehicle's yaw `psi` ψ [rad], under gravity
+/// `g` [m/s²]. First turn the demand into the heading frame, (forward, left), with
+/// [`to_heading_frame`]`(ax, ay, psi, rotation)` (pass `rotation` on as it is: it says which way
+/// the controller turns it). Then invert the hover relations of the small-angle model: a pitch θ
+/// tilts the thrust forward, ẍ_forward = g θ, and a roll φ tilts it to the right,
+/// ÿ_left = −g φ. No errors: every input is finite and g > 0. The position controller calls it
+/// at every step, so your references fly every position step of §3.3. Checked by
+/// `tests/tasks/control.rs` and the pinned answer of §3.3.
 pub fn tilt_references(ax: f64, ay: f64, psi: f64, g: f64, rotation: HeadingRotation) -> (f64, f64) {
     let (forward, left) = to_heading_frame(ax, ay, psi, rotation);
     (-left / g, forward / g)

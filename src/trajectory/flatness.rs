@@ -85,10 +85,20 @@ fn rows(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
     [0, 1, 2].map(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]])
 }
 
-// ANCHOR: entry
-/// Report §5.3: the attitude, thrust and Z-X-Y angles for acceleration `a` [m/s²] and yaw ψ
-/// [rad], for a vehicle of `mass` [kg] under `gravity` [m/s²].
-pub fn flat_attitude(a: [f64; 3], yaw: f64, mass: f64, gravity: f64) -> Result<FlatAttitude, FlatnessError> {
+/// The specific thrust ‖a + g e₃‖ [m/s²] and the body axes R_B = [x_B y_B z_B] (columns) that
+/// give acceleration `a` with yaw ψ.
+///
+/// **Task** `flat_body_axes` (`scripts/task.sh start flat_body_axes`). Return
+/// (‖a + g e₃‖, R_B) for the world acceleration `a` [m/s²] (world z up), the yaw `yaw` ψ [rad]
+/// and gravity `gravity` g [m/s²] (pulling along −z). The thrust acts along body z, so z_B is the
+/// unit vector along a + g e₃; the heading is x_C = (cos ψ, sin ψ, 0); y_B = z_B × x_C
+/// normalised, and x_B = y_B × z_B. R_B's columns are x_B, y_B and z_B, in that order. Errors:
+/// `FlatnessError::FreeFall(‖a + g e₃‖)` when that norm is not above [`FLAT_EPS`] (no thrust,
+/// no direction for z_B), and `FlatnessError::HeadingParallel(‖z_B × x_C‖)` when that norm is
+/// not above [`FLAT_EPS`] (the heading fixes no y_B). Every case of §5.3 starts from it: the
+/// thrust, the axes, the matrix and the Euler angles of the answer are yours. Checked by
+/// `tests/tasks/trajectory.rs` and the pinned answer of §5.3.
+pub fn body_axes(a: [f64; 3], yaw: f64, gravity: f64) -> Result<(f64, Matrix3<f64>), FlatnessError> {
     let force = Vector3::from(a) + Vector3::new(0.0, 0.0, gravity);
     let norm = force.norm();
     if !(norm > FLAT_EPS) {
@@ -102,7 +112,18 @@ pub fn flat_attitude(a: [f64; 3], yaw: f64, mass: f64, gravity: f64) -> Result<F
     }
     let y_b = cross / cross.norm();
     let x_b = y_b.cross(&z_b);
-    let r = Matrix3::from_columns(&[x_b, y_b, z_b]);
+    Ok((norm, Matrix3::from_columns(&[x_b, y_b, z_b])))
+}
+
+// ANCHOR: entry
+/// Report §5.3: the attitude, thrust and Z-X-Y angles for acceleration `a` [m/s²] and yaw ψ
+/// [rad], for a vehicle of `mass` [kg] under `gravity` [m/s²].
+pub fn flat_attitude(a: [f64; 3], yaw: f64, mass: f64, gravity: f64) -> Result<FlatAttitude, FlatnessError> {
+    // The axes (z_B along a + g e₃, y_B = z_B × x_C normalised, x_B = y_B × z_B): body_axes.
+    let (norm, r) = body_axes(a, yaw, gravity)?;
+    let (x_b, y_b, z_b): (Vector3<f64>, Vector3<f64>, Vector3<f64>) =
+        (r.column(0).into(), r.column(1).into(), r.column(2).into());
+    let x_c = Vector3::new(yaw.cos(), yaw.sin(), 0.0);
     let zxy = EulerSequence::ZXY.angles(&r)?;
     let [psi, phi, theta] = zxy.angles;
     let round_trip = EulerSequence::ZXY.matrix([psi, phi, theta])?;

@@ -178,6 +178,17 @@ fn derivative_row(n: usize, r: usize, tau: f64) -> Vec<f64> {
 
 // ANCHOR: cost_matrix
 /// ∫₀¹ (d^k/dτ^k Σ c_i τ^i)² dτ = cᵀ H c, H_ij = falling(i,k) falling(j,k) / (i + j − 2k + 1).
+///
+/// **Task** `snap_cost_matrix` (`scripts/task.sh start snap_cost_matrix`). Return the
+/// (n + 1) × (n + 1) matrix H (rows of `Vec`s, H[i][j]) of one segment's cost for a polynomial
+/// of degree n = `degree` in normalised time τ ∈ [0, 1] and the derivative order k = `k`
+/// (k = 4: snap): the cost ∫₀¹ (p⁽ᵏ⁾(τ))² dτ of p(τ) = Σ c_i τ^i equals cᵀ H c. The k-th
+/// derivative of τ^i is falling(i, k) τ^(i − k) (and 0 for i < k), so H is symmetric, its rows
+/// and columns below k are 0, and every other entry is an integral of a power of τ. Use
+/// [`falling`]. No errors: k ≤ n is checked by the caller. The QP of every minimum-snap solve is
+/// built from it (one block per segment and axis, scaled by the segment's duration), so your
+/// matrix decides every trajectory of §6.4 and §7.3 and the costs they print. Checked by
+/// `tests/tasks/trajectory.rs` and the pinned answers of §6.4 and §7.3.
 pub fn cost_matrix(degree: usize, k: usize) -> Vec<Vec<f64>> {
     (0..=degree)
         .map(|i| {

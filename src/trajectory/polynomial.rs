@@ -135,6 +135,17 @@ fn roots_on(p: &Polynomial, t0: f64, t1: f64) -> Vec<f64> {
 
 // ANCHOR: constraint_matrix
 /// The 2k × 2k matrix C of the linear system C a = b, for k conditions at each end of [0, T].
+///
+/// **Task** `quintic_constraints` (`scripts/task.sh start quintic_constraints`). Return C for
+/// `conditions_per_end` = k conditions at each end (position, velocity, acceleration, … : the
+/// derivatives of order 0 to k − 1) and the duration `duration` T [s], for the polynomial
+/// x(t) = a₀ + a₁ t + … + a₂ₖ₋₁ t^(2k−1). Row j < k says x⁽ʲ⁾(0) = start[j]; row k + j says
+/// x⁽ʲ⁾(T) = end[j]. Column i holds what a_i contributes: the j-th derivative of t^i is
+/// i (i − 1) … (i − j + 1) t^(i − j), and 0 when j > i (then t^i has no such term; in particular
+/// 0⁰ = 1, so at t = 0 only the entry i = j is non-zero). No errors: k ≥ 1 and T > 0 are
+/// checked by the caller. The quintic (k = 3) solves C a = b with it, so your matrix is the one
+/// the answer prints and its coefficients come from it. Checked by `tests/tasks/trajectory.rs`
+/// and the pinned answer of §5.1.
 pub fn constraint_matrix(conditions_per_end: usize, duration: f64) -> DMatrix<f64> {
     let n = 2 * conditions_per_end;
     DMatrix::from_fn(n, n, |row, col| {

@@ -212,3 +212,45 @@ mod step_metrics {
         assert_eq!(step_metrics(&[0.0, 1.0], &[1.0, 2.0], 1.0), Err(MetricsError::NoStep), "r = y0: NoStep");
     }
 }
+
+mod tilt_references {
+    use crate::close;
+    use uas::control::position::{HeadingRotation, tilt_references};
+
+    const G: f64 = 9.81;
+
+    #[track_caller]
+    fn tilts(ax: f64, ay: f64, psi_deg: f64, rotation: HeadingRotation, roll: f64, pitch: f64, what: &str) {
+        let (phi, theta) = tilt_references(ax, ay, psi_deg.to_radians(), G, rotation);
+        close(phi, roll, 1e-12, &format!("{what}: the roll reference φ* [rad]"));
+        close(theta, pitch, 1e-12, &format!("{what}: the pitch reference θ* [rad]"));
+    }
+
+    #[test]
+    fn at_zero_heading_forward_is_pitch_and_left_is_negative_roll() {
+        tilts(0.1 * G, 0.0, 0.0, HeadingRotation::Transposed, 0.0, 0.1, "a = (0.1 g, 0), ψ = 0: ẍ = g θ");
+        tilts(0.0, 0.1 * G, 0.0, HeadingRotation::Transposed, -0.1, 0.0, "a = (0, 0.1 g), ψ = 0: ÿ = −g φ");
+        tilts(-0.2 * G, 0.3 * G, 0.0, HeadingRotation::Transposed, -0.3, -0.2, "a = (−0.2 g, 0.3 g), ψ = 0");
+    }
+
+    #[test]
+    fn the_demand_is_turned_into_the_heading_frame() {
+        // Facing +y, world +x is to the vehicle's right: a roll to the right.
+        tilts(0.1 * G, 0.0, 90.0, HeadingRotation::Transposed, 0.1, 0.0, "a = (0.1 g, 0), ψ = 90°: +x is to the right");
+        // Facing +y, world +y is forward.
+        tilts(0.0, 0.1 * G, 90.0, HeadingRotation::Transposed, 0.0, 0.1, "a = (0, 0.1 g), ψ = 90°: +y is forward");
+    }
+
+    #[test]
+    fn the_rotation_is_passed_on() {
+        tilts(
+            0.1 * G,
+            0.0,
+            90.0,
+            HeadingRotation::AsGiven,
+            -0.1,
+            0.0,
+            "a = (0.1 g, 0), ψ = 90°, HeadingRotation::AsGiven (to_heading_frame turns it the other way)",
+        );
+    }
+}

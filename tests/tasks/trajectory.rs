@@ -82,3 +82,206 @@ mod bspline_basis {
         close(basis(&knots, 7, 0, 1.5), 0.0, 0.0, "N_(7,0) on 4 knots: 0");
     }
 }
+
+mod quintic_constraints {
+    use crate::close;
+    use uas::trajectory::polynomial::constraint_matrix;
+
+    #[track_caller]
+    fn rows_are(k: usize, t: f64, want: &[&[f64]], what: &str) {
+        let c = constraint_matrix(k, t);
+        assert_eq!(
+            (c.nrows(), c.ncols()),
+            (2 * k, 2 * k),
+            "C for {k} conditions per end: expected a {}×{} matrix (one row per condition, one column per coefficient)",
+            2 * k,
+            2 * k
+        );
+        for (r, row) in want.iter().enumerate() {
+            for (i, &v) in row.iter().enumerate() {
+                let end = if r < k { "t = 0".to_string() } else { format!("t = T = {t}") };
+                let order = r % k;
+                close(
+                    c[(r, i)],
+                    v,
+                    1e-12,
+                    &format!("{what}: C[{r}][{i}], what a_{i} (of t^{i}) adds to derivative {order} at {end}"),
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn one_condition_per_end_is_the_straight_line() {
+        rows_are(1, 2.0, &[&[1.0, 0.0], &[1.0, 2.0]], "k = 1, T = 2: x(0) = a0, x(T) = a0 + a1 T");
+    }
+
+    #[test]
+    fn the_quintic_at_one_second_has_the_reports_layout() {
+        rows_are(
+            3,
+            1.0,
+            &[
+                &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                &[0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+                &[0.0, 0.0, 2.0, 0.0, 0.0, 0.0],
+                &[1.0, 1.0, 1.0, 1.0, 1.0, 1.0],
+                &[0.0, 1.0, 2.0, 3.0, 4.0, 5.0],
+                &[0.0, 0.0, 2.0, 6.0, 12.0, 20.0],
+            ],
+            "k = 3, T = 1 (report §5.1)",
+        );
+    }
+
+    #[test]
+    fn the_end_rows_carry_the_powers_of_the_duration() {
+        rows_are(
+            3,
+            2.0,
+            &[
+                &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                &[0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+                &[0.0, 0.0, 2.0, 0.0, 0.0, 0.0],
+                &[1.0, 2.0, 4.0, 8.0, 16.0, 32.0],
+                &[0.0, 1.0, 4.0, 12.0, 32.0, 80.0],
+                &[0.0, 0.0, 2.0, 12.0, 48.0, 160.0],
+            ],
+            "k = 3, T = 2: the j-th derivative of t^i is i (i − 1) … (i − j + 1) t^(i − j)",
+        );
+    }
+}
+
+mod snap_cost_matrix {
+    use crate::close;
+    use uas::trajectory::min_snap::cost_matrix;
+
+    #[test]
+    fn the_snap_entries_of_a_quintic_by_hand() {
+        let h = cost_matrix(5, 4);
+        assert_eq!(h.len(), 6, "H for degree 5: expected 6 rows (one per coefficient c0 … c5)");
+        for (i, row) in h.iter().enumerate() {
+            assert_eq!(row.len(), 6, "H for degree 5: row {i} must have 6 entries");
+        }
+        close(h[4][4], 576.0, 1e-9, "degree 5, snap: H[4][4] = ∫ (24)² dτ");
+        close(h[4][5], 1440.0, 1e-9, "degree 5, snap: H[4][5] = ∫ 24 · 120 τ dτ");
+        close(h[5][5], 4800.0, 1e-9, "degree 5, snap: H[5][5] = ∫ (120 τ)² dτ");
+        for i in 0..4 {
+            for j in 0..6 {
+                close(h[i][j], 0.0, 0.0, &format!("degree 5, snap: H[{i}][{j}] (τ^{i} has no fourth derivative)"));
+            }
+        }
+    }
+
+    #[test]
+    fn order_zero_is_the_hilbert_matrix() {
+        let h = cost_matrix(3, 0);
+        for i in 0..4 {
+            for j in 0..4 {
+                close(h[i][j], 1.0 / (i + j + 1) as f64, 1e-15, &format!("k = 0: H[{i}][{j}] = ∫ τ^{i} τ^{j} dτ"));
+            }
+        }
+    }
+
+    #[test]
+    fn it_is_symmetric() {
+        let h = cost_matrix(9, 4);
+        for i in 0..10 {
+            for j in 0..10 {
+                close(h[i][j], h[j][i], 0.0, &format!("degree 9, snap: H[{i}][{j}] must equal H[{j}][{i}]"));
+            }
+        }
+    }
+
+    #[test]
+    fn the_quadratic_form_is_the_integral_of_the_squared_snap() {
+        // p(τ) = Σ c_i τ^i of degree 7; its snap squared, integrated by Simpson's rule.
+        let c = [0.3, -1.0, 2.0, 0.5, -0.7, 1.1, -0.4, 0.9];
+        let snap = |tau: f64| -> f64 {
+            (4..8).map(|i| c[i] * (i * (i - 1) * (i - 2) * (i - 3)) as f64 * tau.powi(i as i32 - 4)).sum()
+        };
+        let n = 2000;
+        let h = 1.0 / n as f64;
+        let integral: f64 = (0..=n)
+            .map(|m| {
+                let w = if m == 0 || m == n { 1.0 } else if m % 2 == 1 { 4.0 } else { 2.0 };
+                w * snap(m as f64 * h).powi(2)
+            })
+            .sum::<f64>()
+            * h
+            / 3.0;
+        let q = cost_matrix(7, 4);
+        let form: f64 = (0..8).flat_map(|i| (0..8).map(move |j| (i, j))).map(|(i, j)| c[i] * q[i][j] * c[j]).sum();
+        close(
+            form,
+            integral,
+            1e-9 * integral,
+            "cᵀ H c for a degree-7 polynomial must be ∫₀¹ (p⁗(τ))² dτ",
+        );
+    }
+}
+
+mod flat_body_axes {
+    use crate::close;
+    use uas::trajectory::flatness::{FlatnessError, body_axes};
+
+    const G: f64 = 9.81;
+
+    #[track_caller]
+    fn axes_are(a: [f64; 3], yaw: f64, norm: f64, x: [f64; 3], y: [f64; 3], z: [f64; 3], what: &str) {
+        let (got_norm, r) = body_axes(a, yaw, G).unwrap_or_else(|e| panic!("{what}: expected axes, got the error {e}"));
+        close(got_norm, norm, 1e-12, &format!("{what}: ‖a + g e₃‖ [m/s²]"));
+        for (col, (name, want)) in [("x_B", x), ("y_B", y), ("z_B", z)].into_iter().enumerate() {
+            for i in 0..3 {
+                close(r[(i, col)], want[i], 1e-12, &format!("{what}: component {i} of {name}, column {col} of R_B"));
+            }
+        }
+    }
+
+    #[test]
+    fn hovering_gives_the_heading_rotation() {
+        axes_are([0.0, 0.0, 0.0], 0.0, G, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], "hover, ψ = 0");
+        let q = std::f64::consts::FRAC_PI_2;
+        axes_are([0.0, 0.0, 0.0], q, G, [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], "hover, ψ = 90°");
+    }
+
+    #[test]
+    fn accelerating_forward_pitches_the_thrust_forward() {
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        axes_are(
+            [G, 0.0, 0.0],
+            0.0,
+            G * std::f64::consts::SQRT_2,
+            [s, 0.0, -s],
+            [0.0, 1.0, 0.0],
+            [s, 0.0, s],
+            "a = (g, 0, 0), ψ = 0 (z_B along a + g e₃, y_B = z_B × x_C normalised, x_B = y_B × z_B)",
+        );
+    }
+
+    #[test]
+    fn a_tilted_heading_keeps_the_axes_orthonormal() {
+        let (_, r) = body_axes([1.5, -2.0, 3.0], 0.7, G).expect("a = (1.5, −2, 3), ψ = 0.7: expected axes");
+        let rtr = r.transpose() * r;
+        for i in 0..3 {
+            for j in 0..3 {
+                let want = if i == j { 1.0 } else { 0.0 };
+                close(rtr[(i, j)], want, 1e-12, &format!("a = (1.5, −2, 3), ψ = 0.7: (R_Bᵀ R_B)[{i}][{j}] (unit, orthogonal axes)"));
+            }
+        }
+        close(r.determinant(), 1.0, 1e-12, "a = (1.5, −2, 3), ψ = 0.7: det R_B (x_B, y_B, z_B right-handed)");
+    }
+
+    #[test]
+    fn free_fall_and_a_vertical_heading_are_errors() {
+        match body_axes([0.0, 0.0, -G], 0.0, G) {
+            Err(FlatnessError::FreeFall(n)) => close(n, 0.0, 1e-12, "a = −g e₃: the FreeFall error carries ‖a + g e₃‖"),
+            other => panic!("a = −g e₃ (free fall): expected FlatnessError::FreeFall, got {other:?}"),
+        }
+        match body_axes([G, 0.0, -G], 0.0, G) {
+            Err(FlatnessError::HeadingParallel(n)) => {
+                close(n, 0.0, 1e-12, "z_B = x_C: the HeadingParallel error carries ‖z_B × x_C‖")
+            }
+            other => panic!("a + g e₃ = (g, 0, 0), ψ = 0 (z_B along x_C): expected FlatnessError::HeadingParallel, got {other:?}"),
+        }
+    }
+}
