@@ -47,6 +47,36 @@ impl fmt::Display for DataError {
 
 impl std::error::Error for DataError {}
 
+/// The largest data file read [bytes]: the bundled ones are a few kilobytes; a file this large
+/// is almost surely not the one meant.
+pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
+
+fn too_large(bytes: u64, kind: &str) -> String {
+    format!(
+        "the file has {bytes} bytes or more, above the limit of {} MiB for {kind}; data files are small text, so check the path (or cut the file down)",
+        MAX_FILE_BYTES / (1024 * 1024)
+    )
+}
+
+/// What a path that is not a regular file is, for the message.
+fn file_type_name(meta: &std::fs::Metadata) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        let t = meta.file_type();
+        if t.is_fifo() {
+            return "a FIFO (named pipe), which would wait for a writer for ever";
+        }
+        if t.is_char_device() || t.is_block_device() {
+            return "a device, which could be read for ever";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    if meta.is_dir() { "a directory" } else { "something that is not a regular file" }
+}
+
 /// The text of a data file, kept so that later checks can point at a line.
 #[derive(Debug, Clone)]
 pub struct DataFile {
@@ -61,9 +91,30 @@ impl DataFile {
     }
 
     /// Reads a file of another kind (`kind` says which, for the message when it cannot be read).
+    /// Only a regular file of at most [`MAX_FILE_BYTES`] is read: a FIFO would block for ever and
+    /// a device such as `/dev/zero` grow without end, so both are refused before they are opened,
+    /// and a file that grows while it is read stops at the limit.
     pub fn read_kind(path: impl AsRef<Path>, kind: &str) -> Result<Self, DataError> {
         let path = path.as_ref().to_path_buf();
-        match std::fs::read_to_string(&path) {
+        let refuse = |message: String| DataError { file: path.clone(), line: None, field: None, message };
+        if let Ok(meta) = std::fs::metadata(&path) {
+            if !meta.is_file() {
+                return Err(refuse(format!(
+                    "expected {kind}, a regular file, found {}; see examples/data/ for the bundled ones",
+                    file_type_name(&meta)
+                )));
+            }
+            if meta.len() > MAX_FILE_BYTES {
+                return Err(refuse(too_large(meta.len(), kind)));
+            }
+        }
+        let read = std::fs::File::open(&path).and_then(|f| {
+            let mut text = String::new();
+            std::io::Read::read_to_string(&mut std::io::Read::take(f, MAX_FILE_BYTES + 1), &mut text)?;
+            Ok(text)
+        });
+        match read {
+            Ok(text) if text.len() as u64 > MAX_FILE_BYTES => Err(refuse(too_large(text.len() as u64, kind))),
             // A byte-order mark (some editors write one) is not part of the data.
             Ok(text) => {
                 Ok(Self { path, text: text.strip_prefix('\u{feff}').map(String::from).unwrap_or(text) })
@@ -325,6 +376,38 @@ pub fn coordinates(file: &DataFile, field: &str, points: &[[f64; 3]]) -> Result<
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn scratch(name: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("uas-data-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    #[test]
+    fn a_fifo_a_device_and_a_directory_are_refused_without_opening_them() {
+        let dir = scratch("fifo");
+        let fifo = dir.join("data.toml");
+        let _ = std::fs::remove_file(&fifo);
+        assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+        // Opening it would block this test for ever; the check must come first.
+        let e = DataFile::read(&fifo).unwrap_err().to_string();
+        assert!(e.contains("a FIFO") && e.contains("expected a TOML data file, a regular file"), "{e}");
+        let e = DataFile::read("/dev/zero").unwrap_err().to_string();
+        assert!(e.contains("a device"), "{e}");
+        let e = DataFile::read(&dir).unwrap_err().to_string();
+        assert!(e.contains("a directory"), "{e}");
+    }
+
+    #[test]
+    fn a_file_above_the_limit_is_refused_with_its_size() {
+        let path = scratch("large").join("big.toml");
+        let f = std::fs::File::create(&path).unwrap();
+        f.set_len(MAX_FILE_BYTES + 1).unwrap(); // sparse: no disk used
+        let e = DataFile::read(&path).unwrap_err().to_string();
+        assert!(e.contains("16777217 bytes") && e.contains("limit of 16 MiB"), "{e}");
+        let missing = DataFile::read(path.with_file_name("missing.toml")).unwrap_err().to_string();
+        assert!(missing.contains("cannot read the file"), "{missing}");
+    }
 
     #[derive(serde::Deserialize, Debug)]
     #[allow(dead_code)]

@@ -437,3 +437,32 @@ fn every_example_survives_nasty_files() {
     eprintln!("examples: {:.1} s", t0.elapsed().as_secs_f64());
     assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n\n"));
 }
+
+/// A data path that is not a regular file (issue 30's class 2): a FIFO blocked every reader for
+/// ever, `/dev/zero` grew without end. Every example that reads a file refuses each at once, with
+/// exit code 2 and a message saying what the path is.
+#[test]
+fn every_example_refuses_a_fifo_a_device_and_a_directory() {
+    let mut failures = Vec::new();
+    let dir = common::scratch_dir("nasty_not_regular");
+    let fifo = dir.join("pipe.toml");
+    let _ = std::fs::remove_file(&fifo);
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success(), "mkfifo");
+    let fifo = fifo.to_str().unwrap().to_string();
+    let folder = dir.to_str().unwrap().to_string();
+    for (example, data) in EXAMPLES {
+        let Some((flag, _)) = data else { continue };
+        let binary = common::example_binary(example);
+        for (path, what) in [(fifo.as_str(), "a FIFO"), ("/dev/zero", "a device"), (folder.as_str(), "a directory")] {
+            match run_bounded(&binary, &[flag, path, "--figures", folder.as_str()]) {
+                None => failures.push(format!("{example} {flag} {path}: no answer within {TIME_BOUND:?}")),
+                Some((code, _, err)) => {
+                    if code != Some(2) || !err.contains(what) || !err.contains("a regular file") {
+                        failures.push(format!("{example} {flag} {path}: exit {code:?}, expected 2 and '{what}':\n{err}"));
+                    }
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n\n"));
+}
