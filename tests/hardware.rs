@@ -165,6 +165,50 @@ fn acceptance_answer_is_pinned() {
     assert!(study.step.overshoot > 0.0, "the step does overshoot, as the report saw");
 }
 
+/// A flight that failed cannot pass (issue 30, class 3): zero gains never move the aircraft, huge
+/// gains and a 1 s control period stop the runs early, a vanishing mass stops them at once. Each
+/// printed PASS before; the stop is now a sentence in the answer.
+#[test]
+fn a_failed_flight_never_passes_acceptance() {
+    let vehicle = uas::model::Vehicle::bundled("crazyflie-with-markers.toml").unwrap();
+    let text = std::fs::read_to_string(uas::cli::bundled_data("acceptance.toml")).unwrap();
+    let edited = |edit: &dyn Fn(&mut toml::Table)| {
+        let mut table: toml::Table = text.parse().unwrap();
+        edit(&mut table);
+        let path = common::scratch_dir("failed_acceptance").join("acceptance.toml");
+        std::fs::write(&path, toml::to_string(&table).unwrap()).unwrap();
+        AcceptanceProblem::load(&path).unwrap()
+    };
+    let gains = |v: f64| move |t: &mut toml::Table| {
+        let g = t.get_mut("gains").unwrap().as_table_mut().unwrap();
+        for k in ["kp", "kd", "ki"] {
+            g.insert(k.into(), toml::Value::try_from([v, v, v]).unwrap());
+        }
+    };
+    let slow = |t: &mut toml::Table| {
+        let l = t.get_mut("loop").unwrap().as_table_mut().unwrap();
+        for k in ["control_period", "integrator_step", "log_step"] {
+            l.insert(k.into(), toml::Value::Float(1.0));
+        }
+    };
+    let cases: Vec<(&str, AcceptanceProblem, f64)> = vec![
+        ("zero gains", edited(&gains(0.0)), vehicle.mass),
+        ("gains 1000", edited(&gains(1000.0)), vehicle.mass),
+        ("a 1 s control period", edited(&slow), vehicle.mass),
+        ("a mass of 1e-15 kg", edited(&|_| {}), 1e-15),
+    ];
+    for (name, problem, mass) in cases {
+        let mut v = vehicle.clone();
+        v.mass = mass;
+        let study = acceptance_tests(&v, &problem).unwrap();
+        assert!(!study.step.passed, "{name}: the step passes:\n{study}");
+        let stopped = !study.hover_run.completed() || !study.step_run.completed();
+        let text = study.to_string();
+        assert!(!stopped || text.contains("the flight stopped at t = "), "{name}: the stop is not said:\n{text}");
+        assert!(!text.contains("Stopped {"), "{name}: Rust debug text in the answer:\n{text}");
+    }
+}
+
 /// The judges on logs made by hand: a hover that leaves the band too often fails, a step that
 /// overshoots by more than allowed fails, and the numbers say by how much.
 #[test]

@@ -19,7 +19,7 @@ use crate::data::{DataError, DataFile, require_finite};
 use crate::fixed::fixed;
 use crate::mission::tracking::Tracker;
 use crate::model::{EulerState, Vehicle};
-use crate::sim::{ClosedLoopRun, SimulationError};
+use crate::sim::{ClosedLoopRun, Outcome, SimulationError};
 use crate::trajectory::PiecewiseTrajectory;
 
 /// `[gains]`: the report's (12a)–(12c), diagonal entries for x, y, z.
@@ -182,7 +182,9 @@ pub struct StepVerdict {
 }
 
 // ANCHOR: judge_step
-/// Judges a step of `values` from their first sample to `target`: overshoot under `allowed` [m].
+/// Judges a step of `values` from their first sample to `target`: overshoot under `allowed` [m],
+/// and it gets there: settled in the Control chapter's 2 % band before the log ends. A response
+/// that never moves, or still swings at the end, does not pass however small its overshoot.
 pub fn judge_step(times: &[f64], values: &[f64], target: f64, allowed: f64) -> StepVerdict {
     let direction = (target - values.first().copied().unwrap_or(target)).signum();
     let (peak_index, past) = values
@@ -191,11 +193,13 @@ pub fn judge_step(times: &[f64], values: &[f64], target: f64, allowed: f64) -> S
         .enumerate()
         .fold((0, f64::NEG_INFINITY), |best, (i, d)| if d > best.1 { (i, d) } else { best });
     let overshoot = past.max(0.0);
+    let metrics = step_metrics(times, values, target).ok();
+    let settled = metrics.as_ref().is_some_and(|m| m.settling_time.is_some());
     StepVerdict {
         overshoot,
         peak_time: times.get(peak_index).copied().unwrap_or(0.0),
-        metrics: step_metrics(times, values, target).ok(),
-        passed: overshoot < allowed,
+        metrics,
+        passed: overshoot < allowed && settled,
     }
 }
 // ANCHOR_END: judge_step
@@ -302,8 +306,13 @@ pub fn acceptance_tests(
         problem.hover.radius,
         problem.hover.hold,
     );
-    let step =
+    let mut step =
         judge_step(&step_run.log.times, &channel(&step_run, "x"), problem.step.x, problem.step.max_overshoot);
+    // A flight that stopped early (left its bounds, gimbal lock, a diverging state) passes nothing,
+    // whatever its log looked like until then.
+    let mut hover = hover;
+    hover.passed &= hover_run.completed();
+    step.passed &= step_run.completed();
     Ok(AcceptanceStudy {
         vehicle: vehicle.name.clone(),
         mass: m,
@@ -371,6 +380,9 @@ impl fmt::Display for AcceptanceStudy {
             fixed(p.hover.hold, 1),
             verdict(h.passed)
         )?;
+        if let Outcome::Stopped { t, reason } = &self.hover_run.outcome {
+            writeln!(f, "  the flight stopped at t = {} s: {reason}", fixed(*t, 2))?;
+        }
         match h.entered {
             Some(t) => writeln!(
                 f,
@@ -395,6 +407,9 @@ impl fmt::Display for AcceptanceStudy {
             fixed(p.step.max_overshoot, 2),
             verdict(s.passed)
         )?;
+        if let Outcome::Stopped { t, reason } = &self.step_run.outcome {
+            writeln!(f, "  the flight stopped at t = {} s: {reason}", fixed(*t, 2))?;
+        }
         writeln!(f, "  overshoot {} m at t = {} s", fixed(s.overshoot, 4), fixed(s.peak_time, 2))?;
         if let Some(m) = &s.metrics {
             let opt = |v: Option<f64>| {
@@ -408,8 +423,9 @@ impl fmt::Display for AcceptanceStudy {
                 fixed(m.steady_state_error, 4)
             )?;
         }
-        let outcome = |r: &ClosedLoopRun| {
-            if r.completed() { "completed".to_string() } else { format!("{:?}", r.outcome) }
+        let outcome = |r: &ClosedLoopRun| match &r.outcome {
+            Outcome::Completed => "completed".to_string(),
+            Outcome::Stopped { t, .. } => format!("stopped at t = {} s (why: above)", fixed(*t, 2)),
         };
         writeln!(f, "flights: hover {}, step {}", outcome(&self.hover_run), outcome(&self.step_run))
     }
