@@ -103,8 +103,11 @@ fn usb_present() -> bool {
 fn main() -> ExitCode {
     let args = Args::parse();
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
-        if !(args.rate > 0.0 && args.rate <= 1000.0 && args.segment > 0.0 && args.segment <= 60.0) {
-            return Err("expected --rate from 0 to 1000 Hz and --segment from 0 to 60 s".into());
+        if let Some(problem) = uas::hardware::wire::setpoint_rate_problem(args.rate) {
+            return Err(problem.into());
+        }
+        if !(args.segment >= 0.5 && args.segment <= 60.0) {
+            return Err(format!("expected --segment from 0.5 to 60 s, found {}", args.segment).into());
         }
         let vehicle = Vehicle::load(&args.vehicle)?;
         let gains = AcceptanceProblem::load(&args.gains)?;

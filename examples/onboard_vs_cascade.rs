@@ -54,8 +54,11 @@ struct Args {
 fn main() -> ExitCode {
     let args = Args::parse();
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
-        if !(args.rate >= 1.0 && args.rate <= 500.0 && args.segment >= 0.5 && args.segment <= 60.0) {
-            return Err("expected --rate from 1 to 500 Hz and --segment from 0.5 to 60 s".into());
+        if let Some(problem) = uas::hardware::wire::setpoint_rate_problem(args.rate) {
+            return Err(problem.into());
+        }
+        if !(args.segment >= 0.5 && args.segment <= 60.0) {
+            return Err(format!("expected --segment from 0.5 to 60 s, found {}", args.segment).into());
         }
         // ANCHOR: main
         let vehicle = Vehicle::load(&args.vehicle)?;

@@ -62,6 +62,22 @@ pub struct CrazyflieSetpoint {
     pub thrust: u16,
 }
 
+/// A setpoint older than this [s] makes the firmware level the aircraft, and one older than 2 s
+/// stops its motors (`COMMANDER_WDT_TIMEOUT_STABILIZE`, `_SHUTDOWN`, supervisor.c lines 58-59):
+/// a flight must send setpoints more often than this.
+pub const FIRMWARE_SETPOINT_TIMEOUT: f64 = 0.5;
+
+/// The setpoint rates [Hz] a flight may use: more often than [`FIRMWARE_SETPOINT_TIMEOUT`], at
+/// most the firmware's attitude rate. `None` when `rate` is fine, else the message.
+pub fn setpoint_rate_problem(rate: f64) -> Option<String> {
+    let lowest = 1.0 / FIRMWARE_SETPOINT_TIMEOUT;
+    (!(rate > lowest && rate <= 500.0)).then(|| {
+        format!(
+            "expected --rate above {lowest} Hz (the firmware levels the aircraft when its last setpoint is older than {FIRMWARE_SETPOINT_TIMEOUT} s) and at most 500 Hz (its attitude rate), found {rate}"
+        )
+    })
+}
+
 /// The legacy setpoint packet as it travels (the firmware's `struct CommanderCrtpLegacyValues`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RpytPacket {
@@ -218,6 +234,15 @@ mod tests {
         assert_eq!(firmware_decode(&packet(1000), false).thrust, 1000.0);
         assert_eq!(firmware_decode(&packet(65_535), false).thrust, 60_000.0);
         assert_eq!(firmware_decode(&packet(30_000), true).thrust, 0.0);
+    }
+
+    #[test]
+    fn setpoints_must_come_more_often_than_the_firmware_waits() {
+        assert!(setpoint_rate_problem(50.0).is_none() && setpoint_rate_problem(500.0).is_none());
+        for bad in [2.0, 1e-9, 0.0, -1.0, 501.0, f64::NAN, f64::INFINITY] {
+            let e = setpoint_rate_problem(bad).unwrap_or_else(|| panic!("{bad} Hz accepted"));
+            assert!(e.contains("above 2 Hz") && e.contains("0.5 s"), "{e}");
+        }
     }
 
     #[test]
