@@ -46,6 +46,9 @@ KEYS = ("name", "chapter", "page", "file", "function", "shows_in", "stub", "hint
 TODO = "todo!("
 # The exercise that keeps the dev profile's optimisation (scripts/answer.sh says why).
 SLOW_UNOPTIMISED = {"ziegler_nichols"}
+# A chapter's library module, where it is not named as the chapter (README, Layout: `mission`
+# for the Simulation chapter, whose pages, tests and named checks say `simulation`).
+MODULE = {"simulation": "mission"}
 
 
 class TaskError(Exception):
@@ -488,8 +491,9 @@ def check_table():
                 problems.append(f"{where}: the doc comment of fn {row['function']} in {row['file']} has no '**Task** `{name}`' paragraph")
         except (TaskError, OSError) as err:
             problems.append(f"{where}: {err}")
-        if not row["file"].startswith(f"src/{row['chapter']}/"):
-            problems.append(f"{where}: {row['file']} is not in the chapter's module src/{row['chapter']}/")
+        module = MODULE.get(row["chapter"], row["chapter"])
+        if not row["file"].startswith(f"src/{module}/"):
+            problems.append(f"{where}: {row['file']} is not in the chapter's module src/{module}/")
         if modules.get(name) != row["chapter"]:
             problems.append(f"{where}: its named checks, `mod {name} {{ … }}`, are not in tests/tasks/{row['chapter']}.rs")
         for ex in row["shows_in"]:

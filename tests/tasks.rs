@@ -16,6 +16,8 @@ mod model;
 mod rotation;
 #[path = "tasks/search.rs"]
 mod search;
+#[path = "tasks/simulation.rs"]
+mod simulation;
 #[path = "tasks/trajectory.rs"]
 mod trajectory;
 

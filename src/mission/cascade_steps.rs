@@ -149,7 +149,20 @@ fn heading_step(vehicle: &Vehicle, cascade: &CascadeSpec, rotation: HeadingRotat
 }
 
 /// Why a step was not survived, or `None` when it was.
-fn failure(run: &ClosedLoopRun, axis: usize, target: f64, size: f64) -> Option<String> {
+///
+/// **Task** `step_survived` (`scripts/task.sh start step_survived`). Judge one position step
+/// of the cascade: `run` is the flight (its `outcome`, and its `log`, whose rows are the logged
+/// states, position x, y, z [m] first), `axis` the stepped axis (0, 1, 2 for x, y, z), `target`
+/// the position asked on it [m] and `size` the step's size [m]. A run that stopped
+/// (`Outcome::Stopped { t, reason }`: a wall, the ground, a limit) failed: return
+/// `Some(format!("stopped at t = {} s: {reason}", fixed(t, 2)))`. A run that finished failed when
+/// its last logged position on the axis is farther from the target than [`SETTLING_BAND`] times
+/// the step's size: return `Some(format!("not settled: {} m at the end, {} m asked",
+/// fixed(end, 3), fixed(target, 3)))`. Else the step was survived: `None`. No errors. The
+/// search for the largest step survived bisects on it, so your verdict decides the steps and
+/// the failures §6.2–6.3 prints. Checked by `tests/tasks/simulation.rs` and the pinned answer of
+/// §6.2–6.3.
+pub fn failure(run: &ClosedLoopRun, axis: usize, target: f64, size: f64) -> Option<String> {
     if let crate::sim::Outcome::Stopped { t, reason } = &run.outcome {
         return Some(format!("stopped at t = {} s: {reason}", fixed(*t, 2)));
     }

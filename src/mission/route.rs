@@ -80,6 +80,28 @@ impl Reference<4> for RouteReference<'_> {
     }
 }
 
+/// The index of the waypoint to head for after this control instant.
+///
+/// **Task** `waypoint_switch` (`scripts/task.sh start waypoint_switch`). The vehicle's centre
+/// is at `position` [m] (world frame) and heads for `waypoints[current]`. Return `current + 1`
+/// (move on) when its distance to that waypoint, the Euclidean norm of the difference in all
+/// three axes [m], is at most `tolerance` [m]; else `current` (keep it). When `current` is
+/// `waypoints.len()` or more the route is done: return `current` unchanged, without reading a
+/// waypoint. It moves on by one at most per instant, even if the next waypoint is also within
+/// the tolerance. No errors: every input is finite. The route's monitor calls it at every
+/// control instant, and when it moves on records the time: so your switch decides when each
+/// waypoint of §6.1 is reached, the arrival and every reference the controller is given.
+/// Checked by `tests/tasks/simulation.rs` and the pinned answers of §6.1.
+pub fn next_waypoint(current: usize, waypoints: &[[f64; 3]], tolerance: f64, position: [f64; 3]) -> usize {
+    if current < waypoints.len() {
+        let distance = (Vector3::from(position) - Vector3::from(waypoints[current])).norm();
+        if distance <= tolerance {
+            return current + 1;
+        }
+    }
+    current
+}
+
 /// Moves the route on when the vehicle is within the tolerance of its current waypoint.
 pub struct RouteProgress<'a>(pub &'a Route);
 
@@ -87,12 +109,10 @@ impl Monitor<12> for RouteProgress<'_> {
     fn check(&mut self, t: f64, x: &SVector<f64, 12>) -> Option<StopReason> {
         let route = self.0;
         let i = route.current.get();
-        if i < route.waypoints.len() {
-            let distance = (Vector3::new(x[0], x[1], x[2]) - Vector3::from(route.waypoints[i])).norm();
-            if distance <= route.tolerance {
-                route.reached.borrow_mut().push(t);
-                route.current.set(i + 1);
-            }
+        let next = next_waypoint(i, &route.waypoints, route.tolerance, [x[0], x[1], x[2]]);
+        if next != i {
+            route.reached.borrow_mut().push(t);
+            route.current.set(next);
         }
         None
     }

@@ -67,6 +67,18 @@ impl<'a> Tracker<'a> {
 /// and φ = asin(−a_left / n). The cascade's hover relation θ* = a/g is its small-angle form;
 /// with the thrust compensated for the tilt it gives g tan(a/g), 60 % too much at a = 10 m/s²,
 /// which a trajectory's feed-forward asks for.
+///
+/// **Task** `exact_tilts` (`scripts/task.sh start exact_tilts`). Return the roll and pitch
+/// references (φ*, θ*) [rad] for the acceleration `demand` = (a_x, a_y, a_z) [m/s²] (world
+/// frame, z up: the trajectory's own acceleration plus the feedback's) at the yaw `psi` ψ [rad],
+/// under gravity `g` [m/s²]. Turn (a_x, a_y) into the heading frame, (forward, left), with
+/// [`to_heading_frame`] and `HeadingRotation::Transposed`; the thrust must point along
+/// (forward, left, up) with up = g + a_z, but never less than a tenth of g (a demand that falls
+/// faster than that still keeps that much thrust up, so the vehicle never turns over). With
+/// n the norm of (forward, left, up), the thrust direction (cos φ sin θ, −sin φ, cos φ cos θ)
+/// gives θ* = atan2(forward, up) and φ* = asin(−left / n). No errors: every input is finite and
+/// g > 0. The tracker calls it at every control instant, so your tilts fly every aggressive
+/// flight of §6.4. Checked by `tests/tasks/simulation.rs` and the pinned answer of §6.4.
 pub fn exact_tilts(demand: [f64; 3], psi: f64, g: f64) -> (f64, f64) {
     let (forward, left) = to_heading_frame(demand[0], demand[1], psi, HeadingRotation::Transposed);
     let up = (g + demand[2]).max(0.1 * g);
