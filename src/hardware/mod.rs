@@ -20,10 +20,10 @@ pub mod wire;
 pub use acceptance::{
     AcceptanceProblem, AcceptanceStudy, ReportCascade, acceptance_tests, judge_hover, judge_step,
 };
+pub use flight_plan::{FlightPlan, FlightPlanProblem};
 pub use hoops::{HoopsProblem, HoopsStudy, LoadedHoops, hoops_flight};
 pub use mocap::{MocapProblem, MocapStudy, mocap_calibration};
 pub use onboard::{OnboardStudy, onboard_vs_cascade};
-pub use flight_plan::{FlightPlan, FlightPlanProblem};
 pub use pilot::{DryRun, Pilot, TimedSetpoint, dry_run};
 pub use setpoint::{AttitudeCommand, CrazyflieSetpoint, SetpointLimits, THRUST_MAX, to_setpoint};
 pub use stats::{FitError, LeastSquares, least_squares};

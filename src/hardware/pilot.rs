@@ -77,7 +77,9 @@ impl<'a> Pilot<'a> {
         let command =
             AttitudeCommand { roll: attitude[0], pitch: attitude[1], yaw_rate: YAW_GAIN * yaw_error, thrust };
         let map = self.map;
-        let mut s = to_setpoint(&command, &LIMITS, |t| map.pwm_for(t).unwrap_or(if t > 0.0 { PWM_FULL } else { 0.0 }));
+        let mut s = to_setpoint(&command, &LIMITS, |t| {
+            map.pwm_for(t).unwrap_or(if t > 0.0 { PWM_FULL } else { 0.0 })
+        });
         if !thrust.is_nan() {
             s.thrust = s.thrust.max(AIRBORNE_MIN_THRUST);
         }
@@ -119,7 +121,8 @@ pub struct TimedSetpoint {
 }
 
 /// The setpoint that cuts the motors, sent once the aircraft is on the ground.
-pub const MOTORS_OFF: CrazyflieSetpoint = CrazyflieSetpoint { roll: 0.0, pitch: 0.0, yaw_rate: 0.0, thrust: 0 };
+pub const MOTORS_OFF: CrazyflieSetpoint =
+    CrazyflieSetpoint { roll: 0.0, pitch: 0.0, yaw_rate: 0.0, thrust: 0 };
 
 /// The dry run's answer: the stream of setpoints and when the aircraft touched down.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -139,7 +142,9 @@ pub enum DryRunError {
     Simulation(#[from] SimulationError),
     /// The simulated flight stopped before touchdown (a crash into the floor or the netting, a
     /// tilt out of bounds).
-    #[error("the dry run's flight stopped at t = {time} s: {reason}; a real flight of this plan would not end well, so nothing is sent")]
+    #[error(
+        "the dry run's flight stopped at t = {time} s: {reason}; a real flight of this plan would not end well, so nothing is sent"
+    )]
     Stopped {
         /// [s]
         time: String,
@@ -147,7 +152,9 @@ pub enum DryRunError {
         reason: StopReason,
     },
     /// The aircraft was still in the air when the plan's time was up.
-    #[error("the dry run's aircraft had not touched down {allowance} s after the landing ramp reached the floor (at {height} m then): raise landing.allowance or lower the descent speed")]
+    #[error(
+        "the dry run's aircraft had not touched down {allowance} s after the landing ramp reached the floor (at {height} m then): raise landing.allowance or lower the descent speed"
+    )]
     NoTouchdown {
         /// [s]
         allowance: String,
@@ -222,7 +229,12 @@ pub fn dry_run(
         setpoints.push(TimedSetpoint { time: t, phase: plan.phase(t), position, setpoint });
         next += 1.0 / rate;
     }
-    setpoints.push(TimedSetpoint { time: next, phase: Phase::Landed, position: on_ground, setpoint: MOTORS_OFF });
+    setpoints.push(TimedSetpoint {
+        time: next,
+        phase: Phase::Landed,
+        position: on_ground,
+        setpoint: MOTORS_OFF,
+    });
     Ok(DryRun { setpoints, touchdown })
 }
 // ANCHOR_END: dry_run

@@ -294,12 +294,7 @@ pub fn thrust_pwm(problem: &ThrustPwmProblem, samples: &ThrustSamples) -> Result
 fn write_fit(f: &mut fmt::Formatter<'_>, names: &[&str], fit: &LeastSquares, decimals: usize) -> fmt::Result {
     // zip: a student's replacement may return fewer coefficients than names; print what there is.
     for ((name, c), h) in names.iter().zip(&fit.coefficients).zip(&fit.half_widths) {
-        writeln!(
-            f,
-            "  {name:<3} = {:>14} ± {}",
-            fixed(*c, decimals),
-            fixed(*h, decimals)
-        )?;
+        writeln!(f, "  {name:<3} = {:>14} ± {}", fixed(*c, decimals), fixed(*h, decimals))?;
     }
     writeln!(
         f,
@@ -315,12 +310,7 @@ impl fmt::Display for ThrustPwmStudy {
         let p = &self.problem;
         let s = &self.samples;
         writeln!(f, "Thrust to PWM (report §7.2)")?;
-        writeln!(
-            f,
-            "log: {} samples over {} s",
-            s.time.len(),
-            fixed(self.log_duration, 2)
-        )?;
+        writeln!(f, "log: {} samples over {} s", s.time.len(), fixed(self.log_duration, 2))?;
         writeln!(f, "source: {}", p.log.source)?;
         writeln!(
             f,
