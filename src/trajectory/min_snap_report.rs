@@ -20,7 +20,17 @@ pub const INSIDE_TOL: f64 = 1e-6;
 pub const SCAN_STEP: f64 = 1e-3;
 
 /// Distance from p to the box [lower, upper] (0 inside).
-fn outside(p: &[f64; 3], lower: &[f64; 3], upper: &[f64; 3]) -> f64 {
+///
+/// **Task** `box_distance` (`scripts/task.sh start box_distance`). Return the Euclidean
+/// distance [m] from the point `p` to the nearest point of the axis-aligned box whose corners
+/// are `lower` and `upper` (lower[a] ≤ upper[a] on every axis a; a corridor of the QP): 0 when p
+/// is inside the box or on its faces. Per axis, p is outside by how far it lies below `lower`
+/// or above `upper`, and by nothing when it lies between them; the distance combines the three.
+/// No errors: every input is finite. The reports of §6.4 and §7.3 judge every corridor with it
+/// (the largest distance outside a corridor at its time, and the window in which the path is
+/// inside each box), so your distance decides those lines. Checked by `tests/tasks/trajectory.rs`
+/// and the pinned answers of §6.4 and §7.3.
+pub fn outside(p: &[f64; 3], lower: &[f64; 3], upper: &[f64; 3]) -> f64 {
     (0..3).map(|a| (lower[a] - p[a]).max(p[a] - upper[a]).max(0.0).powi(2)).sum::<f64>().sqrt()
 }
 

@@ -285,3 +285,35 @@ mod flat_body_axes {
         }
     }
 }
+
+mod box_distance {
+    use crate::close;
+    use uas::trajectory::min_snap_report::outside;
+
+    const LOWER: [f64; 3] = [0.0, 0.0, 0.0];
+    const UPPER: [f64; 3] = [2.0, 1.0, 3.0];
+
+    #[track_caller]
+    fn distance_is(p: [f64; 3], want: f64, what: &str) {
+        close(outside(&p, &LOWER, &UPPER), want, 1e-12, &format!("the box (0, 0, 0)–(2, 1, 3), {what}: the distance outside it [m]"));
+    }
+
+    #[test]
+    fn inside_and_on_the_faces_is_zero() {
+        distance_is([1.0, 0.5, 1.5], 0.0, "p = (1, 0.5, 1.5), its centre");
+        distance_is([1.9, 0.1, 2.9], 0.0, "p = (1.9, 0.1, 2.9), inside near a corner (not the distance to a face)");
+        distance_is([2.0, 0.5, 0.0], 0.0, "p = (2, 0.5, 0), on two faces");
+    }
+
+    #[test]
+    fn beside_a_face_only_one_axis_counts() {
+        distance_is([3.5, 0.5, 1.5], 1.5, "p = (3.5, 0.5, 1.5), beyond the face x = 2 (y and z inside count 0)");
+        distance_is([1.0, -0.25, 1.0], 0.25, "p = (1, −0.25, 1), below the face y = 0");
+    }
+
+    #[test]
+    fn beyond_a_corner_the_axes_combine() {
+        distance_is([5.0, 5.0, 3.0], 5.0, "p = (5, 5, 3), off the edge x = 2, y = 1 by (3, 4): √(3² + 4²)");
+        distance_is([-1.0, 3.0, 5.0], 3.0, "p = (−1, 3, 5), off the corner (0, 1, 3) by (1, 2, 2)");
+    }
+}
