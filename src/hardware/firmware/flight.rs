@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use super::FirmwareGains;
 use super::controller::{FirmwareState, LegacyPidController};
-use super::motors::{legacy_motor_pwm, rotor_speeds};
+use super::motors::Motors;
 use crate::control::flight::TILT_BOUND;
 use crate::fixed::fixed;
 use crate::hardware::acceptance::AcceptanceProblem;
@@ -38,37 +38,16 @@ impl Tamper {
     pub const NONE: Tamper = Tamper { arguments: |s| s, packet: |p| p };
 }
 
-/// The share of the way to its command a motor goes in one attitude tick, 1 − e^(−dt/τ) (1 for
-/// instant motors).
-pub fn lag_step(firmware: &FirmwareGains) -> f64 {
-    let tau = firmware.motors.time_constant as f64;
-    if tau > 0.0 { 1.0 - (-1.0 / (firmware.rates.attitude as f64 * tau)).exp() } else { 1.0 }
-}
-
-/// The motors' speeds one tick on: each goes `step` of the way from where it was to `target`, a
-/// first-order lag exact for a command held over the tick; at the first tick, at its command.
-pub fn lagged(speeds: Option<[f64; 4]>, target: [f64; 4], step: f64) -> [f64; 4] {
-    match speeds {
-        Some(s) => [0, 1, 2, 3].map(|i| s[i] + step * (target[i] - s[i])),
-        None => target,
-    }
-}
-
 /// Our pilot at the setpoint rate, the firmware at its attitude rate.
 struct FirmwareInTheLoop<'a> {
     pilot: Pilot<'a>,
     firmware: LegacyPidController,
-    vehicle: &'a Vehicle,
-    map: FirmwareMap,
+    motors: Motors<'a>,
     period: f64,
     next: f64,
     current: FirmwareSetpoint,
     tamper: Tamper,
     plan: &'a FlightPlan,
-    /// The rotor speeds the motors have reached [rad/s].
-    speeds: Option<[f64; 4]>,
-    /// 1 − e^(−dt/τ): the share of the way to its command a motor goes in one tick.
-    lag_step: f64,
 }
 
 impl Controller<12, 4, 4> for FirmwareInTheLoop<'_> {
@@ -84,10 +63,7 @@ impl Controller<12, 4, 4> for FirmwareInTheLoop<'_> {
             self.next += self.period;
         }
         let control = self.firmware.update(&self.current, &FirmwareState::from_ours(x));
-        let target = rotor_speeds(&legacy_motor_pwm(&control), &self.map, self.vehicle);
-        let speeds = lagged(self.speeds, target, self.lag_step);
-        self.speeds = Some(speeds);
-        SVector::<f64, 4>::from(speeds)
+        self.motors.drive(&control)
     }
 
     fn tracked(&self, x: &EulerState) -> SVector<f64, 4> {
@@ -191,7 +167,6 @@ pub fn firmware_in_the_loop(
     rate: f64,
     tamper: Tamper,
 ) -> Result<FirmwareFlight, SimulationError> {
-    let period = 1.0 / firmware.rates.attitude as f64;
     let mut controller = FirmwareInTheLoop {
         pilot: Pilot::new(vehicle, problem, map),
         firmware: LegacyPidController::new(
@@ -199,16 +174,27 @@ pub fn firmware_in_the_loop(
             &firmware.rate_pid,
             firmware.rates.attitude,
         ),
-        vehicle,
-        map,
+        motors: Motors::new(map, vehicle, firmware),
         period: 1.0 / rate,
         next: 0.0,
         current: FirmwareSetpoint { roll: 0.0, pitch: 0.0, yaw_rate: 0.0, thrust: 0.0 },
         tamper,
         plan,
-        speeds: None,
-        lag_step: lag_step(firmware),
     };
+    let (run, touchdown) = fly_plan(&mut controller, vehicle, firmware, plan)?;
+    Ok(FirmwareFlight::record(run, touchdown, plan, rate, firmware))
+}
+
+/// Flies `plan` on `vehicle` with `controller` (one update per attitude tick of `firmware`): from
+/// the floor under the first waypoint, yawed as the plan says, until touchdown (when, if it came)
+/// or a stop, within the chapter's tilt bounds.
+pub(crate) fn fly_plan<C: Controller<12, 4, 4>>(
+    controller: &mut C,
+    vehicle: &Vehicle,
+    firmware: &FirmwareGains,
+    plan: &FlightPlan,
+) -> Result<(ClosedLoopRun, Option<f64>), SimulationError> {
+    let period = 1.0 / firmware.rates.attitude as f64;
     let mut x0 = EulerState::zeros();
     x0.fixed_rows_mut::<3>(0).copy_from_slice(&plan.take_off());
     x0[8] = plan.initial_yaw;
@@ -224,13 +210,13 @@ pub fn firmware_in_the_loop(
     let reference = |t: f64| plan.reference(t);
     let run = run_closed_loop(
         &EulerModel { vehicle },
-        &mut controller,
+        controller,
         &reference,
         x0,
         settings,
         &mut [&mut watch, &mut roll, &mut pitch],
     )?;
-    Ok(FirmwareFlight::record(run, watch.touchdown.map(|(t, _)| t), plan, rate, firmware))
+    Ok((run, watch.touchdown.map(|(t, _)| t)))
 }
 
 impl FirmwareFlight {

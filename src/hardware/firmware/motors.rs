@@ -4,6 +4,9 @@
 //! Battery compensation (stabilizer.c, `batteryCompensation`) is left out: the map is read as the
 //! thrust of a compensated motor.
 
+use nalgebra::SVector;
+
+use super::FirmwareGains;
 use super::controller::LegacyControl;
 use crate::hardware::thrust_map::FirmwareMap;
 use crate::model::Vehicle;
@@ -27,6 +30,48 @@ pub fn legacy_motor_pwm(c: &LegacyControl) -> [u16; 4] {
 /// Ω = √(T / k).
 pub fn rotor_speeds(pwm: &[u16; 4], map: &FirmwareMap, vehicle: &Vehicle) -> [f64; 4] {
     pwm.map(|p| (map.thrust(p as f64) / map.rotors as f64 / vehicle.thrust_coefficient).max(0.0).sqrt())
+}
+
+/// The share of the way to its command a motor goes in one attitude tick, 1 − e^(−dt/τ) (1 for
+/// instant motors).
+pub fn lag_step(firmware: &FirmwareGains) -> f64 {
+    let tau = firmware.motors.time_constant as f64;
+    if tau > 0.0 { 1.0 - (-1.0 / (firmware.rates.attitude as f64 * tau)).exp() } else { 1.0 }
+}
+
+/// The motors' speeds one tick on: each goes `step` of the way from where it was to `target`, a
+/// first-order lag exact for a command held over the tick; at the first tick, at its command.
+pub fn lagged(speeds: Option<[f64; 4]>, target: [f64; 4], step: f64) -> [f64; 4] {
+    match speeds {
+        Some(s) => [0, 1, 2, 3].map(|i| s[i] + step * (target[i] - s[i])),
+        None => target,
+    }
+}
+
+/// The simulated aircraft's four motors as the firmware drives them: the legacy mix and cap,
+/// Bitcraze's thrust map, and the motors' lag, one attitude tick at a time.
+#[derive(Debug, Clone)]
+pub struct Motors<'a> {
+    map: FirmwareMap,
+    vehicle: &'a Vehicle,
+    /// The rotor speeds reached [rad/s]; `None` before the first tick.
+    speeds: Option<[f64; 4]>,
+    step: f64,
+}
+
+impl<'a> Motors<'a> {
+    /// The motors of `vehicle`, through `map`, with the lag and rate of `firmware`.
+    pub fn new(map: FirmwareMap, vehicle: &'a Vehicle, firmware: &FirmwareGains) -> Self {
+        Self { map, vehicle, speeds: None, step: lag_step(firmware) }
+    }
+
+    /// The rotor speeds [rad/s] after one tick of `control`.
+    pub fn drive(&mut self, control: &LegacyControl) -> SVector<f64, 4> {
+        let target = rotor_speeds(&legacy_motor_pwm(control), &self.map, self.vehicle);
+        let speeds = lagged(self.speeds, target, self.step);
+        self.speeds = Some(speeds);
+        SVector::<f64, 4>::from(speeds)
+    }
 }
 
 #[cfg(test)]

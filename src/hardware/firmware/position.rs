@@ -4,7 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::controller::FirmwareState;
+use super::FirmwareGains;
+use super::controller::{AttitudeDemand, FirmwareState, LegacyControl, LegacyPidController, YawSetpoint};
 use super::pid::{FirmwarePid, FirmwarePidGains};
 
 /// The position PIDs and their limits.
@@ -125,6 +126,67 @@ impl PositionPidController {
         let raw = self.vel[2].update(state.velocity[2], false);
         let thrust = (raw * v.thrust_scale + v.thrust_base).max(v.thrust_min).clamp(0.0, u16::MAX as f32);
         PositionOutput { roll, pitch, thrust }
+    }
+}
+
+/// `controllerPid` given position setpoints: the position controller at its rate (on the first
+/// attitude tick and every `attitude / position` ticks after, before that tick's attitude
+/// update, as controller_pid.c orders them), the attitude part on every tick with the yaw as an
+/// angle.
+#[derive(Debug, Clone)]
+pub struct PositionMode {
+    attitude: LegacyPidController,
+    position: PositionPidController,
+    every: u64,
+    ticks: u64,
+    output: PositionOutput,
+}
+
+impl PositionMode {
+    /// The controller with the defaults of `firmware`.
+    pub fn new(firmware: &FirmwareGains) -> Self {
+        Self {
+            attitude: LegacyPidController::new(
+                &firmware.attitude_pid,
+                &firmware.rate_pid,
+                firmware.rates.attitude,
+            ),
+            position: PositionPidController::new(
+                firmware.position_pid,
+                firmware.velocity_pid,
+                firmware.rates.position,
+            ),
+            every: (firmware.rates.attitude / firmware.rates.position).round() as u64,
+            ticks: 0,
+            output: PositionOutput { roll: 0.0, pitch: 0.0, thrust: 0.0 },
+        }
+    }
+
+    /// One attitude tick towards `target` [m] at yaw `yaw` [deg]; `motors_off` sends thrust 0
+    /// (and, as the firmware does on a zero thrust, reinitialises the position PIDs).
+    pub fn tick(
+        &mut self,
+        target: [f32; 3],
+        yaw: f32,
+        motors_off: bool,
+        state: &FirmwareState,
+    ) -> LegacyControl {
+        if self.ticks == 0 || motors_off {
+            // controllerPidReinitialize resets the position PIDs too (the first tick's mode
+            // change, and every zero-thrust tick).
+            self.position.reset(state);
+        }
+        if self.ticks % self.every == 0 {
+            self.output = self.position.update(target, state);
+        }
+        self.ticks += 1;
+        let demand = AttitudeDemand {
+            roll: self.output.roll,
+            pitch: self.output.pitch,
+            yaw: YawSetpoint::Angle(yaw),
+            thrust: if motors_off { 0.0 } else { self.output.thrust },
+        };
+        self.attitude.attitude_tick(&demand, state)
     }
 }
 
