@@ -31,8 +31,19 @@ pub fn default_figure_dir() -> PathBuf {
 pub struct FigureArgs {
     /// Folder for the figures this program draws, each named after the program (default:
     /// target/figures/ in the project).
-    #[arg(long, value_name = "DIR", default_value_os_t = default_figure_dir())]
+    #[arg(long, value_name = "DIR", default_value_os_t = default_figure_dir(), value_parser = figure_folder)]
     pub figures: PathBuf,
+}
+
+/// `--figures` checked before any work: a folder, or one that can be made. A path to a file
+/// failed only after the answer was printed; now it is refused first (exit code 2).
+fn figure_folder(value: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(value);
+    if path.exists() && !path.is_dir() {
+        return Err(format!("{value} is not a folder: expected a folder for the figures (it is made if missing)"));
+    }
+    std::fs::create_dir_all(&path).map_err(|e| format!("cannot make the folder {value} for the figures ({e})"))?;
+    Ok(path)
 }
 
 /// The arguments every mission of the Simulation chapter shares: the cascade's gains and the

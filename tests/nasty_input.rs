@@ -466,3 +466,24 @@ fn every_example_refuses_a_fifo_a_device_and_a_directory() {
     }
     assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n\n"));
 }
+
+/// `--figures` naming a file (issue 30, class 5) failed only after the answer was printed: every
+/// example now refuses it first, with exit code 2 and nothing on stdout.
+#[test]
+fn every_example_refuses_a_file_as_its_figure_folder() {
+    let mut failures = Vec::new();
+    let file = common::scratch_dir("nasty_figures").join("not-a-folder.svg");
+    std::fs::write(&file, "x").unwrap();
+    let file = file.to_str().unwrap().to_string();
+    for (example, _) in EXAMPLES {
+        match run_bounded(&common::example_binary(example), &["--figures", file.as_str()]) {
+            None => failures.push(format!("{example}: no answer within {TIME_BOUND:?}")),
+            Some((code, out, err)) => {
+                if code != Some(2) || !out.is_empty() || !err.contains("is not a folder") {
+                    failures.push(format!("{example}: exit {code:?}, stdout {} bytes:\n{err}", out.len()));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n\n"));
+}
