@@ -17,7 +17,7 @@ use crate::sim::{ClosedLoopRun, Controller, Integrator, LoopSettings, Simulation
 /// What the firmware is held to.
 enum Held {
     /// A legacy setpoint.
-    Attitude(LegacyPidController, FirmwareSetpoint),
+    Attitude(Box<LegacyPidController>, FirmwareSetpoint),
     /// A position setpoint [m], yaw 0.
     Position(Box<PositionMode>, [f32; 3]),
 }
@@ -102,8 +102,10 @@ pub fn firmware_step(
     duration: f64,
 ) -> Result<FirmwareStep, SimulationError> {
     let firmware = LegacyPidController::new(&gains.attitude_pid, &gains.rate_pid, gains.rates.attitude);
-    let mut controller =
-        HeldSetpoint { held: Held::Attitude(firmware, setpoint), motors: Motors::new(map, vehicle, gains) };
+    let mut controller = HeldSetpoint {
+        held: Held::Attitude(Box::new(firmware), setpoint),
+        motors: Motors::new(map, vehicle, gains),
+    };
     let run = hold(&mut controller, vehicle, gains, start, duration)?;
     Ok(FirmwareStep { setpoint, duration, start, run })
 }
