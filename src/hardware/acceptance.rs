@@ -185,6 +185,15 @@ pub struct StepVerdict {
 /// Judges a step of `values` from their first sample to `target`: overshoot under `allowed` [m],
 /// and it gets there: settled in the Control chapter's 2 % band before the log ends. A response
 /// that never moves, or still swings at the end, does not pass however small its overshoot.
+///
+/// **Task** `judge_step` (`scripts/task.sh start judge_step`). `times` [s] and `values` [m] are
+/// the log of one axis, `target` [m] where the step goes, `allowed` [m] the overshoot the test
+/// allows. Return a [`StepVerdict`]: `overshoot`, how far the response gets past the target in
+/// the step's direction (from `values[0]` towards `target`; 0 when it never passes it), and
+/// `peak_time`, when it is farthest past (or nearest below, if it never passes); `metrics`, the
+/// Control chapter's [`step_metrics`] of the log (`None` when they cannot be had); `passed`,
+/// true only when the overshoot is below `allowed` and the metrics have a settling time. Works
+/// for steps down as well as up. Checked by `tests/tasks/hardware.rs` and the acceptance answer.
 pub fn judge_step(times: &[f64], values: &[f64], target: f64, allowed: f64) -> StepVerdict {
     let direction = (target - values.first().copied().unwrap_or(target)).signum();
     let (peak_index, past) = values

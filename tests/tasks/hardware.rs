@@ -86,3 +86,53 @@ mod least_squares {
         );
     }
 }
+
+mod judge_step {
+    use crate::close;
+    use uas::hardware::judge_step;
+
+    fn times(n: usize) -> Vec<f64> {
+        (0..n).map(|k| k as f64 * 0.1).collect()
+    }
+    /// A step from `start` to `target` that passes it by `peak` at 1 s and then settles.
+    fn step(start: f64, target: f64, peak: f64) -> (Vec<f64>, Vec<f64>) {
+        let t = times(101);
+        let s = (target - start).signum();
+        let v = t
+            .iter()
+            .map(|&t| if t < 1.0 { start + (target + s * peak - start) * t } else { target + s * peak * (-(t - 1.0) * 3.0).exp() })
+            .collect();
+        (t, v)
+    }
+
+    #[test]
+    fn the_overshoot_is_the_peak_past_the_target_up_and_down() {
+        let (t, v) = step(0.0, 1.0, 0.2);
+        let verdict = judge_step(&t, &v, 1.0, 0.3);
+        close(verdict.overshoot, 0.2, 1e-9, "a step 0 → 1 m that peaks at 1.2 m: overshoot [m]");
+        close(verdict.peak_time, 1.0, 1e-9, "the peak at t = 1 s: peak_time [s]");
+        assert!(verdict.passed, "0.2 m under the 0.3 m allowed, settled: the step must pass");
+        let (t, v) = step(1.0, 0.0, 0.2);
+        let verdict = judge_step(&t, &v, 0.0, 0.3);
+        close(verdict.overshoot, 0.2, 1e-9, "a step 1 → 0 m that dips to −0.2 m: overshoot (along the step's direction) [m]");
+    }
+
+    #[test]
+    fn too_much_overshoot_fails() {
+        let (t, v) = step(0.0, 1.0, 0.4);
+        let verdict = judge_step(&t, &v, 1.0, 0.3);
+        close(verdict.overshoot, 0.4, 1e-9, "peaks at 1.4 m: overshoot [m]");
+        assert!(!verdict.passed, "0.4 m of overshoot where 0.3 m is allowed must fail");
+    }
+
+    #[test]
+    fn a_response_that_never_arrives_fails_though_it_never_overshoots() {
+        let t = times(101);
+        let still = vec![0.0; t.len()];
+        let verdict = judge_step(&t, &still, 1.0, 0.3);
+        close(verdict.overshoot, 0.0, 0.0, "a response that never moves: overshoot [m]");
+        assert!(!verdict.passed, "it never reached the target: the step must fail (no settling time)");
+        let halfway: Vec<f64> = t.iter().map(|t| 0.5 * (1.0 - (-t).exp())).collect();
+        assert!(!judge_step(&t, &halfway, 1.0, 0.3).passed, "it stops half way: the step must fail");
+    }
+}
