@@ -49,10 +49,15 @@ flown by controller_pid.c with its position part. Rebuilt here besides the above
   The stabilizer step is taken as 0 on the first attitude tick (the pinned run's choice: the
   position controller runs on the first tick and every fifth after). On the aircraft the phase
   is whatever it is when the setpoint arrives (stabilizer.c starts stabilizerStep at 1).
-Its gains, limits and rates are read from the C sources themselves, in the local mirror of
-bitcraze/crazyflie-firmware (platform_defaults_cf2.h, pid.h, stabilizer_types.h and
-position_controller_pid.c at release 2026.08), and checked against crazyflie_firmware.toml; without
-the mirror, that check is skipped and the step flies on the data file's values.
+Its gains, limits and rates are crazyflie_firmware.toml's, the file the Rust side reads, so the
+check is the same on every machine. That the file's numbers are the firmware's C defaults is a
+separate comparison, run by hand against a local mirror of bitcraze/crazyflie-firmware
+(platform_defaults_cf2.h, pid.h, stabilizer_types.h and position_controller_pid.c at release
+2026.08) when the file is updated for a new release:
+
+    python tests/casadi/test_firmware.py    # from the repository root; needs the mirror
+
+Last run 2026-12-19: every number agrees, every kff is 0, every position and velocity K_d is 0.
 """
 
 import functools
@@ -404,16 +409,12 @@ def defaults_values(tree):
 
 
 def position_gains(data_file):
-    """What the position step flies with: the firmware's C defaults (rates, the four PID sets
-    and their limits) where the mirror is at hand, else the data file's (which
-    test_firmware_defaults_match_data_file checks against them); the motors from the data file."""
+    """What the position step flies with: the data file's rates, PID sets, limits and motors (the
+    firmware's defaults, as check_firmware_defaults_match_data_file compares by hand)."""
     data = exercise_data(data_file)
-    c = firmware_defaults()
-    if c is None:
-        gains = dict(data)
-        gains["rates"] = {**data["rates"], "main_loop": 1000.0}
-        return gains
-    return {**defaults_values(c), "motors": data["motors"]}
+    gains = dict(data)
+    gains["rates"] = {**data["rates"], "main_loop": 1000.0}
+    return gains
 
 
 class PositionControllerPid:
@@ -422,7 +423,7 @@ class PositionControllerPid:
 
     Their derivative filters: PID_POS_XY_FILT_ENABLE etc. are true (platform_defaults.h), so
     pidUpdate sends delta/dt through lpf2pApply into pid->deriv; but every one of these six
-    K_d is 0 (test_firmware_defaults_match_data_file checks it), so outD = 0 * deriv = 0 whatever
+    K_d is 0 (the data file says so, and test_the_rebuilt_position_controller_may_leave_out_its_derivative_filters holds it), so outD = 0 * deriv = 0 whatever
     the (finite: a stable biquad fed finite inputs) filter gives, and deriv is used nowhere else:
     the filter changes nothing and is left out. (CONFIG_CONTROLLER_PID_FILTER_ALL, which would
     filter the whole output instead, is off: Kconfig default n, set only in flapper_defconfig.)
@@ -734,12 +735,21 @@ def test_position_sample_times(position_run):
     assert pinned["yaw"] == 0.0 and np.all(samples[0, 3:] == 0)   # at rest, level, yaw 0
 
 
-def test_firmware_defaults_match_data_file():
+def test_the_rebuilt_position_controller_may_leave_out_its_derivative_filters():
+    """The rebuilt controller drops the position and velocity PIDs' D filters, right only while
+    their K_d are 0 in the data file (the firmware's defaults, compared by hand)."""
+    data = exercise_data("crazyflie_firmware.toml")
+    for section in ("position_pid", "velocity_pid"):
+        for axis in ("x", "y", "z"):
+            assert data[section][axis]["kd"] == 0.0, f"[{section}] {axis}.kd is not 0: its D filter matters"
+
+
+def check_firmware_defaults_match_data_file():
     """crazyflie_firmware.toml's [rates], [rate_pid], [attitude_pid], [position_pid] and
-    [velocity_pid] are the firmware's C defaults (compared as the firmware's floats)."""
+    [velocity_pid] are the firmware's C defaults (compared as the firmware's floats). Run by hand
+    (see the module's docstring): it needs the local firmware mirror."""
     c = firmware_defaults()
-    if c is None:
-        pytest.skip(f"no firmware mirror at {FIRMWARE_GIT_DIR} (release {FIRMWARE_RELEASE})")
+    assert c is not None, f"no firmware mirror at {FIRMWARE_GIT_DIR} (release {FIRMWARE_RELEASE})"
     data = exercise_data("crazyflie_firmware.toml")
     failures = []
 
@@ -815,3 +825,8 @@ def test_position_step_physics(position_run):
     # the thrust command stays within [thrustMin, 65535]
     vp = exercise_data(pinned["firmware"])["velocity_pid"]
     assert log[:, 0].min() >= vp["thrust_min"] and log[:, 0].max() <= 65535
+
+
+if __name__ == "__main__":
+    check_firmware_defaults_match_data_file()
+    print(f"crazyflie_firmware.toml agrees with the firmware's C defaults at {FIRMWARE_RELEASE}")
