@@ -23,13 +23,14 @@ use std::time::{Duration, Instant};
 use clap::Parser;
 use uas::cli;
 use uas::fixed::fixed;
-use uas::hardware::mocap::MocapProblem;
 use uas::hardware::firmware::flight::Tamper;
 use uas::hardware::firmware::{FirmwareGains, firmware_in_the_loop};
 use uas::hardware::flight_plan::Phase;
+use uas::hardware::mocap::MocapProblem;
 use uas::hardware::pilot::{MOTORS_OFF, Pilot, state_from_estimate};
 use uas::hardware::{
-    AcceptanceProblem, CrazyflieSetpoint, FlightPlan, FlightPlanProblem, ThrustPwmProblem, dry_run, mocap_calibration,
+    AcceptanceProblem, CrazyflieSetpoint, FlightPlan, FlightPlanProblem, ThrustPwmProblem, dry_run,
+    mocap_calibration,
 };
 use uas::model::Vehicle;
 
@@ -129,7 +130,9 @@ fn main() -> ExitCode {
         match uri {
             None => {
                 if args.firmware {
-                    eprintln!("dry run: no radio flight; the plan flown by the firmware's own controller, ported:");
+                    eprintln!(
+                        "dry run: no radio flight; the plan flown by the firmware's own controller, ported:"
+                    );
                     let gains_fw = FirmwareGains::load(&args.firmware_gains)?;
                     let flight = firmware_in_the_loop(
                         &vehicle,

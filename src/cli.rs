@@ -40,9 +40,12 @@ pub struct FigureArgs {
 fn figure_folder(value: &str) -> Result<PathBuf, String> {
     let path = PathBuf::from(value);
     if path.exists() && !path.is_dir() {
-        return Err(format!("{value} is not a folder: expected a folder for the figures (it is made if missing)"));
+        return Err(format!(
+            "{value} is not a folder: expected a folder for the figures (it is made if missing)"
+        ));
     }
-    std::fs::create_dir_all(&path).map_err(|e| format!("cannot make the folder {value} for the figures ({e})"))?;
+    std::fs::create_dir_all(&path)
+        .map_err(|e| format!("cannot make the folder {value} for the figures ({e})"))?;
     Ok(path)
 }
 

@@ -155,7 +155,12 @@ impl DataFile {
             // 1, would blame a field that is fine.
             let whole_file = span.as_ref().is_some_and(|s| s.start == 0 && s.end == 0);
             if whole_file && message.starts_with("missing field") {
-                return DataError { file: self.path.clone(), line: None, field: None, message: format!("{message} at the top level of the file") };
+                return DataError {
+                    file: self.path.clone(),
+                    line: None,
+                    field: None,
+                    message: format!("{message} at the top level of the file"),
+                };
             }
             DataError {
                 file: self.path.clone(),
@@ -329,18 +334,25 @@ pub const MAX_RUNS: usize = 20;
 
 /// The names of a file's runs (`[[table]]` entries): at most [`MAX_RUNS`], none empty, none used
 /// twice (figures and tables are keyed by them, so a second run of a name would overwrite the first).
-pub fn check_names<'a>(file: &DataFile, table: &str, names: impl IntoIterator<Item = &'a str>) -> Result<(), DataError> {
+pub fn check_names<'a>(
+    file: &DataFile,
+    table: &str,
+    names: impl IntoIterator<Item = &'a str>,
+) -> Result<(), DataError> {
     let mut seen: Vec<&str> = Vec::new();
     for (i, name) in names.into_iter().enumerate() {
         if i == MAX_RUNS {
-            return Err(file.error(&format!("{table}[{i}]"), format!("expected at most {MAX_RUNS} [[{table}]] tables")));
+            return Err(file
+                .error(&format!("{table}[{i}]"), format!("expected at most {MAX_RUNS} [[{table}]] tables")));
         }
         let field = format!("{table}[{i}].name");
         if name.trim().is_empty() {
             return Err(file.error(&field, "expected a name, found an empty one"));
         }
         if seen.contains(&name) {
-            return Err(file.error(&field, format!("expected a name used once, found '{name}' a second time")));
+            return Err(
+                file.error(&field, format!("expected a name used once, found '{name}' a second time"))
+            );
         }
         seen.push(name);
     }
@@ -366,7 +378,9 @@ pub fn coordinates(file: &DataFile, field: &str, points: &[[f64; 3]]) -> Result<
         for &v in p {
             require_finite(file, field, v)?;
             if v.abs() > MAX_COORDINATE {
-                return Err(file.error(field, format!("expected coordinates within ±{MAX_COORDINATE} m, found {v}")));
+                return Err(
+                    file.error(field, format!("expected coordinates within ±{MAX_COORDINATE} m, found {v}"))
+                );
             }
         }
     }
@@ -429,7 +443,10 @@ mod tests {
         let file = DataFile::from_text("counts.toml", "title = \"x\"\ndegree = 100000\n");
         assert_eq!(count(&file, "degree", 7usize, 1..=30, "(the degree)").unwrap(), 7);
         let e = count(&file, "degree", 100000usize, 1..=30, "(the degree)").unwrap_err();
-        assert_eq!(e.to_string(), "counts.toml:2: field `degree`: expected 1 to 30 (the degree), found 100000");
+        assert_eq!(
+            e.to_string(),
+            "counts.toml:2: field `degree`: expected 1 to 30 (the degree), found 100000"
+        );
         assert!(count(&file, "degree", 0u32, 1..=30, "steps").is_err());
     }
 

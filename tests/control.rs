@@ -57,7 +57,12 @@ fn the_poles_are_the_loops_on_paper() {
     for poles in &study.poles {
         assert_eq!(poles.poles.len(), 12, "3 per loop, 4 loops");
         for p in angle_poles.iter().chain(&altitude_poles) {
-            assert!(contains_pole(&poles.poles, p, 1e-4), "{} model lacks the pole {p:?}: {:?}", poles.model, poles.poles);
+            assert!(
+                contains_pole(&poles.poles, p, 1e-4),
+                "{} model lacks the pole {p:?}: {:?}",
+                poles.model,
+                poles.poles
+            );
         }
     }
 }
@@ -69,14 +74,27 @@ fn the_poles_are_the_loops_on_paper() {
 fn the_slow_tail_is_a_near_pole_zero_cancellation() {
     let study = attitude_study();
     for t in &study.tails {
-        assert!((t.slow_pole / t.zero - 1.0).abs() < 0.05, "{}: pole {} zero {}", t.name, t.slow_pole, t.zero);
+        assert!(
+            (t.slow_pole / t.zero - 1.0).abs() < 0.05,
+            "{}: pole {} zero {}",
+            t.name,
+            t.slow_pole,
+            t.zero
+        );
         assert!(t.residue > 0.01 && t.residue < 0.05, "{}: residue {}", t.name, t.residue);
     }
     for p in &study.tail_predictions {
         for r in study.runs.iter().filter(|r| r.step.name == p.step) {
             let m = r.metrics.iter().find(|c| c.channel == p.channel).and_then(|c| c.metrics).unwrap();
             let size = r.metrics[0].reference.abs();
-            assert!((m.steady_state_error - p.error).abs() < 3e-4 * size, "{} ({}): flown {}, tail {}", p.step, r.model, m.steady_state_error, p.error);
+            assert!(
+                (m.steady_state_error - p.error).abs() < 3e-4 * size,
+                "{} ({}): flown {}, tail {}",
+                p.step,
+                r.model,
+                m.steady_state_error,
+                p.error
+            );
         }
     }
 }
@@ -90,7 +108,13 @@ fn tilting_steps_drift_the_right_way() {
     let study = attitude_study();
     for r in &study.runs {
         match r.step.name.as_str() {
-            "roll 10°" => assert!(r.last("y") < -100.0 && r.last("x").abs() < 1e-6, "{} {}: x = {}", r.step.name, r.model, r.last("x")),
+            "roll 10°" => assert!(
+                r.last("y") < -100.0 && r.last("x").abs() < 1e-6,
+                "{} {}: x = {}",
+                r.step.name,
+                r.model,
+                r.last("x")
+            ),
             "pitch 10°" => assert!(r.last("x") > 100.0 && r.last("y").abs() < 1e-6),
             "yaw 10°" => assert!(r.largest("x") < 1e-6 && r.largest("y") < 1e-6 && r.largest("φ") < 1e-9),
             _ => {}
@@ -130,7 +154,11 @@ fn the_ultimate_gain_is_marginal() {
             attitude: problem.attitude_settings(),
             settings: LoopSpec { horizon: s.spec.horizon, ..problem.flight }.settings(),
         };
-        let ratio = |kp: f64| oscillation(&fly_with(&v, &test, PidGains::proportional(kp)).unwrap(), s.spec.tuned.channel()).unwrap().ratio_per_cycle;
+        let ratio = |kp: f64| {
+            oscillation(&fly_with(&v, &test, PidGains::proportional(kp)).unwrap(), s.spec.tuned.channel())
+                .unwrap()
+                .ratio_per_cycle
+        };
         match s.found {
             UltimateGain::Found { gain, .. } => {
                 assert!(ratio(0.95 * gain) < 1.0, "{}: decays below K_u", s.spec.name);
@@ -140,7 +168,9 @@ fn the_ultimate_gain_is_marginal() {
                 assert_eq!(s.spec.tuned, TunedLoop::Roll, "only the roll loop has no K_u");
                 assert!(ratio(lowest) > 1.0 && ratio(0.5 * lowest) > 1.0);
             }
-            UltimateGain::DecaysAtEveryGain { .. } => panic!("{}: no search of the bundled file should decay everywhere", s.spec.name),
+            UltimateGain::DecaysAtEveryGain { .. } => {
+                panic!("{}: no search of the bundled file should decay everywhere", s.spec.name)
+            }
         }
     }
 }
@@ -184,19 +214,46 @@ fn a_minimal_step_file_runs() {
     let dir = common::scratch_dir("minimal_attitude_step");
     let path = dir.join("steps.toml");
     std::fs::write(&path, STEPS).unwrap();
-    let out = common::run_example("attitude_step", &["--data", path.to_str().unwrap(), "--figures", dir.to_str().unwrap()]);
+    let out = common::run_example(
+        "attitude_step",
+        &["--data", path.to_str().unwrap(), "--figures", dir.to_str().unwrap()],
+    );
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 }
 
 #[test]
 fn nonsense_gains_and_loops_are_refused() {
     let cases: [(&str, &str, &[&str]); 9] = [
-        ("kp = 1.5\nki = 0.1\nkd = 0.8\n\n[altitude]", "kp = -1.5\nki = 0.1\nkd = 0.8\n\n[altitude]", &[":8: field `attitude.kp`", "a gain of at least 0"]),
-        ("ki = 0.1\nkd = 0.8\n\n[altitude]", "ki = nan\nkd = 0.8\n\n[altitude]", &[":9: field `attitude.ki`", "finite number"]),
-        ("kd = 0.8\n\n[[step]]", "kd = 0.8\noutput_limit = 0.0\n\n[[step]]", &["field `altitude.output_limit`", "greater than 0"]),
-        ("control_period = 0.01", "control_period = 5.0", &[":3: field `loop.control_period`", "at most the horizon"]),
-        ("integrator_step = 0.01", "integrator_step = 0.02", &["field `loop.integrator_step`", "at most the control period"]),
-        ("log_step = 0.01", "log_step = 0.015", &["field `loop.log_step`", "whole number of control periods"]),
+        (
+            "kp = 1.5\nki = 0.1\nkd = 0.8\n\n[altitude]",
+            "kp = -1.5\nki = 0.1\nkd = 0.8\n\n[altitude]",
+            &[":8: field `attitude.kp`", "a gain of at least 0"],
+        ),
+        (
+            "ki = 0.1\nkd = 0.8\n\n[altitude]",
+            "ki = nan\nkd = 0.8\n\n[altitude]",
+            &[":9: field `attitude.ki`", "finite number"],
+        ),
+        (
+            "kd = 0.8\n\n[[step]]",
+            "kd = 0.8\noutput_limit = 0.0\n\n[[step]]",
+            &["field `altitude.output_limit`", "greater than 0"],
+        ),
+        (
+            "control_period = 0.01",
+            "control_period = 5.0",
+            &[":3: field `loop.control_period`", "at most the horizon"],
+        ),
+        (
+            "integrator_step = 0.01",
+            "integrator_step = 0.02",
+            &["field `loop.integrator_step`", "at most the control period"],
+        ),
+        (
+            "log_step = 0.01",
+            "log_step = 0.015",
+            &["field `loop.log_step`", "whole number of control periods"],
+        ),
         ("horizon = 2.0", "horizon = 1e9", &["field `loop.control_period`", "controller updates"]),
         ("roll = 10.0", "roll = 90.0", &["field `step[0].roll`", "within ±45"]),
         ("name = \"roll\"", "name = \"\"", &["field `step[0].name`", "empty"]),
@@ -205,8 +262,20 @@ fn nonsense_gains_and_loops_are_refused() {
         assert_bad_input_with("attitude_step", "--data", "steps.toml", &broken_steps(from, to), expect);
     }
     let twice = format!("{STEPS}\n[[step]]\nname = \"roll\"\npitch = 5.0\n");
-    assert_bad_input_with("attitude_step", "--data", "steps.toml", &twice, &["field `step[1].name`", "used once"]);
-    assert_bad_input_with("attitude_step", "--data", "steps.toml", &broken_steps("roll = 10.0", "roll = 0.0"), &["field `step[0]`", "at least one of"]);
+    assert_bad_input_with(
+        "attitude_step",
+        "--data",
+        "steps.toml",
+        &twice,
+        &["field `step[1].name`", "used once"],
+    );
+    assert_bad_input_with(
+        "attitude_step",
+        "--data",
+        "steps.toml",
+        &broken_steps("roll = 10.0", "roll = 0.0"),
+        &["field `step[0]`", "at least one of"],
+    );
 }
 
 #[test]
@@ -216,7 +285,11 @@ fn nonsense_searches_are_refused() {
     let head = &base[..first_search];
     let search = "[[search]]\nname = \"roll\"\nloop = \"roll\"\nstep = 10.0\nlowest_gain = 0.1\nhighest_gain = 100.0\nhorizon = 20.0\n";
     let cases: [(&str, &str, &[&str]); 4] = [
-        ("highest_gain = 100.0", "highest_gain = 0.01", &["field `search[0].highest_gain`", "above lowest_gain"]),
+        (
+            "highest_gain = 100.0",
+            "highest_gain = 0.01",
+            &["field `search[0].highest_gain`", "above lowest_gain"],
+        ),
         ("loop = \"roll\"", "loop = \"pitch\"", &["field `search[0].loop`", "unknown variant"]),
         ("horizon = 20.0", "horizon = -1.0", &["field `search[0].horizon`", "greater than 0"]),
         ("lowest_gain = 0.1", "lowest_gain = inf", &["field `search[0].lowest_gain`", "finite"]),
@@ -266,11 +339,26 @@ fn the_start_rule_changes_the_step_on_the_error_only() {
     let study = position_study("position_step.toml");
     assert_eq!(study.running_start.len(), study.problem.step.len() * 2);
     for running in &study.running_start {
-        let new = study.runs.iter().find(|r| r.step == running.step && r.model == running.model && r.start == position_step::Start::Hover).unwrap();
+        let new = study
+            .runs
+            .iter()
+            .find(|r| {
+                r.step == running.step && r.model == running.model && r.start == position_step::Start::Hover
+            })
+            .unwrap();
         for (a, b) in new.metrics.iter().zip(&running.metrics) {
             let (a, b) = (a.metrics.unwrap(), b.metrics.unwrap());
-            assert!(a.overshoot > 0.5 && b.overshoot == 0.0, "{}: {} then {}", running.step.name, a.overshoot, b.overshoot);
-            assert!(b.rise_time.unwrap() > a.rise_time.unwrap() + 1.0 && b.settling_time.unwrap() > a.settling_time.unwrap() + 3.0);
+            assert!(
+                a.overshoot > 0.5 && b.overshoot == 0.0,
+                "{}: {} then {}",
+                running.step.name,
+                a.overshoot,
+                b.overshoot
+            );
+            assert!(
+                b.rise_time.unwrap() > a.rise_time.unwrap() + 1.0
+                    && b.settling_time.unwrap() > a.settling_time.unwrap() + 3.0
+            );
         }
     }
     assert!(position_study("position_step_measured_rate.toml").running_start.is_empty());
@@ -287,7 +375,12 @@ fn the_derivative_on_the_error_widens_the_inner_loop() {
     let a = study.problem.attitude;
     assert!(measured.zeros.len() == 1 && (measured.zeros[0].re + a.ki / a.kp).abs() < 1e-12);
     assert_eq!(error.zeros.len(), 2);
-    assert!(error.bandwidth.unwrap() > 1.5 * measured.bandwidth.unwrap(), "{:?} vs {:?}", error.bandwidth, measured.bandwidth);
+    assert!(
+        error.bandwidth.unwrap() > 1.5 * measured.bandwidth.unwrap(),
+        "{:?} vs {:?}",
+        error.bandwidth,
+        measured.bandwidth
+    );
 }
 
 /// The dip the report attributes to not starting from hover: from hover the altitude hardly
@@ -320,6 +413,13 @@ fn nonsense_position_steps_are_refused() {
         let text = format!("{head}{}", tail.replacen(from, to, 1));
         assert_bad_input_with("position_step", "--data", "steps.toml", &text, expect);
     }
-    let wrong_mode = format!("{}{tail}", head.replacen("derivative_of = \"error\"", "derivative_of = \"setpoint\"", 1));
-    assert_bad_input_with("position_step", "--data", "steps.toml", &wrong_mode, &["field `attitude.derivative_of`", "unknown variant"]);
+    let wrong_mode =
+        format!("{}{tail}", head.replacen("derivative_of = \"error\"", "derivative_of = \"setpoint\"", 1));
+    assert_bad_input_with(
+        "position_step",
+        "--data",
+        "steps.toml",
+        &wrong_mode,
+        &["field `attitude.derivative_of`", "unknown variant"],
+    );
 }

@@ -3,12 +3,12 @@
 mod common;
 use common::{pin_json, pin_text};
 
-use uas::hardware::mocap::{MocapProblem, synthetic_pairs};
-use uas::hardware::thrust_pwm::{ThrustPwmProblem, synthetic_rows};
-use uas::hardware::*;
 use uas::hardware::firmware::flight::{REACHED, Tamper};
 use uas::hardware::firmware::{FirmwareGains, firmware_in_the_loop};
+use uas::hardware::mocap::{MocapProblem, synthetic_pairs};
+use uas::hardware::thrust_pwm::{ThrustPwmProblem, synthetic_rows};
 use uas::hardware::wire::RpytPacket;
+use uas::hardware::*;
 
 /// The rows block of the bundled log as the generator writes it.
 fn synthetic_block(problem: &ThrustPwmProblem) -> String {
@@ -69,10 +69,17 @@ fn the_bundled_calibration_pairs_are_what_their_generator_makes() {
         .enumerate()
         .map(|(i, s)| {
             let Some(made_with) = s.made_with else { return None };
-            Some(synthetic_pairs(&spec, &made_with, i as u64)
-                .iter()
-                .map(|(m, w)| format!("  [{:.0}, {:.0}, {:.0}, {:.3}, {:.3}, {:.3}],\n", m[0], m[1], m[2], w[0], w[1], w[2]))
-                .collect())
+            Some(
+                synthetic_pairs(&spec, &made_with, i as u64)
+                    .iter()
+                    .map(|(m, w)| {
+                        format!(
+                            "  [{:.0}, {:.0}, {:.0}, {:.3}, {:.3}, {:.3}],\n",
+                            m[0], m[1], m[2], w[0], w[1], w[2]
+                        )
+                    })
+                    .collect(),
+            )
         })
         .collect::<Option<Vec<String>>>()
         .unwrap_or_default();
@@ -88,21 +95,24 @@ fn thrust_pwm_answer_is_pinned() {
     let (problem, samples) = ThrustPwmProblem::bundled().unwrap();
     let study = thrust_pwm(&problem, &samples).unwrap();
     pin_text!("thrust_pwm", study.to_string());
-    pin_json!("thrust_pwm", serde_json::json!({
-        "linear": &study.linear.coefficients, "linear_half_widths": &study.linear.half_widths,
-        "quadratic": &study.quadratic.coefficients, "quadratic_half_widths": &study.quadratic.half_widths,
-        "firmware_form": &study.firmware_form.coefficients, "firmware_form_half_widths": &study.firmware_form.half_widths,
-        "hover": &study.hover, "implied_mass": study.implied_mass, "firmware_mass_at_anchor": study.firmware_mass_at_anchor,
-        // What else the text shows: the fits' statistics, the derived values, and the inputs
-        // it echoes (the problem without its log table; the log by its size).
-        "fits": { "linear": &study.linear, "quadratic": &study.quadratic, "firmware_form": &study.firmware_form },
-        "log": { "samples": study.samples.time.len(), "duration": study.log_duration },
-        "hover_thrust": study.hover_thrust, "implied_weight": study.implied_weight, "simulated_pwm": study.simulated_pwm,
-        "firmware_slope_at_hover": study.firmware_slope_at_hover, "firmware_full_thrust": study.firmware_full_thrust,
-        // The text shows the two masses in grams.
-        "masses_in_grams": { "implied": 1000.0 * study.implied_mass, "firmware_at_anchor": 1000.0 * study.firmware_mass_at_anchor },
-        "problem": { "vehicle": &problem.vehicle, "firmware": &problem.firmware, "report": &problem.report, "synthetic": &problem.synthetic },
-    }));
+    pin_json!(
+        "thrust_pwm",
+        serde_json::json!({
+            "linear": &study.linear.coefficients, "linear_half_widths": &study.linear.half_widths,
+            "quadratic": &study.quadratic.coefficients, "quadratic_half_widths": &study.quadratic.half_widths,
+            "firmware_form": &study.firmware_form.coefficients, "firmware_form_half_widths": &study.firmware_form.half_widths,
+            "hover": &study.hover, "implied_mass": study.implied_mass, "firmware_mass_at_anchor": study.firmware_mass_at_anchor,
+            // What else the text shows: the fits' statistics, the derived values, and the inputs
+            // it echoes (the problem without its log table; the log by its size).
+            "fits": { "linear": &study.linear, "quadratic": &study.quadratic, "firmware_form": &study.firmware_form },
+            "log": { "samples": study.samples.time.len(), "duration": study.log_duration },
+            "hover_thrust": study.hover_thrust, "implied_weight": study.implied_weight, "simulated_pwm": study.simulated_pwm,
+            "firmware_slope_at_hover": study.firmware_slope_at_hover, "firmware_full_thrust": study.firmware_full_thrust,
+            // The text shows the two masses in grams.
+            "masses_in_grams": { "implied": 1000.0 * study.implied_mass, "firmware_at_anchor": 1000.0 * study.firmware_mass_at_anchor },
+            "problem": { "vehicle": &problem.vehicle, "firmware": &problem.firmware, "report": &problem.report, "synthetic": &problem.synthetic },
+        })
+    );
     // The fit recovers the map the synthetic log was made from, within its own intervals.
     let f = &study.firmware_form;
     assert!((f.coefficients[0] - problem.firmware.a).abs() < f.half_widths[0]);
@@ -135,18 +145,29 @@ fn mocap_calibration_answer_is_pinned() {
             "points": s.points, "made_with": &s.made_with,
         }))
         .collect();
-    pin_json!("mocap_calibration", serde_json::json!({
-        "samples": fits, "route": &study.route,
-        "route_spec": &study.problem.route, "synthetic": &study.problem.synthetic,
-        "rotation_needed_ratio": uas::hardware::mocap::ROTATION_NEEDED_RATIO,
-    }));
+    pin_json!(
+        "mocap_calibration",
+        serde_json::json!({
+            "samples": fits, "route": &study.route,
+            "route_spec": &study.problem.route, "synthetic": &study.problem.synthetic,
+            "rotation_needed_ratio": uas::hardware::mocap::ROTATION_NEEDED_RATIO,
+        })
+    );
     // Each sample's fit lands on the transform it was made with, within its intervals (aligned)
     // or by the full fit (turned).
     let aligned = &study.samples[0];
     let truth = problem.sample[0].made_with.unwrap();
     for (a, fit) in aligned.per_axis.iter().enumerate() {
-        assert!((fit.fit.coefficients[0] - truth.offset[a]).abs() < fit.fit.half_widths[0] * 1.5, "{} offset", fit.axis);
-        assert!((fit.fit.coefficients[1] - truth.scale[a]).abs() < fit.fit.half_widths[1] * 1.5, "{} scale", fit.axis);
+        assert!(
+            (fit.fit.coefficients[0] - truth.offset[a]).abs() < fit.fit.half_widths[0] * 1.5,
+            "{} offset",
+            fit.axis
+        );
+        assert!(
+            (fit.fit.coefficients[1] - truth.scale[a]).abs() < fit.fit.half_widths[1] * 1.5,
+            "{} scale",
+            fit.axis
+        );
     }
     assert!(!aligned.rotation_needed && study.samples[1].rotation_needed);
     assert!((study.samples[1].affine.yaw - problem.sample[1].made_with.unwrap().yaw).abs() < 0.1);
@@ -179,10 +200,12 @@ fn a_failed_flight_never_passes_acceptance() {
         std::fs::write(&path, toml::to_string(&table).unwrap()).unwrap();
         AcceptanceProblem::load(&path).unwrap()
     };
-    let gains = |v: f64| move |t: &mut toml::Table| {
-        let g = t.get_mut("gains").unwrap().as_table_mut().unwrap();
-        for k in ["kp", "kd", "ki"] {
-            g.insert(k.into(), toml::Value::try_from([v, v, v]).unwrap());
+    let gains = |v: f64| {
+        move |t: &mut toml::Table| {
+            let g = t.get_mut("gains").unwrap().as_table_mut().unwrap();
+            for k in ["kp", "kd", "ki"] {
+                g.insert(k.into(), toml::Value::try_from([v, v, v]).unwrap());
+            }
         }
     };
     let slow = |t: &mut toml::Table| {
@@ -204,7 +227,10 @@ fn a_failed_flight_never_passes_acceptance() {
         assert!(!study.step.passed, "{name}: the step passes:\n{study}");
         let stopped = !study.hover_run.completed() || !study.step_run.completed();
         let text = study.to_string();
-        assert!(!stopped || text.contains("the flight stopped at t = "), "{name}: the stop is not said:\n{text}");
+        assert!(
+            !stopped || text.contains("the flight stopped at t = "),
+            "{name}: the stop is not said:\n{text}"
+        );
         assert!(!text.contains("Stopped {"), "{name}: Rust debug text in the answer:\n{text}");
     }
 }
@@ -237,7 +263,14 @@ fn bad_thrust_logs_are_refused_with_their_line() {
     let line_of = |needle: &str| lines.iter().position(|l| l.contains(needle)).unwrap() + 1;
     let second = line_of("rows = [") + 1; // the 0-based index of the log's second row
     let cells = |i: usize| -> Vec<&str> {
-        lines[i].trim().trim_start_matches('[').trim_end_matches(',').trim_end_matches(']').split(',').map(str::trim).collect()
+        lines[i]
+            .trim()
+            .trim_start_matches('[')
+            .trim_end_matches(',')
+            .trim_end_matches(']')
+            .split(',')
+            .map(str::trim)
+            .collect()
     };
     let (first, row) = (cells(second - 1), cells(second));
     let with_row = |new_row: String| {
@@ -246,8 +279,16 @@ fn bad_thrust_logs_are_refused_with_their_line() {
         edited.join("\n") + "\n"
     };
     let cases = [
-        (good.replace("columns = [\"time\", \"pwm\", \"acc_z\"]", "columns = [\"time\", \"pwm\"]"), line_of("columns ="), "column named `acc_z`"),
-        (with_row(format!("  [{}, {}, {}],", first[0], row[1], row[2])), second + 1, "expected time to increase"),
+        (
+            good.replace("columns = [\"time\", \"pwm\", \"acc_z\"]", "columns = [\"time\", \"pwm\"]"),
+            line_of("columns ="),
+            "column named `acc_z`",
+        ),
+        (
+            with_row(format!("  [{}, {}, {}],", first[0], row[1], row[2])),
+            second + 1,
+            "expected time to increase",
+        ),
         (with_row(format!("  [{}, {}, 19.0],", row[0], row[1])), second + 1, "full thrust"),
         (with_row(format!("  [{}, {}],", row[0], row[1])), second + 1, "expected 3 numbers"),
     ];
@@ -260,7 +301,11 @@ fn bad_thrust_logs_are_refused_with_their_line() {
         assert!(e.contains(&format!("bad.toml:{line}:")) && e.contains(expected), "{e}");
         let _ = problem;
     }
-    let few: String = good.lines().filter(|l| !l.starts_with("  [") || l.starts_with("  [0.00") || l.starts_with("  [0.10")).map(|l| format!("{l}\n")).collect();
+    let few: String = good
+        .lines()
+        .filter(|l| !l.starts_with("  [") || l.starts_with("  [0.00") || l.starts_with("  [0.10"))
+        .map(|l| format!("{l}\n"))
+        .collect();
     let path = common::scratch_dir("few_thrust").join("few.toml");
     std::fs::write(&path, few).unwrap();
     let e = ThrustPwmProblem::load(&path).unwrap_err().to_string();
@@ -273,8 +318,8 @@ fn bad_thrust_logs_are_refused_with_their_line() {
 /// below the idle thrust in the air, and cuts the motors only on the ground.
 #[test]
 fn crazyflie_dry_run_is_pinned() {
-    use uas::hardware::pilot::{AIRBORNE_MIN_THRUST, MOTORS_OFF};
     use uas::hardware::flight_plan::Phase;
+    use uas::hardware::pilot::{AIRBORNE_MIN_THRUST, MOTORS_OFF};
     let vehicle = uas::model::Vehicle::bundled("crazyflie-with-markers.toml").unwrap();
     let gains = AcceptanceProblem::load(uas::cli::bundled_data("acceptance.toml")).unwrap();
     let (thrust, _) = ThrustPwmProblem::bundled().unwrap();
@@ -286,17 +331,33 @@ fn crazyflie_dry_run_is_pinned() {
     let f = |v: f64, d: usize| uas::fixed::fixed(v, d);
     let mut text = format!(
         "{} setpoints, 50 per second: {} waypoints, the landing ramp from t = {} s, touchdown at t = {} s\n",
-        s.len(), plan.waypoints.len(), f(plan.landing_start(), 2), f(run.touchdown, 2)
+        s.len(),
+        plan.waypoints.len(),
+        f(plan.landing_start(), 2),
+        f(run.touchdown, 2)
     );
     if let Some(p) = plan.report_landing {
-        text += &format!("the report's landing point ({}, {}, {}) m, {} m above the floor: left out, the plan ramps down to the floor\n",
-            f(p[0], 3), f(p[1], 3), f(p[2], 3), f(p[2] - plan.floor(), 3));
+        text += &format!(
+            "the report's landing point ({}, {}, {}) m, {} m above the floor: left out, the plan ramps down to the floor\n",
+            f(p[0], 3),
+            f(p[1], 3),
+            f(p[2], 3),
+            f(p[2] - plan.floor(), 3)
+        );
     }
     text += "  t [s]    wp  z [m] roll [°] pitch [°] yaw [°/s] thrust\n";
     let line = |p: &uas::hardware::TimedSetpoint| {
         let c = p.setpoint;
-        format!("{:>7} {:>5} {:>6} {:>8} {:>8} {:>8} {:>6}\n", f(p.time, 2), p.phase.to_string(), f(p.position[2], 3),
-            f(c.roll as f64, 3), f(c.pitch as f64, 3), f(c.yaw_rate as f64, 3), c.thrust)
+        format!(
+            "{:>7} {:>5} {:>6} {:>8} {:>8} {:>8} {:>6}\n",
+            f(p.time, 2),
+            p.phase.to_string(),
+            f(p.position[2], 3),
+            f(c.roll as f64, 3),
+            f(c.pitch as f64, 3),
+            f(c.yaw_rate as f64, 3),
+            c.thrust
+        )
     };
     for p in s.iter().step_by(150) {
         text += &line(p);
@@ -306,23 +367,51 @@ fn crazyflie_dry_run_is_pinned() {
         text += &line(p);
     }
     let airborne = &s[..s.len() - 1];
-    let max = |g: fn(&CrazyflieSetpoint) -> f32| airborne.iter().map(|p| g(&p.setpoint).abs()).fold(0.0f32, f32::max);
-    let (lo, hi) = (airborne.iter().map(|p| p.setpoint.thrust).min().unwrap(), airborne.iter().map(|p| p.setpoint.thrust).max().unwrap());
-    let (zlo, zhi) = s.iter().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.position[2]), b.max(p.position[2])));
-    text += &format!("in the air: largest |roll| {}°, |pitch| {}°, thrust {lo}..{hi}; height {} to {} m\n",
-        f(max(|c| c.roll) as f64, 3), f(max(|c| c.pitch) as f64, 3), f(zlo, 3), f(zhi, 3));
+    let max = |g: fn(&CrazyflieSetpoint) -> f32| {
+        airborne.iter().map(|p| g(&p.setpoint).abs()).fold(0.0f32, f32::max)
+    };
+    let (lo, hi) = (
+        airborne.iter().map(|p| p.setpoint.thrust).min().unwrap(),
+        airborne.iter().map(|p| p.setpoint.thrust).max().unwrap(),
+    );
+    let (zlo, zhi) =
+        s.iter().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.position[2]), b.max(p.position[2])));
+    text += &format!(
+        "in the air: largest |roll| {}°, |pitch| {}°, thrust {lo}..{hi}; height {} to {} m\n",
+        f(max(|c| c.roll) as f64, 3),
+        f(max(|c| c.pitch) as f64, 3),
+        f(zlo, 3),
+        f(zhi, 3)
+    );
     pin_text!("crazyflie_dry_run", text);
 
     let (first, last) = (s[0], s[s.len() - 1]);
-    assert_eq!((first.phase, first.position), (Phase::Waypoint(0), plan.take_off()), "starts on the floor under the first waypoint");
+    assert_eq!(
+        (first.phase, first.position),
+        (Phase::Waypoint(0), plan.take_off()),
+        "starts on the floor under the first waypoint"
+    );
     assert_eq!((last.phase, last.setpoint), (Phase::Landed, MOTORS_OFF), "ends with the motors cut");
-    assert!(last.position[2] <= plan.floor() + plan.landing.touchdown_height, "cut on the ground, at z = {}", last.position[2]);
+    assert!(
+        last.position[2] <= plan.floor() + plan.landing.touchdown_height,
+        "cut on the ground, at z = {}",
+        last.position[2]
+    );
     for p in airborne {
-        assert!(p.setpoint.thrust >= AIRBORNE_MIN_THRUST, "thrust {} in the air at t = {} s", p.setpoint.thrust, p.time);
+        assert!(
+            p.setpoint.thrust >= AIRBORNE_MIN_THRUST,
+            "thrust {} in the air at t = {} s",
+            p.setpoint.thrust,
+            p.time
+        );
         assert!(p.phase != Phase::Landed && plan.inside(p.position), "{p:?}");
     }
     assert!(s.windows(2).all(|w| (w[1].time - w[0].time - 0.02).abs() < 1e-9), "one setpoint every 20 ms");
-    assert!(run.touchdown > plan.ramp_end() - 1.0 && run.touchdown < plan.deadline(), "touchdown at {} s", run.touchdown);
+    assert!(
+        run.touchdown > plan.ramp_end() - 1.0 && run.touchdown < plan.deadline(),
+        "touchdown at {} s",
+        run.touchdown
+    );
 }
 
 /// The report's aircraft (`crazyflie-with-markers.toml`, flown by acceptance, hoops and the dry
@@ -338,7 +427,12 @@ fn the_report_aircraft_weighs_what_its_hover_pwm_holds_up() {
     assert!((problem.vehicle.mass - marked.mass).abs() < 1e-12, "the thrust log is read with the same mass");
     let ratio = marked.mass / bare.mass;
     for a in 0..3 {
-        assert!((marked.inertia[a] / bare.inertia[a] - ratio).abs() < 1e-4, "inertia {a}: {:?} vs {:?}", marked.inertia, bare.inertia);
+        assert!(
+            (marked.inertia[a] / bare.inertia[a] - ratio).abs() < 1e-4,
+            "inertia {a}: {:?} vs {:?}",
+            marked.inertia,
+            bare.inertia
+        );
     }
     assert_eq!(
         (marked.thrust_coefficient, marked.arm_length, marked.max_rotor_speed, marked.rotors, marked.gravity),
@@ -354,7 +448,8 @@ fn a_plan_outside_the_cage_is_refused_before_take_off() {
     let mut table: toml::Table = text.parse().unwrap();
     let cage = table.get_mut("cage").and_then(|c| c.as_table_mut()).unwrap();
     let top = cage["max"].as_array().unwrap()[2].as_float().unwrap();
-    let max: Vec<toml::Value> = cage["max"].as_array().unwrap()[..2].iter().cloned().chain([toml::Value::Float(top - 1.0)]).collect();
+    let max: Vec<toml::Value> =
+        cage["max"].as_array().unwrap()[..2].iter().cloned().chain([toml::Value::Float(top - 1.0)]).collect();
     cage.insert("max".into(), toml::Value::Array(max));
     let path = common::scratch_dir("low_cage").join("flight_plan.toml");
     let written = toml::to_string(&table).unwrap();
@@ -362,9 +457,14 @@ fn a_plan_outside_the_cage_is_refused_before_take_off() {
     let cage_line = written.lines().position(|l| l.trim() == "[cage]").unwrap() + 1;
     let (problem, pairs, maze) = MocapProblem::bundled().unwrap();
     let route = mocap_calibration(&problem, &pairs, &maze).unwrap().route;
-    let e = FlightPlan::from_route(&route, 3.0, &FlightPlanProblem::load(&path).unwrap()).unwrap_err().to_string();
+    let e = FlightPlan::from_route(&route, 3.0, &FlightPlanProblem::load(&path).unwrap())
+        .unwrap_err()
+        .to_string();
     let top_floor = route.iter().position(|w| w.position[2] > top - 1.0 - 0.2).unwrap();
-    assert!(e.contains(&format!("flight_plan.toml:{cage_line}: field `cage`: the flight plan leaves the cage")), "{e}");
+    assert!(
+        e.contains(&format!("flight_plan.toml:{cage_line}: field `cage`: the flight plan leaves the cage")),
+        "{e}"
+    );
     assert!(e.contains(&format!("waypoint {top_floor} at")) && e.contains("outside z ∈"), "{e}");
 }
 
@@ -375,7 +475,8 @@ fn hoops_file(test: &str, edit: impl FnOnce(&mut toml::Table)) -> std::path::Pat
     for name in ["min_snap_hoops.toml", "acceptance.toml"] {
         std::fs::copy(uas::cli::bundled_data(name), dir.join(name)).unwrap();
     }
-    let mut table: toml::Table = std::fs::read_to_string(uas::cli::bundled_data("hoops.toml")).unwrap().parse().unwrap();
+    let mut table: toml::Table =
+        std::fs::read_to_string(uas::cli::bundled_data("hoops.toml")).unwrap().parse().unwrap();
     edit(&mut table);
     let path = dir.join("hoops.toml");
     std::fs::write(&path, toml::to_string(&table).unwrap()).unwrap();
@@ -398,25 +499,34 @@ fn hoops_answer_is_pinned() {
     let records = |r: &[uas::world::HoopRecord]| -> Vec<serde_json::Value> {
         r.iter().map(|h| serde_json::json!({ "smallest": h.smallest, "crossings": h.crossings })).collect()
     };
-    pin_json!("hoops", serde_json::json!({
-        "planned": records(&study.planned),
-        "flights": study.flights.iter().map(|f| serde_json::json!({
-            "feed_forward": f.feed_forward, "hoops": records(&f.hoops), "largest_error": f.largest_error,
-            "contact": f.contact, "run": f.flight.run.summary(),
-        })).collect::<Vec<_>>(),
-        // The inputs the text echoes: the problem, the hoops placed (unit normals, as shown),
-        // when the plan is at each centre, and the trajectory's time span.
-        "problem": &study.problem,
-        "hoops": study.hoops.iter().map(|h| { let n = h.unit_normal(); serde_json::json!({
-            "name": h.name, "centre": h.centre, "unit_normal": [n.x, n.y, n.z], "radius": h.radius, "tube": h.tube,
-        })}).collect::<Vec<_>>(),
-        "hoop_times": &study.hoop_times,
-        "trajectory_duration": study.trajectory.duration(),
-    }));
+    pin_json!(
+        "hoops",
+        serde_json::json!({
+            "planned": records(&study.planned),
+            "flights": study.flights.iter().map(|f| serde_json::json!({
+                "feed_forward": f.feed_forward, "hoops": records(&f.hoops), "largest_error": f.largest_error,
+                "contact": f.contact, "run": f.flight.run.summary(),
+            })).collect::<Vec<_>>(),
+            // The inputs the text echoes: the problem, the hoops placed (unit normals, as shown),
+            // when the plan is at each centre, and the trajectory's time span.
+            "problem": &study.problem,
+            "hoops": study.hoops.iter().map(|h| { let n = h.unit_normal(); serde_json::json!({
+                "name": h.name, "centre": h.centre, "unit_normal": [n.x, n.y, n.z], "radius": h.radius, "tube": h.tube,
+            })}).collect::<Vec<_>>(),
+            "hoop_times": &study.hoop_times,
+            "trajectory_duration": study.trajectory.duration(),
+        })
+    );
     let radius = study.problem.vehicle_radius;
     for (hoop, (record, time)) in study.hoops.iter().zip(study.planned.iter().zip(&study.hoop_times)) {
         let pass = record.passed(hoop, radius).unwrap_or_else(|| panic!("the plan misses {}", hoop.name));
-        assert!(pass.radial < 0.01 && (pass.time - time).abs() < 0.6, "the plan passes {} at t = {} s, {} m off centre", hoop.name, pass.time, pass.radial);
+        assert!(
+            pass.radial < 0.01 && (pass.time - time).abs() < 0.6,
+            "the plan passes {} at t = {} s, {} m off centre",
+            hoop.name,
+            pass.time,
+            pass.radial
+        );
     }
     for f in &study.flights {
         assert!(f.flight.run.completed() && f.contact.is_none(), "{}: {:?}", f.name, f.flight.run.outcome);
@@ -426,7 +536,10 @@ fn hoops_answer_is_pinned() {
     }
     let (lagging, tracked) = (study.flights[0].largest_error.0, study.flights[1].largest_error.0);
     assert!(!study.flights[0].feed_forward && study.flights[1].feed_forward);
-    assert!(tracked < 0.05 && lagging > 10.0 * tracked, "largest distances: position only {lagging} m, feed-forward {tracked} m");
+    assert!(
+        tracked < 0.05 && lagging > 10.0 * tracked,
+        "largest distances: position only {lagging} m, feed-forward {tracked} m"
+    );
 }
 
 /// A hoop too small for the aircraft is hit: the watch reports the rim and the flight ends
@@ -453,12 +566,53 @@ fn a_rim_in_the_way_ends_the_flight_at_the_hoop() {
 fn bad_hoop_files_are_refused_with_their_field() {
     type Edit = Box<dyn FnOnce(&mut toml::Table)>;
     let cases: Vec<(&str, Edit, &str)> = vec![
-        ("waypoint", Box::new(|t| { hoop_tables(t)[0].as_table_mut().unwrap().insert("waypoint".into(), toml::Value::Integer(42)); }), "expected the number (1 to 7) of a waypoint"),
-        ("normal", Box::new(|t| { hoop_tables(t)[2].as_table_mut().unwrap().insert("normal".into(), toml::Value::try_from([0.0, 0.0, 0.0]).unwrap()); }), "found a zero vector"),
-        ("tube", Box::new(|t| { hoop_tables(t)[3].as_table_mut().unwrap().insert("tube".into(), toml::Value::Float(0.3)); }), "expected a tube thinner than the rim's radius"),
-        ("degree", Box::new(|t| { t.insert("degree".into(), toml::Value::Integer(7)); }), "no solution at degree 7"),
-        ("degree", Box::new(|t| { t.insert("degree".into(), toml::Value::Integer(1000)); }), "expected 1 to 30 (the polynomial degree)"),
-        ("names", Box::new(|t| { let h = hoop_tables(t); let first = h[0].clone(); h[1] = first; }), "hoop 1"),
+        (
+            "waypoint",
+            Box::new(|t| {
+                hoop_tables(t)[0].as_table_mut().unwrap().insert("waypoint".into(), toml::Value::Integer(42));
+            }),
+            "expected the number (1 to 7) of a waypoint",
+        ),
+        (
+            "normal",
+            Box::new(|t| {
+                hoop_tables(t)[2]
+                    .as_table_mut()
+                    .unwrap()
+                    .insert("normal".into(), toml::Value::try_from([0.0, 0.0, 0.0]).unwrap());
+            }),
+            "found a zero vector",
+        ),
+        (
+            "tube",
+            Box::new(|t| {
+                hoop_tables(t)[3].as_table_mut().unwrap().insert("tube".into(), toml::Value::Float(0.3));
+            }),
+            "expected a tube thinner than the rim's radius",
+        ),
+        (
+            "degree",
+            Box::new(|t| {
+                t.insert("degree".into(), toml::Value::Integer(7));
+            }),
+            "no solution at degree 7",
+        ),
+        (
+            "degree",
+            Box::new(|t| {
+                t.insert("degree".into(), toml::Value::Integer(1000));
+            }),
+            "expected 1 to 30 (the polynomial degree)",
+        ),
+        (
+            "names",
+            Box::new(|t| {
+                let h = hoop_tables(t);
+                let first = h[0].clone();
+                h[1] = first;
+            }),
+            "hoop 1",
+        ),
     ];
     for (i, (what, edit, expected)) in cases.into_iter().enumerate() {
         let path = hoops_file(&format!("bad_hoops_{i}"), edit);
@@ -469,7 +623,10 @@ fn bad_hoop_files_are_refused_with_their_field() {
 
 /// The dry run's plan with the firmware in the loop: our pilot's setpoints through the wire
 /// conventions into the ported firmware controller, flying the simulated report aircraft.
-fn firmware_flight(tamper: Tamper, motor_time_constant: Option<f32>) -> uas::hardware::firmware::FirmwareFlight {
+fn firmware_flight(
+    tamper: Tamper,
+    motor_time_constant: Option<f32>,
+) -> uas::hardware::firmware::FirmwareFlight {
     let vehicle = uas::model::Vehicle::bundled("crazyflie-with-markers.toml").unwrap();
     let gains = AcceptanceProblem::load(uas::cli::bundled_data("acceptance.toml")).unwrap();
     let (thrust, _) = ThrustPwmProblem::bundled().unwrap();
@@ -484,7 +641,10 @@ fn firmware_flight(tamper: Tamper, motor_time_constant: Option<f32>) -> uas::har
 }
 
 fn flew_the_route(f: &uas::hardware::firmware::FirmwareFlight) -> bool {
-    f.touchdown.is_some() && f.end_of_hold.len() == 17 && f.reached(REACHED) == 17 && f.final_yaw.abs() < 0.5
+    f.touchdown.is_some()
+        && f.end_of_hold.len() == 17
+        && f.reached(REACHED) == 17
+        && f.final_yaw.abs() < 0.5
         && f.largest_yaw <= f.initial_yaw + 0.5
 }
 
@@ -506,32 +666,59 @@ fn a_step_of_the_firmware_is_pinned_for_the_cross_check() {
     let (thrust, _) = ThrustPwmProblem::bundled().unwrap();
     let hover = thrust.firmware.pwm_for(vehicle.mass * vehicle.gravity).unwrap().round() as f32;
     let setpoint = FirmwareSetpoint { roll: 10.0, pitch: -5.0, yaw_rate: 30.0, thrust: hover };
-    let step = firmware_step(&vehicle, thrust.firmware, &FirmwareGains::bundled().unwrap(), setpoint, [0.0, 0.0, 1.0], 1.0).unwrap();
+    let step = firmware_step(
+        &vehicle,
+        thrust.firmware,
+        &FirmwareGains::bundled().unwrap(),
+        setpoint,
+        [0.0, 0.0, 1.0],
+        1.0,
+    )
+    .unwrap();
     let log = &step.run.log;
     let deg = |n: &str| log.channel(n).unwrap().iter().map(|v| v.to_degrees()).collect::<Vec<f64>>();
-    pin_json!("crazyflie_firmware_step", serde_json::json!({
-        "vehicle": "crazyflie-with-markers.toml", "firmware": "crazyflie_firmware.toml", "thrust_map": "thrust_pwm.toml",
-        "setpoint": step.setpoint, "duration": step.duration, "start": step.start, "times": log.times,
-        "roll": deg("φ"), "pitch": deg("θ"), "yaw": deg("ψ"),
-        "rate_x": deg("ωx"), "rate_y": deg("ωy"), "rate_z": deg("ωz"), "z": log.channel("z").unwrap(),
-    }));
+    pin_json!(
+        "crazyflie_firmware_step",
+        serde_json::json!({
+            "vehicle": "crazyflie-with-markers.toml", "firmware": "crazyflie_firmware.toml", "thrust_map": "thrust_pwm.toml",
+            "setpoint": step.setpoint, "duration": step.duration, "start": step.start, "times": log.times,
+            "roll": deg("φ"), "pitch": deg("θ"), "yaw": deg("ψ"),
+            "rate_x": deg("ωx"), "rate_y": deg("ωy"), "rate_z": deg("ωz"), "z": log.channel("z").unwrap(),
+        })
+    );
     // The position controller: from rest at 1 m, a setpoint 0.5 m ahead, 0.3 m left, 0.2 m up.
-    let run = uas::hardware::firmware::step::firmware_position_step(&vehicle, thrust.firmware, &FirmwareGains::bundled().unwrap(), [0.5, 0.3, 1.2], [0.0, 0.0, 1.0], 3.0).unwrap();
+    let run = uas::hardware::firmware::step::firmware_position_step(
+        &vehicle,
+        thrust.firmware,
+        &FirmwareGains::bundled().unwrap(),
+        [0.5, 0.3, 1.2],
+        [0.0, 0.0, 1.0],
+        3.0,
+    )
+    .unwrap();
     let l = &run.log;
     let ch = |n: &str| l.channel(n).unwrap();
     let degs = |n: &str| ch(n).iter().map(|v| v.to_degrees()).collect::<Vec<f64>>();
-    pin_json!("crazyflie_firmware_position_step", serde_json::json!({
-        "vehicle": "crazyflie-with-markers.toml", "firmware": "crazyflie_firmware.toml", "thrust_map": "thrust_pwm.toml",
-        "target": [0.5, 0.3, 1.2], "yaw": 0.0, "start": [0.0, 0.0, 1.0], "duration": 3.0, "times": l.times,
-        "x": ch("x"), "y": ch("y"), "z": ch("z"), "vx": ch("vx"), "vy": ch("vy"), "vz": ch("vz"),
-        "roll": degs("φ"), "pitch": degs("θ"), "yaw_angle": degs("ψ"),
-    }));
+    pin_json!(
+        "crazyflie_firmware_position_step",
+        serde_json::json!({
+            "vehicle": "crazyflie-with-markers.toml", "firmware": "crazyflie_firmware.toml", "thrust_map": "thrust_pwm.toml",
+            "target": [0.5, 0.3, 1.2], "yaw": 0.0, "start": [0.0, 0.0, 1.0], "duration": 3.0, "times": l.times,
+            "x": ch("x"), "y": ch("y"), "z": ch("z"), "vx": ch("vx"), "vy": ch("vy"), "vz": ch("vz"),
+            "roll": degs("φ"), "pitch": degs("θ"), "yaw_angle": degs("ψ"),
+        })
+    );
     let last = l.times.len() - 1;
     assert!(ch("x")[last] > 0.3 && ch("y")[last] > 0.15 && ch("z")[last] > 1.05, "moves toward the setpoint");
     // What the firmware is asked for, in our terms: φ = roll, θ = −(legacy pitch), ψ̇ = yaw rate.
     let (roll, pitch, yaw) = (deg("φ"), deg("θ"), deg("ψ"));
     let end = roll.len() - 1;
-    assert!((roll[end] - 10.0).abs() < 1.0 && (pitch[end] - 5.0).abs() < 1.0, "ends at φ {} θ {}", roll[end], pitch[end]);
+    assert!(
+        (roll[end] - 10.0).abs() < 1.0 && (pitch[end] - 5.0).abs() < 1.0,
+        "ends at φ {} θ {}",
+        roll[end],
+        pitch[end]
+    );
     assert!(yaw[end] > 15.0 && yaw[end] < 30.0, "yaw after a second of 30°/s: {}", yaw[end]);
 }
 
@@ -539,12 +726,25 @@ fn a_step_of_the_firmware_is_pinned_for_the_cross_check() {
 /// library's side, spoil the flight: the route is not flown, or the aircraft turns away.
 #[test]
 fn a_sign_error_anywhere_in_the_chain_spoils_the_flight() {
-    let old_pitch = firmware_flight(Tamper { arguments: |s| CrazyflieSetpoint { pitch: -s.pitch, ..s }, packet: |p| p }, None);
-    assert!(!flew_the_route(&old_pitch) && old_pitch.touchdown.is_none(), "pitch negated twice still flies: {old_pitch}");
-    let old_yaw = firmware_flight(Tamper { arguments: |s| CrazyflieSetpoint { yaw_rate: -s.yaw_rate, ..s }, packet: |p| p }, None);
-    assert!(!flew_the_route(&old_yaw) && old_yaw.largest_yaw > 90.0, "yaw rate not inverted still faces +x: {old_yaw}");
+    let old_pitch = firmware_flight(
+        Tamper { arguments: |s| CrazyflieSetpoint { pitch: -s.pitch, ..s }, packet: |p| p },
+        None,
+    );
+    assert!(
+        !flew_the_route(&old_pitch) && old_pitch.touchdown.is_none(),
+        "pitch negated twice still flies: {old_pitch}"
+    );
+    let old_yaw = firmware_flight(
+        Tamper { arguments: |s| CrazyflieSetpoint { yaw_rate: -s.yaw_rate, ..s }, packet: |p| p },
+        None,
+    );
+    assert!(
+        !flew_the_route(&old_yaw) && old_yaw.largest_yaw > 90.0,
+        "yaw rate not inverted still faces +x: {old_yaw}"
+    );
     // A library that stopped negating the pitch.
-    let library = firmware_flight(Tamper { arguments: |s| s, packet: |p| RpytPacket { pitch: -p.pitch, ..p } }, None);
+    let library =
+        firmware_flight(Tamper { arguments: |s| s, packet: |p| RpytPacket { pitch: -p.pitch, ..p } }, None);
     assert!(!flew_the_route(&library), "{library}");
 }
 
@@ -570,7 +770,17 @@ fn onboard_vs_cascade_is_pinned() {
     let (problem, pairs, maze) = MocapProblem::bundled().unwrap();
     let mocap = mocap_calibration(&problem, &pairs, &maze).unwrap();
     let plan = FlightPlan::from_route(&mocap.route, 3.0, &FlightPlanProblem::bundled().unwrap()).unwrap();
-    let study = onboard_vs_cascade(&vehicle, &gains, thrust.firmware, &FirmwareGains::bundled().unwrap(), &plan, 50.0, &maze, &mocap).unwrap();
+    let study = onboard_vs_cascade(
+        &vehicle,
+        &gains,
+        thrust.firmware,
+        &FirmwareGains::bundled().unwrap(),
+        &plan,
+        50.0,
+        &maze,
+        &mocap,
+    )
+    .unwrap();
     pin_text!("onboard_vs_cascade", study.to_string());
     let (onboard, cascade) = (&study.runs[0], &study.runs[1]);
     // Both land; ours settles at every waypoint within its hold, the onboard controller, capped

@@ -48,7 +48,8 @@ const CASES: u32 = 32;
 /// A fixed seed, so the check command is reproducible; `NASTY_SEED=N` tries other cases, and
 /// `NASTY_SCALE=K` runs K times the budget (for a longer hunt by hand).
 fn config(cases: u32) -> Config {
-    let env = |name: &str, default: u64| std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default);
+    let env =
+        |name: &str, default: u64| std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default);
     Config {
         cases: cases * env("NASTY_SCALE", 1) as u32,
         failure_persistence: None,
@@ -186,7 +187,14 @@ use readers::{Reader, readers};
 /// The bundled mazes, trajectories and gains, copied beside a scratch file: a mission names
 /// them relative to itself.
 fn with_mazes(dir: &Path) {
-    for maze in ["maze-route.txt", "maze-3d.txt", "min_snap.toml", "aggressive_maze_corridors.toml", "min_snap_hoops.toml", "acceptance.toml"] {
+    for maze in [
+        "maze-route.txt",
+        "maze-3d.txt",
+        "min_snap.toml",
+        "aggressive_maze_corridors.toml",
+        "min_snap_hoops.toml",
+        "acceptance.toml",
+    ] {
         std::fs::copy(bundled_data(maze), dir.join(maze)).unwrap();
     }
 }
@@ -344,8 +352,10 @@ fn example_cases(original: &str) -> Vec<(String, Vec<u8>)> {
             cases.push((format!("{value}_at_{index}"), apply(original, &nasty)));
         }
     }
-    let whole: Vec<_> =
-        numbers(original).into_iter().filter(|r| original[r.clone()].bytes().all(|b| b.is_ascii_digit())).collect();
+    let whole: Vec<_> = numbers(original)
+        .into_iter()
+        .filter(|r| original[r.clone()].bytes().all(|b| b.is_ascii_digit()))
+        .collect();
     if !whole.is_empty() {
         let mut picks = vec![0, whole.len() / 2, whole.len() - 1];
         picks.dedup();
@@ -428,7 +438,9 @@ fn every_example_survives_nasty_files() {
                         failures.push(format!("{example} {case}: exit 2 without a message:\n{err}"));
                     }
                     if code == Some(0) {
-                        failures.extend(unreadable_json(Path::new(figures)).map(|e| format!("{example} {case}: {e}")));
+                        failures.extend(
+                            unreadable_json(Path::new(figures)).map(|e| format!("{example} {case}: {e}")),
+                        );
                     }
                 }
             }
@@ -453,12 +465,16 @@ fn every_example_refuses_a_fifo_a_device_and_a_directory() {
     for (example, data) in EXAMPLES {
         let Some((flag, _)) = data else { continue };
         let binary = common::example_binary(example);
-        for (path, what) in [(fifo.as_str(), "a FIFO"), ("/dev/zero", "a device"), (folder.as_str(), "a directory")] {
+        for (path, what) in
+            [(fifo.as_str(), "a FIFO"), ("/dev/zero", "a device"), (folder.as_str(), "a directory")]
+        {
             match run_bounded(&binary, &[flag, path, "--figures", folder.as_str()]) {
                 None => failures.push(format!("{example} {flag} {path}: no answer within {TIME_BOUND:?}")),
                 Some((code, _, err)) => {
                     if code != Some(2) || !err.contains(what) || !err.contains("a regular file") {
-                        failures.push(format!("{example} {flag} {path}: exit {code:?}, expected 2 and '{what}':\n{err}"));
+                        failures.push(format!(
+                            "{example} {flag} {path}: exit {code:?}, expected 2 and '{what}':\n{err}"
+                        ));
                     }
                 }
             }

@@ -88,17 +88,25 @@ impl AttitudeStepProblem {
         }
         check_names(file, "step", self.step.iter().map(|s| s.name.as_str()))?;
         for (i, s) in self.step.iter().enumerate() {
-            for (name, value, limit) in
-                [("roll", s.roll, MAX_ANGLE_STEP), ("pitch", s.pitch, MAX_ANGLE_STEP), ("yaw", s.yaw, MAX_ANGLE_STEP), ("z", s.z, MAX_ALTITUDE_STEP)]
-            {
+            for (name, value, limit) in [
+                ("roll", s.roll, MAX_ANGLE_STEP),
+                ("pitch", s.pitch, MAX_ANGLE_STEP),
+                ("yaw", s.yaw, MAX_ANGLE_STEP),
+                ("z", s.z, MAX_ALTITUDE_STEP),
+            ] {
                 let field = format!("step[{i}].{name}");
                 require_finite(file, &field, value)?;
                 if value.abs() > limit {
-                    return Err(file.error(&field, format!("expected a reference within ±{limit}, found {value}")));
+                    return Err(
+                        file.error(&field, format!("expected a reference within ±{limit}, found {value}"))
+                    );
                 }
             }
             if s.reference() == SVector::<f64, 4>::zeros() {
-                return Err(file.error(&format!("step[{i}]"), "expected a step: at least one of roll, pitch, yaw, z not 0"));
+                return Err(file.error(
+                    &format!("step[{i}]"),
+                    "expected a step: at least one of roll, pitch, yaw, z not 0",
+                ));
             }
         }
         Ok(())
@@ -111,7 +119,12 @@ impl AttitudeStepProblem {
 }
 
 /// The channels of the attitude reference, their log names and how a table shows them.
-const CHANNELS: [(&str, &str, f64); 4] = [("roll φ", "φ", 180.0 / std::f64::consts::PI), ("pitch θ", "θ", 180.0 / std::f64::consts::PI), ("yaw ψ", "ψ", 180.0 / std::f64::consts::PI), ("altitude z", "z", 1.0)];
+const CHANNELS: [(&str, &str, f64); 4] = [
+    ("roll φ", "φ", 180.0 / std::f64::consts::PI),
+    ("pitch θ", "θ", 180.0 / std::f64::consts::PI),
+    ("yaw ψ", "ψ", 180.0 / std::f64::consts::PI),
+    ("altitude z", "z", 1.0),
+];
 
 /// The metrics of one stepped channel of a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -151,7 +164,11 @@ impl AttitudeStepRun {
 
     /// The largest |value| of a channel over the run.
     pub fn largest(&self, channel: &str) -> f64 {
-        self.run.log.channel(channel).map(|v| v.iter().fold(0.0, |m, x| f64::max(m, x.abs()))).unwrap_or(f64::NAN)
+        self.run
+            .log
+            .channel(channel)
+            .map(|v| v.iter().fold(0.0, |m, x| f64::max(m, x.abs())))
+            .unwrap_or(f64::NAN)
     }
 }
 
@@ -231,26 +248,58 @@ pub fn stepped_metrics(run: &ClosedLoopRun, reference: &SVector<f64, 4>) -> Vec<
 // ANCHOR: attitude_steps
 /// Exercises 3.1 and 3.2: every step of `problem`, from hover, on the linear and the nonlinear
 /// model of `vehicle`, with the attitude + altitude controller; the metrics of each stepped channel.
-pub fn attitude_steps(vehicle: &Vehicle, problem: &AttitudeStepProblem) -> Result<AttitudeStepStudy, SimulationError> {
+pub fn attitude_steps(
+    vehicle: &Vehicle,
+    problem: &AttitudeStepProblem,
+) -> Result<AttitudeStepStudy, SimulationError> {
     let mut runs = Vec::new();
     for step in &problem.step {
         for model in ModelKind::BOTH {
             let reference = step.reference();
             let mut controller = AttitudeController::new(vehicle, problem.settings());
-            let run = fly(model, vehicle, &mut controller, &step_reference(reference), EulerState::zeros(), problem.flight.settings())?;
+            let run = fly(
+                model,
+                vehicle,
+                &mut controller,
+                &step_reference(reference),
+                EulerState::zeros(),
+                problem.flight.settings(),
+            )?;
             let metrics = stepped_metrics(&run, &reference);
-            let mut r = AttitudeStepRun { step: step.clone(), model, run, metrics, end_position: [0.0; 3], largest_angle: [0.0; 3] };
+            let mut r = AttitudeStepRun {
+                step: step.clone(),
+                model,
+                run,
+                metrics,
+                end_position: [0.0; 3],
+                largest_angle: [0.0; 3],
+            };
             r.end_position = ["x", "y", "z"].map(|c| r.last(c));
             r.largest_angle = ["φ", "θ", "ψ"].map(|c| r.largest(c));
             runs.push(r);
         }
     }
     let poles = ModelKind::BOTH
-        .map(|model| closed_loop_poles(&ContinuousLoop { vehicle, model, attitude: problem.settings(), horizontal: None }))
+        .map(|model| {
+            closed_loop_poles(&ContinuousLoop {
+                vehicle,
+                model,
+                attitude: problem.settings(),
+                horizontal: None,
+            })
+        })
         .to_vec();
-    let tails = SlowTail::of_controller(vehicle, &problem.attitude, &problem.altitude, problem.flight.horizon);
+    let tails =
+        SlowTail::of_controller(vehicle, &problem.attitude, &problem.altitude, problem.flight.horizon);
     let tail_predictions = tail_predictions(problem, &tails);
-    Ok(AttitudeStepStudy { vehicle: vehicle.name.clone(), problem: problem.clone(), runs, poles, tails, tail_predictions })
+    Ok(AttitudeStepStudy {
+        vehicle: vehicle.name.clone(),
+        problem: problem.clone(),
+        runs,
+        poles,
+        tails,
+        tail_predictions,
+    })
 }
 // ANCHOR_END: attitude_steps
 
@@ -261,11 +310,13 @@ fn tail_predictions(problem: &AttitudeStepProblem, tails: &[SlowTail]) -> Vec<Ta
         .iter()
         .flat_map(|step| {
             let reference = step.reference();
-            CHANNELS.iter().enumerate().filter(move |(i, _)| reference[*i] != 0.0).map(move |(i, (_, channel, _))| TailPrediction {
-                step: step.name.clone(),
-                channel: channel.to_string(),
-                error: reference[i] * tails[usize::from(i == 3)].error_at_horizon,
-            })
+            CHANNELS.iter().enumerate().filter(move |(i, _)| reference[*i] != 0.0).map(
+                move |(i, (_, channel, _))| TailPrediction {
+                    step: step.name.clone(),
+                    channel: channel.to_string(),
+                    error: reference[i] * tails[usize::from(i == 3)].error_at_horizon,
+                },
+            )
         })
         .collect()
 }
@@ -280,7 +331,12 @@ fn optional(value: Option<f64>, decimals: usize) -> String {
 }
 
 /// One row of the metrics table.
-pub fn write_metrics_row(f: &mut fmt::Formatter<'_>, label: &str, model: ModelKind, c: &ChannelMetrics) -> fmt::Result {
+pub fn write_metrics_row(
+    f: &mut fmt::Formatter<'_>,
+    label: &str,
+    model: ModelKind,
+    c: &ChannelMetrics,
+) -> fmt::Result {
     let (scale, unit) = scale_of(&c.channel);
     let channel = format!("{} [{unit}]", c.channel);
     match &c.metrics {
@@ -302,7 +358,12 @@ pub fn write_metrics_row(f: &mut fmt::Formatter<'_>, label: &str, model: ModelKi
 pub const METRICS_HEADER: &str = "step                     model     channel  rise [s] overshoot      peak  peak at  settling   ss error\n                                                              [%]              [s]       [s]";
 
 /// Writes one line when `run` stopped early (when and why); nothing when it completed.
-pub fn write_outcome(f: &mut fmt::Formatter<'_>, label: &str, model: ModelKind, run: &ClosedLoopRun) -> fmt::Result {
+pub fn write_outcome(
+    f: &mut fmt::Formatter<'_>,
+    label: &str,
+    model: ModelKind,
+    run: &ClosedLoopRun,
+) -> fmt::Result {
     if let Outcome::Stopped { t, reason } = &run.outcome {
         writeln!(f, "  {label} ({model}): stopped at t = {} s: {reason}", fixed(*t, 2))?;
     }
@@ -332,9 +393,15 @@ impl fmt::Display for AttitudeStepStudy {
             }
         }
         writeln!(f)?;
-        writeln!(f, "What else moved: x, y, z at the end of each run [m], the largest |angle| [°] (for ψ where")?;
+        writeln!(
+            f,
+            "What else moved: x, y, z at the end of each run [m], the largest |angle| [°] (for ψ where"
+        )?;
         writeln!(f, "it was not stepped: in rad, as a power of ten above it)")?;
-        writeln!(f, "step             model           x          y          z    max|φ|    max|θ|    max|ψ|")?;
+        writeln!(
+            f,
+            "step             model           x          y          z    max|φ|    max|θ|    max|ψ|"
+        )?;
         let deg = CHANNELS[0].2;
         for r in &self.runs {
             let ([x, y, z], [roll, pitch, yaw]) = (r.end_position, r.largest_angle);
@@ -377,7 +444,15 @@ pub fn write_poles(f: &mut fmt::Formatter<'_>, poles: &[Poles]) -> fmt::Result {
         let cells: Vec<String> = poles
             .iter()
             .map(|p| match p.poles.get(i) {
-                Some(e) => format!("{:>22}", format!("{} {} {}i", fixed(e.re, 4), if e.im < 0.0 { "-" } else { "+" }, fixed(e.im.abs(), 4))),
+                Some(e) => format!(
+                    "{:>22}",
+                    format!(
+                        "{} {} {}i",
+                        fixed(e.re, 4),
+                        if e.im < 0.0 { "-" } else { "+" },
+                        fixed(e.im.abs(), 4)
+                    )
+                ),
                 None => format!("{:>22}", ""),
             })
             .collect();

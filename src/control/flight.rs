@@ -8,7 +8,9 @@ use nalgebra::SVector;
 use serde::Serialize;
 
 use crate::model::{EulerModel, EulerState, LinearModel, Vehicle};
-use crate::sim::{Bounds, ClosedLoopRun, Controller, LoopSettings, Monitor, Reference, SimulationError, run_closed_loop};
+use crate::sim::{
+    Bounds, ClosedLoopRun, Controller, LoopSettings, Monitor, Reference, SimulationError, run_closed_loop,
+};
 
 /// Which model a run flies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -42,7 +44,12 @@ pub const TILT_BOUND: f64 = std::f64::consts::FRAC_PI_3;
 // ANCHOR_END: bounds
 
 fn flight_bounds() -> Vec<Bounds> {
-    let bound = |channel: &str, index: usize, limit: f64| Bounds { channel: channel.to_string(), index, min: -limit, max: limit };
+    let bound = |channel: &str, index: usize, limit: f64| Bounds {
+        channel: channel.to_string(),
+        index,
+        min: -limit,
+        max: limit,
+    };
     vec![
         bound("x", 0, POSITION_BOUND),
         bound("y", 1, POSITION_BOUND),
@@ -67,10 +74,15 @@ where
     R: Reference<4>,
 {
     let mut bounds = flight_bounds();
-    let mut monitors: Vec<&mut dyn Monitor<12>> = bounds.iter_mut().map(|b| b as &mut dyn Monitor<12>).collect();
+    let mut monitors: Vec<&mut dyn Monitor<12>> =
+        bounds.iter_mut().map(|b| b as &mut dyn Monitor<12>).collect();
     match model {
-        ModelKind::Linear => run_closed_loop(&LinearModel::new(vehicle), controller, reference, x0, settings, &mut monitors),
-        ModelKind::Nonlinear => run_closed_loop(&EulerModel { vehicle }, controller, reference, x0, settings, &mut monitors),
+        ModelKind::Linear => {
+            run_closed_loop(&LinearModel::new(vehicle), controller, reference, x0, settings, &mut monitors)
+        }
+        ModelKind::Nonlinear => {
+            run_closed_loop(&EulerModel { vehicle }, controller, reference, x0, settings, &mut monitors)
+        }
     }
 }
 // ANCHOR_END: fly

@@ -95,7 +95,10 @@ impl Dynamics<STATES, 0> for ContinuousLoop<'_> {
         out
     }
     fn state_names(&self) -> [&'static str; STATES] {
-        ["x", "y", "z", "vx", "vy", "vz", "φ", "θ", "ψ", "ωx", "ωy", "ωz", "∫e_φ", "∫e_θ", "∫e_ψ", "∫e_z", "∫e_x", "∫e_y"]
+        [
+            "x", "y", "z", "vx", "vy", "vz", "φ", "θ", "ψ", "ωx", "ωy", "ωz", "∫e_φ", "∫e_θ", "∫e_ψ", "∫e_z",
+            "∫e_x", "∫e_y",
+        ]
     }
     fn input_names(&self) -> [&'static str; 0] {
         []
@@ -122,7 +125,8 @@ pub struct Poles {
 pub fn closed_loop_poles(closed_loop: &ContinuousLoop) -> Poles {
     let a = linearize(closed_loop, 0.0, &SVector::zeros(), &SVector::<f64, 0>::zeros()).a;
     let with_position_loop = closed_loop.horizontal.is_some();
-    let keep: Vec<usize> = (0..STATES).filter(|&i| with_position_loop || ![0, 1, 3, 4, 16, 17].contains(&i)).collect();
+    let keep: Vec<usize> =
+        (0..STATES).filter(|&i| with_position_loop || ![0, 1, 3, 4, 16, 17].contains(&i)).collect();
     let reduced = DMatrix::from_fn(keep.len(), keep.len(), |i, j| a[(keep[i], keep[j])]);
     Poles { model: closed_loop.model, with_position_loop, poles: eigenvalues(&reduced) }
 }

@@ -53,8 +53,17 @@ impl<'a> PositionController<'a> {
 
     /// As [`PositionController::new`], with an x and a y PID of their own (the report's §7.2
     /// gains differ per axis).
-    pub fn with_axes(vehicle: &'a Vehicle, x: PidSettings, y: PidSettings, attitude: AttitudeSettings) -> Self {
-        Self { attitude: AttitudeController::new(vehicle, attitude), heading: HeadingRotation::Transposed, pids: [Pid::new(x), Pid::new(y)] }
+    pub fn with_axes(
+        vehicle: &'a Vehicle,
+        x: PidSettings,
+        y: PidSettings,
+        attitude: AttitudeSettings,
+    ) -> Self {
+        Self {
+            attitude: AttitudeController::new(vehicle, attitude),
+            heading: HeadingRotation::Transposed,
+            pids: [Pid::new(x), Pid::new(y)],
+        }
     }
 
     /// This controller with both loops' PIDs running at rest before the first update
@@ -66,7 +75,12 @@ impl<'a> PositionController<'a> {
     }
 
     /// The attitude reference (φ*, θ*, ψ*, z*) for position reference `r` in state `x`.
-    pub fn attitude_reference(&mut self, x: &EulerState, r: &PositionReference, dt: f64) -> AttitudeReference {
+    pub fn attitude_reference(
+        &mut self,
+        x: &EulerState,
+        r: &PositionReference,
+        dt: f64,
+    ) -> AttitudeReference {
         let ax = self.pids[0].update(r[0] - x[0], x[3], dt);
         let ay = self.pids[1].update(r[1] - x[1], x[4], dt);
         let g = self.attitude.vehicle.gravity;

@@ -87,7 +87,13 @@ impl PositionStepProblem {
         self.altitude.check(file, "altitude")?;
         let fall = require_finite(file, "dropped.free_fall", self.dropped.free_fall)?;
         if !(0.0..self.flight.horizon).contains(&fall) {
-            return Err(file.error("dropped.free_fall", format!("expected a time from 0 s to below the horizon {} s, found {fall}", self.flight.horizon)));
+            return Err(file.error(
+                "dropped.free_fall",
+                format!(
+                    "expected a time from 0 s to below the horizon {} s, found {fall}",
+                    self.flight.horizon
+                ),
+            ));
         }
         if self.step.is_empty() {
             return Err(file.error("step", "expected at least one [[step]]"));
@@ -98,7 +104,10 @@ impl PositionStepProblem {
                 let field = format!("step[{i}].{name}");
                 require_finite(file, &field, value)?;
                 if value.abs() > MAX_POSITION_STEP {
-                    return Err(file.error(&field, format!("expected a reference within ±{MAX_POSITION_STEP} m, found {value}")));
+                    return Err(file.error(
+                        &field,
+                        format!("expected a reference within ±{MAX_POSITION_STEP} m, found {value}"),
+                    ));
                 }
             }
             if s.x == 0.0 && s.y == 0.0 {
@@ -203,7 +212,10 @@ pub struct PositionStepStudy {
 /// the cascaded position controller; the metrics of x and y where they are stepped. Then the
 /// hover runs again with the controller already running before the step, and the inner loop on
 /// paper.
-pub fn position_steps(vehicle: &Vehicle, problem: &PositionStepProblem) -> Result<PositionStepStudy, SimulationError> {
+pub fn position_steps(
+    vehicle: &Vehicle,
+    problem: &PositionStepProblem,
+) -> Result<PositionStepStudy, SimulationError> {
     let mut runs = Vec::new();
     for step in &problem.step {
         for start in [Start::Hover, Start::Dropped] {
@@ -222,20 +234,40 @@ pub fn position_steps(vehicle: &Vehicle, problem: &PositionStepProblem) -> Resul
         }
     }
     let inner_loops = inner_loops(&problem.attitude);
-    Ok(PositionStepStudy { vehicle: vehicle.name.clone(), problem: problem.clone(), runs, running_start, inner_loops })
+    Ok(PositionStepStudy {
+        vehicle: vehicle.name.clone(),
+        problem: problem.clone(),
+        runs,
+        running_start,
+        inner_loops,
+    })
 }
 // ANCHOR_END: position_steps
 
 /// One step on one model from one start, with the metrics of x and y where they are stepped.
-fn position_step(vehicle: &Vehicle, problem: &PositionStepProblem, step: &PositionStepSpec, model: ModelKind, start: Start) -> Result<PositionStepRun, SimulationError> {
+fn position_step(
+    vehicle: &Vehicle,
+    problem: &PositionStepProblem,
+    step: &PositionStepSpec,
+    model: ModelKind,
+    start: Start,
+) -> Result<PositionStepRun, SimulationError> {
     let reference = SVector::<f64, 4>::new(step.x, step.y, 0.0, 0.0);
-    let mut controller = PositionController::new(vehicle, problem.position.settings(), problem.attitude_settings());
+    let mut controller =
+        PositionController::new(vehicle, problem.position.settings(), problem.attitude_settings());
     if start == Start::HoverRunning {
         controller = controller.running_at_rest();
     }
     let until = if start == Start::Dropped { problem.dropped.free_fall } else { 0.0 };
     let mut controller = Dropped { inner: controller, until };
-    let run = fly(model, vehicle, &mut controller, &step_reference(reference), EulerState::zeros(), problem.flight.settings())?;
+    let run = fly(
+        model,
+        vehicle,
+        &mut controller,
+        &step_reference(reference),
+        EulerState::zeros(),
+        problem.flight.settings(),
+    )?;
     let metrics = [("x", step.x), ("y", step.y)]
         .into_iter()
         .filter(|(_, r)| *r != 0.0)
@@ -290,9 +322,18 @@ impl fmt::Display for PositionStepStudy {
             write_outcome(f, &format!("{} ({})", r.step.name, r.start), r.model, &r.run)?;
         }
         writeln!(f)?;
-        writeln!(f, "The start rule (conventions page): above, every PID is new at the step, so a derivative on the error")?;
-        writeln!(f, "has no previous error at its first update and never sees the step. 'hover, running': the same steps")?;
-        writeln!(f, "with every PID already running at rest before it (as in a continuous loop), which it then sees.")?;
+        writeln!(
+            f,
+            "The start rule (conventions page): above, every PID is new at the step, so a derivative on the error"
+        )?;
+        writeln!(
+            f,
+            "has no previous error at its first update and never sees the step. 'hover, running': the same steps"
+        )?;
+        writeln!(
+            f,
+            "with every PID already running at rest before it (as in a continuous loop), which it then sees."
+        )?;
         if self.running_start.is_empty() {
             writeln!(f, "(No PID of this file differentiates the error: the start rule changes nothing.)")?;
         } else {

@@ -66,11 +66,18 @@ impl PidSpec {
             let field = format!("{table}.output_limit");
             require_finite(file, &field, limit)?;
             if limit <= 0.0 {
-                return Err(file.error(&field, format!("expected an output limit greater than 0, found {limit}")));
+                return Err(
+                    file.error(&field, format!("expected an output limit greater than 0, found {limit}"))
+                );
             }
         }
         if let Some(filter) = self.derivative_filter {
-            at_least_zero(file, &format!("{table}.derivative_filter"), filter, "a filter time constant in s")?;
+            at_least_zero(
+                file,
+                &format!("{table}.derivative_filter"),
+                filter,
+                "a filter time constant in s",
+            )?;
         }
         Ok(())
     }
@@ -89,7 +96,6 @@ const MAX_LOGGED: f64 = 100_000.0;
 /// The most controller updates a run may ask for (200 s at 1 kHz): a run of the chapter takes
 /// well under a second at this size; a file asking for more is a slip, not an exercise.
 pub const MAX_UPDATES: f64 = 200_000.0;
-
 
 // ANCHOR: loop_spec
 /// How every run of a file is flown: `[loop]`.
@@ -122,7 +128,11 @@ impl LoopSpec {
     pub fn check(&self, file: &DataFile) -> Result<(), DataError> {
         let positive = |field: &str, value: f64, what: &str| -> Result<(), DataError> {
             require_finite(file, field, value)?;
-            if value > 0.0 { Ok(()) } else { Err(file.error(field, format!("expected {what} greater than 0 s, found {value}"))) }
+            if value > 0.0 {
+                Ok(())
+            } else {
+                Err(file.error(field, format!("expected {what} greater than 0 s, found {value}")))
+            }
         };
         positive("loop.horizon", self.horizon, "a horizon")?;
         positive("loop.control_period", self.control_period, "a control period")?;
@@ -131,7 +141,10 @@ impl LoopSpec {
         if self.control_period > self.horizon {
             return Err(file.error(
                 "loop.control_period",
-                format!("expected a control period of at most the horizon {} s, found {}", self.horizon, self.control_period),
+                format!(
+                    "expected a control period of at most the horizon {} s, found {}",
+                    self.horizon, self.control_period
+                ),
             ));
         }
         if self.horizon / self.control_period > MAX_UPDATES {
@@ -143,18 +156,27 @@ impl LoopSpec {
         if self.integrator_step > self.control_period {
             return Err(file.error(
                 "loop.integrator_step",
-                format!("expected an integrator step of at most the control period {} s, found {}", self.control_period, self.integrator_step),
+                format!(
+                    "expected an integrator step of at most the control period {} s, found {}",
+                    self.control_period, self.integrator_step
+                ),
             ));
         }
         let per = self.log_step / self.control_period;
         if per.round() < 1.0 || (per - per.round()).abs() > 1e-9 * per {
             return Err(file.error(
                 "loop.log_step",
-                format!("expected a whole number of control periods ({} s), found {}", self.control_period, self.log_step),
+                format!(
+                    "expected a whole number of control periods ({} s), found {}",
+                    self.control_period, self.log_step
+                ),
             ));
         }
         if self.horizon / self.log_step > MAX_LOGGED {
-            return Err(file.error("loop.log_step", format!("expected at most {MAX_LOGGED:e} logged samples per run; make the log step larger")));
+            return Err(file.error(
+                "loop.log_step",
+                format!("expected at most {MAX_LOGGED:e} logged samples per run; make the log step larger"),
+            ));
         }
         Ok(())
     }

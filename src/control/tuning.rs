@@ -14,7 +14,9 @@ use super::flight::ModelKind;
 use super::metrics::step_metrics;
 use super::pid::PidGains;
 use super::spec::{LoopSpec, PidSpec, attitude_settings};
-use super::ziegler_nichols::{LoopUnderTest, TunedLoop, UltimateGain, classic_rule, fly_with, report_rule, ultimate_gain};
+use super::ziegler_nichols::{
+    LoopUnderTest, TunedLoop, UltimateGain, classic_rule, fly_with, report_rule, ultimate_gain,
+};
 use crate::data::{DataError, DataFile, check_names, require_finite};
 use crate::fixed::fixed;
 use crate::model::Vehicle;
@@ -102,7 +104,11 @@ impl TuningProblem {
         check_names(file, "search", self.search.iter().map(|s| s.name.as_str()))?;
         let positive = |field: &str, value: f64, what: &str| -> Result<(), DataError> {
             require_finite(file, field, value)?;
-            if value > 0.0 { Ok(()) } else { Err(file.error(field, format!("expected {what} greater than 0, found {value}"))) }
+            if value > 0.0 {
+                Ok(())
+            } else {
+                Err(file.error(field, format!("expected {what} greater than 0, found {value}")))
+            }
         };
         let horizon = |field: &str, value: f64| -> Result<(), DataError> {
             positive(field, value, "a horizon in s")?;
@@ -115,13 +121,18 @@ impl TuningProblem {
             if s.highest_gain <= s.lowest_gain {
                 return Err(file.error(
                     &format!("search[{i}].highest_gain"),
-                    format!("expected a gain above lowest_gain = {}, found {}", s.lowest_gain, s.highest_gain),
+                    format!(
+                        "expected a gain above lowest_gain = {}, found {}",
+                        s.lowest_gain, s.highest_gain
+                    ),
                 ));
             }
             horizon(&format!("search[{i}].horizon"), s.horizon)?;
         }
         if self.report.len() > crate::data::MAX_RUNS {
-            return Err(file.error("report", format!("expected at most {} [[report]] tables", crate::data::MAX_RUNS)));
+            return Err(
+                file.error("report", format!("expected at most {} [[report]] tables", crate::data::MAX_RUNS))
+            );
         }
         for (i, r) in self.report.iter().enumerate() {
             positive(&format!("report[{i}].step"), r.step, "a step size")?;
@@ -142,7 +153,12 @@ impl TuningProblem {
 
     fn loop_under_test(&self, tuned: TunedLoop, step: f64, horizon: f64) -> LoopUnderTest {
         let step = if tuned == TunedLoop::Roll { step.to_radians() } else { step };
-        LoopUnderTest { tuned, step, attitude: self.attitude_settings(), settings: LoopSpec { horizon, ..self.flight }.settings() }
+        LoopUnderTest {
+            tuned,
+            step,
+            attitude: self.attitude_settings(),
+            settings: LoopSpec { horizon, ..self.flight }.settings(),
+        }
     }
 }
 
@@ -160,7 +176,12 @@ pub struct RuleFlight {
     pub metrics: ChannelMetrics,
 }
 
-fn fly_rule(vehicle: &Vehicle, test: &LoopUnderTest, rule: &'static str, gains: PidGains) -> Result<RuleFlight, SimulationError> {
+fn fly_rule(
+    vehicle: &Vehicle,
+    test: &LoopUnderTest,
+    rule: &'static str,
+    gains: PidGains,
+) -> Result<RuleFlight, SimulationError> {
     let run = fly_with(vehicle, test, gains)?;
     let channel = test.tuned.channel();
     let values = run.log.channel(channel).unwrap_or_default();
@@ -213,7 +234,10 @@ pub struct TuningStudy {
 // ANCHOR: ziegler_nichols_tuning
 /// §3.1 and §3.3: every search of `problem` on the linear model of `vehicle`, each rule's gains
 /// from what it found flown on the same step, and the report's stated values checked the same way.
-pub fn ziegler_nichols_tuning(vehicle: &Vehicle, problem: &TuningProblem) -> Result<TuningStudy, SimulationError> {
+pub fn ziegler_nichols_tuning(
+    vehicle: &Vehicle,
+    problem: &TuningProblem,
+) -> Result<TuningStudy, SimulationError> {
     let mut searches = Vec::new();
     for spec in &problem.search {
         let test = problem.loop_under_test(spec.tuned, spec.step, spec.horizon);
@@ -236,8 +260,14 @@ pub fn ziegler_nichols_tuning(vehicle: &Vehicle, problem: &TuningProblem) -> Res
         ];
         // The roll loop under P control alone is φ̈ = K_p (φ* − φ): a standing wave at
         // ω = √K_p for every gain, so a K_c fixes its period.
-        let period_on_paper = (reported.tuned == TunedLoop::Roll).then(|| 2.0 * std::f64::consts::PI / kc.sqrt());
-        report.push(ReportCheck { reported: reported.clone(), flights, report_rule: report_rule(kc, tc), period_on_paper });
+        let period_on_paper =
+            (reported.tuned == TunedLoop::Roll).then(|| 2.0 * std::f64::consts::PI / kc.sqrt());
+        report.push(ReportCheck {
+            reported: reported.clone(),
+            flights,
+            report_rule: report_rule(kc, tc),
+            period_on_paper,
+        });
     }
     Ok(TuningStudy { vehicle: vehicle.name.clone(), problem: problem.clone(), searches, report })
 }
@@ -252,19 +282,36 @@ impl fmt::Display for TuningStudy {
         let p = &self.problem;
         writeln!(f, "Ziegler–Nichols, automated (report §3.1, §3.3)")?;
         writeln!(f, "vehicle: {}, linear model at hover", self.vehicle)?;
-        writeln!(f, "the loop under test P only (K_i = K_d = 0); the others: angles {}, altitude {}", p.attitude, p.altitude)?;
-        writeln!(f, "controller every {} s, {} bisection steps on log K_p", fixed(p.flight.control_period, 3), super::ziegler_nichols::BISECTION_STEPS)?;
+        writeln!(
+            f,
+            "the loop under test P only (K_i = K_d = 0); the others: angles {}, altitude {}",
+            p.attitude, p.altitude
+        )?;
+        writeln!(
+            f,
+            "controller every {} s, {} bisection steps on log K_p",
+            fixed(p.flight.control_period, 3),
+            super::ziegler_nichols::BISECTION_STEPS
+        )?;
         writeln!(f)?;
         writeln!(f, "search         loop  K_p range             result")?;
         for s in &self.searches {
             let range = format!("{} … {}", s.spec.lowest_gain, s.spec.highest_gain);
             let result = match &s.found {
-                UltimateGain::Found { gain, period, .. } => format!("K_u = {}, T_u = {} s", fixed(*gain, 5), fixed(*period, 2)),
+                UltimateGain::Found { gain, period, .. } => {
+                    format!("K_u = {}, T_u = {} s", fixed(*gain, 5), fixed(*period, 2))
+                }
                 UltimateGain::GrowsAtEveryGain { lowest, oscillation } => match oscillation {
-                    Some(o) => format!("no K_u: grows already at K_p = {lowest} (×{} per cycle of {} s)", fixed(o.ratio_per_cycle, 4), fixed(o.period, 2)),
+                    Some(o) => format!(
+                        "no K_u: grows already at K_p = {lowest} (×{} per cycle of {} s)",
+                        fixed(o.ratio_per_cycle, 4),
+                        fixed(o.period, 2)
+                    ),
                     None => format!("no K_u: unstable already at K_p = {lowest}"),
                 },
-                UltimateGain::DecaysAtEveryGain { highest, .. } => format!("no K_u: still decays at K_p = {highest}"),
+                UltimateGain::DecaysAtEveryGain { highest, .. } => {
+                    format!("no K_u: still decays at K_p = {highest}")
+                }
             };
             writeln!(f, "{:<14} {:<5} {range:<21} {result}", s.spec.name, s.spec.tuned.channel())?;
         }
@@ -277,14 +324,22 @@ impl fmt::Display for TuningStudy {
             }
         }
         for r in &self.report {
-            let label = format!("{} (K_c {}, T_c {})", r.reported.source, r.reported.ultimate_gain, r.reported.ultimate_period);
+            let label = format!(
+                "{} (K_c {}, T_c {})",
+                r.reported.source, r.reported.ultimate_gain, r.reported.ultimate_period
+            );
             writeln!(f, "{label}")?;
             for fl in &r.flights {
                 gains_row(f, "", fl.rule, &fl.gains)?;
             }
             gains_row(f, "", "report's", &r.report_rule)?;
             if let Some(period) = r.period_on_paper {
-                writeln!(f, "{:<22} on paper, φ̈ = K_c (φ* − φ) oscillates with period 2π/√K_c = {} s", "", fixed(period, 3))?;
+                writeln!(
+                    f,
+                    "{:<22} on paper, φ̈ = K_c (φ* − φ) oscillates with period 2π/√K_c = {} s",
+                    "",
+                    fixed(period, 3)
+                )?;
             }
         }
         writeln!(f)?;

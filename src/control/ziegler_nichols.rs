@@ -69,7 +69,11 @@ pub struct LoopUnderTest {
 
 // ANCHOR: fly_with
 /// One step of the loop under test with `gains` in the tuned PID, on the linear model.
-pub fn fly_with(vehicle: &Vehicle, test: &LoopUnderTest, gains: PidGains) -> Result<ClosedLoopRun, SimulationError> {
+pub fn fly_with(
+    vehicle: &Vehicle,
+    test: &LoopUnderTest,
+    gains: PidGains,
+) -> Result<ClosedLoopRun, SimulationError> {
     let reference = step_reference(test.tuned.reference(test.step));
     let tuned = PidSettings::plain(gains);
     let mut attitude = test.attitude;
@@ -78,7 +82,14 @@ pub fn fly_with(vehicle: &Vehicle, test: &LoopUnderTest, gains: PidGains) -> Res
         TunedLoop::Altitude => attitude.altitude = tuned,
         TunedLoop::X => {
             let mut controller = PositionController::new(vehicle, tuned, attitude);
-            return fly(ModelKind::Linear, vehicle, &mut controller, &reference, EulerState::zeros(), test.settings);
+            return fly(
+                ModelKind::Linear,
+                vehicle,
+                &mut controller,
+                &reference,
+                EulerState::zeros(),
+                test.settings,
+            );
         }
     }
     let mut controller = AttitudeController::new(vehicle, attitude);
@@ -104,7 +115,9 @@ const MIN_PEAKS: usize = 3;
 /// maxima (it does not oscillate within the horizon).
 pub fn oscillation(run: &ClosedLoopRun, channel: &str) -> Option<Oscillation> {
     let e = run.log.channel(&format!("error {channel}"))?;
-    let peaks: Vec<usize> = (1..e.len().saturating_sub(1)).filter(|&i| e[i] > e[i - 1] && e[i] >= e[i + 1] && e[i] > 0.0).collect();
+    let peaks: Vec<usize> = (1..e.len().saturating_sub(1))
+        .filter(|&i| e[i] > e[i - 1] && e[i] >= e[i + 1] && e[i] > 0.0)
+        .collect();
     if peaks.len() < MIN_PEAKS {
         return None;
     }
@@ -159,7 +172,12 @@ pub enum UltimateGain {
 
 // ANCHOR: ultimate_gain
 /// Searches K_p in [`lowest`, `highest`] for the ultimate gain of the loop under test.
-pub fn ultimate_gain(vehicle: &Vehicle, test: &LoopUnderTest, lowest: f64, highest: f64) -> Result<UltimateGain, SimulationError> {
+pub fn ultimate_gain(
+    vehicle: &Vehicle,
+    test: &LoopUnderTest,
+    lowest: f64,
+    highest: f64,
+) -> Result<UltimateGain, SimulationError> {
     let channel = test.tuned.channel();
     let try_gain = |kp: f64| -> Result<(bool, Option<Oscillation>), SimulationError> {
         Ok(grows(&fly_with(vehicle, test, PidGains::proportional(kp))?, channel))

@@ -67,13 +67,19 @@ impl CascadeStepProblem {
         p.flight.check(&file)?;
         let within = |field: &str, v: f64, lo: f64, hi: f64, unit: &str| -> Result<(), DataError> {
             require_finite(&file, field, v)?;
-            if v > lo && v <= hi { Ok(()) } else { Err(file.error(field, format!("expected a value above {lo} and at most {hi} {unit}, found {v}"))) }
+            if v > lo && v <= hi {
+                Ok(())
+            } else {
+                Err(file
+                    .error(field, format!("expected a value above {lo} and at most {hi} {unit}, found {v}")))
+            }
         };
         within("tilt_step_deg", p.tilt_step_deg, 0.0, 45.0, "°")?;
         within("heading_step", p.heading_step, 0.0, 100.0, "m")?;
         require_finite(&file, "heading_deg", p.heading_deg)?;
         if p.heading_deg.abs() > 180.0 {
-            return Err(file.error("heading_deg", format!("expected a heading within ±180°, found {}", p.heading_deg)));
+            return Err(file
+                .error("heading_deg", format!("expected a heading within ±180°, found {}", p.heading_deg)));
         }
         within("position_step", p.position_step, 0.0, 100.0, "m")?;
         let s = &p.saturation;
@@ -133,12 +139,26 @@ pub struct CascadeStepStudy {
 
 const START: [f64; 3] = [0.0, 0.0, 1.0];
 
-fn position_step(vehicle: &Vehicle, cascade: &CascadeSpec, axis: usize, size: f64, settings: LoopSettings) -> Result<ClosedLoopRun, SimulationError> {
+fn position_step(
+    vehicle: &Vehicle,
+    cascade: &CascadeSpec,
+    axis: usize,
+    size: f64,
+    settings: LoopSettings,
+) -> Result<ClosedLoopRun, SimulationError> {
     heading_step(vehicle, cascade, HeadingRotation::Transposed, 0.0, axis, size, settings)
 }
 
 /// A step from hover at heading ψ (held), with the demand rotated by `rotation`.
-fn heading_step(vehicle: &Vehicle, cascade: &CascadeSpec, rotation: HeadingRotation, psi: f64, axis: usize, size: f64, settings: LoopSettings) -> Result<ClosedLoopRun, SimulationError> {
+fn heading_step(
+    vehicle: &Vehicle,
+    cascade: &CascadeSpec,
+    rotation: HeadingRotation,
+    psi: f64,
+    axis: usize,
+    size: f64,
+    settings: LoopSettings,
+) -> Result<ClosedLoopRun, SimulationError> {
     let mut target = SVector::<f64, 4>::new(START[0], START[1], START[2], psi);
     target[axis] += size;
     let mut controller = cascade.controller(vehicle);
@@ -167,10 +187,16 @@ pub fn failure(run: &ClosedLoopRun, axis: usize, target: f64, size: f64) -> Opti
         return Some(format!("stopped at t = {} s: {reason}", fixed(*t, 2)));
     }
     let end = run.log.row(run.log.len() - 1)[axis];
-    ((end - target).abs() > SETTLING_BAND * size).then(|| format!("not settled: {} m at the end, {} m asked", fixed(end, 3), fixed(target, 3)))
+    ((end - target).abs() > SETTLING_BAND * size)
+        .then(|| format!("not settled: {} m at the end, {} m asked", fixed(end, 3), fixed(target, 3)))
 }
 
-fn largest_survived(vehicle: &Vehicle, cascade: &CascadeSpec, axis: usize, p: &CascadeStepProblem) -> Result<SurvivedStep, SimulationError> {
+fn largest_survived(
+    vehicle: &Vehicle,
+    cascade: &CascadeSpec,
+    axis: usize,
+    p: &CascadeStepProblem,
+) -> Result<SurvivedStep, SimulationError> {
     let s = p.saturation;
     let settings = LoopSettings { horizon: s.horizon, ..p.flight.settings() };
     let trial = |size: f64| -> Result<Option<String>, SimulationError> {
@@ -178,7 +204,13 @@ fn largest_survived(vehicle: &Vehicle, cascade: &CascadeSpec, axis: usize, p: &C
         Ok(failure(&run, axis, START[axis] + size, size))
     };
     let name = ["x", "y", "z"][axis].to_string();
-    let result = |survived, failed, failure| SurvivedStep { axis: name.clone(), saturated: cascade.saturated(), survived, failed, failure };
+    let result = |survived, failed, failure| SurvivedStep {
+        axis: name.clone(),
+        saturated: cascade.saturated(),
+        survived,
+        failed,
+        failure,
+    };
     if trial(s.largest_step)?.is_none() {
         return Ok(result(Some(s.largest_step), None, None));
     }
@@ -204,20 +236,44 @@ fn largest_survived(vehicle: &Vehicle, cascade: &CascadeSpec, axis: usize, p: &C
 // ANCHOR: cascade_steps
 /// Exercises 6.2–6.3: the tilt step of the inner loop, the steps of the whole cascade in x, y
 /// and z, and the largest x and z steps survived with and without saturation.
-pub fn cascade_steps(vehicle: &Vehicle, cascade: &CascadeSpec, problem: &CascadeStepProblem) -> Result<CascadeStepStudy, SimulationError> {
+pub fn cascade_steps(
+    vehicle: &Vehicle,
+    cascade: &CascadeSpec,
+    problem: &CascadeStepProblem,
+) -> Result<CascadeStepStudy, SimulationError> {
     let settings = problem.flight.settings();
     let mut steps = Vec::new();
     let tilt = problem.tilt_step_deg.to_radians();
     let mut inner = AttitudeController::new(vehicle, cascade.attitude_settings());
     let reference = SVector::<f64, 4>::new(tilt, 0.0, 0.0, START[2]);
-    let run = fly(ModelKind::Nonlinear, vehicle, &mut inner, &step_reference(reference), hovering_at(START), settings)?;
-    let metrics = ChannelMetrics { channel: "φ".into(), reference: tilt, metrics: step_metrics(&run.log.times, &run.log.channel("φ").unwrap_or_default(), tilt).ok() };
-    steps.push(TuningStep { name: format!("roll {}° (inner loop)", fixed(problem.tilt_step_deg, 0)), run, metrics });
+    let run = fly(
+        ModelKind::Nonlinear,
+        vehicle,
+        &mut inner,
+        &step_reference(reference),
+        hovering_at(START),
+        settings,
+    )?;
+    let metrics = ChannelMetrics {
+        channel: "φ".into(),
+        reference: tilt,
+        metrics: step_metrics(&run.log.times, &run.log.channel("φ").unwrap_or_default(), tilt).ok(),
+    };
+    steps.push(TuningStep {
+        name: format!("roll {}° (inner loop)", fixed(problem.tilt_step_deg, 0)),
+        run,
+        metrics,
+    });
     for (axis, name) in ["x", "y", "z"].iter().enumerate() {
         let size = problem.position_step;
         let run = position_step(vehicle, cascade, axis, size, settings)?;
-        let values: Vec<f64> = run.log.channel(name).unwrap_or_default().iter().map(|v| v - START[axis]).collect();
-        let metrics = ChannelMetrics { channel: name.to_string(), reference: size, metrics: step_metrics(&run.log.times, &values, size).ok() };
+        let values: Vec<f64> =
+            run.log.channel(name).unwrap_or_default().iter().map(|v| v - START[axis]).collect();
+        let metrics = ChannelMetrics {
+            channel: name.to_string(),
+            reference: size,
+            metrics: step_metrics(&run.log.times, &values, size).ok(),
+        };
         steps.push(TuningStep { name: format!("{name} by {} m", fixed(size, 0)), run, metrics });
     }
     let mut saturation = Vec::new();
@@ -232,27 +288,55 @@ pub fn cascade_steps(vehicle: &Vehicle, cascade: &CascadeSpec, problem: &Cascade
         for version in [cascade.clone(), cascade.without_saturation()] {
             let run = position_step(vehicle, &version, 0, size, settings)?;
             let values: Vec<f64> = run.log.channel("x").unwrap_or_default();
-            let metrics = ChannelMetrics { channel: "x".into(), reference: size, metrics: step_metrics(&run.log.times, &values, size).ok() };
-            let name = format!("x by {} m, {}", fixed(size, 3), if version.saturated() { "saturated" } else { "not saturated" });
+            let metrics = ChannelMetrics {
+                channel: "x".into(),
+                reference: size,
+                metrics: step_metrics(&run.log.times, &values, size).ok(),
+            };
+            let name = format!(
+                "x by {} m, {}",
+                fixed(size, 3),
+                if version.saturated() { "saturated" } else { "not saturated" }
+            );
             comparison.push(TuningStep { name, run, metrics });
         }
     }
     let psi = problem.heading_deg.to_radians();
     let mut heading = Vec::new();
     for rotation in [HeadingRotation::Transposed, HeadingRotation::AsGiven] {
-        heading.push((rotation, heading_step(vehicle, cascade, rotation, psi, 0, problem.heading_step, settings)?));
+        heading.push((
+            rotation,
+            heading_step(vehicle, cascade, rotation, psi, 0, problem.heading_step, settings)?,
+        ));
     }
-    Ok(CascadeStepStudy { vehicle: vehicle.name.clone(), cascade: cascade.clone(), problem: problem.clone(), steps, saturation, heading, comparison })
+    Ok(CascadeStepStudy {
+        vehicle: vehicle.name.clone(),
+        cascade: cascade.clone(),
+        problem: problem.clone(),
+        steps,
+        saturation,
+        heading,
+        comparison,
+    })
 }
 // ANCHOR_END: cascade_steps
 
 impl fmt::Display for CascadeStepStudy {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let p = &self.problem;
-        writeln!(f, "The cascade of report §6.2–6.3, tuned: steps from hover at (0, 0, 1) m, nonlinear model")?;
+        writeln!(
+            f,
+            "The cascade of report §6.2–6.3, tuned: steps from hover at (0, 0, 1) m, nonlinear model"
+        )?;
         writeln!(f, "vehicle: {}", self.vehicle)?;
         write!(f, "{}", self.cascade)?;
-        writeln!(f, "controller every {} s, RK4 step {} s, {} s per step", fixed(p.flight.control_period, 3), fixed(p.flight.integrator_step, 3), fixed(p.flight.horizon, 1))?;
+        writeln!(
+            f,
+            "controller every {} s, RK4 step {} s, {} s per step",
+            fixed(p.flight.control_period, 3),
+            fixed(p.flight.integrator_step, 3),
+            fixed(p.flight.horizon, 1)
+        )?;
         writeln!(f)?;
         writeln!(f, "{METRICS_HEADER}")?;
         for s in &self.steps {
@@ -271,12 +355,20 @@ impl fmt::Display for CascadeStepStudy {
             sp.bisections
         )?;
         writeln!(f, "survived = flies the whole {} s and ends within 2 % of the step", fixed(sp.horizon, 1))?;
-        writeln!(f, "axis  position loop       largest survived [m]  smallest failed [m]  how the failed one ended")?;
+        writeln!(
+            f,
+            "axis  position loop       largest survived [m]  smallest failed [m]  how the failed one ended"
+        )?;
         for s in &self.saturation {
             let version = if s.saturated { "saturated" } else { "not saturated" };
             let survived = s.survived.map_or("none".to_string(), |v| fixed(v, 3).to_string());
             let failed = s.failed.map_or("none tried".to_string(), |v| fixed(v, 3).to_string());
-            writeln!(f, "{:<5} {version:<19} {survived:>20} {failed:>20}  {}", s.axis, s.failure.as_deref().unwrap_or("-"))?;
+            writeln!(
+                f,
+                "{:<5} {version:<19} {survived:>20} {failed:>20}  {}",
+                s.axis,
+                s.failure.as_deref().unwrap_or("-")
+            )?;
         }
         writeln!(f)?;
         writeln!(
@@ -296,9 +388,17 @@ impl fmt::Display for CascadeStepStudy {
             let largest = y.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             let outcome = match &run.outcome {
                 crate::sim::Outcome::Completed => "completed".to_string(),
-                crate::sim::Outcome::Stopped { t, reason } => format!("stopped at t = {} s: {reason}", fixed(*t, 2)),
+                crate::sim::Outcome::Stopped { t, reason } => {
+                    format!("stopped at t = {} s: {reason}", fixed(*t, 2))
+                }
             };
-            writeln!(f, "{label:<26} {:>16} {:>17} {:>16}  {outcome}", fixed(last[0], 3), fixed(last[1], 3), fixed(largest, 3))?;
+            writeln!(
+                f,
+                "{label:<26} {:>16} {:>17} {:>16}  {outcome}",
+                fixed(last[0], 3),
+                fixed(last[1], 3),
+                fixed(largest, 3)
+            )?;
         }
         Ok(())
     }

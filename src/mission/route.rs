@@ -139,7 +139,11 @@ mod tests {
         x[0] = 1.0;
         progress.check(3.0, &x);
         assert_eq!(route.arrival(), Some(3.0));
-        assert_eq!(RouteReference(&route).at(9.0), SVector::<f64, 4>::new(1.0, 1.0, 1.0, 0.0), "the last one is held");
+        assert_eq!(
+            RouteReference(&route).at(9.0),
+            SVector::<f64, 4>::new(1.0, 1.0, 1.0, 0.0),
+            "the last one is held"
+        );
     }
 
     #[test]

@@ -50,7 +50,11 @@ impl<'a> Tracker<'a> {
         for loop_ in [&mut attitude.roll, &mut attitude.pitch] {
             loop_.derivative_of = DerivativeOf::Error;
         }
-        Self { trajectory, attitude: AttitudeController::new(vehicle, attitude), pids: position.map(Pid::new) }
+        Self {
+            trajectory,
+            attitude: AttitudeController::new(vehicle, attitude),
+            pids: position.map(Pid::new),
+        }
     }
 
     /// Position, velocity and acceleration of the trajectory at `t` (held after its end).
@@ -90,7 +94,8 @@ impl Controller<12, 4, 4> for Tracker<'_> {
     fn update(&mut self, t: f64, x: &EulerState, _r: &SVector<f64, 4>, dt: f64) -> RotorSpeeds {
         let [p, v, a] = self.reference(t);
         // The D term acts on the measured rate relative to the reference's: K_d (ṗ_r − ṗ).
-        let demand: [f64; 3] = std::array::from_fn(|i| a[i] + self.pids[i].update(p[i] - x[i], x[3 + i] - v[i], dt));
+        let demand: [f64; 3] =
+            std::array::from_fn(|i| a[i] + self.pids[i].update(p[i] - x[i], x[3 + i] - v[i], dt));
         let (roll, pitch) = exact_tilts(demand, x[8], self.attitude.vehicle.gravity);
         let [roll, pitch, yaw] = self.attitude.angular_accelerations(x, [roll, pitch, 0.0], dt);
         self.attitude.allocate(x, [roll, pitch, yaw, demand[2]])

@@ -137,7 +137,9 @@ impl Model<12> for LinearModel {
             position: at(0),
             velocity: at(3),
             euler: at(6),
-            quaternion: zyx_quaternion(phi, theta, psi).map(|q| q.components()).unwrap_or([1.0, 0.0, 0.0, 0.0]),
+            quaternion: zyx_quaternion(phi, theta, psi)
+                .map(|q| q.components())
+                .unwrap_or([1.0, 0.0, 0.0, 0.0]),
             body_rate: at(9),
         }
     }

@@ -318,8 +318,10 @@ impl OpenLoopStudy {
             let (euler_model, quaternion_model) = (EulerModel { vehicle }, QuaternionModel { vehicle });
             let input = hold(r.rotor_speeds);
             let x0q = QuaternionModel::state_from([0.0; 3], [0.0; 3]);
-            let euler = simulate(&euler_model, &input, rest_euler(), r.horizon, r.sample_step, spec.dopri5())?;
-            let quaternion = simulate(&quaternion_model, &input, x0q, r.horizon, r.sample_step, spec.dopri5())?;
+            let euler =
+                simulate(&euler_model, &input, rest_euler(), r.horizon, r.sample_step, spec.dopri5())?;
+            let quaternion =
+                simulate(&quaternion_model, &input, x0q, r.horizon, r.sample_step, spec.dopri5())?;
             let quaternion_rk4 = simulate(
                 &quaternion_model,
                 &input,
@@ -328,8 +330,14 @@ impl OpenLoopStudy {
                 r.sample_step,
                 Integrator::Rk4 { step: r.rk4_step },
             )?;
-            let linear =
-                simulate(&LinearModel::new(vehicle), &input, rest_euler(), r.horizon, r.sample_step, spec.dopri5())?;
+            let linear = simulate(
+                &LinearModel::new(vehicle),
+                &input,
+                rest_euler(),
+                r.horizon,
+                r.sample_step,
+                spec.dopri5(),
+            )?;
             let (thrust, torque) = vehicle.thrust_and_torque(&r.rotor_speeds);
             runs.push(RunResult {
                 spec: r.clone(),
@@ -527,7 +535,12 @@ mod tests {
     #[test]
     fn small_input_samples_are_bounded_where_they_are_read() {
         let e = with_small_input_step(1e-9).unwrap_err().to_string();
-        assert!(e.starts_with("open_loop.toml:") && e.contains("small_input.sample_step") && e.contains("expected at most 100000 samples"), "{e}");
+        assert!(
+            e.starts_with("open_loop.toml:")
+                && e.contains("small_input.sample_step")
+                && e.contains("expected at most 100000 samples"),
+            "{e}"
+        );
         assert!(with_small_input_step(0.01).is_ok());
     }
 }

@@ -122,7 +122,16 @@ fn unit_direction(degrees: f64) -> (f64, f64) {
     let eighths = degrees / 45.0;
     if eighths == eighths.round() {
         let h = std::f64::consts::FRAC_1_SQRT_2;
-        const TABLE: [(f64, f64); 8] = [(1.0, 0.0), (0.0, 0.0), (0.0, 1.0), (0.0, 0.0), (-1.0, 0.0), (0.0, 0.0), (0.0, -1.0), (0.0, 0.0)];
+        const TABLE: [(f64, f64); 8] = [
+            (1.0, 0.0),
+            (0.0, 0.0),
+            (0.0, 1.0),
+            (0.0, 0.0),
+            (-1.0, 0.0),
+            (0.0, 0.0),
+            (0.0, -1.0),
+            (0.0, 0.0),
+        ];
         let k = (eighths as i64).rem_euclid(8) as usize;
         if k % 2 == 1 {
             let (cx, cy) = [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)][k / 2];
@@ -240,7 +249,8 @@ impl Vehicle {
     /// Total thrust T [N] (along body z) and body torque τ [N m] at rotor speeds Ω [rad/s].
     #[inline]
     pub fn thrust_and_torque(&self, omega: &[f64; 4]) -> (f64, Vector3<f64>) {
-        let squares = Vector4::new(omega[0] * omega[0], omega[1] * omega[1], omega[2] * omega[2], omega[3] * omega[3]);
+        let squares =
+            Vector4::new(omega[0] * omega[0], omega[1] * omega[1], omega[2] * omega[2], omega[3] * omega[3]);
         let u = self.mixing * squares;
         (u[0], Vector3::new(u[1], u[2], u[3]))
     }
@@ -252,7 +262,8 @@ impl Vehicle {
     pub fn allocate(&self, thrust: f64, torque: &Vector3<f64>) -> Allocation {
         let wanted = self.allocation * Vector4::new(thrust, torque.x, torque.y, torque.z);
         let max_square = self.max_rotor_speed.map_or(f64::INFINITY, |w| w * w);
-        let mut out = Allocation { rotor_speeds: [0.0; 4], wanted_squares: wanted.into(), clamped: [false; 4] };
+        let mut out =
+            Allocation { rotor_speeds: [0.0; 4], wanted_squares: wanted.into(), clamped: [false; 4] };
         for i in 0..4 {
             let square = wanted[i].clamp(0.0, max_square);
             out.clamped[i] = square != wanted[i];
@@ -329,11 +340,19 @@ fn invertible(m: &Matrix4<f64>) -> Option<Matrix4<f64>> {
 fn check(v: &VehicleFile, file: &DataFile) -> Result<(), DataError> {
     let positive = |field: &str, x: f64, what: &str| -> Result<(), DataError> {
         require_finite(file, field, x)?;
-        if x > 0.0 { Ok(()) } else { Err(file.error(field, format!("expected {what} greater than 0, found {x}"))) }
+        if x > 0.0 {
+            Ok(())
+        } else {
+            Err(file.error(field, format!("expected {what} greater than 0, found {x}")))
+        }
     };
     let non_negative = |field: &str, x: f64, what: &str| -> Result<(), DataError> {
         require_finite(file, field, x)?;
-        if x >= 0.0 { Ok(()) } else { Err(file.error(field, format!("expected {what} of at least 0, found {x}"))) }
+        if x >= 0.0 {
+            Ok(())
+        } else {
+            Err(file.error(field, format!("expected {what} of at least 0, found {x}")))
+        }
     };
     if v.name.trim().is_empty() {
         return Err(file.error("name", "expected a name for the airframe, found an empty string"));
@@ -342,7 +361,11 @@ fn check(v: &VehicleFile, file: &DataFile) -> Result<(), DataError> {
     positive("gravity", v.gravity, "a gravitational acceleration in m/s²")?;
     positive("thrust_coefficient", v.thrust_coefficient, "a thrust coefficient k in N s²")?;
     positive("arm_length", v.arm_length, "an arm length in m")?;
-    non_negative("drag_torque_coefficient", v.drag_torque_coefficient, "a drag torque coefficient b in N m s²")?;
+    non_negative(
+        "drag_torque_coefficient",
+        v.drag_torque_coefficient,
+        "a drag torque coefficient b in N m s²",
+    )?;
     for (i, &d) in v.linear_drag.iter().enumerate() {
         non_negative(&format!("linear_drag[{i}]"), d, "a drag coefficient in N s/m")?;
     }

@@ -113,7 +113,8 @@ pub fn hoops_top_view(study: &HoopsStudy) -> XyFigure {
     let mut series = Vec::new();
     let plan = &study.trajectory;
     let (t0, t1) = plan.duration();
-    let planned = (0..=300).map(|k| plan.point(0, t0 + (t1 - t0) * k as f64 / 300.0)).map(|p| (p[0], p[1])).collect();
+    let planned =
+        (0..=300).map(|k| plan.point(0, t0 + (t1 - t0) * k as f64 / 300.0)).map(|p| (p[0], p[1])).collect();
     series.push(Series::dots("planned trajectory", planned).coloured(6));
     for (i, f) in study.flights.iter().enumerate() {
         let log = &f.flight.run.log;
@@ -131,7 +132,12 @@ pub fn hoops_top_view(study: &HoopsStudy) -> XyFigure {
         let (a, b) = (c + h.radius * across, c - h.radius * across);
         series.push(Series::line(h.name.clone(), vec![(a.x, a.y), (b.x, b.y)]).coloured(3));
     }
-    let mut figure = XyFigure::new("Four hoops from above (report §7.3): corridors, plan and flights", "x [m]", "y [m]", series);
+    let mut figure = XyFigure::new(
+        "Four hoops from above (report §7.3): corridors, plan and flights",
+        "x [m]",
+        "y [m]",
+        series,
+    );
     figure.boxes = study
         .snap
         .corridors
@@ -149,7 +155,13 @@ pub fn hoops_top_view(study: &HoopsStudy) -> XyFigure {
 pub fn hoops_over_time(study: &HoopsStudy) -> TimeSeriesFigure {
     let plan = &study.trajectory;
     let (t0, t1) = plan.duration();
-    let mut heights = vec![Series::dots("planned z", (0..=300).map(|k| t0 + (t1 - t0) * k as f64 / 300.0).map(|t| (t, plan.point(0, t)[2])).collect()).coloured(6)];
+    let mut heights = vec![
+        Series::dots(
+            "planned z",
+            (0..=300).map(|k| t0 + (t1 - t0) * k as f64 / 300.0).map(|t| (t, plan.point(0, t)[2])).collect(),
+        )
+        .coloured(6),
+    ];
     let mut errors = Vec::new();
     for (i, f) in study.flights.iter().enumerate() {
         let label = if f.feed_forward { "with feed-forward" } else { "as the report did" };
@@ -159,7 +171,12 @@ pub fn hoops_over_time(study: &HoopsStudy) -> TimeSeriesFigure {
         let distance = f.flight.error_distances();
         errors.push(Series::line(format!("distance {label}"), distance).coloured(i));
     }
-    let rims: Vec<(f64, f64)> = study.hoops.iter().zip(&study.hoop_times).flat_map(|(h, &t)| [(t, h.centre[2] - h.radius), (t, h.centre[2] + h.radius)]).collect();
+    let rims: Vec<(f64, f64)> = study
+        .hoops
+        .iter()
+        .zip(&study.hoop_times)
+        .flat_map(|(h, &t)| [(t, h.centre[2] - h.radius), (t, h.centre[2] + h.radius)])
+        .collect();
     heights.push(Series::dots("hoop rims (bottom, top) at the planned pass", rims).coloured(3));
     TimeSeriesFigure::new("Through the hoops over time (report §7.3)", "t [s]")
         .panel("z [m]", heights)
@@ -178,7 +195,12 @@ pub fn onboard_views(study: &OnboardStudy) -> XyFigure {
         let (x, y) = (log.channel("x").unwrap_or_default(), log.channel("y").unwrap_or_default());
         series.push(Series::line(run.name.clone(), x.into_iter().zip(y).collect()).coloured(i));
     }
-    let mut figure = XyFigure::new("Report §7.1 from above: the maze route in the cage, flown two ways", "x [m]", "y [m]", series);
+    let mut figure = XyFigure::new(
+        "Report §7.1 from above: the maze route in the cage, flown two ways",
+        "x [m]",
+        "y [m]",
+        series,
+    );
     figure.legend = LegendAt::Below;
     figure.size = (640, 720);
     figure
@@ -188,16 +210,26 @@ pub fn onboard_views(study: &OnboardStudy) -> XyFigure {
 /// it is flying to.
 pub fn onboard_over_time(study: &OnboardStudy) -> TimeSeriesFigure {
     let end = study.runs.iter().filter_map(|r| r.flight.run.log.times.last().copied()).fold(0.0, f64::max);
-    let waypoint = |t: f64| study.waypoints[((t / study.segment).floor().max(0.0) as usize).min(study.waypoints.len() - 1)];
+    let waypoint = |t: f64| {
+        study.waypoints[((t / study.segment).floor().max(0.0) as usize).min(study.waypoints.len() - 1)]
+    };
     let samples: Vec<f64> = (0..=600).map(|k| end * k as f64 / 600.0).collect();
     let hold_end = study.segment * study.waypoints.len() as f64;
-    let planned: Vec<(f64, f64)> = samples.iter().filter(|&&t| t < hold_end).map(|&t| (t, waypoint(t)[2])).collect();
+    let planned: Vec<(f64, f64)> =
+        samples.iter().filter(|&&t| t < hold_end).map(|&t| (t, waypoint(t)[2])).collect();
     let mut heights = vec![Series::line("waypoint z", planned).coloured(6)];
     let mut distances = Vec::new();
     for (i, run) in study.runs.iter().enumerate() {
         let log = &run.flight.run.log;
-        let (x, y, z) = (log.channel("x").unwrap_or_default(), log.channel("y").unwrap_or_default(), log.channel("z").unwrap_or_default());
-        heights.push(Series::line(run.name.clone(), log.times.iter().copied().zip(z.iter().copied()).collect()).coloured(i));
+        let (x, y, z) = (
+            log.channel("x").unwrap_or_default(),
+            log.channel("y").unwrap_or_default(),
+            log.channel("z").unwrap_or_default(),
+        );
+        heights.push(
+            Series::line(run.name.clone(), log.times.iter().copied().zip(z.iter().copied()).collect())
+                .coloured(i),
+        );
         let d = log
             .times
             .iter()

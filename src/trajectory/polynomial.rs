@@ -200,7 +200,11 @@ pub fn boundary_value_polynomial(
 }
 
 /// The checked conditions as the linear system C a = b that [`boundary_value_polynomial`] solves.
-fn linear_system(start: &[f64], end: &[f64], duration: f64) -> Result<(DMatrix<f64>, DVector<f64>), TrajectoryError> {
+fn linear_system(
+    start: &[f64],
+    end: &[f64],
+    duration: f64,
+) -> Result<(DMatrix<f64>, DVector<f64>), TrajectoryError> {
     if !(duration.is_finite() && duration > 0.0) {
         return Err(TrajectoryError::NonPositiveDuration(duration));
     }

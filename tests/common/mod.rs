@@ -102,7 +102,11 @@ pub fn assert_bad_input_with(example: &str, flag: &str, file_name: &str, text: &
 /// regression files (a failing case is printed, never written next to the tests, where it would
 /// be an untracked file in a student's checkout).
 pub fn property_config(cases: u32) -> proptest::test_runner::Config {
-    proptest::test_runner::Config { cases, failure_persistence: None, ..proptest::test_runner::Config::default() }
+    proptest::test_runner::Config {
+        cases,
+        failure_persistence: None,
+        ..proptest::test_runner::Config::default()
+    }
 }
 
 /// A computed value against the expected one, within `tolerance`, with a message that names the
@@ -131,7 +135,11 @@ pub fn report_note(what: &str, data_file: &str) -> String {
 /// the report's value, what the data gives now, and [`report_note`].
 #[track_caller]
 pub fn assert_report<T: PartialEq + std::fmt::Debug>(what: &str, got: T, report: T, data_file: &str) {
-    assert!(got == report, "{what}: the report gives {report:?}, the data gives {got:?}.\n{}", report_note(what, data_file));
+    assert!(
+        got == report,
+        "{what}: the report gives {report:?}, the data gives {got:?}.\n{}",
+        report_note(what, data_file)
+    );
 }
 
 /// A value of our answer on the bundled data that a page states in words (an erratum's "11

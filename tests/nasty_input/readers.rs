@@ -14,7 +14,10 @@ pub type Reader = fn(&Path) -> Result<Result<String, String>, DataError>;
 /// Every data reader, with the bundled file it is tried on and the entry point whose printed
 /// answer must stay finite. `Ok(Err(_))` is a refusal by the entry point (fine: no panic, no NaN).
 pub fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
-    use uas::mission::{AggressiveProblem, CascadeSpec, CascadeStepProblem, MazeFlightProblem, aggressive_maze, cascade_steps, maze_flight};
+    use uas::mission::{
+        AggressiveProblem, CascadeSpec, CascadeStepProblem, MazeFlightProblem, aggressive_maze,
+        cascade_steps, maze_flight,
+    };
     use uas::model::{HoverStudy, OpenLoopSpec, OpenLoopStudy, TermsProblem, Vehicle, model_terms};
     use uas::rotation::exercises::*;
     use uas::search::{Algorithm, Graph, Grid, check_heuristic, compare_planners, endpoints, trace};
@@ -33,7 +36,9 @@ pub fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
     /// Both maze readers' entry point: the planners compared between the maze's endpoints.
     fn maze_answer(p: &Path) -> Result<Result<String, String>, DataError> {
         let g = Grid::load(p)?;
-        Ok(endpoints(&g, None, None).map_err(|e| e.to_string()).and_then(|(s, t)| shown(compare_planners(&g, s, t))))
+        Ok(endpoints(&g, None, None)
+            .map_err(|e| e.to_string())
+            .and_then(|(s, t)| shown(compare_planners(&g, s, t))))
     }
     vec![
         (
@@ -74,19 +79,34 @@ pub fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
         (
             "attitude step",
             "attitude_step.toml",
-            |p| Ok(shown(uas::control::attitude_steps(&vehicle(), &uas::control::AttitudeStepProblem::load(p)?))),
+            |p| {
+                Ok(shown(uas::control::attitude_steps(
+                    &vehicle(),
+                    &uas::control::AttitudeStepProblem::load(p)?,
+                )))
+            },
             8,
         ),
         (
             "position step",
             "position_step.toml",
-            |p| Ok(shown(uas::control::position_steps(&vehicle(), &uas::control::PositionStepProblem::load(p)?))),
+            |p| {
+                Ok(shown(uas::control::position_steps(
+                    &vehicle(),
+                    &uas::control::PositionStepProblem::load(p)?,
+                )))
+            },
             8,
         ),
         (
             "ziegler nichols",
             "ziegler_nichols.toml",
-            |p| Ok(shown(uas::control::ziegler_nichols_tuning(&vehicle(), &uas::control::TuningProblem::load(p)?))),
+            |p| {
+                Ok(shown(uas::control::ziegler_nichols_tuning(
+                    &vehicle(),
+                    &uas::control::TuningProblem::load(p)?,
+                )))
+            },
             8,
         ),
         ("quintic", "quintic.toml", |p| Ok(shown(PolynomialProblem::load(p)?.solve())), CASES),
@@ -117,18 +137,8 @@ pub fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
             },
             CASES,
         ),
-        (
-            "maze",
-            "maze-route.txt",
-            maze_answer,
-            CASES,
-        ),
-        (
-            "maze 3d",
-            "maze-3d.txt",
-            maze_answer,
-            CASES,
-        ),
+        ("maze", "maze-route.txt", maze_answer, CASES),
+        ("maze 3d", "maze-3d.txt", maze_answer, CASES),
         ("zxz", "zxz_matrix.toml", |p| Ok(shown(ZxzProblem::load(p)?.solve())), CASES),
         ("vector pair", "vector_to_vector.toml", |p| Ok(shown(VectorPairProblem::load(p)?.solve())), CASES),
         ("compose", "quaternion_compose.toml", |p| Ok(shown(ComposeProblem::load(p)?.solve())), CASES),
@@ -140,18 +150,52 @@ pub fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
             CASES,
         ),
         ("gimbal", "gimbal_lock.toml", |p| Ok(shown(GimbalProblem::load(p)?.solve())), CASES),
-        ("maze flight", "maze_flight.toml", |p| Ok(shown(maze_flight(&maze_vehicle(), &CascadeSpec::bundled().unwrap(), &MazeFlightProblem::load(p)?))), 8),
-        ("maze flight 3d", "maze_flight_3d.toml", |p| Ok(shown(maze_flight(&maze_vehicle(), &CascadeSpec::bundled().unwrap(), &MazeFlightProblem::load(p)?))), 8),
+        (
+            "maze flight",
+            "maze_flight.toml",
+            |p| {
+                Ok(shown(maze_flight(
+                    &maze_vehicle(),
+                    &CascadeSpec::bundled().unwrap(),
+                    &MazeFlightProblem::load(p)?,
+                )))
+            },
+            8,
+        ),
+        (
+            "maze flight 3d",
+            "maze_flight_3d.toml",
+            |p| {
+                Ok(shown(maze_flight(
+                    &maze_vehicle(),
+                    &CascadeSpec::bundled().unwrap(),
+                    &MazeFlightProblem::load(p)?,
+                )))
+            },
+            8,
+        ),
         (
             "cascade gains",
             "maze-cascade.toml",
-            |p| Ok(shown(maze_flight(&maze_vehicle(), &CascadeSpec::load(p)?, &MazeFlightProblem::load(bundled_data("maze_flight.toml")).unwrap()))),
+            |p| {
+                Ok(shown(maze_flight(
+                    &maze_vehicle(),
+                    &CascadeSpec::load(p)?,
+                    &MazeFlightProblem::load(bundled_data("maze_flight.toml")).unwrap(),
+                )))
+            },
             8,
         ),
         (
             "aggressive maze",
             "aggressive_maze.toml",
-            |p| Ok(shown(aggressive_maze(&maze_vehicle(), &CascadeSpec::bundled().unwrap(), &AggressiveProblem::load(p)?))),
+            |p| {
+                Ok(shown(aggressive_maze(
+                    &maze_vehicle(),
+                    &CascadeSpec::bundled().unwrap(),
+                    &AggressiveProblem::load(p)?,
+                )))
+            },
             8,
         ),
         (
@@ -163,7 +207,13 @@ pub fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
         (
             "cascade steps",
             "cascade_steps.toml",
-            |p| Ok(shown(cascade_steps(&maze_vehicle(), &CascadeSpec::bundled().unwrap(), &CascadeStepProblem::load(p)?))),
+            |p| {
+                Ok(shown(cascade_steps(
+                    &maze_vehicle(),
+                    &CascadeSpec::bundled().unwrap(),
+                    &CascadeStepProblem::load(p)?,
+                )))
+            },
             8,
         ),
         (
@@ -213,11 +263,18 @@ pub fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
                 let v = Vehicle::load(bundled_data("crazyflie-with-markers.toml")).unwrap();
                 let gains = uas::hardware::AcceptanceProblem::load(bundled_data("acceptance.toml")).unwrap();
                 let (thrust, _) = uas::hardware::ThrustPwmProblem::bundled().unwrap();
-                Ok(FlightPlan::from_route(&route, 3.0, &problem).map_err(|e| e.to_string()).and_then(|plan| {
-                    let run = uas::hardware::dry_run(&v, &gains, thrust.firmware, &plan, 50.0).map_err(|e| e.to_string())?;
-                    let last = run.setpoints.last().map(|s| s.position[2]).unwrap_or_default();
-                    Ok(format!("{} setpoints, touchdown at t = {:.3} s, z = {last:.3} m", run.setpoints.len(), run.touchdown))
-                }))
+                Ok(FlightPlan::from_route(&route, 3.0, &problem).map_err(|e| e.to_string()).and_then(
+                    |plan| {
+                        let run = uas::hardware::dry_run(&v, &gains, thrust.firmware, &plan, 50.0)
+                            .map_err(|e| e.to_string())?;
+                        let last = run.setpoints.last().map(|s| s.position[2]).unwrap_or_default();
+                        Ok(format!(
+                            "{} setpoints, touchdown at t = {:.3} s, z = {last:.3} m",
+                            run.setpoints.len(),
+                            run.touchdown
+                        ))
+                    },
+                ))
             },
             8,
         ),
@@ -230,14 +287,22 @@ pub fn readers() -> Vec<(&'static str, &'static str, Reader, u32)> {
                 let firmware = FirmwareGains::load(p)?;
                 let (mocap, pairs, maze) = uas::hardware::MocapProblem::bundled().unwrap();
                 let route = uas::hardware::mocap_calibration(&mocap, &pairs, &maze).unwrap().route;
-                let plan = FlightPlan::from_route(&route, 3.0, &FlightPlanProblem::bundled().unwrap()).unwrap();
+                let plan =
+                    FlightPlan::from_route(&route, 3.0, &FlightPlanProblem::bundled().unwrap()).unwrap();
                 let v = Vehicle::load(bundled_data("crazyflie-with-markers.toml")).unwrap();
                 let gains = uas::hardware::AcceptanceProblem::load(bundled_data("acceptance.toml")).unwrap();
                 let (thrust, _) = uas::hardware::ThrustPwmProblem::bundled().unwrap();
-                Ok(shown(firmware_in_the_loop(&v, &gains, thrust.firmware, &firmware, &plan, 50.0, Tamper::NONE)))
+                Ok(shown(firmware_in_the_loop(
+                    &v,
+                    &gains,
+                    thrust.firmware,
+                    &firmware,
+                    &plan,
+                    50.0,
+                    Tamper::NONE,
+                )))
             },
             8,
         ),
     ]
 }
-

@@ -236,9 +236,25 @@ mod tilt_references {
     #[test]
     fn the_demand_is_turned_into_the_heading_frame() {
         // Facing +y, world +x is to the vehicle's right: a roll to the right.
-        tilts(0.1 * G, 0.0, 90.0, HeadingRotation::Transposed, 0.1, 0.0, "a = (0.1 g, 0), ψ = 90°: +x is to the right");
+        tilts(
+            0.1 * G,
+            0.0,
+            90.0,
+            HeadingRotation::Transposed,
+            0.1,
+            0.0,
+            "a = (0.1 g, 0), ψ = 90°: +x is to the right",
+        );
         // Facing +y, world +y is forward.
-        tilts(0.0, 0.1 * G, 90.0, HeadingRotation::Transposed, 0.0, 0.1, "a = (0, 0.1 g), ψ = 90°: +y is forward");
+        tilts(
+            0.0,
+            0.1 * G,
+            90.0,
+            HeadingRotation::Transposed,
+            0.0,
+            0.1,
+            "a = (0, 0.1 g), ψ = 90°: +y is forward",
+        );
     }
 
     #[test]

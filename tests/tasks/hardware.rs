@@ -100,7 +100,13 @@ mod judge_step {
         let s = (target - start).signum();
         let v = t
             .iter()
-            .map(|&t| if t < 1.0 { start + (target + s * peak - start) * t } else { target + s * peak * (-(t - 1.0) * 3.0).exp() })
+            .map(|&t| {
+                if t < 1.0 {
+                    start + (target + s * peak - start) * t
+                } else {
+                    target + s * peak * (-(t - 1.0) * 3.0).exp()
+                }
+            })
             .collect();
         (t, v)
     }
@@ -114,7 +120,12 @@ mod judge_step {
         assert!(verdict.passed, "0.2 m under the 0.3 m allowed, settled: the step must pass");
         let (t, v) = step(1.0, 0.0, 0.2);
         let verdict = judge_step(&t, &v, 0.0, 0.3);
-        close(verdict.overshoot, 0.2, 1e-9, "a step 1 → 0 m that dips to −0.2 m: overshoot (along the step's direction) [m]");
+        close(
+            verdict.overshoot,
+            0.2,
+            1e-9,
+            "a step 1 → 0 m that dips to −0.2 m: overshoot (along the step's direction) [m]",
+        );
     }
 
     #[test]

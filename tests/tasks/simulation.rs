@@ -8,19 +8,34 @@ mod waypoint_switch {
     #[track_caller]
     fn next_is(current: usize, tolerance: f64, position: [f64; 3], want: usize, what: &str) {
         let got = next_waypoint(current, &ROUTE, tolerance, position);
-        assert_eq!(got, want, "{what}: heading for waypoint {current}, expected the index {want} next, got {got}");
+        assert_eq!(
+            got, want,
+            "{what}: heading for waypoint {current}, expected the index {want} next, got {got}"
+        );
     }
 
     #[test]
     fn it_moves_on_within_the_tolerance_only() {
         next_is(1, 0.1, [0.85, 0.0, 1.0], 1, "0.15 m from waypoint 1 (1, 0, 1), tolerance 0.1 m: not yet");
         next_is(1, 0.1, [0.95, 0.0, 1.0], 2, "0.05 m from waypoint 1 (1, 0, 1), tolerance 0.1 m: move on");
-        next_is(1, 0.25, [0.85, 0.2, 1.0], 2, "exactly 0.25 m from waypoint 1, tolerance 0.25 m: within means at most");
+        next_is(
+            1,
+            0.25,
+            [0.85, 0.2, 1.0],
+            2,
+            "exactly 0.25 m from waypoint 1, tolerance 0.25 m: within means at most",
+        );
     }
 
     #[test]
     fn the_distance_counts_all_three_axes() {
-        next_is(1, 0.1, [1.0, 0.0, 0.8], 1, "0.2 m below waypoint 1 (1, 0, 1), tolerance 0.1 m: the height counts too");
+        next_is(
+            1,
+            0.1,
+            [1.0, 0.0, 0.8],
+            1,
+            "0.2 m below waypoint 1 (1, 0, 1), tolerance 0.1 m: the height counts too",
+        );
         next_is(
             1,
             0.1,
@@ -33,7 +48,13 @@ mod waypoint_switch {
     #[test]
     fn one_waypoint_per_instant_and_none_after_the_last() {
         // At waypoint 1, with waypoint 2 also within a large tolerance: one step only.
-        next_is(1, 5.0, [1.0, 0.0, 1.0], 2, "within the tolerance of waypoints 1 and 2 at once: move on by one");
+        next_is(
+            1,
+            5.0,
+            [1.0, 0.0, 1.0],
+            2,
+            "within the tolerance of waypoints 1 and 2 at once: move on by one",
+        );
         next_is(3, 0.1, [1.0, 1.0, 1.0], 3, "the route is done (current = 3 waypoints): keep the index");
         next_is(0, 0.1, [0.0, 0.0, 1.0], 1, "at waypoint 0: move on to 1");
     }
@@ -55,8 +76,20 @@ mod exact_tilts {
     #[test]
     fn hover_is_level_and_forward_is_atan_of_the_ratio() {
         tilts([0.0, 0.0, 0.0], 0.0, 0.0, 0.0, "a = 0: hover");
-        tilts([G, 0.0, 0.0], 0.0, 0.0, std::f64::consts::FRAC_PI_4, "a = (g, 0, 0), ψ = 0: θ* = atan2(forward, g + a_z)");
-        tilts([3.0, 0.0, 2.0], 0.0, 0.0, 3.0_f64.atan2(G + 2.0), "a = (3, 0, 2), ψ = 0: the climb adds to the up component");
+        tilts(
+            [G, 0.0, 0.0],
+            0.0,
+            0.0,
+            std::f64::consts::FRAC_PI_4,
+            "a = (g, 0, 0), ψ = 0: θ* = atan2(forward, g + a_z)",
+        );
+        tilts(
+            [3.0, 0.0, 2.0],
+            0.0,
+            0.0,
+            3.0_f64.atan2(G + 2.0),
+            "a = (3, 0, 2), ψ = 0: the climb adds to the up component",
+        );
     }
 
     #[test]
@@ -99,16 +132,26 @@ mod step_survived {
     #[test]
     fn a_settled_step_is_survived() {
         let got = failure(&run(0.99, Outcome::Completed), 0, 1.0, 1.0);
-        assert_eq!(got, None, "x ends at 0.99 m for a 1 m step to 1 m (within 2 % of the size): survived, expected None");
+        assert_eq!(
+            got, None,
+            "x ends at 0.99 m for a 1 m step to 1 m (within 2 % of the size): survived, expected None"
+        );
         let got = failure(&run(1.015, Outcome::Completed), 0, 1.0, 1.0);
-        assert_eq!(got, None, "x ends at 1.015 m, 0.015 m past the target of a 1 m step: survived, expected None");
+        assert_eq!(
+            got, None,
+            "x ends at 1.015 m, 0.015 m past the target of a 1 m step: survived, expected None"
+        );
     }
 
     #[test]
     fn an_unsettled_step_says_where_it_ended() {
         let got = failure(&run(0.95, Outcome::Completed), 0, 1.0, 1.0);
         let want = format!("not settled: {} m at the end, {} m asked", fixed(0.95, 3), fixed(1.0, 3));
-        assert_eq!(got.as_deref(), Some(want.as_str()), "x ends at 0.95 m for a 1 m step to 1 m (off by 5 % of the size)");
+        assert_eq!(
+            got.as_deref(),
+            Some(want.as_str()),
+            "x ends at 0.95 m for a 1 m step to 1 m (off by 5 % of the size)"
+        );
         // The band is a fraction of the step's size, not of the target.
         let got = failure(&run(3.05, Outcome::Completed), 0, 3.0, 1.0);
         let want = format!("not settled: {} m at the end, {} m asked", fixed(3.05, 3), fixed(3.0, 3));
@@ -122,13 +165,21 @@ mod step_survived {
     #[test]
     fn the_stepped_axis_is_the_one_judged() {
         let got = failure(&run(0.0, Outcome::Completed), 2, 1.0, 0.5);
-        assert_eq!(got, None, "a z step to 1 m that ends at z = 1 m (x never moved): judge column 2, expected None");
+        assert_eq!(
+            got, None,
+            "a z step to 1 m that ends at z = 1 m (x never moved): judge column 2, expected None"
+        );
     }
 
     #[test]
     fn a_stopped_run_failed_with_its_reason() {
-        let got = failure(&run(1.0, Outcome::Stopped { t: 1.234, reason: StopReason::Diverged }), 0, 1.0, 1.0);
+        let got =
+            failure(&run(1.0, Outcome::Stopped { t: 1.234, reason: StopReason::Diverged }), 0, 1.0, 1.0);
         let want = format!("stopped at t = {} s: {}", fixed(1.234, 2), StopReason::Diverged);
-        assert_eq!(got.as_deref(), Some(want.as_str()), "a run that stopped at t = 1.234 s (diverged), even if it ended on the target");
+        assert_eq!(
+            got.as_deref(),
+            Some(want.as_str()),
+            "a run that stopped at t = 1.234 s (diverged), even if it ended on the target"
+        );
     }
 }

@@ -105,7 +105,9 @@ mod quintic_constraints {
                     c[(r, i)],
                     v,
                     1e-12,
-                    &format!("{what}: C[{r}][{i}], what a_{i} (of t^{i}) adds to derivative {order} at {end}"),
+                    &format!(
+                        "{what}: C[{r}][{i}], what a_{i} (of t^{i}) adds to derivative {order} at {end}"
+                    ),
                 );
             }
         }
@@ -167,7 +169,12 @@ mod snap_cost_matrix {
         close(h[5][5], 4800.0, 1e-9, "degree 5, snap: H[5][5] = ∫ (120 τ)² dτ");
         for i in 0..4 {
             for j in 0..6 {
-                close(h[i][j], 0.0, 0.0, &format!("degree 5, snap: H[{i}][{j}] (τ^{i} has no fourth derivative)"));
+                close(
+                    h[i][j],
+                    0.0,
+                    0.0,
+                    &format!("degree 5, snap: H[{i}][{j}] (τ^{i} has no fourth derivative)"),
+                );
             }
         }
     }
@@ -177,7 +184,12 @@ mod snap_cost_matrix {
         let h = cost_matrix(3, 0);
         for i in 0..4 {
             for j in 0..4 {
-                close(h[i][j], 1.0 / (i + j + 1) as f64, 1e-15, &format!("k = 0: H[{i}][{j}] = ∫ τ^{i} τ^{j} dτ"));
+                close(
+                    h[i][j],
+                    1.0 / (i + j + 1) as f64,
+                    1e-15,
+                    &format!("k = 0: H[{i}][{j}] = ∫ τ^{i} τ^{j} dτ"),
+                );
             }
         }
     }
@@ -203,20 +215,22 @@ mod snap_cost_matrix {
         let h = 1.0 / n as f64;
         let integral: f64 = (0..=n)
             .map(|m| {
-                let w = if m == 0 || m == n { 1.0 } else if m % 2 == 1 { 4.0 } else { 2.0 };
+                let w = if m == 0 || m == n {
+                    1.0
+                } else if m % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
                 w * snap(m as f64 * h).powi(2)
             })
             .sum::<f64>()
             * h
             / 3.0;
         let q = cost_matrix(7, 4);
-        let form: f64 = (0..8).flat_map(|i| (0..8).map(move |j| (i, j))).map(|(i, j)| c[i] * q[i][j] * c[j]).sum();
-        close(
-            form,
-            integral,
-            1e-9 * integral,
-            "cᵀ H c for a degree-7 polynomial must be ∫₀¹ (p⁗(τ))² dτ",
-        );
+        let form: f64 =
+            (0..8).flat_map(|i| (0..8).map(move |j| (i, j))).map(|(i, j)| c[i] * q[i][j] * c[j]).sum();
+        close(form, integral, 1e-9 * integral, "cᵀ H c for a degree-7 polynomial must be ∫₀¹ (p⁗(τ))² dτ");
     }
 }
 
@@ -228,11 +242,17 @@ mod flat_body_axes {
 
     #[track_caller]
     fn axes_are(a: [f64; 3], yaw: f64, norm: f64, x: [f64; 3], y: [f64; 3], z: [f64; 3], what: &str) {
-        let (got_norm, r) = body_axes(a, yaw, G).unwrap_or_else(|e| panic!("{what}: expected axes, got the error {e}"));
+        let (got_norm, r) =
+            body_axes(a, yaw, G).unwrap_or_else(|e| panic!("{what}: expected axes, got the error {e}"));
         close(got_norm, norm, 1e-12, &format!("{what}: ‖a + g e₃‖ [m/s²]"));
         for (col, (name, want)) in [("x_B", x), ("y_B", y), ("z_B", z)].into_iter().enumerate() {
             for i in 0..3 {
-                close(r[(i, col)], want[i], 1e-12, &format!("{what}: component {i} of {name}, column {col} of R_B"));
+                close(
+                    r[(i, col)],
+                    want[i],
+                    1e-12,
+                    &format!("{what}: component {i} of {name}, column {col} of R_B"),
+                );
             }
         }
     }
@@ -265,7 +285,12 @@ mod flat_body_axes {
         for i in 0..3 {
             for j in 0..3 {
                 let want = if i == j { 1.0 } else { 0.0 };
-                close(rtr[(i, j)], want, 1e-12, &format!("a = (1.5, −2, 3), ψ = 0.7: (R_Bᵀ R_B)[{i}][{j}] (unit, orthogonal axes)"));
+                close(
+                    rtr[(i, j)],
+                    want,
+                    1e-12,
+                    &format!("a = (1.5, −2, 3), ψ = 0.7: (R_Bᵀ R_B)[{i}][{j}] (unit, orthogonal axes)"),
+                );
             }
         }
         close(r.determinant(), 1.0, 1e-12, "a = (1.5, −2, 3), ψ = 0.7: det R_B (x_B, y_B, z_B right-handed)");
@@ -274,14 +299,18 @@ mod flat_body_axes {
     #[test]
     fn free_fall_and_a_vertical_heading_are_errors() {
         match body_axes([0.0, 0.0, -G], 0.0, G) {
-            Err(FlatnessError::FreeFall(n)) => close(n, 0.0, 1e-12, "a = −g e₃: the FreeFall error carries ‖a + g e₃‖"),
+            Err(FlatnessError::FreeFall(n)) => {
+                close(n, 0.0, 1e-12, "a = −g e₃: the FreeFall error carries ‖a + g e₃‖")
+            }
             other => panic!("a = −g e₃ (free fall): expected FlatnessError::FreeFall, got {other:?}"),
         }
         match body_axes([G, 0.0, -G], 0.0, G) {
             Err(FlatnessError::HeadingParallel(n)) => {
                 close(n, 0.0, 1e-12, "z_B = x_C: the HeadingParallel error carries ‖z_B × x_C‖")
             }
-            other => panic!("a + g e₃ = (g, 0, 0), ψ = 0 (z_B along x_C): expected FlatnessError::HeadingParallel, got {other:?}"),
+            other => panic!(
+                "a + g e₃ = (g, 0, 0), ψ = 0 (z_B along x_C): expected FlatnessError::HeadingParallel, got {other:?}"
+            ),
         }
     }
 }
@@ -295,19 +324,32 @@ mod box_distance {
 
     #[track_caller]
     fn distance_is(p: [f64; 3], want: f64, what: &str) {
-        close(outside(&p, &LOWER, &UPPER), want, 1e-12, &format!("the box (0, 0, 0)–(2, 1, 3), {what}: the distance outside it [m]"));
+        close(
+            outside(&p, &LOWER, &UPPER),
+            want,
+            1e-12,
+            &format!("the box (0, 0, 0)–(2, 1, 3), {what}: the distance outside it [m]"),
+        );
     }
 
     #[test]
     fn inside_and_on_the_faces_is_zero() {
         distance_is([1.0, 0.5, 1.5], 0.0, "p = (1, 0.5, 1.5), its centre");
-        distance_is([1.9, 0.1, 2.9], 0.0, "p = (1.9, 0.1, 2.9), inside near a corner (not the distance to a face)");
+        distance_is(
+            [1.9, 0.1, 2.9],
+            0.0,
+            "p = (1.9, 0.1, 2.9), inside near a corner (not the distance to a face)",
+        );
         distance_is([2.0, 0.5, 0.0], 0.0, "p = (2, 0.5, 0), on two faces");
     }
 
     #[test]
     fn beside_a_face_only_one_axis_counts() {
-        distance_is([3.5, 0.5, 1.5], 1.5, "p = (3.5, 0.5, 1.5), beyond the face x = 2 (y and z inside count 0)");
+        distance_is(
+            [3.5, 0.5, 1.5],
+            1.5,
+            "p = (3.5, 0.5, 1.5), beyond the face x = 2 (y and z inside count 0)",
+        );
         distance_is([1.0, -0.25, 1.0], 0.25, "p = (1, −0.25, 1), below the face y = 0");
     }
 
