@@ -13,6 +13,7 @@
 //!   next to ours, and the scaling study.
 
 pub mod engine;
+pub mod rules;
 pub mod exercises;
 pub mod graph;
 pub mod grid;
