@@ -130,6 +130,25 @@ def task_text(row):
 
 # ---- start, reset ---------------------------------------------------------------------------
 
+def blank(source, row):
+    """`source` (the text of the task's file) with the task function's body replaced by todo!():
+    what `start` writes, and what the class edition hands out for a graded task."""
+    s, e = _body_range(source, row["function"], row["file"])
+    name = row["name"]
+    line_start = source.rfind("\n", 0, s) + 1
+    fn_line = source[line_start:s]
+    indent = fn_line[:len(fn_line) - len(fn_line.lstrip())]
+    # A line of the signature may be the closing `) -> T {`: indent from the `fn` line.
+    m = list(re.finditer(r"^([ \t]*)(?:pub(?:\([^)]*\))?\s+)?(?:const\s+)?fn\s+" + re.escape(row["function"]) + r"\b",
+                         source[:s], re.M))
+    if m:
+        indent = m[-1].group(1)
+    inner = indent + "    "
+    filler = (f"\n{inner}// Your turn: the task is the doc comment above; check it with "
+              f"scripts/task.sh check {name}\n{inner}todo!(\"{name}\")\n{indent}")
+    return source[:s] + filler + source[e:]
+
+
 def start(name):
     row = task(name)
     source, s, e = body(row)
@@ -141,18 +160,7 @@ def start(name):
     saved = SAVED / f"{name}.rs"
     if not saved.exists():
         saved.write_text(source[s:e])
-    line_start = source.rfind("\n", 0, s) + 1
-    fn_line = source[line_start:s]
-    indent = fn_line[:len(fn_line) - len(fn_line.lstrip())]
-    # A line of the signature may be the closing `) -> T {`: indent from the `fn` line.
-    m = list(re.finditer(r"^([ \t]*)(?:pub(?:\([^)]*\))?\s+)?(?:const\s+)?fn\s+" + re.escape(row["function"]) + r"\b",
-                         source[:s], re.M))
-    if m:
-        indent = m[-1].group(1)
-    inner = indent + "    "
-    blank = (f"\n{inner}// Your turn: the task is the doc comment above; check it with "
-             f"scripts/task.sh check {name}\n{inner}todo!(\"{name}\")\n{indent}")
-    (ROOT / row["file"]).write_text(source[:s] + blank + source[e:])
+    (ROOT / row["file"]).write_text(blank(source, row))
     print(f"started {name}: the body of fn {row['function']} in {row['file']} is now todo!().")
     print()
     print(task_text(row))
@@ -284,10 +292,20 @@ def quantity(pinned, printed):
 
 def compare_answer(exercise, show, name="NAME"):
     """None if the program reproduces its pinned answer, else what differs (a few lines)."""
-    snap = ROOT / "snapshots" / f"{exercise}.snap"
-    pinned = snap.read_text().splitlines()[3:]
     with tempfile.TemporaryDirectory() as figures:
         code, printed, message = run_exercise(exercise, figures)
+    return compare_printed(exercise, pinned_lines(exercise), code, printed, message, show, name)
+
+
+def pinned_lines(exercise, root=None):
+    """The pinned answer of an exercise: the body of snapshots/EXERCISE.snap, as lines."""
+    return ((root or ROOT) / "snapshots" / f"{exercise}.snap").read_text().splitlines()[3:]
+
+
+def compare_printed(exercise, pinned, code, printed, message, show, name="NAME"):
+    """None if `printed` (with exit code `code`, None: it did not finish) is the pinned answer,
+    else what differs: the grader (scripts/grade.py) compares what a sandbox printed this way."""
+    pinned, printed = list(pinned), list(printed)
     if code is None:
         return [f"{exercise}: the program {message}: does your function loop for ever?"]
     while pinned and pinned[-1].strip() == "":
