@@ -94,8 +94,10 @@ def check(verdicts):
         _need(verdicts["tasks"][name], TASK_KEYS, f"tasks.{name}")
     _need(verdicts["students"], (), "'students'", list)
     for i, student in enumerate(verdicts["students"]):
-        _need(student, STUDENT_KEYS, f"students[{i}]")
-        who = f"students[{i}] (id {student['id']!r})"
+        who = f"students[{i}]"
+        if isinstance(student, dict) and isinstance(student.get("id"), str):
+            who += f" (id {student['id']!r})"
+        _need(student, STUDENT_KEYS, who)
         _text(student["id"], f"students[{i}].id")
         _text(student["submission"], f"{who}.submission")
         _text(student["kind"], f"{who}.kind")
