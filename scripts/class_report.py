@@ -39,9 +39,9 @@ VERDICTS = {
     "wrong": ("✘", "wrong", "it builds and runs, but a named check fails or a pinned answer differs: "
               "the detail names the first differing quantity"),
     "does not build": ("⚠", "build", "the compiler rejected the task's file: the detail gives its first error"),
-    "timed out": ("◷", "timeout", "a run took longer than the grader's wall-time limit and was stopped"),
-    "crashed": ("↯", "crashed", "a run ended abnormally (killed by a signal or one of the grader's limits): the detail says how"),
-    "not started": ("○", "notstarted", "the function still says todo!()"),
+    "timed out": ("◷", "timeout", "the build or a run took longer than the grader's wall-time limit and was stopped"),
+    "crashed": ("↯", "crashed", "a run ended abnormally (a panic in the student's code, a signal, the memory or output limit): the detail says how"),
+    "not started": ("○", "notstarted", "the function still says todo!(), or the submission lacks the task's file"),
 }
 # A detail longer than this is cut on the student's page, with a note saying how much was left out.
 DETAIL_LINES = 40
