@@ -66,6 +66,13 @@ status=0
 echo "running $name …" >&2
 "$program" --figures "$figures" > "$printed" 2> "$printed.err" || status=$?
 
+# A class edition's graded answer holds digests of the key's lines: which line differs, no more.
+if sed -n 2p "snapshots/$name.snap" | grep -q '^graded-salt: '; then
+  grep -v '^figure written to\|^trace written to' "$printed.err" >&2 || true
+  python3 "$ROOT/scripts/class_edition.py" --compare "$name" "$printed" "$status"
+  exit $?
+fi
+
 # Compare line by line, trailing blank lines ignored; the first differing lines come first, also
 # when the program then stopped (a replaced function's incomplete result can stop the figure
 # after the answer is printed), so what differs is the first thing read.

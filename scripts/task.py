@@ -308,6 +308,22 @@ def compare_printed(exercise, pinned, code, printed, message, show, name="NAME")
     pinned, printed = list(pinned), list(printed)
     if code is None:
         return [f"{exercise}: the program {message}: does your function loop for ever?"]
+    import class_edition  # (here: it imports this module) a class edition's digests
+    snapshot = ROOT / "snapshots" / f"{exercise}.snap"
+    text = snapshot.read_text() if snapshot.exists() else ""
+    if class_edition.read_digests(text):
+        # A class edition's graded answer: which line differs, never the key's line.
+        differs = class_edition.compare_digests(snapshot.name, text, printed)
+        if differs is None and code == 0:
+            return None
+        if differs is None:
+            return [f"{exercise}: the answer is the graded one but the program then stopped with exit code {code}: "
+                    f"{message.strip()[-300:]}"]
+        line, what = differs
+        out = [f"{exercise}: line {line} {what} (this class edition keeps digests of the key, not its lines)"]
+        if line <= len(printed):
+            out.append(f"    yours:  {printed[line - 1]}")
+        return out
     while pinned and pinned[-1].strip() == "":
         pinned.pop()
     while printed and printed[-1].strip() == "":

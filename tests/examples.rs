@@ -50,11 +50,27 @@ fn every_example_prints_its_pinned_answer() {
         let figures = common::scratch_dir(&format!("figures_{name}"));
         let out = common::run_example(&name, &["--figures", figures.to_str().unwrap()]);
         checked += 1;
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        if let Some(task) = common::waiting_on(&stderr) {
+            // A class edition: the program goes through a graded task its student has not written.
+            eprintln!("{name}: waits for graded task {task} (not started)");
+            continue;
+        }
         if !out.status.success() {
-            failures.push(format!("example {name} failed:\n{}", String::from_utf8_lossy(&out.stderr)));
+            failures.push(format!("example {name} failed:\n{stderr}"));
             continue;
         }
         let printed = String::from_utf8_lossy(&out.stdout).into_owned();
+        let file = format!("{name}.snap");
+        let snapshot = std::fs::read_to_string(root.join("snapshots").join(&file)).unwrap_or_default();
+        if common::graded_digests(&snapshot).is_some() {
+            // A class edition's graded answer: its digests name the first line that differs.
+            if let Err(e) = std::panic::catch_unwind(|| common::pin_graded(&file, &printed)) {
+                let message = e.downcast_ref::<String>().cloned().unwrap_or_default();
+                failures.push(format!("`cargo run --example {name}`: {message}"));
+            }
+            continue;
+        }
         let pinned = common::snapshot_body(&name);
         if printed.trim_end() != pinned.trim_end() {
             failures.push(format!(
@@ -87,7 +103,10 @@ fn every_pinned_example_prints_through_print_answer() {
         let source = std::fs::read_to_string(entry.path()).unwrap();
         // Progress and figure notes go to stderr (eprintln!), which the answer does not include.
         let source = source.replace("eprintln!(", "").replace("eprint!(", "");
-        if !source.contains("cli::print_answer(") || source.contains("print!(") || source.contains("println!(") {
+        if !source.contains("cli::print_answer(")
+            || source.contains("print!(")
+            || source.contains("println!(")
+        {
             bypassing.push(stem.to_string());
         }
     }
@@ -109,24 +128,39 @@ fn long_runs_show_progress_on_stderr_only() {
             .unwrap();
         assert!(out.status.success());
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains(what) && err.contains(" s so far") && err.contains("done after"), "{example}: {err}");
-        assert_eq!(String::from_utf8_lossy(&out.stdout).trim_end(), common::snapshot_body(example).trim_end());
+        assert!(
+            err.contains(what) && err.contains(" s so far") && err.contains("done after"),
+            "{example}: {err}"
+        );
+        assert_eq!(
+            String::from_utf8_lossy(&out.stdout).trim_end(),
+            common::snapshot_body(example).trim_end()
+        );
     }
 }
 
 #[test]
 fn the_line_diff_names_the_lines_that_differ() {
     let d = line_diff("a\nb\nc", "a\nB\nc\nd", 8);
-    assert_eq!(d, "  line   2 pinned : b\n  line   2 printed: B\n  line   4 pinned : (no line)\n  line   4 printed: d");
+    assert_eq!(
+        d,
+        "  line   2 pinned : b\n  line   2 printed: B\n  line   4 pinned : (no line)\n  line   4 printed: d"
+    );
 }
 
 /// The bundled quintic file with its `duration` line's value replaced by `value`: whatever the
 /// duration an instructor has set, the broken file differs from it in that one value.
 fn quintic_with_duration(value: &str) -> (String, usize) {
     let good = std::fs::read_to_string(uas::cli::bundled_data("quintic.toml")).unwrap();
-    let index = good.lines().position(|l| l.trim_start().starts_with("duration")).expect("quintic.toml has a duration line");
-    let text: Vec<String> =
-        good.lines().enumerate().map(|(i, l)| if i == index { format!("duration = {value}") } else { l.to_string() }).collect();
+    let index = good
+        .lines()
+        .position(|l| l.trim_start().starts_with("duration"))
+        .expect("quintic.toml has a duration line");
+    let text: Vec<String> = good
+        .lines()
+        .enumerate()
+        .map(|(i, l)| if i == index { format!("duration = {value}") } else { l.to_string() })
+        .collect();
     (text.join("\n") + "\n", index + 1)
 }
 

@@ -34,7 +34,7 @@ fn replays_are_pinned() {
     for (name, a, _) in TRACES {
         // pin_json! names its snapshot with concat!, which takes literals only.
         let rounded = uas::fixed::to_rounded_json(&graph_replay(&g, &trace(&g, a)));
-        common::snapshot_settings().bind(|| insta::assert_json_snapshot!(format!("{name}.json"), rounded));
+        common::pin_json_value(&format!("{name}.json"), &rounded);
     }
 }
 

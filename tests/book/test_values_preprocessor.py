@@ -13,8 +13,8 @@ SNAPSHOT = """---
 source: tests/x.rs
 ---
 Coefficients
-  a4 =   -15.000000
-  a5 =     6.000000
+  a4 =   -14.000000
+  a5 =     7.000000
 cost 18.05 over 7 edges, 11 expanded
 twice 1
 twice 2
@@ -63,10 +63,10 @@ def test_values_are_substituted_by_label_index_and_rounding(tmp_path):
     [text] = contents(run(tmp_path, f'a4 is {{{{#value {REF} "a4 ="}}}}, a5 is $a_5 = {{{{#value {REF} "a5 =" .1}}}}$; '
                                     f'{{{{#value {REF} "cost" 2}}}} edges, cost {{{{#value {REF} "cost" .1}}}}, '
                                     f'{{{{#value {REF} "cost" 3}}}} expanded.'))
-    assert text == "a4 is -15.000000, a5 is $a_5 = 6.0$; 7 edges, cost 18.1, 11 expanded."
+    assert text == "a4 is -14.000000, a5 is $a_5 = 7.0$; 7 edges, cost 18.1, 11 expanded."
     # A space in the label stands for any run of spaces; identical lines name the same number.
     [text] = contents(run(tmp_path, f'{{{{#value {REF} "a4 =" .0}}}} {{{{#value {REF} "a5    =" .2}}}} {{{{#value {REF} "same"}}}}'))
-    assert text == "-15 6.00 3"
+    assert text == "-14 7.00 3"
     # "HEADING" "LABEL": the first line containing LABEL in the table under HEADING.
     [text] = contents(run(tmp_path, f'{{{{#value {REF} "step model" "roll"}}}} {{{{#value {REF} "Second table" "roll"}}}} '
                                     f'{{{{#value {REF} "Poles" "+" }}}}i {{{{#value {REF} "range" 2}}}}'))
@@ -82,7 +82,7 @@ def test_words_and_numbers_before_the_label_are_substituted(tmp_path):
                                     f'{{{{#value {REF} "GOAL, not expanded" "open list:" word 1}}}} and '
                                     f'{{{{#value {REF} "GOAL, not expanded" "open list:" word 2}}}} were left; '
                                     f'{{{{#value {REF} "(parent s14, g 12.1)" word before 2}}}} '
-                                    f'{{{{#value {REF} "take s18" before 1 .1}}}} {{{{#value {REF} "6.000000" word before}}}}.'))
+                                    f'{{{{#value {REF} "take s18" before 1 .1}}}} {{{{#value {REF} "7.000000" word before}}}}.'))
     assert text == "A* expands s18 at step 9 and s15 at step 10; s18 came from s14, and s16 and s21 were left; take 9.0 a5."
 
 

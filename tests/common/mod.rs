@@ -14,19 +14,20 @@ pub fn snapshot_settings() -> insta::Settings {
     s
 }
 
-/// Pins printed text as `snapshots/NAME.snap`: what the book shows.
+/// Pins printed text as `snapshots/NAME.snap`: what the book shows. (In a class edition a graded
+/// answer's snapshot holds digests: [`pin_graded`] compares with them.)
 macro_rules! pin_text {
-    ($name:expr, $text:expr) => {
-        common::snapshot_settings().bind(|| insta::assert_snapshot!($name, $text))
-    };
+    ($name:expr, $text:expr) => {{
+        let text = $text;
+        if !common::pin_graded(&format!("{}.snap", $name), &format!("{}", text)) {
+            common::snapshot_settings().bind(|| insta::assert_snapshot!($name, text))
+        }
+    }};
 }
 
 /// Pins a result as rounded JSON in `snapshots/NAME.json.snap`: what the CasADi checks read.
 macro_rules! pin_json {
-    ($name:expr, $value:expr) => {{
-        let rounded = uas::fixed::to_rounded_json(&$value);
-        common::snapshot_settings().bind(|| insta::assert_json_snapshot!(concat!($name, ".json"), rounded))
-    }};
+    ($name:expr, $value:expr) => {{ common::pin_json_value(concat!($name, ".json"), &uas::fixed::to_rounded_json(&$value)) }};
 }
 
 /// In a property test: `value` (an error, a distance) must be below `limit`. The failure prints
@@ -40,14 +41,105 @@ macro_rules! prop_below {
 
 pub(crate) use {pin_json, pin_text, prop_below};
 
+/// Pins a JSON value as `snapshots/NAME.snap` (NAME ends in `.json`), as insta writes it.
+pub fn pin_json_value(name: &str, value: &serde_json::Value) {
+    use insta::_macro_support::{SerializationFormat, serialize_value};
+    if !pin_graded(&format!("{name}.snap"), &serialize_value(value, SerializationFormat::Json)) {
+        snapshot_settings().bind(|| insta::assert_json_snapshot!(name, value))
+    }
+}
+
 /// The body of a pinned snapshot (everything after the three header lines).
 pub fn snapshot_body(name: &str) -> String {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("snapshots").join(format!("{name}.snap"));
     let text =
         std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    if graded_digests(&text).is_some() {
+        panic!(
+            "{NEEDS_THE_KEY} this test reads the text of snapshots/{name}.snap, which this class edition \
+             holds as digests: the instructor's tree runs it"
+        );
+    }
     let mut parts = text.splitn(3, "---\n");
     let (_, _, body) = (parts.next(), parts.next(), parts.next().expect("snapshot has a header"));
     body.to_string()
+}
+
+/// What a test of a class edition says when it needs a graded answer's text, which only the
+/// instructor's key holds: scripts/check.sh counts such a test apart, not as a failure.
+pub const NEEDS_THE_KEY: &str = "[graded: needs the key]";
+
+/// In a class edition (scripts/class_edition.py), a graded answer's snapshot holds one salted
+/// digest per line instead of the line: `Some((salt, digests))` for such a snapshot's text.
+pub fn graded_digests(text: &str) -> Option<(String, Vec<String>)> {
+    let mut lines = text.split('\n');
+    let (first, second) = (lines.next()?, lines.next()?);
+    let salt = second.strip_prefix("graded-salt: ")?;
+    if first != "---" || lines.next()? != "---" {
+        return None;
+    }
+    let digests = lines.filter_map(|l| l.strip_prefix("graded ")).map(String::from).collect();
+    Some((salt.to_string(), digests))
+}
+
+/// The digest of line `number` (from 1) of the snapshot `file`: scripts/class_edition.py's.
+pub fn line_digest(salt: &str, file: &str, number: usize, line: &str) -> String {
+    use sha2::{Digest, Sha256};
+    let hash = Sha256::digest(format!("{salt}\n{file}\n{number}\n{line}").as_bytes());
+    hash.iter().take(8).map(|b| format!("{b:02x}")).collect()
+}
+
+/// If `snapshots/FILE` is a graded answer's digests, checks `printed` against them (a panic names
+/// the first line that differs, never a value) and returns true; false for an ordinary snapshot.
+pub fn pin_graded(file: &str, printed: &str) -> bool {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("snapshots").join(file);
+    let Some((salt, digests)) = std::fs::read_to_string(&path).ok().as_deref().and_then(graded_digests)
+    else {
+        return false;
+    };
+    // The check command's stale-snapshot check reads the references insta would have recorded.
+    if let Some(refs) = std::env::var_os("INSTA_SNAPSHOT_REFERENCES_FILE") {
+        use std::io::Write;
+        if let Ok(mut f) = std::fs::OpenOptions::new().create(true).append(true).open(refs) {
+            let _ = writeln!(f, "{}", path.display());
+        }
+    }
+    let lines: Vec<&str> = printed.trim_end().lines().collect();
+    for (i, (line, want)) in lines.iter().zip(&digests).enumerate() {
+        assert!(
+            line_digest(&salt, file, i + 1, line) == *want,
+            "snapshots/{file}: line {} differs from the graded answer (this class edition keeps only \
+             digests of the key's lines): yours is\n    {line}",
+            i + 1
+        );
+    }
+    assert!(
+        lines.len() == digests.len(),
+        "snapshots/{file}: {} lines printed where the graded answer has {}",
+        lines.len(),
+        digests.len()
+    );
+    true
+}
+
+/// The graded tasks of a class edition (class/edition.toml), none in the instructor's tree.
+pub fn graded_tasks() -> Vec<String> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("class").join("edition.toml");
+    let Ok(text) = std::fs::read_to_string(path) else { return Vec::new() };
+    let table: toml::Table =
+        text.parse().expect("class/edition.toml is TOML (scripts/class_edition.py writes it)");
+    table["class"]["graded"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|v| v.as_str().map(String::from))
+        .collect()
+}
+
+/// The graded task whose blank body (`todo!("TASK")`) a failure's message shows, if any: in a
+/// class edition such a test waits for the student, it has not failed.
+pub fn waiting_on(message: &str) -> Option<String> {
+    graded_tasks().into_iter().find(|t| message.contains(&format!("not yet implemented: {t}")))
 }
 
 /// Builds (if needed) and runs an example with arguments, as a student would.
