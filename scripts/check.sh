@@ -7,6 +7,11 @@ source "$ROOT/scripts/figures.sh"
 cd "$ROOT"
 
 start_all=$(date +%s)
+# A class edition (scripts/class_edition.py wrote class/edition.toml): a graded task still blank is
+# "not started", not a failure; the answer key's own checks (the stub proof, the transcripts, no
+# stale snapshot) are the instructor's, run in the instructor's tree.
+class_edition=0
+[ -f "$ROOT/class/edition.toml" ] && class_edition=1
 failures=()
 timing=()
 # record NAME STATUS SECONDS [NOTE]: a check's result and time among the others (STATUS 0: ok).
@@ -83,7 +88,16 @@ rust_tests() {
   for f in $(grep -lE '#\[(cfg\(test\)|test)\]' "$ROOT"/examples/*.rs || true); do
     targets+=(--example "$(basename "$f" .rs)")
   done
-  cargo build --examples && \
+  cargo build --examples || return 1
+  if [ "$class_edition" = 1 ]; then
+    # Every test that fails must wait for a graded task still blank, or need the key's text.
+    local log="$ROOT/target/class-edition-tests.log"
+    { env -u INSTA_FORCE_PASS CI=true INSTA_UPDATE=no INSTA_SNAPSHOT_REFERENCES_FILE="$refs" \
+        cargo test "${targets[@]}" --no-fail-fast 2>&1
+      CI=true INSTA_UPDATE=no cargo test --doc --no-fail-fast 2>&1; } | tee "$log"
+    python3 "$ROOT/scripts/class_edition.py" --triage "$log"
+    return
+  fi
   env -u INSTA_FORCE_PASS CI=true INSTA_UPDATE=no INSTA_SNAPSHOT_REFERENCES_FILE="$refs" \
     cargo test "${targets[@]}" --no-fail-fast && \
   CI=true INSTA_UPDATE=no cargo test --doc
@@ -125,6 +139,14 @@ step "check: a stub of every exercise function fails its answer check, then the 
   python3 "$ROOT/scripts/transcripts.py" --check > "$flows_log" 2>&1
 ) &
 stub_pid=$!
+if [ "$class_edition" = 1 ]; then
+  # In a class edition the stub proof would find the graded tasks blank: it proves the key's
+  # teeth, in the instructor's tree. It and the transcripts are not run here.
+  kill_tree "$stub_pid"; wait "$stub_pid" 2>/dev/null || true
+  echo 0 > "$ROOT/target/stub-proof.rc"; date +%s > "$ROOT/target/stub-proof.end"
+  echo "class edition: the stub proof is the instructor's check (run in the instructor's tree), not run here" > "$stub_log"
+  echo "class edition: the transcripts are the instructor's check, not run here" > "$flows_log"
+fi
 
 t_wait=$(date +%s)
 if [ ${#bg_jobs[@]} -gt 0 ]; then step "waiting for the background setup"; fi
@@ -133,6 +155,10 @@ waited=$(( $(date +%s) - t_wait ))
 
 # 2. Every file in snapshots/ is used by a test: a stale answer is not left for the book to show.
 stale_snapshots() {
+  if [ "$class_edition" = 1 ]; then
+    # A test that waits for a graded task never reaches its pin: the instructor's tree checks this.
+    echo "class edition: the stale-snapshot check is the instructor's, not run here"; return 0
+  fi
   [ -f "$refs" ] || { echo "no snapshot references recorded (did the tests run?)"; return 1; }
   local bad=0 f
   for f in "$ROOT"/snapshots/*.snap; do

@@ -7,6 +7,12 @@
     python3 scripts/class_edition.py --compare EXERCISE PRINTED STATUS
                                                     (scripts/answer.sh in an edition, for a graded
                                                     answer: which line of PRINTED differs)
+    python3 scripts/class_edition.py --triage LOG   (scripts/check.sh in an edition) the failed tests
+                                                    of a cargo test log: only those that wait for a
+                                                    graded task still blank, or need the key?
+    python3 scripts/class_edition.py --placeholders EXAMPLE DIR LOG   (scripts/figures.sh in an
+                                                    edition) placeholder figures for a program that
+                                                    waits for a graded task
     python3 scripts/class_edition.py --self-test
 
 CONFIG is the instructor's small TOML file (see class.example.toml):
@@ -59,6 +65,8 @@ EDITION = Path("class") / "edition.toml"
 # A line that could be any answer's (a header, a rule, a word): not evidence that a test-only
 # snapshot repeats a graded answer. Evidence is a line with a digit, at least this long.
 DISTINCTIVE = 12
+# Examples behind a cargo feature draw no figure (scripts/figures.sh, FEATURE_EXAMPLES).
+FEATURE_EXAMPLES = {"crazyflie"}
 
 
 class ConfigError(Exception):
@@ -326,8 +334,9 @@ def write_edition(config, out, root=ROOT, progress=print):
             pages += 1
     progress(f"  {pages} pages show graded boxes instead of the graded answers")
 
-    progress("  the figures the graded programs draw (for the edition's placeholders) …")
-    figures = figures_of(root, graded_ex)
+    # Of every program: an ungraded one may go through a graded task too, and wait for it.
+    progress("  the figures each program draws, for the edition's placeholders (a minute or two) …")
+    figures = figures_of(root, [e for e in exercises if e not in FEATURE_EXAMPLES])
     (out / "class").mkdir(exist_ok=True)
     edition = ["# Written by scripts/class_edition.py: this repository is a class edition.",
                "[class]", f"name = {json.dumps(name)}", f"salt = {json.dumps(salt)}",
@@ -392,6 +401,77 @@ def compare_command(exercise, printed_file, status):
     return 1
 
 
+# ---- the edition's own check command ------------------------------------------------------------
+
+FAILED_TEST = re.compile(r"^---- (.+?) stdout ----\n(.*?)(?=^---- .+? stdout ----$|^failures:$|\Z)", re.M | re.S)
+RESULT = re.compile(r"^test result: (?:ok|FAILED)\. (\d+) passed; (\d+) failed", re.M)
+NEEDS_THE_KEY = "[graded: needs the key]"
+
+
+def triage(log_text, graded):
+    """(ok, lines to print) for `cargo test --no-fail-fast`'s output in a class edition: every
+    failed test must wait for a graded task still blank (its todo!() panicked) or need the key
+    (tests/common's NEEDS_THE_KEY); any other failure, or a build that failed, is a failure."""
+    failed = [(m.group(1), m.group(2)) for m in FAILED_TEST.finditer(log_text)]
+    counted = sum(int(m.group(2)) for m in RESULT.finditer(log_text))
+    waiting, key, other = {}, [], []
+    for test, text in failed:
+        task_name = next((t for t in graded if f"not yet implemented: {t}" in text), None)
+        if task_name:
+            waiting.setdefault(task_name, []).append(test)
+        elif NEEDS_THE_KEY in text:
+            key.append(test)
+        else:
+            other.append(test)
+    lines = [f"class edition: {len(failed)} tests did not pass, of which"]
+    for t in graded:
+        lines.append(f"  · {t}: not started ({len(waiting.get(t, []))} tests wait for it)")
+    lines.append(f"  · {len(key)} need the text of a graded answer, which only the instructor's key holds")
+    ok = True
+    if other:
+        ok = False
+        lines.append(f"  ✘ {len(other)} failed for another reason: {', '.join(other[:10])}")
+    if counted != len(failed):
+        ok = False
+        lines.append(f"  ✘ the test binaries report {counted} failures where {len(failed)} are shown: "
+                     "a binary that did not build or stopped?")
+    if re.search(r"^error(\[E\d+\])?: ", log_text, re.M):
+        ok = False
+        lines.append("  ✘ a build failed (the compiler's error is above)")
+    return ok, lines
+
+
+PLACEHOLDER = """<svg xmlns="http://www.w3.org/2000/svg" width="640" height="160" viewBox="0 0 640 160">
+<rect x="1" y="1" width="638" height="158" fill="#f6f6f6" stroke="#999" stroke-dasharray="6 4"/>
+<text x="320" y="62" font-family="sans-serif" font-size="18" text-anchor="middle">Graded in this class: your program draws this figure</text>
+<text x="320" y="98" font-family="monospace" font-size="14" text-anchor="middle">cargo run --example {example} -- --figures book/src/figures</text>
+<text x="320" y="126" font-family="sans-serif" font-size="13" text-anchor="middle">(once {tasks} is written)</text>
+</svg>
+"""
+
+
+def placeholders(example, folder, log_file):
+    """scripts/figures.sh in a class edition: if `example` stopped at a graded task's todo!(),
+    draws a placeholder for each figure it would have drawn and exits 0; else exits 1."""
+    edition = tomllib.loads((ROOT / EDITION).read_text())
+    log = Path(log_file).read_text(errors="replace")
+    tasks = [t for t in edition["class"]["graded"] if f"not yet implemented: {t}" in log]
+    if not tasks:
+        return 1
+    for f in edition.get("figures", {}).get(example, []):
+        text = "{}\n" if f.endswith(".json") else PLACEHOLDER.format(example=example, tasks=", ".join(tasks))
+        (Path(folder) / f).write_text(text)
+    print(f"{example}: waits for graded task {', '.join(tasks)}: placeholder figures drawn", file=sys.stderr)
+    return 0
+
+
+def triage_command(log_file):
+    edition = tomllib.loads((ROOT / EDITION).read_text())["class"]
+    ok, lines = triage(Path(log_file).read_text(errors="replace"), edition["graded"])
+    print("\n".join(lines))
+    return 0 if ok else 1
+
+
 # ---- self-test ----------------------------------------------------------------------------------
 
 def self_test():
@@ -413,7 +493,14 @@ def self_test():
     page = '<script type="application/json">\n{{#include ../snapshots/x.snap:4:}}\n</script>\nok\n'
     new, _ = rewrite_page(page, Path("/b/book"), hidden, lambda e: ["t"])
     assert new == "ok\n", new
-    print("class edition: self-test passes (digests, their comparison, the page rewrites)")
+    log = ("---- a::waits stdout ----\nthread 'a' panicked at src/x.rs:3:5:\nnot yet implemented: t1\n\n"
+           "---- a::key stdout ----\n[graded: needs the key] reads x\n\nfailures:\n    a::waits\n\n"
+           "test result: FAILED. 3 passed; 2 failed; 0 ignored\n")
+    assert triage(log, ["t1", "t2"])[0], triage(log, ["t1", "t2"])
+    assert not triage(log, ["t2"])[0], "a todo!() of an ungraded task is a failure"
+    assert not triage(log.replace("2 failed", "3 failed"), ["t1"])[0], "a failure not shown"
+    assert not triage(log + "error[E0308]: mismatched types\n", ["t1"])[0], "a build error"
+    print("class edition: self-test passes (digests, their comparison, the page rewrites, the triage)")
     return 0
 
 
@@ -427,6 +514,10 @@ def main(argv):
                 print(l)
             print(f"{len(leaks)} files of {argv[1]} show a graded pinned line")
             return 1 if leaks else 0
+        if argv[:1] == ["--placeholders"] and len(argv) == 4:
+            return placeholders(*argv[1:])
+        if argv[:1] == ["--triage"] and len(argv) == 2:
+            return triage_command(argv[1])
         if argv[:1] == ["--compare"] and len(argv) == 4:
             return compare_command(*argv[1:])
         if len(argv) != 2 or argv[0].startswith("-"):

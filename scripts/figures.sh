@@ -18,7 +18,10 @@ render_figures() {
     # crazyflie example talks to a radio, or prints its dry run in real time.
     case " $FEATURE_EXAMPLES " in *" $name "*) continue ;; esac
     exe="$ROOT/target/debug/examples/$name"
-    if ! "$exe" --figures "$dir" > /dev/null 2> "$ROOT/target/figure-$name.log"; then
+    if ! "$exe" --figures "$dir" > /dev/null 2> "$ROOT/target/figure-$name.log" && \
+       ! { [ -f "$ROOT/class/edition.toml" ] && \
+           python3 "$ROOT/scripts/class_edition.py" --placeholders "$name" "$dir" "$ROOT/target/figure-$name.log"; }; then
+      # (In a class edition, a program that waits for a graded task draws placeholders instead.)
       echo "example $name failed while rendering figures:" >&2
       cat "$ROOT/target/figure-$name.log" >&2
       failed=1

@@ -94,7 +94,17 @@ def pairs(snapshot_dir: pathlib.Path, names=()):
         name = json_path.name[: -len(".json.snap")]
         text_path = snapshot_dir / f"{name}.snap"
         if text_path.exists() and (not names or name in names):
+            if any(digested(p) for p in (text_path, json_path)):
+                # A class edition's graded answer (scripts/class_edition.py): no numbers to compare;
+                # the instructor's tree compares them.
+                continue
             yield text_path, json_path
+
+
+def digested(path: pathlib.Path) -> bool:
+    """A class edition's graded answer: salted digests of its lines, not its lines."""
+    lines = path.read_text(encoding="utf-8").split("\n")
+    return len(lines) > 1 and lines[1].startswith("graded-salt: ")
 
 
 def check(snapshot_dir: pathlib.Path, names=()) -> list[str]:

@@ -12,10 +12,24 @@ import tomllib
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
+def snapshot_text(file_name: str) -> str:
+    """The text of snapshots/FILE_NAME. In a class edition (class/edition.toml) a graded answer's
+    snapshot holds digests, not numbers: the cross-check that reads it is the instructor's, and
+    is skipped there with that reason; anywhere else a digested snapshot is an error."""
+    text = (ROOT / "snapshots" / file_name).read_text(encoding="utf-8")
+    if text.split("\n")[1:2] and text.split("\n")[1].startswith("graded-salt: "):
+        if not (ROOT / "class" / "edition.toml").exists():
+            raise AssertionError(f"snapshots/{file_name} holds a class edition's digests, but this is not "
+                                 "a class edition (no class/edition.toml): restore the answer key")
+        import pytest
+        pytest.skip(f"graded in this class edition: snapshots/{file_name} holds digests; the "
+                    "instructor's tree cross-checks it")
+    return text
+
+
 def snapshot_json(name: str):
     """The body of snapshots/NAME.json.snap: everything after the second `---` line."""
-    path = ROOT / "snapshots" / f"{name}.json.snap"
-    text = path.read_text(encoding="utf-8")
+    text = snapshot_text(f"{name}.json.snap")
     header_end = text.index("\n---\n", 4) + len("\n---\n")
     return json.loads(text[header_end:])
 

@@ -63,7 +63,7 @@ import control
 import numpy as np
 import pytest
 
-from pinned import ROOT, exercise_data
+from pinned import ROOT, exercise_data, snapshot_text
 from test_control import (  # noqa: F401  (hover, vehicle: fixtures used by name)
     LOOPS,
     RK4_SUBSTEPS,
@@ -118,7 +118,7 @@ def pinned_table(name):
     """snapshots/NAME.snap's body as {'metrics': {(label, model, channel): {column: value}},
     'altitude': {(label, model): (lowest, highest, end)}, 'stops': {(label, model): (t, channel,
     value, min, max)}, 'header': lines}. Rows are matched by their fields, not by columns."""
-    text = (ROOT / "snapshots" / f"{name}.snap").read_text(encoding="utf-8")
+    text = snapshot_text(f"{name}.snap")
     body = text[text.index("\n---\n", 4) + len("\n---\n"):]
     label = r"(?P<label>.+?\((?:hover|dropped|running)\))"
     model = r"(?P<model>linear|nonlinear)"
@@ -617,7 +617,7 @@ def test_errors_and_attitude_altitude_are_make_controller_on_the_measured_rate(v
 def pinned_inner_loops(name):
     """{variant: (flown, zeros, poles, bandwidth)} from the table under 'The attitude loop as the
     position loop sees it' (columns two or more spaces apart; a + bi written out)."""
-    text = (ROOT / "snapshots" / f"{name}.snap").read_text(encoding="utf-8")
+    text = snapshot_text(f"{name}.snap")
     lines = text[text.index("\n---\n", 4) + len("\n---\n"):].splitlines()
     start = next(i for i, line in enumerate(lines) if line.startswith("The attitude loop as the position loop sees it"))
 

@@ -14,7 +14,7 @@ import re
 import networkx as nx
 import pytest
 
-from pinned import ROOT, exercise_data
+from pinned import ROOT, exercise_data, snapshot_text
 
 COST_TOL = 5e-4  # the text prints costs with 3 decimals
 
@@ -31,7 +31,7 @@ def graph():
 
 def printed(example):
     """The path, its edge count and cost, and any layers, from the example's pinned text."""
-    text = (ROOT / "snapshots" / f"{example}.snap").read_text(encoding="utf-8")
+    text = snapshot_text(f"{example}.snap")
     path = re.search(r"^path: (.+)$", text, re.M).group(1).split(" → ")
     edges, cost = re.search(r"^path length: (\d+) edges, cost (-?\d+\.\d+)$", text, re.M).groups()
     layers = {}

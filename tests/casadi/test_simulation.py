@@ -31,7 +31,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from pinned import ROOT, exercise_data, snapshot_json
+from pinned import ROOT, exercise_data, snapshot_json, snapshot_text
 
 DATA = ROOT / "examples" / "data"
 
@@ -411,7 +411,7 @@ def test_no_contact_and_the_whole_horizon_flown(ours, pinned):
 def test_the_printed_maze_and_nearest_wall(ours):
     """The text snapshot names the maze's size and the wall nearest at the smallest clearance:
     our parser and wall boxes must agree with both."""
-    text = (ROOT / "snapshots" / "maze_flight.snap").read_text(encoding="utf-8")
+    text = snapshot_text("maze_flight.snap")
     mission = exercise_data("maze_flight.toml")
     _, (nx, ny, _) = parse_maze((DATA / mission["maze"]).read_text(encoding="utf-8"))
     assert f"{nx} × {ny} cells" in text
