@@ -221,6 +221,18 @@ book_checkers() {
 }
 run_check "the book checkers' own tests (numbers, links, math)" book_checkers
 
+# 4c. Teaching a class (issue 25): a class edition made from this tree holds no graded answer and
+#     its digests tell the key from a wrong line (tests/class_edition); the class report escapes
+#     what students wrote and counts right (tests/class_report). In an edition these are the
+#     instructor's checks.
+class_checks() {
+  if [ "$class_edition" = 1 ]; then
+    echo "class edition: making editions and class reports is the instructor's check, not run here"; return 0
+  fi
+  (cd "$ROOT" && "$TOOLS/venv/bin/python" -m pytest -q -p no:cacheprovider tests/class_edition tests/class_report)
+}
+run_check "a class edition holds no graded answer; the class report's tests" class_checks
+
 # 4b. No number by hand: every decimal and every count a page states in prose is a {{#value}}
 #     reference into a pinned snapshot (book/values.mjs fills it in at build time), or is declared
 #     as a quote of the report or an input constant; every {{#value}} resolves
@@ -277,6 +289,17 @@ browser_check() {
   node "$ROOT/tests/browser/check.mjs" "$ROOT/book/book/html" "$ROOT/book/book/screenshots"
 }
 run_check "every page in headless Chromium" browser_check
+
+# 6a. The class report of the fixture class (tests/class_report/verdicts.json), opened from disk in
+#     headless Chromium: no request, no script, no broken link; screenshots in target/class-report/.
+class_report_browser() {
+  [ "$class_edition" = 0 ] || { echo "class edition: the class report is the instructor's, not checked here"; return 0; }
+  local out="$ROOT/target/class-report"
+  rm -rf "$out" && \
+  "$TOOLS/venv/bin/python" "$ROOT/scripts/class_report.py" "$out" --verdicts "$ROOT/tests/class_report/verdicts.json" && \
+  node "$ROOT/tests/browser/class_report.mjs" "$out" "$out/screenshots"
+}
+run_check "the class report in headless Chromium" class_report_browser
 
 
 echo
