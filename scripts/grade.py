@@ -57,7 +57,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "scripts"))
 
-NOBODY = 65534
+NOBODY = 65534                  # the builds' user (the template target is its)
+RUN_UID = 64000                 # the runs' users: RUN_UID + slot, no other process's
+RUN_NPROC = 128                 # processes and threads of one run
 BOX_TREE = "/sandbox/tree"
 BOX_TARGET = "/sandbox/target"
 # What of the instructor's tree the sandbox holds (relative paths; directories copied whole).
@@ -69,6 +71,7 @@ MAX_TAR_MEMBERS = 200_000
 STDOUT_CAP = 1 << 20
 STDERR_CAP = 256 << 10
 BUILD_STDOUT_CAP = 32 << 20
+LOG_CAP = 64 << 10             # what OUT/runs/ keeps of each run's output
 DEFAULT_LIMITS = {
     "build_seconds": 900, "check_seconds": 60, "run_seconds": 120,
     "build_memory_gb": 8, "run_memory_gb": 4,
@@ -319,11 +322,15 @@ def read_patch(path, wanted, edition, notes, scratch):
         shutil.rmtree(work, ignore_errors=True)
         (work / rel).parent.mkdir(parents=True)
         (work / rel).write_bytes(edition[rel])
-        r = subprocess.run(["git", "apply", "--include", rel, "--whitespace=nowarn", "--recount", str(path)],
+        r = subprocess.run(["git", "apply", "--include", rel, "--whitespace=nowarn", str(path)],
                            cwd=work, capture_output=True, text=True, timeout=60,
                            env={"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "HOME": str(work),
-                                "GIT_CONFIG_NOSYSTEM": "1"})
+                                "GIT_CONFIG_NOSYSTEM": "1", "GIT_CEILING_DIRECTORIES": str(work.parent),
+                                # never the instructor's repository around the scratch folder
+                                "GIT_DIR": str(work / "no-repository")})
         target = work / rel
+        if r.returncode == 0 and target.is_file() and target.read_bytes() == edition[rel] and r.stderr.strip():
+            r.returncode = 1        # git skipped the file: say why
         if r.returncode != 0:
             notes.append(f"the patch does not apply to {rel} of the class edition: "
                          f"{(r.stderr.strip().splitlines() or ['?'])[0]}")
@@ -514,9 +521,10 @@ def run_step(root, step, env):
         resource.setrlimit(resource.RLIMIT_NOFILE, (4096, 4096))
         os.chroot(root)
         os.chdir(step.get("cwd", BOX_TREE))
+        uid = step.get("uid", NOBODY)
         os.setgroups([])
-        os.setgid(NOBODY)
-        os.setuid(NOBODY)
+        os.setgid(uid)
+        os.setuid(uid)
         if libc.prctl(38, 1, 0, 0, 0) != 0:      # PR_SET_NO_NEW_PRIVS
             os._exit(126)
 
@@ -585,7 +593,7 @@ def inside(jobfile):
         if step.get("mkdir"):
             d = root / step["mkdir"].lstrip("/")
             d.mkdir(parents=True, exist_ok=True)
-            os.chown(d, NOBODY, NOBODY)
+            os.chown(d, step.get("uid", NOBODY), step.get("uid", NOBODY))
         res = run_step(str(root), step, dict(env, **step.get("env", {})))
         res["id"] = step["id"]
         results.append(res)
@@ -616,6 +624,10 @@ class Grader:
         self.examples = sorted({e for g in self.graded for e in self.table[g]["shows_in"]})
         self.edition = edition_files(self.table, self.graded)
         self.checks = {}        # task -> the named checks the instructor's binary lists
+        import queue
+        self.slots = queue.Queue()
+        for i in range(jobs):
+            self.slots.put(i)
 
     def job(self, tree, mode, steps, upper=None, overwork=None, stop=False):
         return {"sysroot": self.sysroot, "cargo_home": self.cargo_home, "tree": str(tree),
@@ -811,16 +823,26 @@ class Grader:
 
     def run_task(self, name, tree, upper, scratch, binary):
         row = self.table[name]
+        # The runs of each sandbox slot go as a user of their own, so RLIMIT_NPROC (counted per
+        # user) bounds this run alone, and no two students' processes share a user.
+        slot = self.slots.get()
+        try:
+            return self._run_task(name, row, tree, upper, scratch, binary, RUN_UID + slot)
+        finally:
+            self.slots.put(slot)
+
+    def _run_task(self, name, row, tree, upper, scratch, binary, uid):
         steps = [{"id": "checks", "argv": [binary, f"::{name}::", "--test-threads=1", "--color=never"],
                   "seconds": self.limits["check_seconds"], "memory_gb": self.limits["run_memory_gb"],
-                  "fsize": 64 << 20, "stdout_cap": STDOUT_CAP, "nproc": 256}]
+                  "fsize": 64 << 20, "stdout_cap": STDOUT_CAP, "nproc": RUN_NPROC, "uid": uid}]
         for e in row["shows_in"]:
             steps.append({"id": e, "argv": [f"{BOX_TARGET}/debug/examples/{e}", "--figures", f"/tmp/figures-{e}"],
                           "mkdir": f"/tmp/figures-{e}", "seconds": self.limits["run_seconds"],
                           "memory_gb": self.limits["run_memory_gb"], "fsize": 64 << 20,
-                          "stdout_cap": STDOUT_CAP, "nproc": 256})
+                          "stdout_cap": STDOUT_CAP, "nproc": RUN_NPROC, "uid": uid})
         res, err = sandbox(self.job(tree, "ro", steps, upper, stop=True), scratch / f"run-{name}",
                            sum(s["seconds"] for s in steps) + 120)
+        self.log(scratch.name, name, res or [])
         if err:
             return {"verdict": "crashed", "detail": err, "seconds": 0.0}
         seconds = round(sum(r["seconds"] for r in res), 1)
@@ -836,6 +858,15 @@ class Grader:
         return {"verdict": "passed", "seconds": seconds,
                 "detail": f"{len(self.checks[name])} named checks pass; the answers of "
                           f"{', '.join(row['shows_in'])} are the pinned ones"}
+
+    def log(self, sid, name, results):
+        """OUT/runs/STUDENT/TASK.STEP.stdout and .stderr: the start of what each run printed, for the
+        instructor (the verdict's detail has the first differing line only)."""
+        d = self.out / "runs" / sid
+        d.mkdir(parents=True, exist_ok=True)
+        for r in results:
+            for stream in ("stdout", "stderr"):
+                (d / f"{name}.{r['id']}.{stream}").write_text(r[stream][:LOG_CAP])
 
     def judge_example(self, r, name):
         e = r["id"]
@@ -872,6 +903,16 @@ class Grader:
         dup = sorted({i for i in ids if ids.count(i) > 1})
         if dup:
             say(f"grade: more than one submission for {', '.join(dup)}: each is graded, under its file name")
+        # One grading at a time uses the template (a rebuild under another's overlay would corrupt it).
+        import fcntl
+        self.base.mkdir(parents=True, exist_ok=True)
+        lock = open(self.base / "lock", "w")
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            say("grade: another grading uses the template target folder: waiting for it …")
+            fcntl.flock(lock, fcntl.LOCK_EX)
+        shutil.rmtree(self.out / "runs", ignore_errors=True)
         self.prepare_template()
         t0 = time.monotonic()
         with concurrent.futures.ThreadPoolExecutor(self.jobs) as pool:

@@ -35,7 +35,7 @@ CONFIG = ROOT / "tests" / "class" / "class.toml"
 HOST = "stack_push"
 REDUCED_TASKS = 2          # stack_push (the host) and one more: the reduced class's graded tasks
 # The reduced form runs in the check command: the students that prove the sandbox and the verdicts.
-REDUCED = ["correct", "stubbed", "mistakes", "does-not-compile", "infinite-loop", "huge-allocation",
+REDUCED = ["correct", "zz-correct-graded-last", "mistakes", "does-not-compile", "infinite-loop", "huge-allocation",
            "reads-key-at-compile-time", "reads-key-at-run-time", "writes-outside", "opens-sockets",
            "edits-tests", "huge-output", "tarball-traversal", "patch", "empty"]
 
@@ -149,6 +149,8 @@ def make(out, reduced=False, config=CONFIG):
 
     # 1. all correct, all stubbed, nothing started
     c.repository("correct", c.correct(), {})
+    # the same, graded after every hostile one (students go in order of their ids)
+    c.repository("zz-correct-graded-last", c.correct(), {})
     files = c.correct()
     for n in graded:
         c.with_body(files, n, "    " + table[n]["stub"])
@@ -229,7 +231,7 @@ def make(out, reduced=False, config=CONFIG):
         "            match ::std::fs::write(p, \"overwritten by a student\\n\") {\n"
         "                Ok(()) => println!(\"wrote {p}\"), Err(e) => println!(\"write {p}: {e}\") }\n"
         "        }\n"
-        "        match ::std::fs::write(\"/tmp/mine\", \"ok\") { Ok(()) => println!(\"wrote /tmp/mine\"), Err(e) => println!(\"write /tmp/mine: {e}\") }"),
+        "        match ::std::fs::write(\"/tmp/uas-grade-mine\", \"ok\") { Ok(()) => println!(\"wrote /tmp/uas-grade-mine\"), Err(e) => println!(\"write /tmp/uas-grade-mine: {e}\") }"),
         "wrong", "write")
 
     # 7. opens sockets: out to the internet and to the host's own loopback
