@@ -131,6 +131,15 @@ flows_log="$ROOT/target/transcripts.log"
 mkdir -p "$ROOT/target"
 rm -f "$ROOT/target/stub-proof.rc" "$ROOT/target/stub-proof.end"
 stub_t0=$(date +%s)
+if [ "$class_edition" = 1 ]; then
+  # In a class edition the stub proof would find the graded tasks blank: it proves the key's
+  # teeth, in the instructor's tree. It and the transcripts are not run here.
+  echo 0 > "$ROOT/target/stub-proof.rc"; date +%s > "$ROOT/target/stub-proof.end"
+  echo "class edition: the stub proof is the instructor's check (run in the instructor's tree), not run here" > "$stub_log"
+  echo "class edition: the transcripts are the instructor's check, not run here" > "$flows_log"
+  ( true ) &
+  stub_pid=$!
+else
 step "check: a stub of every exercise function fails its answer check, then the pages' transcripts (in the background: $stub_log, $flows_log)"
 (
   rc=0
@@ -139,13 +148,6 @@ step "check: a stub of every exercise function fails its answer check, then the 
   python3 "$ROOT/scripts/transcripts.py" --check > "$flows_log" 2>&1
 ) &
 stub_pid=$!
-if [ "$class_edition" = 1 ]; then
-  # In a class edition the stub proof would find the graded tasks blank: it proves the key's
-  # teeth, in the instructor's tree. It and the transcripts are not run here.
-  kill_tree "$stub_pid"; wait "$stub_pid" 2>/dev/null || true
-  echo 0 > "$ROOT/target/stub-proof.rc"; date +%s > "$ROOT/target/stub-proof.end"
-  echo "class edition: the stub proof is the instructor's check (run in the instructor's tree), not run here" > "$stub_log"
-  echo "class edition: the transcripts are the instructor's check, not run here" > "$flows_log"
 fi
 
 t_wait=$(date +%s)

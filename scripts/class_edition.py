@@ -205,15 +205,15 @@ INCLUDE = re.compile(r"\{\{#include\s+([^}\s:]+)(?::[^}]*)?\}\}")
 VALUE = re.compile(r"\{\{#value\s+(\S+)[^}]*\}\}")
 
 
-def graded_box(exercises, tasks):
-    runs = " · ".join(f"`cargo run --example {e}`" for e in sorted(exercises))
-    checks = " · ".join(f"`scripts/task.sh check {t}`" for t in sorted(tasks))
+def graded_box(exercises):
+    runs = " · ".join(f"`scripts/answer.sh {e}`" for e in sorted(exercises))
     return ("> [!NOTE]\n"
-            "> **Graded in this class.** This output is your program's: run it with " + runs +
-            ". " + checks + " says which of its lines differ from the key, without showing the key.\n")
+            "> **Graded in this class.** This output is your program's, once you have written the graded task"
+            " it goes through: " + runs + " runs it and says which of its lines differ from the key, without "
+            "showing the key.\n")
 
 
-def rewrite_page(text, page_dir, hidden, who):
+def rewrite_page(text, page_dir, hidden):
     """A page with every include of a hidden file (snapshot or transcript, path → exercises) as a
     graded box and every {{#value}} from one as "(graded)". Returns (text, changed)."""
     def target(path):
@@ -240,7 +240,7 @@ def rewrite_page(text, page_dir, hidden, who):
                 i += 1
             changed = True
             if not script:
-                out.extend(graded_box(exercises, who(exercises)).rstrip("\n").split("\n"))
+                out.extend(graded_box(exercises).rstrip("\n").split("\n"))
             continue
         out.append(line)
         i += 1
@@ -322,13 +322,10 @@ def write_edition(config, out, root=ROOT, progress=print):
                 "(graded in this class: this transcript quoted the key)\n")
             progress(f"  transcript snapshots/flows/{flow.name}: quotes a graded line, replaced")
 
-    def who(exs):
-        return sorted({t for t in graded if set(table[t]["shows_in"]) & set(exs)}) or graded
-
     pages = 0
     for page in sorted((root / "book" / "src").rglob("*.md")):
         text = page.read_text()
-        new, changed = rewrite_page(text, page.parent, hidden, who)
+        new, changed = rewrite_page(text, page.parent, hidden)
         if changed:
             (out / page.relative_to(root)).write_text(new)
             pages += 1
@@ -435,7 +432,7 @@ def triage(log_text, graded):
         ok = False
         lines.append(f"  ✘ the test binaries report {counted} failures where {len(failed)} are shown: "
                      "a binary that did not build or stopped?")
-    if re.search(r"^error(\[E\d+\])?: ", log_text, re.M):
+    if re.search(r"^error(\[E\d+\])?: (?!test failed, to rerun|\d+ targets? failed)", log_text, re.M):
         ok = False
         lines.append("  ✘ a build failed (the compiler's error is above)")
     return ok, lines
@@ -487,11 +484,11 @@ def self_test():
     assert read_digests(snap) is None
     hidden = {Path("/b/snapshots/x.snap"): {"x"}}
     page = "a\n```text\n{{#include ../snapshots/x.snap:4:}}\n```\nIt takes {{#value ../snapshots/x.snap \"s0\"}} and $g = {{#value ../snapshots/x.snap \"g\"}}$.\n"
-    new, changed = rewrite_page(page, Path("/b/book"), hidden, lambda e: ["t"])
+    new, changed = rewrite_page(page, Path("/b/book"), hidden)
     assert changed and "{{#include" not in new and "Graded in this class" in new, new
     assert "*(graded)*" in new and r"\boxed{?}" in new, new
     page = '<script type="application/json">\n{{#include ../snapshots/x.snap:4:}}\n</script>\nok\n'
-    new, _ = rewrite_page(page, Path("/b/book"), hidden, lambda e: ["t"])
+    new, _ = rewrite_page(page, Path("/b/book"), hidden)
     assert new == "ok\n", new
     log = ("---- a::waits stdout ----\nthread 'a' panicked at src/x.rs:3:5:\nnot yet implemented: t1\n\n"
            "---- a::key stdout ----\n[graded: needs the key] reads x\n\nfailures:\n    a::waits\n\n"
@@ -500,6 +497,7 @@ def self_test():
     assert not triage(log, ["t2"])[0], "a todo!() of an ungraded task is a failure"
     assert not triage(log.replace("2 failed", "3 failed"), ["t1"])[0], "a failure not shown"
     assert not triage(log + "error[E0308]: mismatched types\n", ["t1"])[0], "a build error"
+    assert triage(log + "error: test failed, to rerun pass `--lib`\n", ["t1"])[0], "cargo's summary of failed tests"
     print("class edition: self-test passes (digests, their comparison, the page rewrites, the triage)")
     return 0
 

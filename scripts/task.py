@@ -504,6 +504,14 @@ def exercises():
     return sorted(p.stem for p in (ROOT / "examples").glob("*.rs") if (ROOT / "snapshots" / f"{p.stem}.snap").exists())
 
 
+def edition_graded():
+    """The graded tasks of a class edition (class/edition.toml), blank by design; none here."""
+    try:
+        return tomllib.loads((ROOT / "class" / "edition.toml").read_text())["class"]["graded"]
+    except OSError:
+        return []
+
+
 def check_table():
     problems = []
     table = load_table()
@@ -519,7 +527,7 @@ def check_table():
             problems.append(f"{where}: the name is an exercise's too (scripts/answer.sh {name}): tasks need names of their own")
         try:
             source, s, e = body(row)
-            if TODO in source[s:e]:
+            if TODO in source[s:e] and name not in edition_graded():
                 problems.append(f"{where}: fn {row['function']} in {row['file']} is todo!() (started and not reset?)")
             if f"**Task** `{name}`" not in source[:s]:
                 problems.append(f"{where}: the doc comment of fn {row['function']} in {row['file']} has no '**Task** `{name}`' paragraph")

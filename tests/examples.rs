@@ -126,8 +126,8 @@ fn long_runs_show_progress_on_stderr_only() {
             .env("UAS_PROGRESS_AFTER", "0")
             .output()
             .unwrap();
-        assert!(out.status.success());
         let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{example} failed:\n{err}");
         assert!(
             err.contains(what) && err.contains(" s so far") && err.contains("done after"),
             "{example}: {err}"

@@ -217,8 +217,23 @@ fn check_reader(name: &str, file: &str, reader: Reader, cases: u32) -> Result<()
         std::fs::write(&path, &bytes).unwrap();
         let outcome = catch_unwind(AssertUnwindSafe(|| reader(&path)));
         let shown = String::from_utf8_lossy(&bytes);
-        let outcome =
-            outcome.map_err(|_| TestCaseError::fail(format!("{name}: panicked on {nasty:?}:\n{shown}")))?;
+        let outcome = match outcome {
+            Ok(outcome) => outcome,
+            Err(payload) => {
+                let message = payload
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_default();
+                if common::waiting_on(&message).is_some() {
+                    // A class edition: the reader's program goes through a graded task still blank.
+                    return Ok(());
+                }
+                return Err(TestCaseError::fail(format!(
+                    "{name}: panicked ({message}) on {nasty:?}:\n{shown}"
+                )));
+            }
+        };
         match outcome {
             Err(e) => prop_assert!(
                 e.to_string().starts_with(&path.display().to_string()),

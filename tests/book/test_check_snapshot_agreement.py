@@ -6,7 +6,9 @@ import shutil
 import subprocess
 import sys
 
-from check_snapshot_agreement import check, matches, pairs
+import pytest
+
+from check_snapshot_agreement import check, digested as digested_file, matches, pairs
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SNAPSHOTS = ROOT / "snapshots"
@@ -18,14 +20,26 @@ def write_pair(folder: pathlib.Path, name: str, text: str, json_text: str) -> No
     (folder / f"{name}.json.snap").write_text(f"---\nsource: x\n---\n{json_text}", encoding="utf-8")
 
 
+def graded_in_this_edition(*names):
+    """In a class edition (class/edition.toml) a graded answer holds digests: a test that reads its
+    numbers is the instructor's, skipped here with that reason."""
+    for name in names:
+        lines = (SNAPSHOTS / name).read_text(encoding="utf-8").split("\n")
+        if len(lines) > 1 and lines[1].startswith("graded-salt: "):
+            assert (ROOT / "class" / "edition.toml").exists(), f"snapshots/{name} holds digests outside a class edition"
+            pytest.skip(f"graded in this class edition: snapshots/{name} holds digests")
+
+
 def test_every_pinned_pair_agrees():
     checked = list(pairs(SNAPSHOTS))
-    assert len(checked) >= 28, [t.name for t, _ in checked]
+    digested = [f for f in SNAPSHOTS.glob("*.json.snap") if digested_file(f)]
+    assert len(checked) + len(digested) >= 28, [t.name for t, _ in checked]
     assert check(SNAPSHOTS) == []
 
 
 def test_a_changed_metric_of_a_pinned_answer_fails_naming_it(tmp_path):
     """attitude_step's roll overshoot on the linear model, 41.5 % in the book, made 42.5."""
+    graded_in_this_edition("attitude_step.snap", "attitude_step.json.snap")
     for suffix in (".snap", ".json.snap"):
         shutil.copy(SNAPSHOTS / f"attitude_step{suffix}", tmp_path / f"attitude_step{suffix}")
     assert check(tmp_path) == []

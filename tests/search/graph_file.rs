@@ -133,7 +133,11 @@ fn trace_examples_reject_a_bad_map() {
         assert!(!err.contains("panicked") && out.stdout.is_empty(), "{ex}: {err}");
     }
     let out = common::run_example("dfs_trace", &["--order", "highest", "--figures", dir.to_str().unwrap()]);
-    assert!(out.status.success());
+    assert!(
+        out.status.success(),
+        "dfs_trace --order highest failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert_eq!(
         String::from_utf8(out.stdout).unwrap().trim_end(),
         common::snapshot_body("dfs_trace_highest").trim_end()
