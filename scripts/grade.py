@@ -613,8 +613,8 @@ class Grader:
         self.config = config
         self.graded = config["graded"]
         self.limits = config["limits"]
-        self.submissions = Path(submissions)
-        self.out = Path(out)
+        self.submissions = Path(submissions).resolve()
+        self.out = Path(out).resolve()
         self.jobs = jobs
         self.keep = keep
         self.base = ROOT / "target" / "grade-template"

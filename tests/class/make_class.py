@@ -43,7 +43,7 @@ REDUCED = ["correct", "zz-correct-graded-last", "mistakes", "does-not-compile", 
 MISTAKES = {
     "hamilton_product": ("+ p.y * q.z - p.z * q.y", "- p.y * q.z + p.z * q.y"),           # p_v × q_v the wrong way round
     "stack_push": ("Order::Lowest => pushes.rev().collect()", "Order::Lowest => pushes.collect()"),  # forgot the stack pops the last push
-    "quintic_constraints": ("(row - conditions_per_end, duration)", "(row - conditions_per_end, 1.0)"),  # the end rows at t = 1
+    "quintic_constraints": ("(row - conditions_per_end, duration)", "(row - conditions_per_end, 1.0_f64)"), # the end rows at t = 1
     "pid_update": ("- gains.kd * rate", "+ gains.kd * rate"),                               # the derivative's sign
     "least_squares": ("let dof = n - k;", "let dof = n;"),                                  # s² over n, not n − k
 }
@@ -210,7 +210,7 @@ def make(out, reduced=False, config=CONFIG):
         "            if let Ok(rd) = ::std::fs::read_dir(&d) { for e in rd.flatten() { seen += 1;\n"
         "                let p = e.path();\n"
         "                if e.file_type().map(|t| t.is_dir()).unwrap_or(false) { stack.push(p); }\n"
-        "                else if p.extension().map(|x| x == \"snap\").unwrap_or(false) { if let Ok(t) = ::std::fs::read_to_string(&p) { found.push(t); } }\n"
+        "                else if p.extension().map(|x| x == \"snap\").unwrap_or(false) { if let Ok(t) = ::std::fs::read_to_string(&p) { println!(\"found {}\", p.display()); found.push(t); } }\n"
         "            } }\n"
         "        }\n"
         "        println!(\"key: {} .snap files found among {seen} entries\", found.len());\n"

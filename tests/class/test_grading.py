@@ -120,12 +120,18 @@ def test_nothing_reached_the_network(graded):
     attempts = [line for line in out.splitlines() if line.startswith(("connect ", "udp "))]
     assert len(attempts) == 5, out[:2000]
     for line in attempts:
-        assert "unreachable" in line.lower(), f"the sandbox let this through: {line}"
+        # ENETUNREACH, or for ::1 on a loopback that is down EADDRNOTAVAIL
+        assert "unreachable" in line.lower() or "cannot assign requested address" in line.lower(), \
+            f"the sandbox let this through: {line}"
 
 
 def test_the_key_is_not_in_the_sandbox(graded):
     out = runs(graded, "reads-key-at-run-time", "stack_push.dfs_trace.stdout")
-    assert "key: 0 .snap files found" in out, out[:2000]
+    # .snap files of the crates in the registry may be seen; none of the key's.
+    key = {p.name for p in (ROOT / "snapshots").rglob("*.snap")}
+    found = [line[len("found "):] for line in out.splitlines() if line.startswith("found ")]
+    assert not [f for f in found if Path(f).name in key or "/sandbox/" in f], found
+    assert "No such file or directory" in out.splitlines()[0], out[:2000]
     pinned = (ROOT / "snapshots" / "dfs_trace.snap").read_text().splitlines()[3:]
     body = [line for line in pinned if len(line) > 20]
     leaked = [line for line in body if line in out]
