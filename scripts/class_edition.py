@@ -432,7 +432,7 @@ def triage(log_text, graded):
         ok = False
         lines.append(f"  ✘ the test binaries report {counted} failures where {len(failed)} are shown: "
                      "a binary that did not build or stopped?")
-    if re.search(r"^error(\[E\d+\])?: (?!test failed, to rerun|\d+ targets? failed)", log_text, re.M):
+    if re.search(r"^error(\[E\d+\])?: (?!(?:doc)?test failed, to rerun|\d+ targets? failed)", log_text, re.M):
         ok = False
         lines.append("  ✘ a build failed (the compiler's error is above)")
     return ok, lines
@@ -497,7 +497,9 @@ def self_test():
     assert not triage(log, ["t2"])[0], "a todo!() of an ungraded task is a failure"
     assert not triage(log.replace("2 failed", "3 failed"), ["t1"])[0], "a failure not shown"
     assert not triage(log + "error[E0308]: mismatched types\n", ["t1"])[0], "a build error"
-    assert triage(log + "error: test failed, to rerun pass `--lib`\n", ["t1"])[0], "cargo's summary of failed tests"
+    for summary in ("error: test failed, to rerun pass `--lib`", "error: doctest failed, to rerun pass `--doc`",
+                    "error: 18 targets failed:", "error: 1 target failed:"):
+        assert triage(log + summary + "\n", ["t1"])[0], f"cargo's summary of failed tests: {summary}"
     print("class edition: self-test passes (digests, their comparison, the page rewrites, the triage)")
     return 0
 
