@@ -22,10 +22,19 @@ struct Args {
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("min_snap_hoops.toml"))]
     data: PathBuf,
     /// Degrees to compare with the file's own (repeat the flag for more).
-    #[arg(long, value_name = "DEGREE", default_values_t = [7, 9, 12])]
+    #[arg(long, value_name = "DEGREE", default_values_t = [7, 9, 12], value_parser = degree)]
     compare: Vec<usize>,
     #[command(flatten)]
     output: cli::FigureArgs,
+}
+
+/// A degree to compare, within the bound a data file's `degree` has.
+fn degree(text: &str) -> Result<usize, String> {
+    let max = uas::trajectory::MAX_DEGREE;
+    match text.parse::<usize>() {
+        Ok(d) if (1..=max).contains(&d) => Ok(d),
+        _ => Err(format!("expected a whole number from 1 to {max} (the bound of a data file's `degree`)")),
+    }
 }
 
 fn main() -> ExitCode {

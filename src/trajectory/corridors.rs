@@ -124,6 +124,7 @@ impl MinSnapFile {
             }
             MinSnapError::NotFinite(_) => ("knots".into(), format!("expected finite numbers; {e}")),
             MinSnapError::DegreeTooLow { .. } => ("degree".into(), format!("expected a higher degree; {e}")),
+            MinSnapError::DegreeTooHigh { .. } => ("degree".into(), format!("expected a lower degree; {e}")),
             MinSnapError::CorridorTimesNotIncreasing { .. } => {
                 ("corridors.times".into(), format!("expected increasing times; {e}"))
             }

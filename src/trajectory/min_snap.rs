@@ -83,6 +83,14 @@ pub enum MinSnapError {
     /// A number is NaN or infinite (which one, in words).
     #[error("a number is not finite: {0}")]
     NotFinite(String),
+    /// The degree is above what the solver takes ([`MAX_DEGREE`]).
+    #[error("degree {degree} is more than the {max} this solver takes")]
+    DegreeTooHigh {
+        /// The degree given.
+        degree: usize,
+        /// [`MAX_DEGREE`].
+        max: usize,
+    },
     /// The degree is below the continuity or the cost's derivative.
     #[error(
         "degree {degree} cannot carry continuity up to derivative {continuity} and a cost on derivative {minimise}: need degree ≥ both"
@@ -309,6 +317,9 @@ pub fn check_problem(p: &MinSnapProblem) -> Result<(), MinSnapError> {
                 previous: p.knots[i - 1],
             });
         }
+    }
+    if p.degree > MAX_DEGREE {
+        return Err(MinSnapError::DegreeTooHigh { degree: p.degree, max: MAX_DEGREE });
     }
     if p.degree < p.continuity || p.degree < p.minimise {
         return Err(MinSnapError::DegreeTooLow {

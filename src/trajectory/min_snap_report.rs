@@ -8,7 +8,9 @@ use nalgebra::DMatrix;
 use serde::Serialize;
 
 use super::corridors::MinSnapFile;
-use super::min_snap::{AXES, MinSnapProblem, PiecewiseTrajectory, SolveInfo, cost_matrix, min_snap};
+use super::min_snap::{
+    AXES, MinSnapProblem, PiecewiseTrajectory, SolveInfo, check_problem, cost_matrix, min_snap,
+};
 use super::polynomial::derivative_symbol;
 use crate::data::DataError;
 use crate::fixed::fixed;
@@ -206,6 +208,9 @@ pub fn min_snap_report(file: &MinSnapFile) -> Result<MinSnapReport, DataError> {
 /// in the scaled basis (τ in [0, 1]) and in raw time over a segment of `length` seconds.
 /// `None` when λ_min is lost in rounding (below 1e-16 λ_max): the matrix is numerically singular.
 pub fn hessian_condition(degree: usize, k: usize, length: f64) -> (Option<f64>, Option<f64>) {
+    if degree < k {
+        return (None, None); // no coefficient is weighed: nothing to condition
+    }
     let h = cost_matrix(degree, k);
     let size = degree + 1 - k;
     let cond = |m: DMatrix<f64>| {
@@ -236,6 +241,10 @@ pub struct DegreeRow {
     pub condition_raw: Option<f64>,
     /// The solution, if the solver found one.
     pub solution: Option<DegreeSolution>,
+    /// Why the problem cannot take this degree at all (below the cost's derivative or the
+    /// continuity, above the solver's bound): then nothing else of the row was computed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub refused: Option<String>,
 }
 
 /// What a solution at one degree looks like.
@@ -297,7 +306,11 @@ pub fn degree_study(file: &MinSnapFile, degrees: &[usize]) -> DegreeStudy {
     let mut trajectories = Vec::new();
     for &degree in degrees {
         let p = MinSnapProblem { degree, ..file.problem.clone() };
-        let (condition_scaled, condition_raw) = hessian_condition(degree, p.minimise, longest);
+        // A degree the problem cannot take (below the cost's derivative, above the solver's
+        // bound) is a row that says why; its Hessian would have no rows to condition.
+        let checked = check_problem(&p);
+        let (condition_scaled, condition_raw) =
+            if checked.is_ok() { hessian_condition(degree, p.minimise, longest) } else { (None, None) };
         let m = p.knots.len() as i64 - 1;
         let pinned: i64 = p.waypoints.iter().map(|w| w.fixed.iter().flatten().count() as i64).sum();
         let free_coefficients = (degree as i64 + 1) * m - pinned - (m - 1) * (p.continuity as i64 + 1);
@@ -308,8 +321,9 @@ pub fn degree_study(file: &MinSnapFile, degrees: &[usize]) -> DegreeStudy {
             condition_scaled,
             condition_raw,
             solution: None,
+            refused: checked.as_ref().err().map(|e| e.to_string()),
         };
-        match min_snap(&p) {
+        match checked.and_then(|()| min_snap(&p)) {
             Ok((traj, info)) => {
                 let violation = p
                     .corridors
@@ -469,6 +483,10 @@ impl fmt::Display for DegreeStudy {
         for row in &self.rows {
             writeln!(f)?;
             writeln!(f, "degree {}", row.degree)?;
+            if let Some(why) = &row.refused {
+                writeln!(f, "  not a degree this problem takes: {why}")?;
+                continue;
+            }
             writeln!(
                 f,
                 "  coefficients per axis left free by waypoints and continuity: {} (corridors: {})",

@@ -16,10 +16,14 @@ pub mod min_snap;
 pub mod min_snap_report;
 pub mod polynomial;
 
-pub use bspline::{BSpline, BSplineError, BSplineExample, basis, basis_derivative, bspline_example, recursion_tree};
+pub use bspline::{
+    BSpline, BSplineError, BSplineExample, basis, basis_derivative, bspline_example, recursion_tree,
+};
 pub use corridors::MinSnapFile;
 pub use flatness::{FlatAttitude, FlatProblem, FlatnessError, flat_attitude};
-pub use min_snap::{Corridor, MinSnapError, MinSnapProblem, PiecewiseTrajectory, Waypoint, cost_matrix, min_snap};
+pub use min_snap::{
+    Corridor, MAX_DEGREE, MinSnapError, MinSnapProblem, PiecewiseTrajectory, Waypoint, cost_matrix, min_snap,
+};
 pub use min_snap_report::{DegreeStudy, MinSnapReport, degree_study, hessian_condition, min_snap_report};
 pub use polynomial::{
     BoundaryValueSolution, EndState, Polynomial, PolynomialProblem, TrajectoryError,

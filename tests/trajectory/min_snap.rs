@@ -296,3 +296,35 @@ fn benchmark_problem_solves() {
     assert_eq!(report.trajectory.coefficients.len(), 10);
     assert!(report.visits.iter().all(|v| v.violation < 1e-7));
 }
+
+/// Issue 30, class 1: a degree to compare goes through the data file's bounds. Out of them it is
+/// refused by the command line, exit code 2 (it panicked: an index out of bounds at 0, nalgebra on
+/// an empty matrix at 3, a capacity overflow at 2^64 − 1); a degree the problem cannot take (below
+/// the cost's derivative) is a row that says why, not a crash.
+#[test]
+fn min_snap_hoops_compare_degrees_are_bounded() {
+    let dir = common::scratch_dir("min_snap_hoops_compare");
+    for bad in ["0", "31", "18446744073709551615", "-1", "seven"] {
+        let flag = format!("--compare={bad}");
+        let out = common::run_example("min_snap_hoops", &[&flag, "--figures", dir.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "--compare {bad}: {err}");
+        assert!(err.contains(&format!("invalid value '{bad}' for '--compare <DEGREE>'")), "{err}");
+        assert!(err.contains("from 1 to 30") && !err.contains("panicked"), "{err}");
+        assert!(out.stdout.is_empty());
+    }
+    let out = common::run_example("min_snap_hoops", &["--compare", "3", "--figures", dir.to_str().unwrap()]);
+    let printed = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        printed.contains(
+            "degree 3\n  not a degree this problem takes: degree 3 cannot carry continuity up to derivative 4"
+        ),
+        "{printed}"
+    );
+    // The library says the same to a caller that skips the command line.
+    let file = uas::trajectory::MinSnapFile::load(&uas::cli::bundled_data("min_snap_hoops.toml")).unwrap();
+    let study = uas::trajectory::degree_study(&file, &[0, 3, 31]);
+    assert!(study.rows.iter().all(|r| r.refused.is_some() && r.solution.is_none()), "{:?}", study.rows);
+    assert!(study.rows[2].refused.as_deref().unwrap().contains("more than the 30 this solver takes"));
+}
