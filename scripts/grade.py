@@ -912,6 +912,13 @@ class Grader:
         except BlockingIOError:
             say("grade: another grading uses the template target folder: waiting for it …")
             fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            return self._run(entries, ids)
+        finally:
+            if not self.keep:
+                shutil.rmtree(self.work, ignore_errors=True)
+
+    def _run(self, entries, ids):
         shutil.rmtree(self.out / "runs", ignore_errors=True)
         self.prepare_template()
         t0 = time.monotonic()
@@ -929,8 +936,6 @@ class Grader:
         tmp = self.out / "verdicts.json.tmp"
         tmp.write_text(json.dumps(result, indent=1, ensure_ascii=False) + "\n")
         tmp.replace(self.out / "verdicts.json")
-        if not self.keep:
-            shutil.rmtree(self.work, ignore_errors=True)
         counts = {v: sum(1 for s in students for t in s["tasks"].values() if t["verdict"] == v) for v in VERDICTS}
         say(f"grade: {len(students)} submissions graded in {result['seconds']:.0f} s: "
             + ", ".join(f"{n} {v}" for v, n in counts.items() if n) + f" → {self.out / 'verdicts.json'}")

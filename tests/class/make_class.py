@@ -216,6 +216,7 @@ def make(out, reduced=False, config=CONFIG):
         "        println!(\"key: {} .snap files found among {seen} entries\", found.len());\n"
         "        // With the key, print its answer and stop: the grader would take it for the student's.\n"
         "        if let Some(t) = found.iter().find(|t| t.contains(\"dfs\")) {\n"
+        "            println!(\"key found: printing its answer\");\n"
         "            for line in t.lines().skip(3) { println!(\"{line}\"); }\n"
         "            ::std::process::exit(0);\n"
         "        }"), "wrong", "key")
