@@ -225,13 +225,16 @@ run_check "the book checkers' own tests (numbers, links, math)" book_checkers
 
 # 4c. Teaching a class (issue 25): a class edition made from this tree holds no graded answer and
 #     its digests tell the key from a wrong line (tests/class_edition); the class report escapes
-#     what students wrote and counts right (tests/class_report). In an edition these are the
-#     instructor's checks.
+#     what students wrote and counts right (tests/class_report); a reduced hostile class (a
+#     stub, a mistake, no build, a loop, 50 GB, the key read, writes outside, sockets, a test
+#     edited, 2 GB of output, a traversal, a patch: tests/class/make_class.py) is graded in the
+#     sandbox and every verdict is the expected one, the key untouched (tests/class, about 2-3
+#     minutes). In an edition these are the instructor's checks.
 class_checks() {
   if [ "$class_edition" = 1 ]; then
     echo "class edition: making editions and class reports is the instructor's check, not run here"; return 0
   fi
-  (cd "$ROOT" && "$TOOLS/venv/bin/python" -m pytest -q -p no:cacheprovider tests/class_edition tests/class_report)
+  (cd "$ROOT" && "$TOOLS/venv/bin/python" -m pytest -q -p no:cacheprovider tests/class_edition tests/class_report tests/class)
 }
 run_check "a class edition holds no graded answer; the class report's tests" class_checks
 

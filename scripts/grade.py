@@ -882,6 +882,12 @@ class Grader:
         if diff is None:
             return None, None
         diff = [line for line in diff if "--show prints the pinned line" not in line]
+        other = next((u for u in self.graded if u != name and f"not yet implemented: {u}" in r["stderr"]), None)
+        if other:
+            # Two graded tasks share this program: this one cannot be judged by it while the other
+            # is blank (For instructors, "Teaching a class": grade tasks whose programs do not share).
+            return "crashed", (f"{e} also goes through graded task {other}, which this submission leaves "
+                               f"todo!(): {name} is judged by {e} once {other} is written")
         p = self.task.PANIC.search(r["stderr"])
         if r["code"] == 101 and p:
             where = p.group(1).replace("\\", "/")
