@@ -266,7 +266,7 @@ def tracked_files(root):
 
 def figures_of(root, exercises):
     """{exercise: [figure file]} of what each exercise's program draws (the instructor's build)."""
-    subprocess.run(["cargo", "build", "--quiet", "--examples"], cwd=root, check=True)
+    subprocess.run(["cargo", "build", "--examples"], cwd=root, check=True)  # (its progress shows)
     target = Path(os.environ.get("CARGO_TARGET_DIR", root / "target"))
     out = {}
     for e in sorted(exercises):

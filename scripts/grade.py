@@ -246,6 +246,8 @@ def read_tarball(path, wanted, notes):
                     if i >= MAX_TAR_MEMBERS:
                         notes.append(f"refused: members after the first {MAX_TAR_MEMBERS}")
                         break
+                    if m.isdir() and m.name.strip("/") in ("", "."):
+                        continue            # `tar -C repo .` packs the folder itself as "."
                     rel = safe_member_name(m.name)
                     if rel is None:
                         notes.append(f"refused: {m.name} (a path outside the repository)")
@@ -317,6 +319,7 @@ def read_patch(path, wanted, edition, notes, scratch):
     got = {}
     for rel in wanted:
         if rel not in named:
+            got[rel] = edition[rel]     # untouched: the edition's file, its graded bodies blank
             continue
         work = scratch / "patch"
         shutil.rmtree(work, ignore_errors=True)
