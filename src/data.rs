@@ -18,6 +18,8 @@ use serde::de::DeserializeOwned;
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
+mod strict;
+
 /// A data file that could not be used. Display gives one line: `file:line: field: expected …`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DataError {
@@ -146,8 +148,10 @@ impl DataFile {
     }
 
     /// Deserialises the whole file into `T`; syntax and type errors come back with their line.
+    /// An array of a field of fixed length must have that length (`strict`).
     pub fn parse<T: DeserializeOwned>(&self) -> Result<T, DataError> {
-        toml::from_str(&self.text).map_err(|e| {
+        let parsed = toml::Deserializer::parse(&self.text).and_then(|d| T::deserialize(strict::Strict(d)));
+        parsed.map_err(|e| {
             let span = e.span();
             let message = e.message().trim().to_string();
             // A field missing from the top level comes with an empty span at the start of the

@@ -265,6 +265,75 @@ fn every_reader_survives_nasty_values() {
     eprintln!("readers: {:.1} s", t0.elapsed().as_secs_f64());
 }
 
+/// Issue 30, class 4: an array given one item more than its field takes is refused, naming the
+/// field (or one whose length must match it), or changes the answer (a list of any length); it was
+/// silently cut to its length
+/// (`inertia = [3e-6, 3e-6, 1e-5, 1]` flew as the diagonal it started with). Every short inline
+/// array of numbers (2 to 4 items: where the fixed lengths are) of every reader's bundled file
+/// gets its last item repeated.
+#[test]
+fn an_extra_item_in_a_fixed_length_array_is_never_dropped() {
+    let t0 = Instant::now();
+    let array = regex_lite_array();
+    let mut failures = Vec::new();
+    let mut tried = 0;
+    for (name, file, reader, _) in readers() {
+        if file.ends_with(".txt") {
+            continue;
+        }
+        let dir = common::scratch_dir(&format!("extra_item_{}", name.replace(' ', "_")));
+        with_mazes(&dir);
+        let original = std::fs::read_to_string(bundled_data(file)).unwrap();
+        let path = dir.join(file);
+        std::fs::write(&path, &original).unwrap();
+        let Ok(Ok(answer)) = reader(&path) else { continue };
+        for (line_no, line) in original.lines().enumerate() {
+            let Some((start, end, last)) = array(line) else { continue };
+            let longer = format!("{}, {last}{}", &line[..end], &line[end..]);
+            let text: String = original
+                .lines()
+                .enumerate()
+                .map(|(i, l)| if i == line_no { longer.clone() } else { l.to_string() } + "\n")
+                .collect();
+            std::fs::write(&path, text).unwrap();
+            tried += 1;
+            match reader(&path) {
+                // Refused, naming a line and a field (this one, or one whose length must match it).
+                Err(e) if e.line.is_some() && e.field.is_some() => {}
+                Err(e) => failures
+                    .push(format!("{name}: {file}:{}: refused without a line and field: {e}", line_no + 1)),
+                Ok(Ok(changed)) if changed == answer => failures.push(format!(
+                    "{name}: {file}:{}: `{}` with an extra item gives the same answer: the item was dropped",
+                    line_no + 1,
+                    line[start..].trim()
+                )),
+                Ok(_) => {}
+            }
+        }
+    }
+    assert!(tried > 20, "only {tried} arrays tried");
+    assert!(failures.is_empty(), "{} arrays drop an extra item:\n{}", failures.len(), failures.join("\n"));
+    eprintln!("extra items: {tried} arrays in {:.1} s", t0.elapsed().as_secs_f64());
+}
+
+/// `key = [a, b(, c(, d))]` of numbers on one line: (where the value starts, where its `]` is,
+/// the last item), for the test above.
+fn regex_lite_array() -> impl Fn(&str) -> Option<(usize, usize, String)> {
+    |line: &str| {
+        let code = line.split('#').next().unwrap_or("");
+        let eq = code.find('=')?;
+        let open = eq + code[eq..].find('[')?;
+        if code[eq + 1..open].trim() != "" {
+            return None;
+        }
+        let close = open + code[open..].find(']')?;
+        let items: Vec<&str> = code[open + 1..close].split(',').map(str::trim).collect();
+        let numeric = items.iter().all(|i| i.parse::<f64>().is_ok());
+        (numeric && (2..=4).contains(&items.len()))
+            .then(|| (eq + 1, close, items[items.len() - 1].to_string()))
+    }
+}
+
 /// Every example and the flag its data file goes through (`None`: it reads no file).
 const EXAMPLES: &[(&str, Option<(&str, &str)>)] = &[
     ("acceptance", Some(("--data", "acceptance.toml"))),
