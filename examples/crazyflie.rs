@@ -38,21 +38,8 @@ use uas::model::Vehicle;
 #[derive(Parser)]
 #[command(long_about = None)]
 struct Args {
-    /// The calibration and route (§7.1).
-    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("mocap_calibration.toml"))]
-    data: PathBuf,
-    /// Gains and loop settings (§7.2).
-    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("acceptance.toml"))]
-    gains: PathBuf,
-    /// The firmware's thrust map (§7.2).
-    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("thrust_pwm.toml"))]
-    thrust: PathBuf,
-    /// The aircraft.
-    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("crazyflie-with-markers.toml"))]
-    vehicle: PathBuf,
-    /// The flight area (the cage) and the landing.
-    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("flight_plan.toml"))]
-    plan: PathBuf,
+    #[command(flatten)]
+    flight: cli::FlightArgs,
     /// Radio URI; without one the first Crazyflie a scan finds.
     #[arg(long)]
     uri: Option<String>,
@@ -69,12 +56,6 @@ struct Args {
     /// In the dry run, print without waiting between setpoints.
     #[arg(long)]
     no_wait: bool,
-    /// [s] spent on each waypoint.
-    #[arg(long, default_value_t = 3.0)]
-    segment: f64,
-    /// [Hz] of the setpoints.
-    #[arg(long, default_value_t = 50.0)]
-    rate: f64,
     #[command(flatten)]
     output: cli::FigureArgs,
 }
@@ -104,19 +85,18 @@ fn usb_present() -> bool {
 fn main() -> ExitCode {
     let args = Args::parse();
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
-        if let Some(problem) = uas::hardware::wire::setpoint_rate_problem(args.rate) {
-            return Err(problem.into());
-        }
-        if !(args.segment >= 0.5 && args.segment <= 60.0) {
-            return Err(format!("expected --segment from 0.5 to 60 s, found {}", args.segment).into());
-        }
-        let vehicle = Vehicle::load(&args.vehicle)?;
-        let gains = AcceptanceProblem::load(&args.gains)?;
-        let (thrust, _) = ThrustPwmProblem::load(&args.thrust)?;
-        let (problem, pairs, maze) = MocapProblem::load(&args.data)?;
+        args.flight.check()?;
+        let vehicle = Vehicle::load(&args.flight.vehicle)?;
+        let gains = AcceptanceProblem::load(&args.flight.gains)?;
+        let (thrust, _) = ThrustPwmProblem::load(&args.flight.thrust)?;
+        let (problem, pairs, maze) = MocapProblem::load(&args.flight.data)?;
         let route = mocap_calibration(&problem, &pairs, &maze)?.route;
         // Refused here, before any radio: a plan with a point outside the cage.
-        let plan = FlightPlan::from_route(&route, args.segment, &FlightPlanProblem::load(&args.plan)?)?;
+        let plan = FlightPlan::from_route(
+            &route,
+            args.flight.segment,
+            &FlightPlanProblem::load(&args.flight.plan)?,
+        )?;
         let runtime = tokio::runtime::Builder::new_current_thread().enable_all().build()?;
         let link = crazyflie_lib::crazyflie_link::LinkContext::new();
         let uri = match (&args.uri, args.dry_run) {
@@ -140,17 +120,17 @@ fn main() -> ExitCode {
                         thrust.firmware,
                         &gains_fw,
                         &plan,
-                        args.rate,
+                        args.flight.rate,
                         Tamper::NONE,
                     )?;
                     return Ok(cli::print_answer(&flight)?);
                 }
                 eprintln!(
                     "dry run: no radio flight; the setpoints a flight would send, {} per second:",
-                    args.rate
+                    args.flight.rate
                 );
                 println!("{HEADER}");
-                let run = dry_run(&vehicle, &gains, thrust.firmware, &plan, args.rate)?;
+                let run = dry_run(&vehicle, &gains, thrust.firmware, &plan, args.flight.rate)?;
                 let start = Instant::now();
                 for s in &run.setpoints {
                     if !args.no_wait {
@@ -196,7 +176,7 @@ async fn fly(
     for name in names {
         block.add_variable(name).await?;
     }
-    let period_ms = (1000.0 / args.rate).round().max(10.0) as u64;
+    let period_ms = (1000.0 / args.flight.rate).round().max(10.0) as u64;
     let stream = block.start(LogPeriod::from_millis(period_ms)?).await?;
     let mut pilot = Pilot::new(vehicle, gains, thrust.firmware);
     cf.commander.setpoint_rpyt(0.0, 0.0, 0.0, 0).await?; // unlocks the thrust

@@ -23,30 +23,11 @@ use uas::model::Vehicle;
 #[derive(Parser)]
 #[command(long_about = None)]
 struct Args {
-    /// The calibration and route (§7.1).
-    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("mocap_calibration.toml"))]
-    data: PathBuf,
-    /// Our cascade's gains (§7.2).
-    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("acceptance.toml"))]
-    gains: PathBuf,
-    /// The firmware's thrust map (§7.2).
-    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("thrust_pwm.toml"))]
-    thrust: PathBuf,
-    /// The aircraft.
-    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("crazyflie-with-markers.toml"))]
-    vehicle: PathBuf,
-    /// The flight area (the cage), the take-off and the landing.
-    #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("flight_plan.toml"))]
-    plan: PathBuf,
+    #[command(flatten)]
+    flight: cli::FlightArgs,
     /// The firmware's PID defaults and the motors' lag.
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("crazyflie_firmware.toml"))]
     firmware: PathBuf,
-    /// [s] spent on each waypoint.
-    #[arg(long, default_value_t = 3.0)]
-    segment: f64,
-    /// [Hz] of our cascade's attitude setpoints.
-    #[arg(long, default_value_t = 50.0)]
-    rate: f64,
     #[command(flatten)]
     output: cli::FigureArgs,
 }
@@ -54,27 +35,26 @@ struct Args {
 fn main() -> ExitCode {
     let args = Args::parse();
     cli::run(|| -> Result<(), Box<dyn std::error::Error>> {
-        if let Some(problem) = uas::hardware::wire::setpoint_rate_problem(args.rate) {
-            return Err(problem.into());
-        }
-        if !(args.segment >= 0.5 && args.segment <= 60.0) {
-            return Err(format!("expected --segment from 0.5 to 60 s, found {}", args.segment).into());
-        }
+        args.flight.check()?;
         // ANCHOR: main
-        let vehicle = Vehicle::load(&args.vehicle)?;
-        let gains = AcceptanceProblem::load(&args.gains)?;
-        let (thrust, _) = ThrustPwmProblem::load(&args.thrust)?;
+        let vehicle = Vehicle::load(&args.flight.vehicle)?;
+        let gains = AcceptanceProblem::load(&args.flight.gains)?;
+        let (thrust, _) = ThrustPwmProblem::load(&args.flight.thrust)?;
         let firmware = FirmwareGains::load(&args.firmware)?;
-        let (problem, pairs, maze) = MocapProblem::load(&args.data)?;
+        let (problem, pairs, maze) = MocapProblem::load(&args.flight.data)?;
         let mocap = mocap_calibration(&problem, &pairs, &maze)?;
-        let plan = FlightPlan::from_route(&mocap.route, args.segment, &FlightPlanProblem::load(&args.plan)?)?;
+        let plan = FlightPlan::from_route(
+            &mocap.route,
+            args.flight.segment,
+            &FlightPlanProblem::load(&args.flight.plan)?,
+        )?;
         let study = onboard_vs_cascade(
             &vehicle,
             &gains,
             thrust.firmware,
             &firmware,
             &plan,
-            args.rate,
+            args.flight.rate,
             &maze,
             &mocap,
         )?;

@@ -61,6 +61,46 @@ pub struct MissionArgs {
     pub vehicle: PathBuf,
 }
 
+/// The inputs of a flight of the lab's Crazyflie, shared by the Hardware chapter's `crazyflie`
+/// and `onboard_vs_cascade` so that both take the same names, defaults and bounds.
+#[derive(Debug, Clone, clap::Args)]
+pub struct FlightArgs {
+    /// The calibration and route (§7.1).
+    #[arg(long, value_name = "FILE", default_value_os_t = bundled_data("mocap_calibration.toml"))]
+    pub data: PathBuf,
+    /// Our cascade's gains and loop settings (§7.2).
+    #[arg(long, value_name = "FILE", default_value_os_t = bundled_data("acceptance.toml"))]
+    pub gains: PathBuf,
+    /// The firmware's thrust map (§7.2).
+    #[arg(long, value_name = "FILE", default_value_os_t = bundled_data("thrust_pwm.toml"))]
+    pub thrust: PathBuf,
+    /// The aircraft.
+    #[arg(long, value_name = "FILE", default_value_os_t = bundled_data("crazyflie-with-markers.toml"))]
+    pub vehicle: PathBuf,
+    /// The flight area (the cage), the take-off and the landing.
+    #[arg(long, value_name = "FILE", default_value_os_t = bundled_data("flight_plan.toml"))]
+    pub plan: PathBuf,
+    /// [s] spent on each waypoint (0.5 to 60).
+    #[arg(long, default_value_t = 3.0)]
+    pub segment: f64,
+    /// [Hz] of the attitude setpoints (above 2, at most 500: the firmware's bounds).
+    #[arg(long, default_value_t = 50.0)]
+    pub rate: f64,
+}
+
+impl FlightArgs {
+    /// The bounds of `--segment` and `--rate`, checked before any file is read.
+    pub fn check(&self) -> Result<(), String> {
+        if let Some(problem) = crate::hardware::wire::setpoint_rate_problem(self.rate) {
+            return Err(problem);
+        }
+        if !(self.segment >= 0.5 && self.segment <= 60.0) {
+            return Err(format!("expected --segment from 0.5 to 60 s, found {}", self.segment));
+        }
+        Ok(())
+    }
+}
+
 impl FigureArgs {
     /// Where the figure `file` goes.
     pub fn path(&self, file: &str) -> PathBuf {
