@@ -7,6 +7,10 @@ use super::{Series, TimeSeriesFigure};
 use crate::trajectory::bspline::{BSpline, basis};
 use crate::trajectory::min_snap::{MinSnapProblem, PiecewiseTrajectory};
 
+/// The most samples a curve of these figures takes, whatever the plan's duration: the figure
+/// stays a few MB (a 600 s plan at the sampling steps below would be 300 000 points).
+const MAX_POINTS: usize = 20_000;
+
 /// Samples across [lo, hi].
 fn grid(lo: f64, hi: f64, n: usize) -> impl Iterator<Item = f64> {
     (0..=n).map(move |i| lo + (hi - lo) * i as f64 / n as f64)
@@ -47,7 +51,7 @@ pub fn path_figure(
         .iter()
         .map(|(label, t)| {
             let (t0, t1) = t.duration();
-            let n = ((t1 - t0) / 0.005).ceil() as usize;
+            let n = (((t1 - t0) / 0.005).ceil() as usize).min(MAX_POINTS);
             Series::line(
                 label.clone(),
                 grid(t0, t1, n).map(|s| t.point(0, s)).map(|p| (p[0], p[1])).collect(),
@@ -82,7 +86,7 @@ pub fn path_figure(
 /// Velocity, acceleration, jerk and snap of each axis against time.
 pub fn derivatives_figure(title: &str, t: &PiecewiseTrajectory) -> TimeSeriesFigure {
     let (t0, t1) = t.duration();
-    let n = ((t1 - t0) / 0.002).ceil() as usize;
+    let n = (((t1 - t0) / 0.002).ceil() as usize).min(MAX_POINTS);
     let names = ["velocity [m/s]", "acceleration [m/s²]", "jerk [m/s³]", "snap [m/s⁴]"];
     let symbols = ["v", "a", "j", "s"];
     let mut figure = TimeSeriesFigure::new(title, "t [s]");

@@ -8,7 +8,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use super::min_snap::{
-    AXES, Corridor, MAX_CORRIDORS, MAX_DEGREE, MAX_SEGMENTS, MinSnapError, MinSnapProblem,
+    AXES, Corridor, MAX_CORRIDORS, MAX_DEGREE, MAX_DURATION, MAX_SEGMENTS, MinSnapError, MinSnapProblem,
     PiecewiseTrajectory, SolveInfo, Waypoint, check_problem, min_snap,
 };
 use crate::data::{DataError, DataFile, count};
@@ -110,6 +110,18 @@ impl MinSnapFile {
         count(&file, "corridors.times", problem.corridors.len(), 0..=MAX_CORRIDORS, "corridors")?;
         let loaded = Self { title: layout.title, problem, file };
         check_problem(&loaded.problem).map_err(|e| loaded.locate(&e))?;
+        let knots = &loaded.problem.knots;
+        let span = knots[knots.len() - 1] - knots[0];
+        if span > MAX_DURATION {
+            return Err(loaded.file.error(
+                "knots",
+                format!(
+                    "expected a plan of at most {MAX_DURATION} s from the first knot to the last, found {} s \
+                     (the answer's scans and figures sample the whole plan every millisecond)",
+                    crate::data::shown(span)
+                ),
+            ));
+        }
         Ok(loaded)
     }
 

@@ -20,6 +20,10 @@ pub const AXES: [&str; 3] = ["x", "y", "z"];
 pub const MAX_DEGREE: usize = 30;
 /// The most segments (knots less one) a data file may ask for.
 pub const MAX_SEGMENTS: usize = 100;
+/// The longest plan a data file may give, first knot to last [s]: the lab's flights last seconds
+/// to minutes, and every scan of the answer and every figure samples the whole plan finely (the
+/// peaks every [`SCAN_STEP`](super::min_snap_report::SCAN_STEP)), so the work grows with it.
+pub const MAX_DURATION: f64 = 600.0;
 /// The most corridors a data file may list.
 pub const MAX_CORRIDORS: usize = 1000;
 

@@ -328,3 +328,41 @@ fn min_snap_hoops_compare_degrees_are_bounded() {
     assert!(study.rows.iter().all(|r| r.refused.is_some() && r.solution.is_none()), "{:?}", study.rows);
     assert!(study.rows[2].refused.as_deref().unwrap().contains("more than the 30 this solver takes"));
 }
+
+/// Issue 30, class 2: a plan longer than MAX_DURATION is refused when read, naming `knots` and its
+/// line (knots ×1e4 took 69 s and 4.75 GB and wrote a 1.4 GB figure: every scan samples each
+/// millisecond).
+#[test]
+fn a_plan_of_hours_is_refused_when_read() {
+    let original = std::fs::read_to_string(uas::cli::bundled_data("min_snap_hoops.toml")).unwrap();
+    let scale = |line: &str| {
+        let (key, rest) = line.split_once('[').unwrap();
+        let (items, tail) = rest.split_once(']').unwrap();
+        let items: Vec<String> =
+            items.split(',').map(|v| format!("{:?}", v.trim().parse::<f64>().unwrap() * 1e4)).collect();
+        format!("{key}[{}]{tail}", items.join(", "))
+    };
+    let text: String = original
+        .lines()
+        .map(|l| match l.split_once('=') {
+            _ if l.starts_with("knots") || l.starts_with("times") => scale(l) + "\n",
+            Some((key, value)) if key.trim() == "time" => {
+                let v: f64 = value.split('#').next().unwrap().trim().parse().unwrap();
+                format!("time = {:?}\n", v * 1e4)
+            }
+            _ => format!("{l}\n"),
+        })
+        .collect();
+    let dir = common::scratch_dir("min_snap_hours");
+    let path = dir.join("hours.toml");
+    std::fs::write(&path, &text).unwrap();
+    let t0 = std::time::Instant::now();
+    let err = uas::trajectory::MinSnapFile::load(&path).unwrap_err().to_string();
+    let line = original.lines().position(|l| l.starts_with("knots")).unwrap() + 1;
+    assert!(err.contains(&format!("hours.toml:{line}: field `knots`")), "{err}");
+    assert!(
+        err.contains("expected a plan of at most 600 s from the first knot to the last, found 295000 s"),
+        "{err}"
+    );
+    assert!(t0.elapsed().as_secs() < 5);
+}
