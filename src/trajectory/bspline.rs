@@ -471,8 +471,24 @@ pub struct BSplineFile {
     pub illustration: SplineData,
 }
 
+/// The highest degree a data file may give: the page prints the recursion tree of each basis
+/// function, which doubles with every degree (16 printed 2.2 million lines in 43 s).
+pub const MAX_BSPLINE_DEGREE: usize = 10;
+/// The most control points a data file may give (the figures draw each with its label).
+pub const MAX_CONTROL_POINTS: usize = 200;
+
 impl SplineData {
     fn check(&self, file: &DataFile, table: &str) -> Result<BSpline, DataError> {
+        let degree = format!("{table}.degree");
+        crate::data::count(file, &degree, self.degree, 0..=MAX_BSPLINE_DEGREE, "(the polynomial degree p)")?;
+        let points = format!("{table}.control_points");
+        crate::data::count(
+            file,
+            &points,
+            self.control_points.len(),
+            1..=MAX_CONTROL_POINTS,
+            "control points",
+        )?;
         let points = self.control_points.iter().map(|p| p.to_vec()).collect();
         BSpline::new(self.degree, self.knots.clone(), points).map_err(|e| {
             let field = match e {

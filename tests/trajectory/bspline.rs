@@ -173,3 +173,32 @@ fn basis_tables_are_pinned() {
         .collect();
     pin_json!("bspline_basis", tables);
 }
+
+/// Issue 30, class 2: the degree and the number of control points are bounded when read (degree
+/// 16 printed 2.2 million lines of recursion trees in 43 s and 4.4 GB).
+#[test]
+fn bspline_degree_and_control_points_are_bounded() {
+    let original = std::fs::read_to_string(uas::cli::bundled_data("bspline.toml")).unwrap();
+    let high = original.replacen("degree = 3 ", "degree = 16 ", 1);
+    assert_ne!(high, original);
+    common::assert_bad_input(
+        "bspline",
+        "degree16.toml",
+        &high,
+        &["field `illustration.degree`", "expected 0 to 10 (the polynomial degree p), found 16"],
+    );
+    let many: Vec<String> = (0..201).map(|i| format!("[{i}.0, 0.0]")).collect();
+    let knots: Vec<String> = (0..205).map(|i| format!("{i}.0")).collect();
+    let text = format!(
+        "samples = 4\n[example]\ndegree = 1\nknots = [0.0, 1.0, 2.0, 3.0]\ncontrol_points = [[1.0, 1.0], [2.0, 2.0]]\n\
+         [illustration]\ndegree = 3\nknots = [{}]\ncontrol_points = [{}]\n",
+        knots.join(", "),
+        many.join(", ")
+    );
+    common::assert_bad_input(
+        "bspline",
+        "many.toml",
+        &text,
+        &["field `illustration.control_points`", "expected 1 to 200 control points, found 201"],
+    );
+}
