@@ -10,36 +10,41 @@ repository), a `.tar.gz`/`.tgz` (the repository packed) or a `.patch`/`.diff` ag
 edition. The student id is the entry's name without its extension. OUT/verdicts.json receives
 the verdicts (the class report renders it).
 
-What is taken from a submission: the graded tasks' files as exercises.toml names them (`file`),
-and nothing else. Tarballs are read member by member, never unpacked; a patch is applied to the
-class edition's task files (the instructor's, each graded body blanked as scripts/task.py blank()
-does) in a scratch folder, file by file, refusing hunks on any other file. What was ignored is
-noted for the report.
+What is taken from a submission (scripts/grade_submissions.py reads it): the graded tasks' files as
+exercises.toml names them (`file`), and nothing else. Tarballs are read member by member, never
+unpacked; a patch is applied to the class edition's task files (the instructor's, each graded body
+blanked as scripts/task.py blank() does) in a scratch folder, file by file, refusing hunks on any
+other file. What was ignored is noted for the report.
 
-Where it runs: the task files go into a fresh copy of what builds and runs the checks
-(Cargo.toml, Cargo.lock, src, examples and their data, benches, tests/tasks.rs and tests/tasks/;
-no snapshots, no book, no .git), built and run in a sandbox (the `--inside` half of this file,
+Where it runs: the task files go into a fresh copy of what builds and runs the checks (Cargo.toml,
+Cargo.lock, src, examples and their data, benches, tests/tasks.rs and tests/tasks/; no snapshots,
+no book, no .git), built and run in a sandbox (scripts/grade_sandbox.py, whose `--inside` half is
 run by `unshare` as the first process of new mount, network, PID, IPC and UTS namespaces): a new
 root on a size-capped tmpfs holding only /usr, a few files of /etc, null devices, a /proc of its
 own, the toolchain and the registry read-only, the copy read-only at /sandbox/tree and a target
-folder at /sandbox/target, an overlay on the template target folder (the dependencies, built
-once from the class edition's tree). The student's code (compiler included) runs chrooted there
-as `nobody`, with no new privileges, no network (a loopback that is down), a wall-time limit per
-build and per run (the whole process group killed, then everything left in the namespace),
-RLIMIT_AS, RLIMIT_FSIZE, RLIMIT_NPROC, no core files, and stdout/stderr read through pipes with a
-cap. Runs see the target folder read-only; only /tmp (in the capped tmpfs) is writable. The key
-(the instructor's snapshots/) is never in the sandbox: what a program printed is compared with
-the pinned answer here, outside it (task.compare_printed).
+folder at /sandbox/target, an overlay on the template target folder (the dependencies, built once
+from the class edition's tree). The student's code (compiler included) runs chrooted there as
+`nobody`, with no new privileges, no network (a loopback that is down), a wall-time limit per build
+and per run (the whole process group killed, then everything left in the namespace), RLIMIT_AS,
+RLIMIT_FSIZE, RLIMIT_NPROC, no core files, and stdout/stderr read through pipes with a cap. Runs
+see the target folder read-only; only /tmp (in the capped tmpfs) is writable. The key (the
+instructor's snapshots/) is never in the sandbox: what a program printed is compared with the
+pinned answer here, outside it (task.compare_printed).
 
 Verdicts per task: passed (every named check the instructor's `tasks` binary lists reports ok,
 the binary exits 0 with a matching summary, and every answer the task shows in is the pinned
 one), wrong, does not build, timed out, crashed (a panic in the student's own code, a signal, out
 of memory, too much output), not started. One submission's failure never stops the others.
+
+This file holds the command line, the config (load_config), the template tree (the class
+edition's, built once) and the class (Grader: each student graded, the named checks and the
+examples judged, OUT/verdicts.json written); the names moved to grade_submissions and
+grade_sandbox stay importable from here, and `grade.py --inside JOBFILE` still runs the
+sandbox's inside half.
 """
 
 import argparse
 import concurrent.futures
-import gzip
 import hashlib
 import json
 import os
@@ -48,8 +53,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import tarfile
-import threading
 import time
 import tomllib
 from pathlib import Path
@@ -57,26 +60,25 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "scripts"))
 
-NOBODY = 65534                  # the builds' user (the template target is its)
+# What was moved out, importable from here as before: reading the submissions and the sandbox.
+from grade_submissions import (KINDS, MAX_TAR_BYTES, MAX_TAR_MEMBERS, MAX_TASK_FILE,  # noqa: E402,F401
+                               limit_notes, notable, read_patch, read_repository, read_tarball,
+                               safe_member_name, student_id)
+from grade_sandbox import (BOX_TARGET, BOX_TREE, NOBODY, STDERR_CAP, bind, build_root,  # noqa: E402,F401
+                           inside, kill_all_but_me, run_step, sandbox, sh, toolchain)
+
 RUN_UID = 64000                 # the runs' users: RUN_UID + slot, no other process's
 RUN_NPROC = 128                 # processes and threads of one run
-BOX_TREE = "/sandbox/tree"
-BOX_TARGET = "/sandbox/target"
 # What of the instructor's tree the sandbox holds (relative paths; directories copied whole).
 TREE_PARTS = ["Cargo.toml", "Cargo.lock", "rustfmt.toml", "src", "examples", "benches",
               "tests/tasks.rs", "tests/tasks"]
-MAX_TASK_FILE = 1 << 20          # a task file above 1 MiB is refused
-MAX_TAR_BYTES = 512 << 20        # a tarball is read up to this many unpacked bytes
-MAX_TAR_MEMBERS = 200_000
 STDOUT_CAP = 1 << 20
-STDERR_CAP = 256 << 10
 BUILD_STDOUT_CAP = 32 << 20
 LOG_CAP = 64 << 10             # what OUT/runs/ keeps of each run's output
 DEFAULT_LIMITS = {
     "build_seconds": 900, "check_seconds": 60, "run_seconds": 120,
     "build_memory_gb": 8, "run_memory_gb": 4,
 }
-KINDS = {".tar.gz": "tarball", ".tgz": "tarball", ".patch": "patch", ".diff": "patch"}
 VERDICTS = ("passed", "wrong", "does not build", "timed out", "crashed", "not started")
 
 
@@ -125,225 +127,6 @@ def load_config(path, table):
     return {"name": cls["name"], "salt": cls.get("salt", ""), "graded": graded, "limits": limits}
 
 
-# ---- reading a submission --------------------------------------------------------------------
-
-def student_id(entry):
-    name = entry.name
-    for ext in KINDS:
-        if name.endswith(ext):
-            return name[:-len(ext)], KINDS[ext]
-    if entry.is_dir() and not entry.is_symlink():
-        return name, "repository"
-    return None, None
-
-
-NOTABLE = re.compile(r"^(build\.rs|Cargo\.toml|Cargo\.lock|\.cargo/.*|tests/.*|rust-toolchain.*|"
-                     r"\.config/.*|src/.*|examples/.*|benches/.*|snapshots/.*)$")
-
-
-def notable(rel, instructor, files):
-    """Why `rel`, a path of the submission that is not a graded task file, is worth a note
-    (None: it is not). `content` is read lazily through `files`."""
-    if not NOTABLE.match(rel) or rel.startswith("snapshots/"):
-        return None
-    mine = ROOT / rel
-    if rel == "build.rs" or rel.startswith(".cargo/") or rel.startswith("rust-toolchain"):
-        return f"ignored: {rel} (only task files are graded)"
-    if not mine.is_file():
-        return f"ignored: {rel}, a file of its own (only task files are graded)"
-    try:
-        same = files(rel) == mine.read_bytes()
-    except OSError:
-        same = True
-    if same:
-        return None
-    return f"ignored: {rel} changed (only task files are graded)"
-
-
-def safe_member_name(name):
-    """The normalised relative path of a tar member, or None if it points outside the repository."""
-    if name.startswith("/") or "\\" in name:
-        return None
-    parts = [p for p in name.split("/") if p not in ("", ".")]
-    if not parts or ".." in parts:
-        return None
-    return "/".join(parts)
-
-
-def read_repository(folder, wanted, notes):
-    """{task file: text} from a student's repository folder (regular files only, never through a
-    symbolic link)."""
-    got = {}
-    folder = Path(folder)
-    for rel in wanted:
-        path, ok = folder, True
-        for part in rel.split("/"):
-            path = path / part
-            try:
-                st = os.lstat(path)
-            except OSError:
-                ok = False
-                break
-            if os.path.islink(path):
-                notes.append(f"refused: {rel} (a symbolic link)")
-                ok = False
-                break
-        if not ok:
-            continue
-        if not path.is_file():
-            notes.append(f"refused: {rel} (not a regular file)")
-            continue
-        if st.st_size > MAX_TASK_FILE:
-            notes.append(f"refused: {rel} ({st.st_size} bytes: task files above {MAX_TASK_FILE} are not read)")
-            continue
-        got[rel] = path.read_bytes()
-    # What else the student changed that matters, for the report.
-    extra = []
-    for p in sorted(folder.rglob("*")):
-        rel = p.relative_to(folder).as_posix()
-        if rel in wanted or rel.startswith((".git/", "target/", ".tools/", "book/", ".tasks/")):
-            continue
-        if p.is_symlink() or not p.is_file():
-            continue
-        try:
-            if p.stat().st_size > MAX_TASK_FILE:
-                continue
-        except OSError:
-            continue
-        note = notable(rel, None, lambda r: (folder / r).read_bytes())
-        if note:
-            extra.append(note)
-    notes.extend(limit_notes(extra))
-    return got
-
-
-def limit_notes(extra, keep=12):
-    return extra[:keep] + ([f"ignored: {len(extra) - keep} more changed files"] if len(extra) > keep else [])
-
-
-class Counted:
-    """A file object that refuses to give more than `limit` bytes (a tarball bomb stops here)."""
-
-    def __init__(self, f, limit):
-        self.f, self.limit, self.count = f, limit, 0
-
-    def read(self, n=-1):
-        data = self.f.read(n)
-        self.count += len(data)
-        if self.count > self.limit:
-            raise ValueError(f"the tarball unpacks to more than {self.limit >> 20} MiB")
-        return data
-
-
-def read_tarball(path, wanted, notes):
-    """{task file: text} from a packed repository, read member by member (nothing unpacked)."""
-    got, extra, members = {}, [], []
-    try:
-        with gzip.open(path, "rb") as raw:
-            counted = Counted(raw, MAX_TAR_BYTES)
-            with tarfile.open(fileobj=counted, mode="r|") as tar:
-                for i, m in enumerate(tar):
-                    if i >= MAX_TAR_MEMBERS:
-                        notes.append(f"refused: members after the first {MAX_TAR_MEMBERS}")
-                        break
-                    if m.isdir() and m.name.strip("/") in ("", "."):
-                        continue            # `tar -C repo .` packs the folder itself as "."
-                    rel = safe_member_name(m.name)
-                    if rel is None:
-                        notes.append(f"refused: {m.name} (a path outside the repository)")
-                        continue
-                    if not m.isreg():
-                        if m.issym() or m.islnk():
-                            notes.append(f"refused: {rel} (a link, to {m.linkname})")
-                        elif m.ischr() or m.isblk() or m.isfifo():
-                            notes.append(f"refused: {rel} (a device or pipe)")
-                        continue
-                    members.append(rel)
-                    data = None
-                    if m.size <= MAX_TASK_FILE:
-                        f = tar.extractfile(m)
-                        data = f.read(MAX_TASK_FILE + 1) if f else None
-                    elif any(rel.endswith("/" + w) or rel == w for w in wanted):
-                        notes.append(f"refused: {rel} ({m.size} bytes: task files above {MAX_TASK_FILE} are not read)")
-                    if data is not None:
-                        got[rel] = data
-    except (OSError, EOFError, tarfile.TarError, ValueError, zlib_error()) as e:
-        notes.append(f"the tarball could not be read to its end: {e}; what came before is used")
-    # The repository may be packed in a folder of its own: find where Cargo.toml is.
-    prefix = ""
-    tops = sorted((r for r in got if r == "Cargo.toml" or r.endswith("/Cargo.toml")), key=lambda r: r.count("/"))
-    if tops:
-        prefix = tops[0][:-len("Cargo.toml")]
-    elif members and all(r.split("/")[0] == members[0].split("/")[0] for r in members) and "/" in members[0]:
-        prefix = members[0].split("/")[0] + "/"
-    result = {}
-    for rel, data in got.items():
-        if not rel.startswith(prefix):
-            continue
-        inner = rel[len(prefix):]
-        if inner in wanted:
-            result[inner] = data
-        elif not inner.startswith((".git/", "target/", ".tools/", "book/", ".tasks/")):
-            note = notable(inner, None, lambda r, d=data: d)
-            if note:
-                extra.append(note)
-    notes.extend(limit_notes(sorted(extra)))
-    return result
-
-
-def zlib_error():
-    import zlib
-    return zlib.error
-
-
-PATCH_FILE = re.compile(r"^(?:diff --git a/(\S+) b/(\S+)|\+\+\+ (?:b/)?(\S+)|--- (?:a/)?(\S+))", re.M)
-
-
-def read_patch(path, wanted, edition, notes, scratch):
-    """{task file: text}: the class edition's task files with the patch's hunks on them applied."""
-    try:
-        text = Path(path).read_bytes()
-    except OSError as e:
-        notes.append(f"the patch cannot be read: {e}")
-        return {}
-    if len(text) > 16 * MAX_TASK_FILE:
-        notes.append(f"refused: the patch has {len(text)} bytes")
-        return {}
-    named = set()
-    for m in PATCH_FILE.finditer(text.decode("utf-8", "replace")):
-        for g in m.groups():
-            if g and g != "/dev/null":
-                named.add(g)
-    others = sorted(n for n in named if n not in wanted)
-    notes.extend(limit_notes([f"ignored: the patch's hunks on {n} (only task files are graded)" for n in others]))
-    got = {}
-    for rel in wanted:
-        if rel not in named:
-            got[rel] = edition[rel]     # untouched: the edition's file, its graded bodies blank
-            continue
-        work = scratch / "patch"
-        shutil.rmtree(work, ignore_errors=True)
-        (work / rel).parent.mkdir(parents=True)
-        (work / rel).write_bytes(edition[rel])
-        r = subprocess.run(["git", "apply", "--include", rel, "--whitespace=nowarn", str(path)],
-                           cwd=work, capture_output=True, text=True, timeout=60,
-                           env={"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "HOME": str(work),
-                                "GIT_CONFIG_NOSYSTEM": "1", "GIT_CEILING_DIRECTORIES": str(work.parent),
-                                # never the instructor's repository around the scratch folder
-                                "GIT_DIR": str(work / "no-repository")})
-        target = work / rel
-        if r.returncode == 0 and target.is_file() and target.read_bytes() == edition[rel] and r.stderr.strip():
-            r.returncode = 1        # git skipped the file: say why
-        if r.returncode != 0:
-            notes.append(f"the patch does not apply to {rel} of the class edition: "
-                         f"{(r.stderr.strip().splitlines() or ['?'])[0]}")
-            got[rel] = None
-        elif target.is_file() and not target.is_symlink():
-            got[rel] = target.read_bytes()
-        shutil.rmtree(work, ignore_errors=True)
-    return got
-
-
 # ---- the trees: the template (class edition, built once) and each submission's copy --------
 
 def copy_part(src, dst):
@@ -384,226 +167,6 @@ def sync_tree(dst, edition):
                 os.utime(p, ns=(st.st_atime_ns, st.st_mtime_ns))
         shutil.rmtree(dst)
     fresh.rename(dst)
-
-
-def toolchain():
-    """(sysroot, cargo home) of the toolchain the instructor's tree builds with."""
-    sysroot = subprocess.run(["rustc", "--print", "sysroot"], cwd=ROOT, capture_output=True,
-                             text=True, check=True).stdout.strip()
-    home = os.environ.get("CARGO_HOME") or str(Path.home() / ".cargo")
-    return str(Path(sysroot).resolve()), home
-
-
-# ---- the sandbox (host side) -----------------------------------------------------------------
-
-def sandbox(job, work, timeout):
-    """Runs the job's steps in new namespaces (this file's --inside half); their results."""
-    work.mkdir(parents=True, exist_ok=True)
-    jobfile = work / "job.json"
-    job = dict(job, root=str(work / "root"))
-    (work / "root").mkdir(exist_ok=True)
-    jobfile.write_text(json.dumps(job))
-    cmd = ["unshare", "--mount", "--net", "--pid", "--ipc", "--uts", "--fork", "--kill-child",
-           "--mount-proc", sys.executable, "-I", str(Path(__file__).resolve()), "--inside", str(jobfile)]
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True,
-                         stdin=subprocess.DEVNULL)
-    try:
-        out, err = p.communicate(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        os.killpg(p.pid, signal.SIGKILL)
-        p.communicate()
-        return None, "the sandbox itself did not finish"
-    try:
-        return json.loads(out), None
-    except json.JSONDecodeError:
-        return None, f"the sandbox failed: {err.decode(errors='replace')[-800:]}"
-
-
-# ---- the sandbox (inside the namespaces, as root; the steps run as nobody) --------------------
-
-def sh(*args):
-    subprocess.run(args, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-
-
-def bind(src, dst, ro=True, dev=False):
-    dst.mkdir(parents=True, exist_ok=True) if Path(src).is_dir() else dst.touch()
-    sh("mount", "--bind", str(src), str(dst))
-    opts = "remount,bind," + ("ro," if ro else "") + "nosuid" + ("" if dev else ",nodev")
-    sh("mount", "-o", opts, str(dst))
-
-
-def build_root(job):
-    r = Path(job["root"])
-    sh("mount", "--make-rprivate", "/")
-    sh("mount", "-t", "tmpfs", "-o", f"size={job['tmpfs_mb']}m,mode=755,nosuid,nodev", "box", str(r))
-    bind("/usr", r / "usr")
-    for link in ("bin", "lib", "lib64", "sbin"):
-        target = os.readlink("/" + link) if os.path.islink("/" + link) else None
-        if target:
-            os.symlink(target, r / link)
-    etc = r / "etc"
-    etc.mkdir()
-    for name in ("passwd", "group", "ld.so.cache", "ld.so.conf", "nsswitch.conf", "hosts", "localtime"):
-        src = Path("/etc") / name
-        if src.is_file():
-            shutil.copy(src, etc / name, follow_symlinks=True)
-    if Path("/etc/ld.so.conf.d").is_dir():
-        shutil.copytree("/etc/ld.so.conf.d", etc / "ld.so.conf.d", symlinks=False)
-    if Path("/etc/alternatives").is_dir():      # /usr/bin/cc is a link through it
-        shutil.copytree("/etc/alternatives", etc / "alternatives", symlinks=True)
-    dev = r / "dev"
-    dev.mkdir()
-    for name in ("null", "zero", "full", "random", "urandom"):
-        bind(f"/dev/{name}", dev / name, ro=False, dev=True)
-    for name, target in (("fd", "/proc/self/fd"), ("stdin", "/proc/self/fd/0"),
-                         ("stdout", "/proc/self/fd/1"), ("stderr", "/proc/self/fd/2")):
-        os.symlink(target, dev / name)
-    (r / "proc").mkdir()
-    sh("mount", "-t", "proc", "-o", "nosuid,nodev,noexec", "proc", str(r / "proc"))
-    (r / "tmp").mkdir()
-    os.chmod(r / "tmp", 0o1777)
-    # The toolchain and the registry, read-only, where the instructor's builds see them (the same
-    # paths: the template's fingerprints stay valid).
-    bind(job["sysroot"], r / job["sysroot"].lstrip("/"))
-    home = r / job["cargo_home"].lstrip("/")
-    home.mkdir(parents=True)
-    os.chown(home, NOBODY, NOBODY)
-    bind(job["registry"], home / "registry")
-    bind(job["tree"], r / BOX_TREE.lstrip("/"))
-    target = r / BOX_TARGET.lstrip("/")
-    target.mkdir(parents=True)
-    mode = job["target_mode"]
-    if mode == "rw":            # the template's own build
-        bind(job["template"], target, ro=False)
-    elif mode == "overlay":     # a submission's build: writes go to its upper folder
-        sh("mount", "-t", "overlay", "-o",
-           f"lowerdir={job['template']},upperdir={job['upper']},workdir={job['overwork']}",
-           "overlay", str(target))
-    else:                       # runs: the built target folder, read-only
-        if job.get("upper"):
-            sh("mount", "-t", "overlay", "-o", f"ro,lowerdir={job['upper']}:{job['template']}",
-               "overlay", str(target))
-            sh("mount", "-o", "remount,ro,nosuid,nodev", str(target))
-        else:
-            bind(job["template"], target)
-    return r
-
-
-def kill_all_but_me():
-    """SIGKILL every other process of this PID namespace (our /proc is the namespace's)."""
-    for _ in range(50):
-        others = [int(p) for p in os.listdir("/proc") if p.isdigit() and int(p) != os.getpid()]
-        if not others:
-            return
-        for pid in others:
-            try:
-                os.kill(pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-        try:
-            while os.waitpid(-1, os.WNOHANG)[0]:
-                pass
-        except ChildProcessError:
-            pass
-        time.sleep(0.02)
-
-
-def run_step(root, step, env):
-    import ctypes
-    import resource
-    import selectors
-    libc = ctypes.CDLL(None, use_errno=True)
-    gb = 1 << 30
-
-    def child():
-        os.setsid()
-        resource.setrlimit(resource.RLIMIT_AS, (int(step["memory_gb"] * gb),) * 2)
-        resource.setrlimit(resource.RLIMIT_FSIZE, (step["fsize"],) * 2)
-        resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
-        resource.setrlimit(resource.RLIMIT_NPROC, (step.get("nproc", 4096),) * 2)
-        resource.setrlimit(resource.RLIMIT_NOFILE, (4096, 4096))
-        os.chroot(root)
-        os.chdir(step.get("cwd", BOX_TREE))
-        uid = step.get("uid", NOBODY)
-        os.setgroups([])
-        os.setgid(uid)
-        os.setuid(uid)
-        if libc.prctl(38, 1, 0, 0, 0) != 0:      # PR_SET_NO_NEW_PRIVS
-            os._exit(126)
-
-    t0 = time.monotonic()
-    p = subprocess.Popen(step["argv"], stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, env=env, preexec_fn=child, close_fds=True)
-    caps = {p.stdout: step["stdout_cap"], p.stderr: STDERR_CAP}
-    data = {p.stdout: bytearray(), p.stderr: bytearray()}
-    sel = selectors.DefaultSelector()
-    sel.register(p.stdout, selectors.EVENT_READ)
-    sel.register(p.stderr, selectors.EVENT_READ)
-    deadline = t0 + step["seconds"]
-    timed_out, capped = False, None
-    open_pipes = 2
-    while open_pipes:
-        left = deadline - time.monotonic()
-        if left <= 0:
-            timed_out = True
-            break
-        for key, _ in sel.select(timeout=min(left, 1.0)):
-            chunk = os.read(key.fd, 65536)
-            if not chunk:
-                sel.unregister(key.fileobj)
-                open_pipes -= 1
-                continue
-            buf = data[key.fileobj]
-            buf += chunk
-            if len(buf) > caps[key.fileobj]:
-                capped = "stdout" if key.fileobj is p.stdout else "stderr"
-                del buf[caps[key.fileobj]:]
-                break
-        if capped:
-            break
-    if timed_out or capped:
-        try:
-            os.killpg(p.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-    while True:
-        left = deadline + 5 - time.monotonic()
-        try:
-            p.wait(timeout=max(left, 0.1))
-            break
-        except subprocess.TimeoutExpired:
-            # The pipes closed but the process lives on: it outstayed its time.
-            timed_out = True
-            os.killpg(p.pid, signal.SIGKILL)
-    kill_all_but_me()
-    code = p.returncode
-    return {"code": code if code >= 0 else None, "signal": -code if code < 0 else None,
-            "timed_out": timed_out, "capped": capped, "seconds": round(time.monotonic() - t0, 2),
-            "stdout": data[p.stdout].decode("utf-8", "replace"),
-            "stderr": data[p.stderr].decode("utf-8", "replace")}
-
-
-def inside(jobfile):
-    job = json.loads(Path(jobfile).read_text())
-    root = build_root(job)
-    env = {"PATH": f"{job['sysroot']}/bin:/usr/bin:/bin", "HOME": "/tmp", "TMPDIR": "/tmp",
-           "CARGO_HOME": job["cargo_home"], "CARGO_TARGET_DIR": BOX_TARGET,
-           "RUSTC": f"{job['sysroot']}/bin/rustc", "CARGO_TERM_COLOR": "never",
-           "CARGO_PROFILE_DEV_OPT_LEVEL": "0", "RUST_BACKTRACE": "0", "LANG": "C.UTF-8",
-           "CARGO_NET_OFFLINE": "true"}
-    results = []
-    for step in job["steps"]:
-        if step.get("mkdir"):
-            d = root / step["mkdir"].lstrip("/")
-            d.mkdir(parents=True, exist_ok=True)
-            os.chown(d, step.get("uid", NOBODY), step.get("uid", NOBODY))
-        res = run_step(str(root), step, dict(env, **step.get("env", {})))
-        res["id"] = step["id"]
-        results.append(res)
-        if job.get("stop_on_failure") and (res["code"] != 0 or res["timed_out"] or res["capped"]):
-            break
-    json.dump(results, sys.stdout)
-    return 0
 
 
 # ---- the build and the runs of one submission ------------------------------------------------
