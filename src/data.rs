@@ -111,10 +111,30 @@ impl DataFile {
             }
         }
         let read = std::fs::File::open(&path).and_then(|f| {
-            let mut text = String::new();
-            std::io::Read::read_to_string(&mut std::io::Read::take(f, MAX_FILE_BYTES + 1), &mut text)?;
-            Ok(text)
+            let mut bytes = Vec::new();
+            std::io::Read::read_to_end(&mut std::io::Read::take(f, MAX_FILE_BYTES + 1), &mut bytes)?;
+            Ok(bytes)
         });
+        // Text that is not UTF-8 (a file saved in another encoding, or not text at all) is named
+        // by its line and byte, where an editor can find it.
+        let read = match read.map(String::from_utf8) {
+            Ok(Ok(text)) => Ok(text),
+            Err(e) => Err(e),
+            Ok(Err(e)) => {
+                let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+                let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
+                let column = good.len() - good.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1) + 1;
+                return Err(DataError {
+                    file: path,
+                    line: Some(line),
+                    field: None,
+                    message: format!(
+                        "byte {column} of the line is not UTF-8 text (a file saved in another encoding, or not \
+                         text); expected {kind}"
+                    ),
+                });
+            }
+        };
         match read {
             Ok(text) if text.len() as u64 > MAX_FILE_BYTES => Err(refuse(too_large(text.len() as u64, kind))),
             // A byte-order mark (some editors write one) is not part of the data.
@@ -166,6 +186,14 @@ impl DataFile {
                     message: format!("{message} at the top level of the file"),
                 };
             }
+            // toml says only "duplicate key": name it, from the text its span covers.
+            let message = match &span {
+                Some(s) if message == "duplicate key" => {
+                    let key = self.text.get(s.clone()).unwrap_or("").trim();
+                    format!("duplicate key `{key}`: it is given twice in its table; keep one")
+                }
+                _ => message,
+            };
             DataError {
                 file: self.path.clone(),
                 line: span.as_ref().map(|s| self.line_at(s.start)),
@@ -399,6 +427,23 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("uas-data-{}-{name}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         dir
+    }
+
+    /// Issue 30, class 5: text that is not UTF-8 is named by line and byte (it said only
+    /// "stream did not contain valid UTF-8"), and a duplicate key by its name (only "duplicate key").
+    #[test]
+    fn bad_encoding_and_duplicate_keys_say_where_and_which() {
+        let dir = scratch("encoding");
+        let path = dir.join("latin1.toml");
+        std::fs::write(&path, b"name = \"x\"\nmass = 0.5\ntitle = \"caf\xe9\"\n").unwrap();
+        let e = DataFile::read(&path).unwrap_err().to_string();
+        assert!(e.contains("latin1.toml:3: byte 13 of the line is not UTF-8 text"), "{e}");
+        let e = DataFile::from_text("d.toml", "mass = 0.5\n[rotor]\nspin = 1\nspin = 2\n")
+            .parse::<toml::Table>()
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("d.toml:4"), "{e}");
+        assert!(e.contains("duplicate key `spin`: it is given twice in its table; keep one"), "{e}");
     }
 
     #[test]
