@@ -39,6 +39,9 @@ pub enum BSplineError {
         /// The knot before it.
         previous: f64,
     },
+    /// No control point at all (the knots cannot be the problem then).
+    #[error("a B-spline needs at least one control point, got none")]
+    NoControlPoints,
     /// The number of knots does not fit the degree and the control points.
     #[error("degree {degree} with {points} control points needs {needed} knots, got {knots}")]
     KnotCount {
@@ -153,8 +156,11 @@ impl BSpline {
     /// Checks that knots and control points fit together (m + 1 = n + p + 2 knots, no decrease).
     pub fn new(degree: usize, knots: Vec<f64>, control_points: Vec<Vec<f64>>) -> Result<Self, BSplineError> {
         check_knots(&knots)?;
+        if control_points.is_empty() {
+            return Err(BSplineError::NoControlPoints);
+        }
         let needed = control_points.len() + degree + 1;
-        if knots.len() != needed || control_points.is_empty() {
+        if knots.len() != needed {
             return Err(BSplineError::KnotCount {
                 degree,
                 points: control_points.len(),
@@ -493,7 +499,9 @@ impl SplineData {
         BSpline::new(self.degree, self.knots.clone(), points).map_err(|e| {
             let field = match e {
                 BSplineError::KnotCount { .. } | BSplineError::EmptyRange(..) => "knots",
-                BSplineError::Dimension { .. } | BSplineError::PointNotFinite { .. } => "control_points",
+                BSplineError::Dimension { .. }
+                | BSplineError::PointNotFinite { .. }
+                | BSplineError::NoControlPoints => "control_points",
                 _ => "knots",
             };
             file.error(&format!("{table}.{field}"), format!("expected a valid B-spline: {e}"))

@@ -202,3 +202,11 @@ fn bspline_degree_and_control_points_are_bounded() {
         &["field `illustration.control_points`", "expected 1 to 200 control points, found 201"],
     );
 }
+
+/// Issue 30, class 5: no control point is said as such ("degree 1 with 0 control points needs 2
+/// knots, got 2" blamed the knots).
+#[test]
+fn a_spline_without_control_points_says_so() {
+    let e = uas::trajectory::BSpline::new(1, vec![0.0, 1.0], vec![]).unwrap_err();
+    assert_eq!(e.to_string(), "a B-spline needs at least one control point, got none");
+}
