@@ -99,7 +99,10 @@ impl Graph {
             // The book inlines the traces as JSON in a <script> element: a `<` in a name could
             // close it ("</script>") and break the page's explorer.
             if name.contains(['<', '>', '&']) {
-                return Err(file.error(&format!("nodes[{i}]"), format!("expected a node name without <, > or &, found `{name}`")));
+                return Err(file.error(
+                    &format!("nodes[{i}]"),
+                    format!("expected a node name without <, > or &, found `{name}`"),
+                ));
             }
             if index.insert(name.clone(), i).is_some() {
                 return Err(file.error(

@@ -13,12 +13,12 @@
 //!   next to ours, and the scaling study.
 
 pub mod engine;
-pub mod rules;
 pub mod exercises;
 pub mod graph;
 pub mod grid;
 pub mod heuristic;
 pub mod maze;
+pub mod rules;
 pub mod trace;
 
 pub use engine::{Frontier, Order, Outcome, SearchResult, Step, search};
