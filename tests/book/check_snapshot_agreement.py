@@ -103,8 +103,10 @@ def pairs(snapshot_dir: pathlib.Path, names=()):
 
 def digested(path: pathlib.Path) -> bool:
     """A class edition's graded answer: salted digests of its lines, not its lines."""
-    lines = path.read_text(encoding="utf-8").split("\n")
-    return len(lines) > 1 and lines[1].startswith("graded-salt: ")
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "scripts"))
+    import class_edition  # the one reader of the digest format
+
+    return class_edition.read_digests(path.read_text(encoding="utf-8")) is not None
 
 
 def check(snapshot_dir: pathlib.Path, names=()) -> list[str]:

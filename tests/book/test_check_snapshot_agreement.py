@@ -24,8 +24,7 @@ def graded_in_this_edition(*names):
     """In a class edition (class/edition.toml) a graded answer holds digests: a test that reads its
     numbers is the instructor's, skipped here with that reason."""
     for name in names:
-        lines = (SNAPSHOTS / name).read_text(encoding="utf-8").split("\n")
-        if len(lines) > 1 and lines[1].startswith("graded-salt: "):
+        if digested_file(SNAPSHOTS / name):
             assert (ROOT / "class" / "edition.toml").exists(), f"snapshots/{name} holds digests outside a class edition"
             pytest.skip(f"graded in this class edition: snapshots/{name} holds digests")
 

@@ -7,6 +7,7 @@ Everything they compare against is rebuilt here with CasADi.
 
 import json
 import pathlib
+import sys
 import tomllib
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -17,7 +18,10 @@ def snapshot_text(file_name: str) -> str:
     snapshot holds digests, not numbers: the cross-check that reads it is the instructor's, and
     is skipped there with that reason; anywhere else a digested snapshot is an error."""
     text = (ROOT / "snapshots" / file_name).read_text(encoding="utf-8")
-    if text.split("\n")[1:2] and text.split("\n")[1].startswith("graded-salt: "):
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import class_edition  # the one reader of the digest format
+
+    if class_edition.read_digests(text) is not None:
         if not (ROOT / "class" / "edition.toml").exists():
             raise AssertionError(f"snapshots/{file_name} holds a class edition's digests, but this is not "
                                  "a class edition (no class/edition.toml): restore the answer key")
