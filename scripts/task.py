@@ -49,6 +49,10 @@ SLOW_UNOPTIMISED = {"ziegler_nichols"}
 # A chapter's library module, where it is not named as the chapter (README, Layout: `mission`
 # for the Simulation chapter, whose pages, tests and named checks say `simulation`).
 MODULE = {"simulation": "mission"}
+# The shared rooms the flying chapters' studies stand on (README, Layout): a task's function may
+# live there too when its chapter's study is what reads it (the hoop gap of the Hardware chapter
+# is world geometry, src/world/hoops.rs).
+SHARED_ROOMS = ("world", "sim")
 
 
 class TaskError(Exception):
@@ -534,8 +538,9 @@ def check_table():
         except (TaskError, OSError) as err:
             problems.append(f"{where}: {err}")
         module = MODULE.get(row["chapter"], row["chapter"])
-        if not row["file"].startswith(f"src/{module}/"):
-            problems.append(f"{where}: {row['file']} is not in the chapter's module src/{module}/")
+        if not any(row["file"].startswith(f"src/{m}/") for m in (module, *SHARED_ROOMS)):
+            rooms = ", ".join(f"src/{m}/" for m in SHARED_ROOMS)
+            problems.append(f"{where}: {row['file']} is neither in the chapter's module src/{module}/ nor in a shared room ({rooms})")
         if modules.get(name) != row["chapter"]:
             problems.append(f"{where}: its named checks, `mod {name} {{ … }}`, are not in tests/tasks/{row['chapter']}.rs")
         for ex in row["shows_in"]:
@@ -603,7 +608,7 @@ def self_test():
         ("book/src/control/p.md", "Hint H.", "Another hint.", "does not give the table's hint"),
         ("book/src/control/p.md", "## Your turn", "## Notes", "has no 'Your turn' section"),
         ("exercises.toml", '["ex"]', '["gone"]', "shows_in names gone"),
-        ("exercises.toml", '"src/control/a.rs"', '"src/search/a.rs"', "not in the chapter's module"),
+        ("exercises.toml", '"src/control/a.rs"', '"src/search/a.rs"', "neither in the chapter's module"),
         ("book/src/SUMMARY.md", "control/p.md", "control/q.md", "is not in SUMMARY.md"),
         ("exercises.toml", 'name = "t1"', 'name = "ex"', "the name is an exercise's too"),
     ]
