@@ -109,12 +109,28 @@ pub struct Oscillation {
 }
 
 /// Fewer maxima than this and the response is not read as an oscillation.
-const MIN_PEAKS: usize = 3;
+pub const MIN_PEAKS: usize = 3;
 
 /// The oscillation of `channel` about its reference in `run`; `None` if it has fewer than three
 /// maxima (it does not oscillate within the horizon).
 pub fn oscillation(run: &ClosedLoopRun, channel: &str) -> Option<Oscillation> {
-    let e = run.log.channel(&format!("error {channel}"))?;
+    error_oscillation(&run.log.times, &run.log.channel(&format!("error {channel}"))?)
+}
+
+/// How the error of one run oscillates, read from its successive maxima.
+///
+/// **Task** `error_oscillation` (`scripts/task.sh start error_oscillation`). `times` [s] and
+/// `error` (r − y, in the loop's unit) are the samples of one step response, equally long.
+/// A maximum is an interior sample above 0 that rises from the sample before it (strictly) and
+/// does not fall to the sample after it (`e[i−1] < e[i] ≥ e[i+1]`, so a flat top counts once,
+/// at its first sample). With fewer than [`MIN_PEAKS`] maxima return `None`: the response does
+/// not oscillate within the log. Otherwise return an [`Oscillation`]: `peaks`, how many;
+/// `ratio_per_cycle`, (last maximum / first maximum)^(1 / (peaks − 1)), above 1 when it grows;
+/// `period`, the mean time between successive maxima, (t_last − t_first) / (peaks − 1).
+/// Checked by `tests/tasks/control.rs` and the Ziegler–Nichols answer, whose searches read
+/// every run through it.
+pub fn error_oscillation(times: &[f64], error: &[f64]) -> Option<Oscillation> {
+    let e = error;
     let peaks: Vec<usize> = (1..e.len().saturating_sub(1))
         .filter(|&i| e[i] > e[i - 1] && e[i] >= e[i + 1] && e[i] > 0.0)
         .collect();
@@ -126,7 +142,7 @@ pub fn oscillation(run: &ClosedLoopRun, channel: &str) -> Option<Oscillation> {
     Some(Oscillation {
         peaks: peaks.len(),
         ratio_per_cycle: (e[last] / e[first]).powf(1.0 / cycles),
-        period: (run.log.times[last] - run.log.times[first]) / cycles,
+        period: (times[last] - times[first]) / cycles,
     })
 }
 

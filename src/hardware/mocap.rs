@@ -233,6 +233,29 @@ pub struct MocapStudy {
     pub problem: MocapProblem,
 }
 
+/// The rotation and the stretch of a linear map, A = R S.
+///
+/// **Task** `polar_decomposition` (`scripts/task.sh start polar_decomposition`). `a` is the 3 × 3
+/// matrix of the full calibration fit (motion-capture metres per map unit). Return `(r, s)`
+/// with `r · s = a`: `r` a rotation (orthonormal, det r = +1, never a reflection) and `s`
+/// symmetric, the stretch along the map's axes. From the SVD a = U Σ Vᵀ: r = U Vᵀ and
+/// s = V Σ Vᵀ, except that when det(U Vᵀ) = −1 (a map that mirrors) the last column of U and
+/// the last singular value change sign, so that r stays a rotation (and s has one negative
+/// eigenvalue); r · s is still `a`. A singular `a` (a flat calibration) still gives a rotation.
+/// Checked by `tests/tasks/hardware.rs` and the calibration answer, whose turned cage is found
+/// through it.
+pub fn polar_decomposition(a: &Matrix3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
+    let svd = a.svd(true, true);
+    let (u, v_t) = (svd.u.expect("computed"), svd.v_t.expect("computed"));
+    let mut d = Matrix3::identity();
+    if (u * v_t).determinant() < 0.0 {
+        d[(2, 2)] = -1.0;
+    }
+    let r = u * d * v_t;
+    let s = v_t.transpose() * d * Matrix3::from_diagonal(&svd.singular_values) * v_t;
+    (r, s)
+}
+
 fn affine_fit(pairs: &Pairs) -> Result<AffineFit, FitError> {
     let n = pairs.len();
     let design = nalgebra::DMatrix::from_fn(n, 4, |i, j| if j == 0 { 1.0 } else { pairs[i].0[j - 1] });
@@ -248,15 +271,7 @@ fn affine_fit(pairs: &Pairs) -> Result<AffineFit, FitError> {
         }
         ss += fit.residuals.iter().map(|r| r * r).sum::<f64>();
     }
-    // Polar decomposition through the SVD: A = U Σ Vᵀ = (U Vᵀ)(V Σ Vᵀ), with det R = +1.
-    let svd = a.svd(true, true);
-    let (u, v_t) = (svd.u.expect("computed"), svd.v_t.expect("computed"));
-    let mut d = Matrix3::identity();
-    if (u * v_t).determinant() < 0.0 {
-        d[(2, 2)] = -1.0;
-    }
-    let r = u * d * v_t;
-    let s = v_t.transpose() * d * Matrix3::from_diagonal(&svd.singular_values) * v_t;
+    let (r, s) = polar_decomposition(&a);
     let rows = |m: &Matrix3<f64>| [0, 1, 2].map(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]]);
     let cos = ((r.trace() - 1.0) / 2.0).clamp(-1.0, 1.0);
     Ok(AffineFit {

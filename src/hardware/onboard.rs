@@ -23,7 +23,7 @@ use super::thrust_map::FirmwareMap;
 use crate::fixed::fixed;
 use crate::model::Vehicle;
 use crate::search::Grid;
-use crate::sim::SimulationError;
+use crate::sim::{Outcome, SimulationError};
 use crate::world::Wall;
 
 /// One flight of the comparison, measured.
@@ -73,8 +73,17 @@ pub fn maze_walls(grid: &Grid, mocap: &MocapStudy) -> Vec<Wall> {
         .collect()
 }
 
-/// The distance from `p` to the polyline through `points`.
-fn distance_to_route(p: &Vector3<f64>, points: &[[f64; 3]]) -> f64 {
+/// The distance from a point to a route of straight legs.
+///
+/// **Task** `distance_to_route` (`scripts/task.sh start distance_to_route`). `p` [m] is where
+/// the aircraft is, `points` [m] the route's corners in the order flown. Return the distance [m]
+/// from `p` to the nearest point of the polyline through them: on each leg a → b the nearest
+/// point is a + s (b − a) with s = (p − a) · (b − a) / |b − a|², held to 0 ≤ s ≤ 1 (past an
+/// end of the leg the end itself is nearest); the answer is the smallest over the legs. A leg of
+/// length 0 (a corner given twice) is its point, never a division by 0; one point is the
+/// distance to it; no points is `f64::INFINITY` (no route, nothing near). Checked by
+/// `tests/tasks/hardware.rs` and the answer's largest deviation from the route.
+pub fn distance_to_route(p: &Vector3<f64>, points: &[[f64; 3]]) -> f64 {
     let leg = |a: Vector3<f64>, b: Vector3<f64>| {
         let d = b - a;
         let s =
@@ -213,7 +222,12 @@ impl fmt::Display for OnboardStudy {
             )?;
             match run.flight.touchdown {
                 Some(t) => writeln!(f, "  touchdown at t = {} s", fixed(t, 2))?,
-                None => writeln!(f, "  no touchdown: {:?}", run.flight.run.outcome)?,
+                None => match &run.flight.run.outcome {
+                    Outcome::Stopped { t, reason } => {
+                        writeln!(f, "  no touchdown: the flight stopped at t = {} s: {reason}", fixed(*t, 2))?
+                    }
+                    Outcome::Completed => writeln!(f, "  no touchdown before the run's end")?,
+                },
             }
         }
         Ok(())

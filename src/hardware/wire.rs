@@ -140,6 +140,18 @@ pub fn firmware_setpoint_in_our_frame(s: &FirmwareSetpoint) -> [f64; 3] {
 
 /// The arguments to pass to `setpoint_rpyt` so that the firmware is asked for φ, θ [deg] and ψ̇
 /// [deg/s] of ours: the inverse of the library's and the firmware's sign changes.
+///
+/// **Task** `wire_signs` (`scripts/task.sh start wire_signs`). `roll`, `pitch` [deg] and
+/// `yaw_rate` [deg/s] are what our controller asks for, in our convention (φ > 0 right side
+/// down, θ > 0 nose down, ψ̇ > 0 counter-clockwise seen from above); `thrust` is already the
+/// PWM integer. Return the four arguments of crazyflie-lib's `setpoint_rpyt` (a
+/// [`CrazyflieSetpoint`], in f32) that make the firmware's attitude controller receive that
+/// command: follow it through [`RpytPacket::from_library`] (what the library puts on the radio)
+/// and [`firmware_decode`] (what the firmware makes of the packet) to the firmware's own legacy
+/// convention (roll φ, pitch positive nose up, yaw rate counter-clockwise), and undo each sign
+/// change on the way. The thrust passes as it is. Checked by `tests/tasks/hardware.rs`, which
+/// sends commands through both, and by the onboard comparison's answer, whose cascade flies the
+/// firmware through these arguments.
 pub fn library_arguments(roll: f64, pitch: f64, yaw_rate: f64, thrust: u16) -> CrazyflieSetpoint {
     // Firmware convention wanted: roll φ, pitch −θ, yaw rate ψ̇. The firmware negates the wire's
     // yaw, the library the argument's pitch.

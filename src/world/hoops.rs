@@ -41,7 +41,6 @@ pub struct HoopClearance {
     pub radial: f64,
 }
 
-// ANCHOR: hoop_clearance
 impl Hoop {
     /// The unit normal.
     pub fn unit_normal(&self) -> Vector3<f64> {
@@ -49,6 +48,16 @@ impl Hoop {
     }
 
     /// The clearance of a sphere of `vehicle_radius` centred at `p`.
+    ///
+    /// **Task** `hoop_gap` (`scripts/task.sh start hoop_gap`). `p` [m] is the aircraft's centre
+    /// and `vehicle_radius` [m] its size (a sphere to the propeller tips); the hoop is `self`:
+    /// its `centre` [m], its `normal` (any length: use [`Hoop::unit_normal`]), its rim circle's
+    /// `radius` R [m] and the rim tube's radius `tube` r [m]. Return a [`HoopClearance`]:
+    /// `along`, the signed distance d [m] from the hoop's plane (positive on the side the normal
+    /// points to), `radial`, the distance ρ [m] from the hoop's axis, and `gap`, the distance
+    /// from the sphere to the rim, √((ρ − R)² + d²) − r − vehicle_radius [m]: below 0 the
+    /// aircraft touches the rim. Checked by `tests/tasks/hardware.rs` and the hoops answer,
+    /// whose watch measures every hoop through it at every control instant.
     pub fn clearance(&self, p: &Vector3<f64>, vehicle_radius: f64) -> HoopClearance {
         let n = self.unit_normal();
         let offset = p - Vector3::from(self.centre);
@@ -58,7 +67,6 @@ impl Hoop {
         HoopClearance { gap, along, radial }
     }
 }
-// ANCHOR_END: hoop_clearance
 
 /// A crossing of a hoop's plane.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

@@ -270,3 +270,93 @@ mod tilt_references {
         );
     }
 }
+
+mod error_oscillation {
+    use crate::close;
+    use uas::control::ziegler_nichols::error_oscillation;
+
+    /// e(t) = exp(rate · t) sin(2π t / period), sampled every 10 ms for `seconds`.
+    fn wave(rate: f64, period: f64, seconds: f64) -> (Vec<f64>, Vec<f64>) {
+        let n = (seconds / 0.01).round() as usize + 1;
+        let t: Vec<f64> = (0..n).map(|k| k as f64 * 0.01).collect();
+        let e = t.iter().map(|&t| (rate * t).exp() * (std::f64::consts::TAU * t / period).sin()).collect();
+        (t, e)
+    }
+
+    #[test]
+    fn a_decaying_wave_has_its_ratio_and_period() {
+        let (t, e) = wave(-0.1, 2.0, 20.0);
+        let o = error_oscillation(&t, &e).expect("a wave with ten maxima: an oscillation");
+        assert_eq!(o.peaks, 10, "e = exp(−0.1 t) sin(π t) over 20 s has a maximum every 2 s: peaks");
+        close(o.period, 2.0, 1e-9, "e = exp(−0.1 t) sin(π t): the mean time between maxima, period [s]");
+        close(
+            o.ratio_per_cycle,
+            (-0.2f64).exp(),
+            1e-9,
+            "e = exp(−0.1 t) sin(π t): each maximum exp(−0.1 · 2) of the one before, ratio_per_cycle",
+        );
+    }
+
+    #[test]
+    fn a_growing_wave_has_a_ratio_above_one() {
+        let (t, e) = wave(0.05, 4.0, 40.0);
+        let o = error_oscillation(&t, &e).expect("a wave with ten maxima: an oscillation");
+        close(
+            o.ratio_per_cycle,
+            0.2f64.exp(),
+            1e-9,
+            "e = exp(0.05 t) sin(π t / 2): ratio_per_cycle exp(0.05 · 4)",
+        );
+        close(o.period, 4.0, 1e-9, "e = exp(0.05 t) sin(π t / 2): period [s]");
+    }
+
+    #[test]
+    fn a_flat_top_counts_once_and_the_ends_never() {
+        let t: Vec<f64> = (0..10).map(|k| k as f64).collect();
+        let e = [0.0, 1.0, 1.0, 0.0, 2.0, 2.0, 0.0, 4.0, 4.0, 0.0];
+        let o = error_oscillation(&t, &e).expect("three flat tops: an oscillation");
+        assert_eq!(o.peaks, 3, "e = 0 1 1 0 2 2 0 4 4 0: a flat top of two equal samples is one maximum");
+        close(o.period, 3.0, 1e-12, "maxima at t = 1, 4, 7 s (each top's first sample): period [s]");
+        close(o.ratio_per_cycle, 2.0, 1e-12, "maxima 1, 2, 4: ratio_per_cycle (4 / 1)^(1/2)");
+        let ends = [5.0, 1.0, 2.0, 1.0, 2.0, 1.0, 2.0];
+        assert_eq!(
+            error_oscillation(&t[..7], &ends),
+            None,
+            "e = 5 1 2 1 2 1 2: the first and last samples are no maxima (not interior), which leaves two: None"
+        );
+    }
+
+    #[test]
+    fn maxima_below_zero_do_not_count() {
+        let t: Vec<f64> = (0..9).map(|k| k as f64).collect();
+        let below = [-1.0, -0.5, -1.0, -0.5, -1.0, -0.5, -1.0, -0.5, -1.0];
+        assert_eq!(
+            error_oscillation(&t, &below),
+            None,
+            "e below 0 everywhere (the response never reaches its reference): maxima must be above 0, None"
+        );
+        let mixed = [0.0, 1.0, -1.0, -0.5, -1.0, 2.0, 0.0, 4.0, 0.0];
+        let o = error_oscillation(&t, &mixed).expect("three positive maxima: an oscillation");
+        assert_eq!(
+            o.peaks, 3,
+            "e = 0 1 −1 −0.5 −1 2 0 4 0: the maximum at −0.5 is below 0 and does not count"
+        );
+    }
+
+    #[test]
+    fn too_few_maxima_or_samples_give_none() {
+        let t: Vec<f64> = (0..5).map(|k| k as f64).collect();
+        assert_eq!(
+            error_oscillation(&t, &[0.0, 1.0, 0.0, 1.0, 0.0]),
+            None,
+            "two maxima: fewer than three, None"
+        );
+        assert_eq!(
+            error_oscillation(&t, &[1.0, 0.8, 0.6, 0.4, 0.2]),
+            None,
+            "a monotone error: no maximum, None"
+        );
+        assert_eq!(error_oscillation(&[], &[]), None, "no samples: None (not a panic)");
+        assert_eq!(error_oscillation(&[0.0, 1.0], &[1.0, 0.0]), None, "two samples: nothing interior, None");
+    }
+}

@@ -147,3 +147,265 @@ mod judge_step {
         assert!(!judge_step(&t, &halfway, 1.0, 0.3).passed, "it stops half way: the step must fail");
     }
 }
+
+mod polar_decomposition {
+    use nalgebra::{Matrix3, Rotation3, Vector3};
+    use uas::hardware::mocap::polar_decomposition;
+
+    #[track_caller]
+    fn near(got: &Matrix3<f64>, want: &Matrix3<f64>, what: &str) {
+        let worst = (got - want).abs().max();
+        assert!(
+            worst <= 1e-9,
+            "{what}: off by {worst:e} in its largest entry; got {got:.6}expected {want:.6}"
+        );
+    }
+
+    /// r a rotation, s symmetric, r s = a: what every answer must be, whatever a is.
+    #[track_caller]
+    fn a_rotation_times_a_stretch(a: &Matrix3<f64>, what: &str) -> (Matrix3<f64>, Matrix3<f64>) {
+        let (r, s) = polar_decomposition(a);
+        near(&(r.transpose() * r), &Matrix3::identity(), &format!("{what}: rᵀ r (r must be orthonormal)"));
+        let det = r.determinant();
+        assert!(
+            (det - 1.0).abs() < 1e-9,
+            "{what}: det r = {det:.6}, expected +1 (a rotation, never a reflection)"
+        );
+        near(&s, &s.transpose(), &format!("{what}: s against sᵀ (the stretch must be symmetric)"));
+        near(&(r * s), a, &format!("{what}: r · s (it must give a back)"));
+        (r, s)
+    }
+
+    #[test]
+    fn a_rotation_is_all_rotation() {
+        let a = *Rotation3::from_axis_angle(&Vector3::z_axis(), 30f64.to_radians()).matrix();
+        let (r, s) = a_rotation_times_a_stretch(&a, "a = R_z(30°)");
+        near(&r, &a, "a = R_z(30°): r is a itself");
+        near(&s, &Matrix3::identity(), "a = R_z(30°): no stretch, s = I");
+    }
+
+    #[test]
+    fn a_turned_cage_gives_its_turn_and_its_scales() {
+        let turn = *Rotation3::from_axis_angle(&Vector3::z_axis(), 4f64.to_radians()).matrix();
+        let scales = Matrix3::from_diagonal(&Vector3::new(0.5, 0.4, 0.3));
+        let (r, s) = a_rotation_times_a_stretch(&(turn * scales), "a = R_z(4°) · diag(0.5, 0.4, 0.3)");
+        near(&r, &turn, "a = R_z(4°) · diag(0.5, 0.4, 0.3): r = R_z(4°)");
+        near(&s, &scales, "a = R_z(4°) · diag(0.5, 0.4, 0.3): s = diag(0.5, 0.4, 0.3)");
+    }
+
+    #[test]
+    fn a_stretch_off_the_axes_is_found_too() {
+        let axis = Vector3::new(1.0, 1.0, 1.0).normalize();
+        let turn =
+            *Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), 50f64.to_radians()).matrix();
+        let stretch = Matrix3::new(2.0, 0.3, 0.0, 0.3, 1.0, 0.1, 0.0, 0.1, 1.5);
+        let (r, s) =
+            a_rotation_times_a_stretch(&(turn * stretch), "a = R(50° about (1, 1, 1)) · S, S symmetric");
+        near(&r, &turn, "a = R · S with S symmetric positive definite: r = R");
+        near(&s, &stretch, "a = R · S with S symmetric positive definite: s = S");
+    }
+
+    #[test]
+    fn a_mirror_or_a_flat_map_still_gives_a_rotation() {
+        let turn = *Rotation3::from_axis_angle(&Vector3::z_axis(), 10f64.to_radians()).matrix();
+        let mirror = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0)) * turn;
+        let (_, s) =
+            a_rotation_times_a_stretch(&mirror, "a = diag(1, 1, −1) · R_z(10°), a mirror (det a < 0)");
+        let det = s.determinant();
+        assert!(det < 0.0, "a mirror: the reflection must go into s (det s = {det:.6}, expected below 0)");
+        a_rotation_times_a_stretch(
+            &Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 0.0)),
+            "a = diag(1, 2, 0), singular",
+        );
+    }
+}
+
+mod distance_to_route {
+    use crate::close;
+    use nalgebra::Vector3;
+    use uas::hardware::onboard::distance_to_route;
+
+    const L: [[f64; 3]; 3] = [[0.0, 0.0, 1.0], [2.0, 0.0, 1.0], [2.0, 2.0, 1.0]];
+
+    fn at(x: f64, y: f64, z: f64) -> Vector3<f64> {
+        Vector3::new(x, y, z)
+    }
+
+    #[test]
+    fn beside_a_leg_it_is_the_distance_square_to_the_leg() {
+        close(
+            distance_to_route(&at(1.0, 0.0, 1.0), &L),
+            0.0,
+            1e-12,
+            "p on the first leg, halfway: distance [m]",
+        );
+        close(
+            distance_to_route(&at(1.0, -0.3, 1.4), &L),
+            0.5,
+            1e-12,
+            "p = (1, −0.3, 1.4) beside the leg (0, 0, 1) → (2, 0, 1): distance to the leg, √(0.3² + 0.4²) [m]",
+        );
+        close(
+            distance_to_route(&at(2.5, 1.0, 1.0), &L),
+            0.5,
+            1e-12,
+            "p = (2.5, 1, 1) beside the second leg: 0.5 m from it, not the 1.1 m to its nearest corner",
+        );
+    }
+
+    #[test]
+    fn past_the_end_of_a_leg_its_end_is_nearest() {
+        close(
+            distance_to_route(&at(-3.0, 4.0, 1.0), &L),
+            5.0,
+            1e-12,
+            "p = (−3, 4, 1) before the start: the start corner is nearest, 5 m (s held at 0, not the line's 4 m)",
+        );
+        close(
+            distance_to_route(&at(2.0, 5.0, 1.0), &L),
+            3.0,
+            1e-12,
+            "p = (2, 5, 1) past the last corner (2, 2, 1): 3 m (s held at 1)",
+        );
+    }
+
+    #[test]
+    fn the_nearest_leg_wins() {
+        // Inside the corner: 0.5 from the first leg, 0.25 from the second.
+        close(
+            distance_to_route(&at(1.75, 0.5, 1.0), &L),
+            0.25,
+            1e-12,
+            "p = (1.75, 0.5, 1) inside the corner: the smaller of its distances to the two legs [m]",
+        );
+    }
+
+    #[test]
+    fn short_routes_and_repeated_corners() {
+        let twice = [[0.0, 0.0, 1.0], [0.0, 0.0, 1.0], [2.0, 0.0, 1.0]];
+        let d = distance_to_route(&at(0.0, 3.0, 5.0), &twice);
+        close(d, 5.0, 1e-12, "a corner given twice (a leg of length 0) is its point: distance [m], not NaN");
+        close(
+            distance_to_route(&at(1.0, 2.0, 3.0), &[[1.0, 2.0, 1.0]]),
+            2.0,
+            1e-12,
+            "a route of one point: the distance to that point [m]",
+        );
+        assert_eq!(
+            distance_to_route(&at(1.0, 2.0, 3.0), &[]),
+            f64::INFINITY,
+            "no points: no route, f64::INFINITY"
+        );
+    }
+}
+
+mod hoop_gap {
+    use crate::close;
+    use nalgebra::Vector3;
+    use uas::world::Hoop;
+
+    /// A hoop facing +y, its normal given at length 2 (the task normalises it).
+    fn hoop() -> Hoop {
+        Hoop { name: "h".into(), centre: [1.0, 2.0, 1.5], normal: [0.0, 2.0, 0.0], radius: 0.3, tube: 0.02 }
+    }
+
+    #[test]
+    fn at_the_centre_the_gap_is_the_opening() {
+        let c = hoop().clearance(&Vector3::new(1.0, 2.0, 1.5), 0.05);
+        close(c.along, 0.0, 1e-12, "p at the hoop's centre: d, the distance from its plane [m]");
+        close(c.radial, 0.0, 1e-12, "p at the hoop's centre: ρ, the distance from its axis [m]");
+        close(c.gap, 0.3 - 0.02 - 0.05, 1e-12, "p at the centre: gap = R − r − vehicle radius [m]");
+    }
+
+    #[test]
+    fn in_front_and_behind_on_the_axis() {
+        let front = hoop().clearance(&Vector3::new(1.0, 2.4, 1.5), 0.05);
+        close(
+            front.along,
+            0.4,
+            1e-12,
+            "p 0.4 m past the plane on the normal's side (normal given as (0, 2, 0)): d [m], with the unit normal",
+        );
+        close(
+            front.gap,
+            0.5 - 0.02 - 0.05,
+            1e-12,
+            "p on the axis 0.4 m out: gap = √(R² + d²) − r − vehicle radius [m]",
+        );
+        let behind = hoop().clearance(&Vector3::new(1.0, 1.6, 1.5), 0.05);
+        close(behind.along, -0.4, 1e-12, "p 0.4 m before the plane (against the normal): d is negative [m]");
+        close(behind.gap, front.gap, 1e-12, "behind the hoop as far as in front: the same gap [m]");
+    }
+
+    #[test]
+    fn on_the_rim_it_touches() {
+        let on_rim = hoop().clearance(&Vector3::new(1.3, 2.0, 1.5), 0.05);
+        close(on_rim.radial, 0.3, 1e-12, "p on the rim circle: ρ = R [m]");
+        close(on_rim.gap, -0.07, 1e-12, "p on the rim circle: gap = −r − vehicle radius [m], a touch");
+        let beside = hoop().clearance(&Vector3::new(1.0, 2.3, 2.2), 0.05);
+        close(beside.radial, 0.7, 1e-12, "p = (1, 2.3, 2.2): ρ, measured in the hoop's plane [m]");
+        close(beside.along, 0.3, 1e-12, "p = (1, 2.3, 2.2): d [m]");
+        close(beside.gap, 0.5 - 0.07, 1e-12, "p = (1, 2.3, 2.2): √((0.7 − 0.3)² + 0.3²) − 0.07 [m]");
+    }
+}
+
+mod wire_signs {
+    use crate::close;
+    use uas::hardware::wire::{
+        FirmwareSetpoint, RpytPacket, firmware_decode, firmware_velocity_loop_tilt, library_arguments,
+    };
+
+    /// What the firmware's attitude controller is asked for when our code passes these arguments:
+    /// through the library's packet and the firmware's decode (the thrust lock open).
+    fn at_the_firmware(roll: f64, pitch: f64, yaw_rate: f64, thrust: u16) -> FirmwareSetpoint {
+        firmware_decode(&RpytPacket::from_library(&library_arguments(roll, pitch, yaw_rate, thrust)), false)
+    }
+
+    #[test]
+    fn forward_arrives_as_the_firmware_forward_pitch() {
+        let s = at_the_firmware(0.0, 5.0, 0.0, 30_000);
+        let (_, firmware_forward) = firmware_velocity_loop_tilt(1.0, 0.0, 1.0);
+        assert!(
+            s.pitch != 0.0 && s.pitch.signum() as f64 == firmware_forward.signum(),
+            "θ = +5° (nose down, to fly forward) reached the firmware as pitch {}°: its own velocity loop asks for \
+             pitch {firmware_forward}° (negative, nose down in its legacy convention) to go forward",
+            s.pitch
+        );
+        close(s.pitch as f64, -5.0, 1e-6, "θ = +5°: the firmware's legacy pitch [deg], −θ");
+        close(s.roll as f64, 0.0, 0.0, "θ = +5° alone: the firmware's roll [deg]");
+    }
+
+    #[test]
+    fn left_arrives_as_the_firmware_left_roll() {
+        let s = at_the_firmware(-4.0, 0.0, 0.0, 30_000);
+        let (firmware_left, _) = firmware_velocity_loop_tilt(0.0, 1.0, 1.0);
+        assert!(
+            s.roll != 0.0 && s.roll.signum() as f64 == firmware_left.signum(),
+            "φ = −4° (left side down, to fly left) reached the firmware as roll {}°: its own velocity loop asks for \
+             roll {firmware_left}° to go left",
+            s.roll
+        );
+        close(s.roll as f64, -4.0, 1e-6, "φ = −4°: the firmware's roll [deg], φ as it is");
+    }
+
+    #[test]
+    fn counter_clockwise_arrives_counter_clockwise() {
+        let s = at_the_firmware(0.0, 0.0, 30.0, 30_000);
+        close(
+            s.yaw_rate as f64,
+            30.0,
+            1e-6,
+            "ψ̇ = +30°/s (counter-clockwise): the firmware's attitudeRate.yaw [deg/s], counter-clockwise positive",
+        );
+        close(s.pitch as f64, 0.0, 0.0, "ψ̇ alone: the firmware's pitch [deg]");
+    }
+
+    #[test]
+    fn every_command_arrives_as_itself_with_its_thrust() {
+        let s = at_the_firmware(3.0, -2.0, -45.0, 41_000);
+        close(s.roll as f64, 3.0, 1e-6, "(φ, θ, ψ̇) = (3°, −2°, −45°/s): roll [deg]");
+        close(s.pitch as f64, 2.0, 1e-6, "(φ, θ, ψ̇) = (3°, −2°, −45°/s): the firmware's pitch −θ [deg]");
+        close(s.yaw_rate as f64, -45.0, 1e-6, "(φ, θ, ψ̇) = (3°, −2°, −45°/s): yaw rate [deg/s]");
+        close(s.thrust as f64, 41_000.0, 0.0, "thrust 41000: the thrust passes as it is");
+    }
+}
