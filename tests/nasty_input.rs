@@ -203,6 +203,30 @@ fn finite_text(text: &str) -> bool {
     !text.contains("NaN") && !text.contains("inf")
 }
 
+/// The first stretch of Rust debug text in what a program printed (issue 30's class 3: a stop
+/// was printed as `Stopped { t: 4.078, reason: Contact { … } }`): a struct's `Name { field: `,
+/// or `Some(`. A reader is owed a sentence with rounded numbers.
+fn debug_text(text: &str) -> Option<String> {
+    if let Some(i) = text.find("Some(") {
+        return Some(text[i..].chars().take(60).collect());
+    }
+    let b = text.as_bytes();
+    for (i, _) in text.match_indices(" { ") {
+        let name_start = text[..i].rfind(|c: char| !c.is_alphanumeric() && c != '_').map_or(0, |j| j + 1);
+        let name = &text[name_start..i];
+        let field: String = text[i + 3..].chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+        let after = i + 3 + field.len();
+        if name.starts_with(|c: char| c.is_ascii_uppercase())
+            && !field.is_empty()
+            && field.starts_with(|c: char| c.is_ascii_lowercase())
+            && b.get(after) == Some(&b':')
+        {
+            return Some(text[name_start..].chars().take(60).collect());
+        }
+    }
+    None
+}
+
 fn check_reader(name: &str, file: &str, reader: Reader, cases: u32) -> Result<(), String> {
     let dir = common::scratch_dir(&format!("nasty_{}", name.replace(' ', "_")));
     with_mazes(&dir);
@@ -239,15 +263,34 @@ fn check_reader(name: &str, file: &str, reader: Reader, cases: u32) -> Result<()
                 e.to_string().starts_with(&path.display().to_string()),
                 "{name}: the error does not start with the file's path: {e}"
             ),
-            Ok(Ok(answer)) => prop_assert!(
-                finite_text(&answer),
-                "{name}: prints NaN or inf for {nasty:?}:\n{answer}\nfile:\n{shown}"
-            ),
+            Ok(Ok(answer)) => {
+                prop_assert!(
+                    finite_text(&answer),
+                    "{name}: prints NaN or inf for {nasty:?}:\n{answer}\nfile:\n{shown}"
+                );
+                prop_assert!(
+                    debug_text(&answer).is_none(),
+                    "{name}: prints Rust debug text for {nasty:?}: `{}`",
+                    debug_text(&answer).unwrap_or_default()
+                );
+            }
             Ok(Err(refusal)) => prop_assert!(finite_text(&refusal) || !refusal.is_empty()),
         }
         Ok(())
     });
     result.map_err(|e| format!("{name} ({file}): {e}"))
+}
+
+#[test]
+fn debug_text_is_told_from_prose() {
+    let stop = "no touchdown: Stopped { t: 4.078, reason: Contact { obstacle: \"the netting\" } }";
+    assert!(debug_text(stop).is_some_and(|d| d.starts_with("Stopped { t:")), "a struct's Debug: {stop}");
+    assert!(debug_text("largest gap Some(0.3)").is_some(), "an Option's Debug");
+    for prose in
+        ["a set { a, b } of cells", "the flight stopped at t = 4.08 s: it touched the netting", "{ x: 1 }"]
+    {
+        assert_eq!(debug_text(prose), None, "prose, not debug text: {prose}");
+    }
 }
 
 #[test]
@@ -518,6 +561,8 @@ fn every_example_survives_nasty_files() {
                         failures.push(format!("{example} {case}: exit code {code:?}:\n{err}"));
                     } else if code == Some(0) && !finite_text(&out) {
                         failures.push(format!("{example} {case}: printed NaN or inf:\n{out}"));
+                    } else if let Some(debug) = debug_text(&out).or_else(|| debug_text(&err)) {
+                        failures.push(format!("{example} {case}: printed Rust debug text, `{debug}`"));
                     } else if code == Some(2) && !err.contains("error: ") {
                         failures.push(format!("{example} {case}: exit 2 without a message:\n{err}"));
                     }
