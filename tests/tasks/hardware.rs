@@ -364,11 +364,11 @@ mod wire_signs {
     #[test]
     fn forward_arrives_as_the_firmware_forward_pitch() {
         let s = at_the_firmware(0.0, 5.0, 0.0, 30_000);
-        let (_, firmware_forward) = firmware_velocity_loop_tilt(1.0, 0.0, 1.0);
+        let firmware_forward = firmware_velocity_loop_tilt(1.0, 0.0, 1.0).1.signum();
         assert!(
             s.pitch != 0.0 && s.pitch.signum() as f64 == firmware_forward.signum(),
             "θ = +5° (nose down, to fly forward) reached the firmware as pitch {}°: its own velocity loop asks for \
-             pitch {firmware_forward}° (negative, nose down in its legacy convention) to go forward",
+             a pitch of sign {firmware_forward} (nose down in its legacy convention) to go forward",
             s.pitch
         );
         close(s.pitch as f64, -5.0, 1e-6, "θ = +5°: the firmware's legacy pitch [deg], −θ");
@@ -378,11 +378,11 @@ mod wire_signs {
     #[test]
     fn left_arrives_as_the_firmware_left_roll() {
         let s = at_the_firmware(-4.0, 0.0, 0.0, 30_000);
-        let (firmware_left, _) = firmware_velocity_loop_tilt(0.0, 1.0, 1.0);
+        let firmware_left = firmware_velocity_loop_tilt(0.0, 1.0, 1.0).0.signum();
         assert!(
             s.roll != 0.0 && s.roll.signum() as f64 == firmware_left.signum(),
             "φ = −4° (left side down, to fly left) reached the firmware as roll {}°: its own velocity loop asks for \
-             roll {firmware_left}° to go left",
+             a roll of sign {firmware_left} to go left",
             s.roll
         );
         close(s.roll as f64, -4.0, 1e-6, "φ = −4°: the firmware's roll [deg], φ as it is");
