@@ -78,6 +78,10 @@ struct VehicleFile {
     drag_torque_coefficient: f64,
     linear_drag: [f64; 3],
     inertia: [f64; 3],
+    /// The course's vehicle breaks the inertia's triangle inequality (Modelling, "About these
+    /// constants"); a file must say so to be flown, so that a typo in a new one is caught.
+    #[serde(default)]
+    accept_impossible_inertia: bool,
     max_rotor_speed: Option<f64>,
     quadratic_drag: Option<QuadraticDrag>,
     rotor: Vec<Rotor>,
@@ -337,6 +341,17 @@ fn invertible(m: &Matrix4<f64>) -> Option<Matrix4<f64>> {
     m.try_inverse()
 }
 
+/// `x` with at most six significant digits, as a data file writes it (6e-6, not 0.0000060000000000000004).
+fn significant(x: f64) -> String {
+    let s = format!("{x:.5e}");
+    let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+    let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+    if exponent == "0" { mantissa.to_string() } else { format!("{mantissa}e{exponent}") }
+}
+
+/// The shortest arm a vehicle file may give [m]: a millimetre, below any airframe that flies.
+pub const MIN_ARM_LENGTH: f64 = 1e-3;
+
 fn check(v: &VehicleFile, file: &DataFile) -> Result<(), DataError> {
     let positive = |field: &str, x: f64, what: &str| -> Result<(), DataError> {
         require_finite(file, field, x)?;
@@ -371,6 +386,39 @@ fn check(v: &VehicleFile, file: &DataFile) -> Result<(), DataError> {
     }
     for (i, &j) in v.inertia.iter().enumerate() {
         positive(&format!("inertia[{i}]"), j, "a moment of inertia in kg m²")?;
+    }
+    // Each principal moment is at most the sum of the other two: J_z = ∫(x² + y²) dm while
+    // J_x + J_y = ∫(x² + y² + 2z²) dm, and the same about x and y.
+    let [jx, jy, jz] = v.inertia;
+    let axes = [
+        ("J_x", jx, "J_y + J_z", jy + jz),
+        ("J_y", jy, "J_x + J_z", jx + jz),
+        ("J_z", jz, "J_x + J_y", jx + jy),
+    ];
+    if let Some((axis, j, others, sum)) = axes.into_iter().find(|&(_, j, _, sum)| j > sum * (1.0 + 1e-9)) {
+        if !v.accept_impossible_inertia {
+            return Err(file.error(
+                "inertia",
+                format!(
+                    "{axis} = {} kg m² is more than {others} = {} kg m², and no rigid body has such an inertia \
+                     (each principal moment is at most the sum of the other two); check the order [J_x, J_y, J_z] and \
+                     the unit (kg m²), or, to fly it anyway as the course's vehicle does, set \
+                     accept_impossible_inertia = true",
+                    significant(j),
+                    significant(sum)
+                ),
+            ));
+        }
+    }
+    if v.arm_length < MIN_ARM_LENGTH {
+        return Err(file.error(
+            "arm_length",
+            format!(
+                "expected an arm length in m of at least {MIN_ARM_LENGTH} (centre of mass to a rotor's axis), found {}: \
+                 is it in another unit?",
+                significant(v.arm_length)
+            ),
+        ));
     }
     if let Some(w) = v.max_rotor_speed {
         positive("max_rotor_speed", w, "a rotor speed limit in rad/s")?;

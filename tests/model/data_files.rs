@@ -47,6 +47,47 @@ fn vehicle_errors_name_line_and_field() {
     assert_eq!(e.line, Some(line("inertia")), "{e}");
 }
 
+/// Issue 30, class 4: an inertia no rigid body has, or an arm shorter than a millimetre, was
+/// flown as normal. The course's vehicle breaks the triangle inequality and says so in its file.
+#[test]
+fn an_impossible_inertia_or_arm_is_refused_unless_the_file_accepts_it() {
+    let good = bundled_text("vehicle.toml");
+    let line = |key: &str| good.lines().position(|l| l.starts_with(key)).unwrap() + 1;
+    assert!(Vehicle::load(uas::cli::bundled_data("vehicle.toml")).is_ok(), "the course's vehicle, accepted");
+    let flag = good.lines().find(|l| l.starts_with("accept_impossible_inertia = true")).expect("the flag");
+    let path = write_scratch("vehicle_impossible_inertia", "vehicle.toml", &good.replace(flag, ""));
+    let e = Vehicle::load(&path).unwrap_err();
+    assert_eq!(e.field.as_deref(), Some("inertia"), "{e}");
+    assert_eq!(e.line, Some(line("inertia")), "{e}");
+    assert!(
+        e.message.contains("J_z = 1e-5 kg m² is more than J_x + J_y = 6e-6 kg m²")
+            && e.message.contains("accept_impossible_inertia = true"),
+        "{e}"
+    );
+    // About x too, and a possible inertia passes with or without the flag.
+    let path = write_scratch(
+        "vehicle_impossible_x",
+        "vehicle.toml",
+        &good.replace(flag, "").replace("[3e-6, 3e-6, 1e-5]", "[2e-5, 3e-6, 1e-5]"),
+    );
+    let e = Vehicle::load(&path).unwrap_err();
+    assert!(e.message.starts_with("J_x = 2e-5 kg m² is more than J_y + J_z = 1.3e-5 kg m²"), "{e}");
+    let path = write_scratch(
+        "vehicle_possible",
+        "vehicle.toml",
+        &good.replace("[3e-6, 3e-6, 1e-5]", "[6e-6, 6e-6, 1e-5]"),
+    );
+    assert!(Vehicle::load(&path).is_ok(), "J_z ≤ J_x + J_y: a possible inertia");
+    let path = write_scratch(
+        "vehicle_tiny_arm",
+        "vehicle.toml",
+        &good.replace("arm_length = 0.225", "arm_length = 1e-15"),
+    );
+    let e = Vehicle::load(&path).unwrap_err();
+    assert_eq!(e.field.as_deref(), Some("arm_length"), "{e}");
+    assert!(e.message.contains("at least 0.001") && e.message.contains("found 1e-15"), "{e}");
+}
+
 #[test]
 fn run_file_errors_name_line_and_field() {
     let good = bundled_text("open_loop.toml");
