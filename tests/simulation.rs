@@ -180,6 +180,10 @@ fn nonsense_missions_are_refused() {
         ("vehicle_radius = 0.25", "vehicle_radius = nan", &["field `vehicle_radius`"]),
         ("model = \"crash\"", "model = \"rubber\"", &["field `walls.model`", "unknown variant"]),
         ("model = \"crash\"", "model = \"spring-damper\"\nstiffness = -3.0", &["field `walls.stiffness`"]),
+        // Issue 30: a crash wall's stiffness was dropped unread, and 1e12 N/m was called a length.
+        ("model = \"crash\"", "model = \"crash\"\nstiffness = 100.0", &["field `walls`", "`stiffness` is given, but model = \"crash\""]),
+        ("model = \"crash\"", "model = \"spring-damper\"", &["field `walls`", "needs `stiffness`"]),
+        ("model = \"crash\"", "model = \"spring-damper\"\nstiffness = 1e12", &["field `walls.stiffness`", "at most 1e6 N/m", "found 1e12"]),
         ("[0.0, 0.0, 1.0], [7.0, 0.0, 1.0]", "[0.0, 0.0, 1e9], [7.0, 0.0, 1.0]", &["field `route.waypoints`", "within"]),
         ("horizon = 45.0", "horizon = 1e9", &["field `loop.control_period`", "at most"]),
     ] {

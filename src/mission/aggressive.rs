@@ -153,7 +153,11 @@ fn largest(values: impl Iterator<Item = (f64, f64)>) -> (f64, f64) {
 
 // ANCHOR: aggressive_maze
 /// Exercise 6.4: tracks each trajectory of `mission` and flies its plain route, in its maze.
-pub fn aggressive_maze(vehicle: &Vehicle, cascade: &CascadeSpec, mission: &LoadedAggressive) -> Result<AggressiveStudy, SimulationError> {
+pub fn aggressive_maze(
+    vehicle: &Vehicle,
+    cascade: &CascadeSpec,
+    mission: &LoadedAggressive,
+) -> Result<AggressiveStudy, SimulationError> {
     let p = &mission.problem;
     let walls = Walls::from_grid(&mission.grid, &p.map, p.vehicle_radius);
     let world = Some((&walls, p.walls));
@@ -166,25 +170,63 @@ pub fn aggressive_maze(vehicle: &Vehicle, cascade: &CascadeSpec, mission: &Loade
             nalgebra::SVector::<f64, 4>::new(x, y, z, 0.0)
         };
         let start = tracker.reference(0.0)[0];
-        let flight = fly_mission(vehicle, &mut tracker.clone(), world, &reference, hovering_at(start), settings, &mut [])?;
+        let flight = fly_mission(
+            vehicle,
+            &mut tracker.clone(),
+            world,
+            &reference,
+            hovering_at(start),
+            settings,
+            &mut [],
+        )?;
         let (t0, t1) = trajectory.duration();
         let planned = ((t0 * 1000.0).ceil() as i64..=(t1 * 1000.0).floor() as i64).map(|ms| {
             let t = ms as f64 / 1000.0;
             (walls.clearance(&Vector3::from(trajectory.point(0, t))).gap, t)
         });
-        let planned_clearance = planned.fold(None, |best: Option<(f64, f64)>, c| if best.is_none_or(|b| c.0 < b.0) { Some(c) } else { best });
-        let error = largest(positions(&flight).into_iter().map(|(t, q)| (t, (q - Vector3::from(tracker.reference(t)[0])).norm())));
+        let planned_clearance =
+            planned.fold(
+                None,
+                |best: Option<(f64, f64)>, c| if best.is_none_or(|b| c.0 < b.0) { Some(c) } else { best },
+            );
+        let error = largest(
+            positions(&flight)
+                .into_iter()
+                .map(|(t, q)| (t, (q - Vector3::from(tracker.reference(t)[0])).norm())),
+        );
         let arrival = arrival(&flight, trajectory.point(0, t1), p.arrival_tolerance);
-        flights.push(AggressiveFlight { name: spec.name.clone(), trajectory: Some(trajectory.clone()), planned_clearance, arrival, largest_error: error, flight });
+        flights.push(AggressiveFlight {
+            name: spec.name.clone(),
+            trajectory: Some(trajectory.clone()),
+            planned_clearance,
+            arrival,
+            largest_error: error,
+            flight,
+        });
     }
     let route = Route::new(p.route.waypoints.clone(), p.route.tolerance);
     let mut progress = RouteProgress(&route);
     let mut extra: [&mut dyn Monitor<12>; 1] = [&mut progress];
-    let flight = fly_mission(vehicle, &mut cascade.controller(vehicle), world, &RouteReference(&route), hovering_at(route.waypoints[0]), settings, &mut extra)?;
+    let flight = fly_mission(
+        vehicle,
+        &mut cascade.controller(vehicle),
+        world,
+        &RouteReference(&route),
+        hovering_at(route.waypoints[0]),
+        settings,
+        &mut extra,
+    )?;
     let end = *route.waypoints.last().expect("a route has two waypoints or more");
     let error = largest(positions(&flight).into_iter().map(|(t, q)| (t, route.deviation(&q))));
     let arrival = arrival(&flight, end, p.arrival_tolerance);
-    flights.push(AggressiveFlight { name: p.route.name.clone(), trajectory: None, planned_clearance: None, arrival, largest_error: error, flight });
+    flights.push(AggressiveFlight {
+        name: p.route.name.clone(),
+        trajectory: None,
+        planned_clearance: None,
+        arrival,
+        largest_error: error,
+        flight,
+    });
     Ok(AggressiveStudy { problem: p.clone(), walls, dims: mission.grid.dims(), flights })
 }
 // ANCHOR_END: aggressive_maze
@@ -197,32 +239,78 @@ impl fmt::Display for AggressiveStudy {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let p = &self.problem;
         writeln!(f, "{}", p.title)?;
-        writeln!(f, "maze: {}, cells of {} m, vehicle radius {} m; walls: {}", p.maze.display(), fixed(p.map.cell_size, 3), fixed(p.vehicle_radius, 3), p.walls.label())?;
-        writeln!(f, "controller every {} s, RK4 step {} s, {} s per flight; arrived: within {} m of the last point", fixed(p.flight.control_period, 3), fixed(p.flight.integrator_step, 3), fixed(p.flight.horizon, 1), fixed(p.arrival_tolerance, 3))?;
-        for (i, (flight, spec)) in self.flights.iter().zip(p.trajectory.iter().map(Some).chain([None])).enumerate() {
+        writeln!(
+            f,
+            "maze: {}, cells of {} m, vehicle radius {} m; walls: {}",
+            p.maze.display(),
+            fixed(p.map.cell_size, 3),
+            fixed(p.vehicle_radius, 3),
+            p.walls.label()
+        )?;
+        writeln!(
+            f,
+            "controller every {} s, RK4 step {} s, {} s per flight; arrived: within {} m of the last point",
+            fixed(p.flight.control_period, 3),
+            fixed(p.flight.integrator_step, 3),
+            fixed(p.flight.horizon, 1),
+            fixed(p.arrival_tolerance, 3)
+        )?;
+        for (i, (flight, spec)) in
+            self.flights.iter().zip(p.trajectory.iter().map(Some).chain([None])).enumerate()
+        {
             writeln!(f)?;
             let what = match spec {
-                Some(s) => format!("minimum-snap trajectory of {}, tracked with feed-forward", s.file.display()),
-                None => format!("waypoint route, {} waypoints, next within {} m, the cascade alone", p.route.waypoints.len(), fixed(p.route.tolerance, 3)),
+                Some(s) => {
+                    format!("minimum-snap trajectory of {}, tracked with feed-forward", s.file.display())
+                }
+                None => format!(
+                    "waypoint route, {} waypoints, next within {} m, the cascade alone",
+                    p.route.waypoints.len(),
+                    fixed(p.route.tolerance, 3)
+                ),
             };
             writeln!(f, "{}. {}: {what}", i + 1, flight.name)?;
             if let (Some(t), Some((gap, at))) = (&flight.trajectory, flight.planned_clearance) {
                 let (_, end) = t.duration();
-                writeln!(f, "   planned: ends at t = {} s; its own smallest clearance {} m at t = {} s", fixed(end, 2), fixed(gap, 3), fixed(at, 3))?;
+                writeln!(
+                    f,
+                    "   planned: ends at t = {} s; its own smallest clearance {} m at t = {} s",
+                    fixed(end, 2),
+                    fixed(gap, 3),
+                    fixed(at, 3)
+                )?;
             }
             match flight.arrival {
                 Some(t) => writeln!(f, "   arrival: {} s", fixed(t, 2))?,
                 None => writeln!(f, "   arrival: never")?,
             }
-            let kind = if flight.trajectory.is_some() { "from the trajectory's point" } else { "from the route" };
-            writeln!(f, "   largest tracking error ({kind}): {} m at t = {} s", fixed(flight.largest_error.0, 3), fixed(flight.largest_error.1, 2))?;
+            let kind =
+                if flight.trajectory.is_some() { "from the trajectory's point" } else { "from the route" };
+            writeln!(
+                f,
+                "   largest tracking error ({kind}): {} m at t = {} s",
+                fixed(flight.largest_error.0, 3),
+                fixed(flight.largest_error.1, 2)
+            )?;
             if let Some((gap, t, position)) = flight.flight.smallest_clearance {
                 let wall = &self.walls.walls[self.walls.clearance(&Vector3::from(position)).wall].name;
-                writeln!(f, "   smallest wall clearance: {} m at t = {} s at {} m, nearest: {wall}", fixed(gap, 3), fixed(t, 2), point(&position))?;
+                writeln!(
+                    f,
+                    "   smallest wall clearance: {} m at t = {} s at {} m, nearest: {wall}",
+                    fixed(gap, 3),
+                    fixed(t, 2),
+                    point(&position)
+                )?;
             }
             match &flight.flight.contact {
                 None => writeln!(f, "   contact with a wall: none")?,
-                Some(c) => writeln!(f, "   contact with a wall: at t = {} s at {} m, {}", fixed(c.time, 2), point(&c.position), c.wall)?,
+                Some(c) => writeln!(
+                    f,
+                    "   contact with a wall: at t = {} s at {} m, {}",
+                    fixed(c.time, 2),
+                    point(&c.position),
+                    c.wall
+                )?,
             }
             if let Outcome::Stopped { t, reason } = &flight.flight.run.outcome {
                 writeln!(f, "   run: stopped after {} s: {reason}", fixed(*t, 2))?;

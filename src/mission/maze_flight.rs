@@ -14,12 +14,13 @@ use super::cascade::CascadeSpec;
 use super::flight::{MissionRun, fly_mission, hovering_at};
 use super::route::{MAX_WAYPOINTS, Route, RouteProgress, RouteReference};
 use crate::control::spec::LoopSpec;
-use crate::data::{DataError, DataFile, coordinates, count, positive};
-use crate::fixed::fixed;
+use crate::data::{DataError, DataFile, coordinates, count, positive, require_finite};
+use crate::fixed::{fixed, significant};
 use crate::model::Vehicle;
-use crate::search::maze::{Planner, corners, endpoints, run_planner};
 use crate::search::Grid;
+use crate::search::maze::{Planner, corners, endpoints, run_planner};
 use crate::sim::{Monitor, SimulationError};
+use crate::world::contact::MAX_WALL_STIFFNESS;
 use crate::world::{GridMap, WallModel, Walls};
 
 /// Where a route comes from: waypoints in metres, or a planner on the maze.
@@ -55,7 +56,6 @@ pub struct MazeFlightProblem {
     pub flight: LoopSpec,
 }
 
-
 /// A problem with the maze it flies in, read and checked.
 #[derive(Debug, Clone)]
 pub struct LoadedMazeFlight {
@@ -84,17 +84,26 @@ impl MazeFlightProblem {
                 w.clone()
             }
             (None, Some("astar")) => {
-                let (s, g) = endpoints(&grid, None, None).map_err(|e| file.error("route.plan", e.to_string()))?;
-                let check = |which, c| grid.check_cell(which, c).map_err(|e| file.error("route.plan", e.to_string()));
+                let (s, g) =
+                    endpoints(&grid, None, None).map_err(|e| file.error("route.plan", e.to_string()))?;
+                let check =
+                    |which, c| grid.check_cell(which, c).map_err(|e| file.error("route.plan", e.to_string()));
                 let (s, g) = (check("start", s)?, check("goal", g)?);
                 let run = run_planner(&grid, s, g, Planner::AStar);
-                let path = run.path.ok_or_else(|| file.error("route.plan", "the maze's goal cannot be reached from its start: no route to fly"))?;
+                let path = run.path.ok_or_else(|| {
+                    file.error(
+                        "route.plan",
+                        "the maze's goal cannot be reached from its start: no route to fly",
+                    )
+                })?;
                 if path.len() < 2 {
                     return Err(file.error("route.plan", "the maze's start is its goal: no route to fly"));
                 }
                 corners(&grid, &path).iter().map(|&c| problem.map.centre(c)).collect()
             }
-            (None, Some(other)) => return Err(file.error("route.plan", format!("expected \"astar\", found {other:?}"))),
+            (None, Some(other)) => {
+                return Err(file.error("route.plan", format!("expected \"astar\", found {other:?}")));
+            }
             _ => return Err(file.error("route", "expected either `waypoints` or `plan = \"astar\"`")),
         };
         let maze_path = problem.maze.clone();
@@ -102,15 +111,32 @@ impl MazeFlightProblem {
     }
 }
 
-/// Checks a mission file's world (map, radius, wall model) and reads its maze, named relative
+/// Checks a mission file's world (map, radius; the wall model is checked as it is read) and reads its maze, named relative
 /// to the file's folder.
-pub(crate) fn load_world(file: &DataFile, maze: &Path, map: &GridMap, radius: f64, walls: &WallModel) -> Result<Grid, DataError> {
+pub(crate) fn load_world(
+    file: &DataFile,
+    maze: &Path,
+    map: &GridMap,
+    radius: f64,
+    walls: &WallModel,
+) -> Result<Grid, DataError> {
     positive(file, "map.cell_size", map.cell_size)?;
     positive(file, "map.wall_height", map.wall_height)?;
     positive(file, "vehicle_radius", radius)?;
     coordinates(file, "map.origin", &[map.origin])?;
-    if let WallModel::SpringDamper { stiffness } = walls {
-        positive(file, "walls.stiffness", *stiffness)?;
+    if let WallModel::SpringDamper { stiffness } = *walls {
+        require_finite(file, "walls.stiffness", stiffness)?;
+        if !(stiffness > 0.0 && stiffness <= MAX_WALL_STIFFNESS) {
+            return Err(file.error(
+                "walls.stiffness",
+                format!(
+                    "expected a wall stiffness above 0 and at most {} N/m (stiffer springs need a finer integrator \
+                     step than the flights take; the report's is 100 N/m), found {}",
+                    significant(MAX_WALL_STIFFNESS),
+                    significant(stiffness)
+                ),
+            ));
+        }
     }
     let folder = file.path().parent().unwrap_or(Path::new("."));
     Grid::load(folder.join(maze))
@@ -138,15 +164,35 @@ pub struct MazeFlight {
 // ANCHOR: maze_flight
 /// Exercise 6.1: flies `cascade` on `vehicle` along the route of `mission` through its maze,
 /// from hover at the first waypoint.
-pub fn maze_flight(vehicle: &Vehicle, cascade: &CascadeSpec, mission: &LoadedMazeFlight) -> Result<MazeFlight, SimulationError> {
+pub fn maze_flight(
+    vehicle: &Vehicle,
+    cascade: &CascadeSpec,
+    mission: &LoadedMazeFlight,
+) -> Result<MazeFlight, SimulationError> {
     let p = &mission.problem;
     let walls = Walls::from_grid(&mission.grid, &p.map, p.vehicle_radius);
     let route = Route::new(mission.waypoints.clone(), p.route.tolerance);
     let mut progress = RouteProgress(&route);
     let mut extra: [&mut dyn Monitor<12>; 1] = [&mut progress];
     let x0 = hovering_at(route.waypoints[0]);
-    let flight = fly_mission(vehicle, &mut cascade.controller(vehicle), Some((&walls, p.walls)), &RouteReference(&route), x0, p.flight.settings(), &mut extra)?;
-    Ok(MazeFlight { problem: p.clone(), vehicle: vehicle.name.clone(), cascade: cascade.clone(), dims: mission.grid.dims(), walls, route, flight })
+    let flight = fly_mission(
+        vehicle,
+        &mut cascade.controller(vehicle),
+        Some((&walls, p.walls)),
+        &RouteReference(&route),
+        x0,
+        p.flight.settings(),
+        &mut extra,
+    )?;
+    Ok(MazeFlight {
+        problem: p.clone(),
+        vehicle: vehicle.name.clone(),
+        cascade: cascade.clone(),
+        dims: mission.grid.dims(),
+        walls,
+        route,
+        flight,
+    })
 }
 // ANCHOR_END: maze_flight
 
@@ -214,8 +260,18 @@ impl fmt::Display for MazeFlight {
         writeln!(f, "{}", p.title)?;
         writeln!(f, "vehicle: {} (radius {} m for contact)", self.vehicle, fixed(p.vehicle_radius, 3))?;
         let [nx, ny, nz] = self.dims;
-        let size = if nz == 1 { format!("{nx} × {ny} cells, walls {} m high", fixed(p.map.wall_height, 2)) } else { format!("{nx} × {ny} × {nz} cells") };
-        writeln!(f, "maze: {}, {size}, cell (0, 0, 0) centred at {} m, cells of {} m", p.maze.display(), point(&p.map.origin), fixed(p.map.cell_size, 3))?;
+        let size = if nz == 1 {
+            format!("{nx} × {ny} cells, walls {} m high", fixed(p.map.wall_height, 2))
+        } else {
+            format!("{nx} × {ny} × {nz} cells")
+        };
+        writeln!(
+            f,
+            "maze: {}, {size}, cell (0, 0, 0) centred at {} m, cells of {} m",
+            p.maze.display(),
+            point(&p.map.origin),
+            fixed(p.map.cell_size, 3)
+        )?;
         writeln!(f, "walls: {}", p.walls.label())?;
         write!(f, "{}", self.cascade)?;
         writeln!(
@@ -225,14 +281,29 @@ impl fmt::Display for MazeFlight {
             fixed(p.flight.integrator_step, 3),
             fixed(p.flight.horizon, 1)
         )?;
-        let from = if p.route.plan.is_some() { "the corners of the A* path from S to G" } else { "the data file's waypoints" };
-        writeln!(f, "route: {} waypoints ({from}); next waypoint within {} m", self.route.waypoints.len(), fixed(p.route.tolerance, 3))?;
+        let from = if p.route.plan.is_some() {
+            "the corners of the A* path from S to G"
+        } else {
+            "the data file's waypoints"
+        };
+        writeln!(
+            f,
+            "route: {} waypoints ({from}); next waypoint within {} m",
+            self.route.waypoints.len(),
+            fixed(p.route.tolerance, 3)
+        )?;
         writeln!(f)?;
         writeln!(f, "waypoint      x [m]      y [m]      z [m]   reached at [s]")?;
         let reached = self.route.reached();
         for (i, w) in self.route.waypoints.iter().enumerate() {
             let at = reached.get(i).map_or("never".to_string(), |t| fixed(*t, 2).to_string());
-            writeln!(f, "{i:>8} {:>10} {:>10} {:>10} {at:>16}", fixed(w[0], 3), fixed(w[1], 3), fixed(w[2], 3))?;
+            writeln!(
+                f,
+                "{i:>8} {:>10} {:>10} {:>10} {at:>16}",
+                fixed(w[0], 3),
+                fixed(w[1], 3),
+                fixed(w[2], 3)
+            )?;
         }
         writeln!(f)?;
         let horizon = fixed(p.flight.horizon, 1);
@@ -244,15 +315,29 @@ impl fmt::Display for MazeFlight {
         writeln!(f, "largest deviation from the route: {} m at t = {} s", fixed(deviation, 3), fixed(at, 2))?;
         if let Some((gap, t, position)) = self.flight.smallest_clearance {
             let wall = &self.walls.walls[self.walls.clearance(&Vector3::from(position)).wall].name;
-            writeln!(f, "smallest wall clearance: {} m at t = {} s at {} m, nearest: {wall}", fixed(gap, 3), fixed(t, 2), point(&position))?;
+            writeln!(
+                f,
+                "smallest wall clearance: {} m at t = {} s at {} m, nearest: {wall}",
+                fixed(gap, 3),
+                fixed(t, 2),
+                point(&position)
+            )?;
         }
         match &self.flight.contact {
             None => writeln!(f, "contact with a wall: none")?,
-            Some(c) => writeln!(f, "contact with a wall: at t = {} s at {} m, {}", fixed(c.time, 2), point(&c.position), c.wall)?,
+            Some(c) => writeln!(
+                f,
+                "contact with a wall: at t = {} s at {} m, {}",
+                fixed(c.time, 2),
+                point(&c.position),
+                c.wall
+            )?,
         }
         match &self.flight.run.outcome {
             crate::sim::Outcome::Completed => writeln!(f, "run: flew the whole {horizon} s"),
-            crate::sim::Outcome::Stopped { t, reason } => writeln!(f, "run: stopped after {} s: {reason}", fixed(*t, 2)),
+            crate::sim::Outcome::Stopped { t, reason } => {
+                writeln!(f, "run: stopped after {} s: {reason}", fixed(*t, 2))
+            }
         }
     }
 }

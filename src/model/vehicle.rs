@@ -15,6 +15,7 @@ use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
 use crate::data::{DataError, DataFile, require_finite};
+use crate::fixed::significant;
 
 /// Which way a rotor turns, seen from above.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
@@ -339,14 +340,6 @@ fn invertible(m: &Matrix4<f64>) -> Option<Matrix4<f64>> {
         return None;
     }
     m.try_inverse()
-}
-
-/// `x` with at most six significant digits, as a data file writes it (6e-6, not 0.0000060000000000000004).
-fn significant(x: f64) -> String {
-    let s = format!("{x:.5e}");
-    let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
-    let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
-    if exponent == "0" { mantissa.to_string() } else { format!("{mantissa}e{exponent}") }
 }
 
 /// The shortest arm a vehicle file may give [m]: a millimetre, below any airframe that flies.

@@ -14,7 +14,7 @@ use crate::sim::{Dynamics, Monitor, StopReason};
 
 /// Which wall a run flies with.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
-#[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]
+#[serde(try_from = "WallsTable", tag = "model", rename_all = "kebab-case")]
 pub enum WallModel {
     /// A contact ends the run: a crash.
     Crash,
@@ -25,13 +25,54 @@ pub enum WallModel {
     },
 }
 
+/// A `[walls]` table as a file writes it. Read through this, not as a tagged enum, because
+/// serde's tagged enums let a unit variant's extra keys pass: `model = "crash"` with a
+/// `stiffness` was flown as a crash, the stiffness silently dropped (issue 30, class 6).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WallsTable {
+    model: WallKind,
+    stiffness: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "kebab-case")]
+enum WallKind {
+    Crash,
+    SpringDamper,
+}
+
+/// The stiffest wall a file may give [N/m]: stiffer springs need a finer integrator step than
+/// the flights take (the report's is 100 N/m).
+pub const MAX_WALL_STIFFNESS: f64 = 1e6;
+
+impl TryFrom<WallsTable> for WallModel {
+    type Error = String;
+    fn try_from(t: WallsTable) -> Result<Self, String> {
+        match (t.model, t.stiffness) {
+            (WallKind::Crash, None) => Ok(WallModel::Crash),
+            (WallKind::Crash, Some(_)) => Err("`stiffness` is given, but model = \"crash\" ends a run at the first \
+                 contact and has no stiffness: remove it, or set model = \"spring-damper\""
+                .to_string()),
+            (WallKind::SpringDamper, None) => {
+                Err("model = \"spring-damper\" needs `stiffness`, the wall's spring constant in N/m (the report's is 100)"
+                    .to_string())
+            }
+            (WallKind::SpringDamper, Some(k)) => Ok(WallModel::SpringDamper { stiffness: k }),
+        }
+    }
+}
+
 impl WallModel {
     /// How the pages and tables name it.
     pub fn label(&self) -> String {
         match self {
             WallModel::Crash => "a contact ends the run (crash)".to_string(),
             WallModel::SpringDamper { stiffness } => {
-                format!("spring-damper wall, k = {} N/m, critically damped", crate::fixed::fixed(*stiffness, 1))
+                format!(
+                    "spring-damper wall, k = {} N/m, critically damped",
+                    crate::fixed::fixed(*stiffness, 1)
+                )
             }
         }
     }
@@ -179,7 +220,8 @@ mod tests {
     fn the_spring_pushes_out_and_damps_only_the_approach() {
         let vehicle = Vehicle::course().unwrap();
         let walls = walls();
-        let w = SpringDamperWalls { model: EulerModel { vehicle: &vehicle }, walls: &walls, stiffness: 100.0 };
+        let w =
+            SpringDamperWalls { model: EulerModel { vehicle: &vehicle }, walls: &walls, stiffness: 100.0 };
         // 5 cm into the outer wall at x min (its face at x = −0.5): pushed along +x.
         let p = Vector3::new(-0.3, 1.0, 1.0);
         let still = w.force(&p, &Vector3::zeros());
@@ -201,7 +243,10 @@ mod tests {
         assert_eq!(crash.check(0.0, &x), None);
         x[0] = -0.3;
         let stop = crash.check(1.0, &x);
-        assert!(matches!(stop, Some(StopReason::Contact { ref obstacle, .. }) if obstacle == "the maze's outer wall at x min"), "{stop:?}");
+        assert!(
+            matches!(stop, Some(StopReason::Contact { ref obstacle, .. }) if obstacle == "the maze's outer wall at x min"),
+            "{stop:?}"
+        );
         assert_eq!(crash.contact.as_ref().map(|c| c.time), Some(1.0));
         let mut spring = ClearanceWatch::new(&walls, WallModel::SpringDamper { stiffness: 100.0 });
         assert_eq!(spring.check(1.0, &x), None, "the spring-damper wall lets the run go on");
