@@ -1,7 +1,9 @@
 // Opens every page of the built book from disk in headless Chromium and checks what a reader
 // would see: math rendered by KaTeX with its fonts loaded, every image loaded, no code block
 // empty, no page error, and no request that leaves the machine; every step-through explorer
-// replays its pinned trace (explorers.mjs). Saves a screenshot per page (its first screen) and per explorer.
+// replays its pinned trace (explorers.mjs); every folded hint or answer (<details>) is closed at
+// load, opens on a click onto rendered content and closes on a second (details.mjs). Saves a
+// screenshot per page (its first screen) and per explorer.
 //
 //   node tests/browser/check.mjs BOOK_HTML_DIR SCREENSHOT_DIR [SNAPSHOT_DIR]
 // SNAPSHOT_DIR defaults to snapshots/ of the project the book was built in (BOOK_HTML_DIR/../../..).
@@ -10,6 +12,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { checkExplorers } from './explorers.mjs';
+import { checkDetails } from './details.mjs';
 
 const [htmlDir, shotDir, snapshotArg] = process.argv.slice(2);
 const snapshots = snapshotArg || path.resolve(htmlDir, '..', '..', '..', 'snapshots');
@@ -46,8 +49,11 @@ fs.mkdirSync(shotDir, { recursive: true });
 // How long a page stays open after its checks, for errors thrown after load (self_test.mjs
 // throws one 200 ms after load).
 const LATE_ERROR_MS = 500;
+// Math that failed to render stays as raw TeX in the text: inline $…$ left by the preprocessor,
+// as well as display $$ and TeX commands. The same test for the folded content (details.mjs).
+const RAW_TEX = /\$\$|\$[^$\n]+\$|\\begin\{|\\frac\{|\\dot\{?|\\mathbf/;
 const problems = new Map();
-let mathPages = 0, images = 0, explorers = 0;
+let mathPages = 0, images = 0, explorers = 0, folded = 0;
 const all = pages(htmlDir);
 async function checkPage(file) {
   const rel = path.relative(htmlDir, file);
@@ -61,24 +67,29 @@ async function checkPage(file) {
   page.on('pageerror', (e) => complain(`page error: ${e.message}`));
   page.on('console', (m) => { if (m.type() === 'error') complain(`console error: ${m.text()}`); });
 
+  // print.html calls window.print() 100 ms after load; while it prints (headless: some tens of
+  // ms, often just as the checks below start, for goto returns late on a busy machine) the page
+  // is paused, and a callback into it fails ("The provided callback is no longer runnable", from
+  // a TreeWalker's filter in details.mjs): its clicks would be read off a paused page. Printing is
+  // not what this check reads, so there it is a no-op.
+  if (rel === 'print.html') await page.addInitScript(() => { window.print = () => {}; });
   // print.html holds every chapter (2 MB, 8 inlined traces): on two busy shared cores its load
   // once took over Playwright's default 30 s while explorers were stepped through beside it.
   await page.goto(pathToFileURL(file).href, { waitUntil: 'load', timeout: 120_000 });
   await page.evaluate(() => document.fonts.ready);
-  const facts = await page.evaluate(() => {
+  const facts = await page.evaluate((rawTexSource) => {
     const main = document.querySelector('main');
     // Math that failed to render stays as raw TeX in the text (code blocks excluded).
     const prose = main ? [...main.querySelectorAll('p, li, td, blockquote')].map((e) => e.innerText).join('\n') : '';
     return {
       katex: document.querySelectorAll('.katex').length,
       katexErrors: document.querySelectorAll('.katex-error').length,
-      // Inline $…$ left by the preprocessor, as well as display $$ and TeX commands.
-      rawMath: /\$\$|\$[^$\n]+\$|\\begin\{|\\frac\{|\\dot\{?|\\mathbf/.test(prose),
+      rawMath: new RegExp(rawTexSource).test(prose),
       emptyCode: [...document.querySelectorAll('pre code')].filter((c) => c.textContent.trim() === '').length,
       imgs: [...document.querySelectorAll('main img')].map((i) => ({ src: i.getAttribute('src'), ok: i.complete && i.naturalWidth > 0 })),
       fontsLoaded: [...document.fonts].filter((f) => f.family.replaceAll('"', '').startsWith('KaTeX') && f.status === 'loaded').length,
     };
-  });
+  }, RAW_TEX.source);
   if (facts.katex > 0) {
     mathPages += 1;
     // Which faces a page needs depends on its math ($10^{-10}$ uses only KaTeX_Main), so the
@@ -92,6 +103,9 @@ async function checkPage(file) {
     images += 1;
     if (!img.ok) complain(`image did not load: ${img.src}`);
   }
+  // The folded hints and answers, on the page as loaded (print.html too: it holds them all).
+  const opened = await checkDetails(page, RAW_TEX, complain);
+  folded += opened;
   if (rel !== 'print.html') {
     // Awaited first: `explorers += await …` would add to a count read before other pages ran.
     const stepped = await checkExplorers(page, { file, snapshots, shotDir, noScript }, complain);
@@ -119,7 +133,7 @@ await Promise.all(Array.from({ length: Math.min(jobs, all.length) }, async () =>
 await browser.close();
 
 console.log(`browser check: ${all.length} pages, ${mathPages} with math, ${images} images, ` +
-  `${explorers} explorers stepped through; screenshots in ${shotDir}`);
+  `${explorers} explorers stepped through, ${folded} folded hints and answers checked; screenshots in ${shotDir}`);
 for (const rel of all.map((f) => path.relative(htmlDir, f))) {
   for (const p of problems.get(rel) || []) console.log(`  - ${rel}: ${p}`);
 }
