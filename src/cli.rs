@@ -95,7 +95,10 @@ impl FlightArgs {
             return Err(problem);
         }
         if !(self.segment >= 0.5 && self.segment <= 60.0) {
-            return Err(format!("expected --segment from 0.5 to 60 s, found {}", self.segment));
+            return Err(format!(
+                "expected --segment from 0.5 to 60 s, found {}",
+                crate::fixed::significant(self.segment)
+            ));
         }
         Ok(())
     }
@@ -162,12 +165,7 @@ impl std::error::Error for NotFinite {}
 /// The first line (numbered from 1) of `text` that prints a NaN or an infinity, as Rust formats
 /// them (`NaN`, `inf`, `-inf`), as a word of its own.
 pub fn first_not_finite(text: &str) -> Option<(usize, &str)> {
-    text.lines().enumerate().find_map(|(i, line)| {
-        let bad = line
-            .split(|c: char| !(c.is_ascii_alphanumeric() || c == '.'))
-            .any(|w| matches!(w, "NaN" | "inf" | "infinity"));
-        bad.then_some((i + 1, line))
-    })
+    text.lines().enumerate().find_map(|(i, line)| crate::data::not_finite_word(line).map(|_| (i + 1, line)))
 }
 
 /// Prints where a figure was written, on stderr so stdout stays exactly the pinned answer.

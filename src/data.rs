@@ -321,6 +321,14 @@ pub const MAX_DATA_MAGNITUDE: f64 = 1e12;
 /// ask an integrator for steps it can never take.
 pub const MIN_DATA_MAGNITUDE: f64 = 1e-15;
 
+/// The first word of `text` that prints a number that is not finite as Rust formats it (`NaN`,
+/// `inf`, `-inf`, `infinity`), words split at anything but letters, digits and `.`: the one rule
+/// both for an answer's check (`cli::first_not_finite`) and for the text a data file may hold.
+pub fn not_finite_word(text: &str) -> Option<&str> {
+    text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '.'))
+        .find(|w| matches!(*w, "NaN" | "inf" | "infinity"))
+}
+
 /// Reads a usable number or reports where it is not one: the shared check for every float a
 /// data file holds. TOML allows `nan` and `inf`, which no exercise can use; huge values (beyond
 /// [`MAX_DATA_MAGNITUDE`]) overflow in the computations that follow, and tiny ones (below
@@ -444,6 +452,33 @@ mod tests {
             .to_string();
         assert!(e.starts_with("d.toml:4"), "{e}");
         assert!(e.contains("duplicate key `spin`: it is given twice in its table; keep one"), "{e}");
+    }
+
+    /// Issue 30, class 5: a name holding the word NaN was refused as "the answer is not a finite
+    /// number" after the run; it is refused where it is read, as text, and a number named
+    /// "inflow" or a word like "Infeasible" is no such word.
+    #[test]
+    fn a_text_holding_a_not_finite_word_is_refused_where_it_is_read() {
+        #[derive(serde::Deserialize, Debug)]
+        #[allow(dead_code)]
+        struct Named {
+            name: String,
+            title: Option<String>,
+        }
+        let e = DataFile::from_text("n.toml", "name = \"ok\"\ntitle = \"NaN test\"\n")
+            .parse::<Named>()
+            .unwrap_err();
+        assert_eq!((e.line, e.field.as_deref()), (Some(2), Some("title")), "{e}");
+        assert!(e.message.contains("the word `NaN`"), "{e}");
+        for word in ["inf", "infinity"] {
+            let text = format!("name = \"to {word} and beyond\"\n");
+            assert!(DataFile::from_text("n.toml", &text).parse::<Named>().is_err(), "{word}");
+        }
+        for fine in ["inflow", "Infeasible corridor", "nan (written small)", "Inf"] {
+            let text = format!("name = {fine:?}\n");
+            assert!(DataFile::from_text("n.toml", &text).parse::<Named>().is_ok(), "{fine}");
+        }
+        assert_eq!(not_finite_word("x = -inf m"), Some("inf"));
     }
 
     #[test]

@@ -52,6 +52,19 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for Strict<D> {
     }
 }
 
+/// A text value (a name, a title, a path) may not hold a word that reads as a number that is not
+/// finite: every program refuses an answer that prints one (`cli::print_answer`), so a title
+/// "NaN test" stopped a run with "the answer is not a finite number" (issue 30, class 5).
+fn plain_text<E: de::Error>(v: &str) -> Result<(), E> {
+    match super::not_finite_word(v) {
+        Some(word) => Err(E::custom(format!(
+            "the text {v:?} holds the word `{word}`, which reads as a number that is not finite in the \
+             answer (every program refuses to print one): write it another way"
+        ))),
+        None => Ok(()),
+    }
+}
+
 /// A visitor whose sequence, map and enum accesses hand out strict deserializers.
 struct Wrap<V>(V);
 
@@ -73,11 +86,21 @@ impl<'de, V: Visitor<'de>> Visitor<'de> for Wrap<V> {
     pass! {
         visit_bool(bool), visit_i8(i8), visit_i16(i16), visit_i32(i32), visit_i64(i64), visit_i128(i128),
         visit_u8(u8), visit_u16(u16), visit_u32(u32), visit_u64(u64), visit_u128(u128), visit_f32(f32),
-        visit_f64(f64), visit_char(char), visit_str(&str), visit_string(String), visit_bytes(&[u8]),
-        visit_byte_buf(Vec<u8>),
+        visit_f64(f64), visit_char(char), visit_bytes(&[u8]), visit_byte_buf(Vec<u8>),
+    }
+
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<V::Value, E> {
+        plain_text(v)?;
+        self.0.visit_str(v)
+    }
+
+    fn visit_string<E: de::Error>(self, v: String) -> Result<V::Value, E> {
+        plain_text(&v)?;
+        self.0.visit_string(v)
     }
 
     fn visit_borrowed_str<E: de::Error>(self, v: &'de str) -> Result<V::Value, E> {
+        plain_text(v)?;
         self.0.visit_borrowed_str(v)
     }
 
