@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# For instructors: after changing exercise data (examples/data/) or code, write the new answers
+# For instructors (maintaining it): after changing exercise data (examples/data/) or code, write the new answers
 # into snapshots/ and the new figures into book/src/figures/, then check that everything agrees.
 # Needs nothing beyond the README's commands (no cargo-insta). Also rewrites the transcripts the
 # pages include (snapshots/flows/, scripts/transcripts.py). Review what changed with

@@ -574,7 +574,7 @@ def check_table():
             rel = page.relative_to(ROOT / "book/src").as_posix()
             if n not in table:
                 problems.append(f"book/src/{rel}: names task {n}, which exercises.toml does not have")
-            elif table[n]["page"] != rel and rel not in ("how-to-use.md", "for-instructors.md"):
+            elif table[n]["page"] != rel and rel not in ("how-to-use.md", "for-instructors.md", "maintaining.md"):
                 problems.append(f"book/src/{rel}: poses task {n}, whose page is {table[n]['page']}")
     for p in problems:
         print(p)

@@ -16,7 +16,7 @@ scripts/answer.sh itself runs each time, on the copy's program (UAS_ANSWER_EXAMP
 prints, stdout and stderr as a terminal interleaves them. The diffs are `git diff` of a scratch
 repository holding src/'s file and the file a student would have written.
 
-An instructor's data change (book/src/for-instructors.md), in a scratch copy of two data files:
+An instructor's data change (book/src/maintaining.md), in a scratch copy of two data files:
 the cheapest edge out of the start of examples/data/course-graph.toml and the `duration` of
 examples/data/quintic.toml, each doubled:
   instructor.data.txt    `git diff examples/data/` of that change

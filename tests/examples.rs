@@ -82,7 +82,7 @@ fn every_example_prints_its_pinned_answer() {
     assert!(checked >= 1, "no example has a pinned answer");
     assert!(
         failures.is_empty(),
-        "{} example(s) differ from the answer key:\n\n{}\n\nIf you are checking your own implementation: the pinned lines are the answer. If you changed an exercise's data on purpose, regenerate the answers (the book's \"For instructors\" page says how) and review the diff.",
+        "{} example(s) differ from the answer key:\n\n{}\n\nIf you are checking your own implementation: the pinned lines are the answer. If you changed an exercise's data on purpose, regenerate the answers (the book's \"For instructors: maintaining it\" page says how) and review the diff.",
         failures.len(),
         failures.join("\n\n")
     );
