@@ -72,6 +72,18 @@ impl Polynomial {
 
     /// The largest |value| on [t0, t1] and where it is reached (the first place, on ties).
     /// Candidates are the two ends and every root of the derivative inside the interval.
+    ///
+    /// **Task** `quintic_peak` (`scripts/task.sh start quintic_peak`). `self` is a polynomial in
+    /// t [s] (one derivative of the trajectory: a velocity, an acceleration, a jerk), `t0 ≤ t1`
+    /// [s] the interval. Return `(t, value)`: the place t in [t0, t1] where |p(t)| is largest and
+    /// the signed value p(t) there (a peak below zero stays negative). A smooth p is largest in
+    /// magnitude either at an end of the interval or where its slope p′ is zero: the candidates
+    /// are t0, t1 and the roots of `self.derivative(1)` in [t0, t1] (`roots_on` finds them).
+    /// Compare the candidates from the earliest on and keep the first of equal magnitudes: a later
+    /// one wins only when |p| there is larger by more than 10⁻¹² (the jerk of a rest-to-rest
+    /// quintic is as large at t = T as at t = 0, and the answer is t = 0). A constant (or an
+    /// empty polynomial, which is 0) peaks at t0. Checked by `tests/tasks/trajectory.rs` and the
+    /// answer's "Peaks over [0, T]".
     pub fn max_abs_on(&self, t0: f64, t1: f64) -> (f64, f64) {
         let slope = self.derivative(1);
         let mut candidates = vec![t0, t1];

@@ -153,6 +153,77 @@ mod quintic_constraints {
     }
 }
 
+mod quintic_peak {
+    use crate::close;
+    use uas::trajectory::polynomial::Polynomial;
+
+    /// The polynomial a0 + a1 t + a2 t² + …
+    fn poly(a: &[f64]) -> Polynomial {
+        Polynomial { coefficients: a.to_vec() }
+    }
+
+    #[track_caller]
+    fn peak_is(p: &Polynomial, (t0, t1): (f64, f64), (t, value): (f64, f64), what: &str) {
+        let (got_t, got_value) = p.max_abs_on(t0, t1);
+        close(got_value, value, 1e-9, &format!("{what}: the value p(t) at the peak"));
+        close(got_t, t, 1e-9, &format!("{what}: where the peak is, t [s]"));
+    }
+
+    #[test]
+    fn a_peak_inside_is_where_the_slope_is_zero() {
+        peak_is(
+            &poly(&[0.0, 1.0, -1.0]),
+            (0.0, 1.0),
+            (0.5, 0.25),
+            "p = t − t² on [0, 1] (0 at both ends, its slope 1 − 2t zero at t = 0.5)",
+        );
+        peak_is(
+            &poly(&[0.0, 0.0, 30.0, -60.0, 30.0]),
+            (0.0, 1.0),
+            (0.5, 1.875),
+            "the velocity 30t² − 60t³ + 30t⁴ of the rest-to-rest quintic over T = 1 s",
+        );
+    }
+
+    #[test]
+    fn a_peak_below_zero_counts_by_its_magnitude_and_keeps_its_sign() {
+        peak_is(
+            &poly(&[0.0, -1.0, 1.0]),
+            (0.0, 1.0),
+            (0.5, -0.25),
+            "p = t² − t on [0, 1]: |p| is largest at t = 0.5, where p = −0.25 (the largest |p|, not the largest p)",
+        );
+    }
+
+    #[test]
+    fn an_end_wins_when_the_slope_is_not_zero_inside() {
+        peak_is(
+            &poly(&[0.0, 1.0]),
+            (-1.0, 2.0),
+            (2.0, 2.0),
+            "p = t on [−1, 2]: no slope root, the end t = 2",
+        );
+        peak_is(
+            &poly(&[0.0, 1.0, -1.0]),
+            (0.0, 0.25),
+            (0.25, 0.1875),
+            "p = t − t² on [0, 0.25]: its slope root t = 0.5 is outside, so the end t = 0.25 wins",
+        );
+    }
+
+    #[test]
+    fn on_a_tie_the_first_place_wins() {
+        peak_is(
+            &poly(&[60.0, -360.0, 360.0]),
+            (0.0, 1.0),
+            (0.0, 60.0),
+            "the jerk 60 − 360t + 360t² of the rest-to-rest quintic: 60 at both ends, −30 at t = 0.5; the first of the two ends",
+        );
+        peak_is(&poly(&[2.0]), (1.0, 3.0), (1.0, 2.0), "the constant 2 on [1, 3]: the peak at t0");
+        peak_is(&poly(&[]), (1.0, 3.0), (1.0, 0.0), "the empty polynomial (0) on [1, 3]: 0 at t0");
+    }
+}
+
 mod snap_cost_matrix {
     use crate::close;
     use uas::trajectory::min_snap::cost_matrix;
