@@ -132,6 +132,22 @@ pub struct HoverVerdict {
 // ANCHOR: judge_hover
 /// Judges a hover: is there a stretch of `hold` seconds in which x, y and z all stay within
 /// `radius` of `reference`? The numbers behind the verdict come with it.
+///
+/// **Task** `hover_window` (`scripts/task.sh start hover_window`). `times` [s] are the log's
+/// sample times (increasing, at least one), `position` [m] its x, y and z columns (as long as
+/// `times`), `reference` [m] where the aircraft should hover, `radius` [m] the band and `hold`
+/// [s] how long it must stay inside. A sample is inside when its error on every axis,
+/// |position[a][i] − reference[a]|, is at most `radius` (each axis on its own: a box, not a
+/// sphere). The window is the first run of consecutive inside samples, from s to i, that covers
+/// `hold`: times[i] − times[s] ≥ hold − 10⁻⁹ (the 10⁻⁹ forgives the rounding of sample times);
+/// a sample outside ends a run, and the next inside sample starts a new one. Return a
+/// [`HoverVerdict`]: `entered`, times[s] (`None` without a window); over the window's samples s
+/// to i, both included (over the whole log without a window): `worst_axis_error`, the largest
+/// error on any axis [m], `worst_distance`, the largest Euclidean distance |position − reference|
+/// [m], and `share_outside`, the share (0 to 1) of those samples whose Euclidean distance is
+/// above `radius`, which can be above 0 in a window that passes, since only the axes are judged;
+/// `passed`, whether there is a window. Checked by `tests/tasks/hardware.rs` and the acceptance
+/// answer's hover verdict.
 pub fn judge_hover(
     times: &[f64],
     position: [&[f64]; 3],

@@ -148,6 +148,82 @@ mod judge_step {
     }
 }
 
+mod hover_window {
+    use crate::close;
+    use uas::hardware::judge_hover;
+
+    const AT: [f64; 3] = [0.0, 0.0, 1.0];
+
+    /// One sample a second from t = 0, hovering at `AT` with these errors in x, y and z [m].
+    fn log(errors: &[[f64; 3]]) -> (Vec<f64>, [Vec<f64>; 3]) {
+        let times = (0..errors.len()).map(|k| k as f64).collect();
+        let column = |a: usize| errors.iter().map(|e| AT[a] + e[a]).collect();
+        (times, [column(0), column(1), column(2)])
+    }
+
+    #[test]
+    fn a_calm_hover_passes_from_its_first_sample() {
+        let (t, p) = log(&[[0.0, 0.0, 0.05]; 13]);
+        let v = judge_hover(&t, [&p[0], &p[1], &p[2]], AT, 0.1, 10.0);
+        assert!(v.passed, "z 0.05 m off for 12 s, within a 0.1 m band held for 10 s: the hover must pass");
+        assert_eq!(v.entered, Some(0.0), "inside from the first sample: entered at t = 0 s");
+        close(v.worst_axis_error, 0.05, 1e-12, "the window's largest axis error [m]");
+        close(v.worst_distance, 0.05, 1e-12, "the window's largest distance [m]");
+        close(v.share_outside, 0.0, 0.0, "no sample of the window is farther than the radius: share_outside");
+    }
+
+    #[test]
+    fn a_sample_outside_starts_the_window_again() {
+        // Outside at t = 0, inside at 1, outside at 2, then inside from t = 3 on.
+        let mut errors = vec![[0.0, 0.0, 0.5], [0.0, 0.0, 0.02], [0.0, 0.3, 0.0]];
+        errors.extend([
+            [0.0, 0.0, 0.01],
+            [0.0, 0.0, 0.04],
+            [0.0, 0.0, 0.03],
+            [0.0, 0.0, 0.06],
+            [0.0, 0.0, 0.09],
+        ]);
+        let (t, p) = log(&errors);
+        let v = judge_hover(&t, [&p[0], &p[1], &p[2]], AT, 0.1, 3.0);
+        assert_eq!(
+            v.entered,
+            Some(3.0),
+            "y 0.3 m off at t = 2 s ends the run begun at t = 1 s: the 3 s window starts at t = 3 s"
+        );
+        close(
+            v.worst_axis_error,
+            0.06,
+            1e-12,
+            "the window is t = 3 … 6 s, both ends included (its first 3 s run): largest axis error [m], not the 0.09 m after it",
+        );
+        assert!(v.passed, "a 3 s run inside the band: the hover must pass");
+    }
+
+    #[test]
+    fn the_band_is_per_axis_not_a_sphere() {
+        let (t, p) = log(&[[0.08, -0.08, 0.0]; 4]);
+        let v = judge_hover(&t, [&p[0], &p[1], &p[2]], AT, 0.1, 3.0);
+        assert!(
+            v.passed,
+            "x and y each 0.08 m off for 3 s: the hover must pass, since a sample is inside when every axis is within 0.1 m (a box), though it is 0.113 m away"
+        );
+        close(v.worst_axis_error, 0.08, 1e-12, "largest axis error [m]: the largest |error| of one axis");
+        close(v.worst_distance, 0.08 * 2f64.sqrt(), 1e-12, "largest distance [m]: √(0.08² + 0.08²)");
+        close(v.share_outside, 1.0, 1e-12, "every sample is farther than 0.1 m in distance: share_outside 1");
+    }
+
+    #[test]
+    fn without_a_window_it_fails_and_judges_the_whole_log() {
+        let (t, p) =
+            log(&[[0.0, 0.0, 0.05], [0.0, 0.0, 0.2], [0.0, 0.0, 0.05], [0.3, 0.0, 0.0], [0.0, 0.0, 0.05]]);
+        let v = judge_hover(&t, [&p[0], &p[1], &p[2]], AT, 0.1, 2.0);
+        assert!(!v.passed, "no 2 s run inside the band: the hover must fail");
+        assert_eq!(v.entered, None, "no window: entered is None");
+        close(v.worst_axis_error, 0.3, 1e-12, "no window: the largest axis error over the whole log [m]");
+        close(v.share_outside, 0.4, 1e-12, "no window: 2 of the log's 5 samples are outside, share_outside");
+    }
+}
+
 mod polar_decomposition {
     use nalgebra::{Matrix3, Rotation3, Vector3};
     use uas::hardware::mocap::polar_decomposition;
