@@ -579,6 +579,89 @@ fn every_example_survives_nasty_files() {
     assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n\n"));
 }
 
+/// Values that replace a command-line number (issue 30's class 1: `--compare 0` panicked,
+/// `--compare 18446744073709551615` overflowed a capacity, `--segment 1e300` printed 301 digits).
+const NASTY_ARGUMENTS: &[&str] = &[
+    "0",
+    "-1",
+    "-0",
+    "nan",
+    "inf",
+    "-inf",
+    "1e300",
+    "1e-300",
+    "18446744073709551615",
+    "99999999999999999999",
+    "seven",
+    "",
+];
+
+/// The options of an example's `--help` that take a value other than a path: `--NAME <VALUE>`.
+fn value_options(help: &str) -> Vec<String> {
+    help.lines()
+        .filter_map(|line| {
+            let line = line.trim_start();
+            let (flag, rest) = line.split_once(' ')?;
+            let value = rest.strip_prefix('<')?.split('>').next()?;
+            (flag.starts_with("--") && !matches!(value, "FILE" | "DIR" | "URI")).then(|| flag.to_string())
+        })
+        .collect()
+}
+
+/// Every option of every example that takes a number, fed each of [`NASTY_ARGUMENTS`]: the
+/// options are read from the example's own `--help`, so a new option joins by itself. Each run
+/// ends within the time bound with exit code 0 or 2 (a refusal says `error:` and prints the
+/// value as a file would write it, never a number of more than 20 characters), and prints no
+/// NaN, inf or Rust debug text.
+#[test]
+fn every_example_survives_nasty_command_line_numbers() {
+    let mut failures = Vec::new();
+    let mut tried = 0;
+    for (example, _) in EXAMPLES {
+        let binary = common::example_binary(example);
+        let help = run_bounded(&binary, &["--help"]).map(|(_, out, _)| out).unwrap_or_default();
+        let figures = common::scratch_dir(&format!("nasty_arguments_{example}")).join("figures");
+        let figures = figures.to_str().unwrap();
+        for option in value_options(&help) {
+            for value in NASTY_ARGUMENTS {
+                tried += 1;
+                let case = format!("{example} {option} {value:?}");
+                match run_bounded(&binary, &["--figures", figures, &option, value]) {
+                    None => failures.push(format!("{case}: no answer within {TIME_BOUND:?}")),
+                    Some((code, out, err)) => {
+                        let long_number = err.split(|c: char| c.is_whitespace() || c == ',').any(|w| {
+                            w.len() > 20 && w.chars().all(|c| c.is_ascii_digit() || c == '.' || c == '-')
+                        });
+                        if err.contains("panicked") {
+                            failures.push(format!("{case}: panicked:\n{err}"));
+                        } else if code != Some(0) && code != Some(2) {
+                            failures.push(format!("{case}: exit code {code:?}:\n{err}"));
+                        } else if code == Some(2) && !err.contains("error") {
+                            failures.push(format!("{case}: exit 2 without a message:\n{err}"));
+                        } else if long_number {
+                            failures
+                                .push(format!("{case}: the message prints a number digit by digit:\n{err}"));
+                        } else if code == Some(0) && !finite_text(&out) {
+                            failures.push(format!("{case}: printed NaN or inf:\n{out}"));
+                        } else if let Some(debug) = debug_text(&out).or_else(|| debug_text(&err)) {
+                            failures.push(format!("{case}: printed Rust debug text, `{debug}`"));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(tried > 0, "no example has an option that takes a number: the --help parsing is broken");
+    assert!(failures.is_empty(), "{} of {tried} failures:\n{}", failures.len(), failures.join("\n\n"));
+}
+
+#[test]
+fn value_options_are_read_from_help() {
+    let help = "Options:\n      --data <FILE>    The data\n      --compare <DEGREE>  Degrees\n  \
+                --segment <SEGMENT>  [s]\n      --dry-run    no value\n  -h, --help  Print help\n";
+    assert_eq!(value_options(help), ["--compare", "--segment"]);
+}
+
 /// A data path that is not a regular file (issue 30's class 2): a FIFO blocked every reader for
 /// ever, `/dev/zero` grew without end. Every example that reads a file refuses each at once, with
 /// exit code 2 and a message saying what the path is.
