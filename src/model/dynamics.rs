@@ -125,14 +125,29 @@ fn accelerations(
 ) -> (Vector3<f64>, Vector3<f64>) {
     let (thrust, torque) = v.thrust_and_torque(omega);
     let linear = translational_acceleration(v, rotation_e3, thrust, velocity);
+    (linear, rotational_acceleration(v, &torque, rate))
+}
+
+/// The body angular acceleration ω̇ = I⁻¹(τ − ω × Iω) of the model (Euler's equation).
+///
+/// **Task** `rotational_acceleration` (`scripts/task.sh start rotational_acceleration`). Return
+/// ω̇ [rad/s²] in the body frame for the body torque `torque` τ [N m] (from the rotors) and the
+/// body angular velocity `rate` ω = (p, q, r) [rad/s], with the vehicle's principal moments of
+/// inertia I = diag(`v.inertia`) [kg m²] (Ixx, Iyy, Izz). The torque accelerates each axis
+/// over its own moment of inertia; the gyroscopic term −ω × Iω couples the axes when the body
+/// spins about more than one of them, and vanishes when ω is along one principal axis or zero.
+/// Mind the order of the cross product: it is ω × (Iω), not (Iω) × ω. No errors: every input is
+/// finite and every moment positive. Both forms of the model call it, so your function turns
+/// every open-loop run and every airframe. Checked by `tests/tasks/model.rs` and the pinned
+/// answers of §2.1 to §2.3.
+pub fn rotational_acceleration(v: &Vehicle, torque: &Vector3<f64>, rate: &Vector3<f64>) -> Vector3<f64> {
     // I is diagonal: component-wise products, the same numbers as the matrix products.
     let gyroscopic = rate.cross(&rate.component_mul(&Vector3::from(v.inertia)));
-    let angular = Vector3::new(
+    Vector3::new(
         (torque.x - gyroscopic.x) / v.inertia[0],
         (torque.y - gyroscopic.y) / v.inertia[1],
         (torque.z - gyroscopic.z) / v.inertia[2],
-    );
-    (linear, angular)
+    )
 }
 // ANCHOR_END: newton_euler
 

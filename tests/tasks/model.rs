@@ -74,6 +74,66 @@ mod translational_acceleration {
     }
 }
 
+mod rotational_acceleration {
+    use super::course;
+    use nalgebra::Vector3;
+    use uas::model::dynamics::rotational_acceleration;
+
+    #[track_caller]
+    fn near(got: Vector3<f64>, want: Vector3<f64>, what: &str) {
+        assert!(
+            (got - want).abs().max() < 1e-12,
+            "{what}: got ω̇ = {:?} rad/s², expected {:?}",
+            got.as_slice(),
+            want.as_slice()
+        );
+    }
+
+    #[test]
+    fn without_spin_each_torque_over_its_own_moment() {
+        let mut v = course();
+        v.inertia = [0.5, 0.25, 2.0];
+        near(
+            rotational_acceleration(&v, &Vector3::new(1.0, 2.0, 3.0), &Vector3::zeros()),
+            Vector3::new(2.0, 8.0, 1.5),
+            "ω = 0, τ = (1, 2, 3) N m, I = diag(0.5, 0.25, 2) kg m²: τx / Ixx, τy / Iyy, τz / Izz",
+        );
+    }
+
+    #[test]
+    fn a_spin_about_one_principal_axis_keeps_itself() {
+        let mut v = course();
+        v.inertia = [1.0, 2.0, 3.0];
+        for (axis, rate) in [Vector3::x(), Vector3::y(), Vector3::z()].into_iter().enumerate() {
+            near(
+                rotational_acceleration(&v, &Vector3::zeros(), &(rate * 5.0)),
+                Vector3::zeros(),
+                &format!(
+                    "no torque, ω = 5 rad/s about body axis {} alone, I = diag(1, 2, 3) kg m²: ω × Iω = 0",
+                    ["x", "y", "z"][axis]
+                ),
+            );
+        }
+    }
+
+    #[test]
+    fn the_gyroscopic_term_by_hand() {
+        // I ω = (1, 4, 9); ω × I ω = (2·9 − 3·4, 3·1 − 1·9, 1·4 − 2·1) = (6, −6, 2).
+        let mut v = course();
+        v.inertia = [1.0, 2.0, 3.0];
+        near(
+            rotational_acceleration(&v, &Vector3::zeros(), &Vector3::new(1.0, 2.0, 3.0)),
+            Vector3::new(-6.0, 3.0, -2.0 / 3.0),
+            "no torque, ω = (1, 2, 3) rad/s, I = diag(1, 2, 3) kg m²: −I⁻¹ (ω × Iω), ω × Iω = (6, −6, 2)",
+        );
+        near(
+            rotational_acceleration(&v, &Vector3::new(6.0, -6.0, 2.0), &Vector3::new(1.0, 2.0, 3.0)),
+            Vector3::zeros(),
+            "τ = (6, −6, 2) N m at the same ω: the torque that holds the spin, τ = ω × Iω",
+        );
+    }
+}
+
 mod hover_b_column {
     use super::course;
     use crate::close;
