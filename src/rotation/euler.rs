@@ -297,6 +297,18 @@ pub fn euler_rate_matrix(phi: f64, theta: f64) -> Result<Matrix3<f64>, RotationE
 }
 
 /// W(φ, θ)⁻¹ in closed form: (φ̇, θ̇, ψ̇) = W⁻¹ ω_B. Undefined where cos θ = 0.
+///
+/// **Task** `euler_rate_inverse` (`scripts/task.sh start euler_rate_inverse`). Return the matrix
+/// W⁻¹ that takes the body angular velocity ω_B = (p, q, r) [rad/s] back to the rates of the ZYX
+/// angles (φ̇, θ̇, ψ̇) [rad/s], at roll `phi` φ and pitch `theta` θ [rad] (ψ does not enter), in
+/// closed form: write ω_B = W (φ̇, θ̇, ψ̇) row by row with the columns of [`euler_rate_matrix`],
+/// solve the second and third rows for θ̇ and ψ̇ (ψ̇ carries a 1/cos θ), then the first for φ̇
+/// (it carries tan θ). W is not a rotation, so its inverse is not its transpose. Edge cases:
+/// where |cos θ| < `GIMBAL_EPS` (θ = ±90°) the rates are undefined, return
+/// `Err(RotationError::SingularRates { cos_theta })`; a non-finite angle is
+/// `Err(RotationError::NotFinite)` (`require_finite`, naming "the Euler angle φ" or "the Euler
+/// angle θ"). The Euler rates of §2.1.2 are made with it. Checked by `tests/tasks/rotation.rs`
+/// and the pinned answer of §2.1.2.
 pub fn euler_rate_matrix_inverse(phi: f64, theta: f64) -> Result<Matrix3<f64>, RotationError> {
     require_finite("the Euler angle φ", phi)?;
     require_finite("the Euler angle θ", theta)?;

@@ -431,6 +431,85 @@ mod euler_rate_matrix {
     }
 }
 
+mod euler_rate_inverse {
+    use super::{gap, rows};
+    use nalgebra::{Matrix3, Vector3};
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, SQRT_2};
+    use uas::rotation::RotationError;
+    use uas::rotation::euler::{euler_rate_matrix, euler_rate_matrix_inverse};
+
+    #[track_caller]
+    fn inverse_is(phi: f64, theta: f64, want: &Matrix3<f64>, what: &str) {
+        let got = euler_rate_matrix_inverse(phi, theta)
+            .unwrap_or_else(|e| panic!("{what}: expected a matrix, got the error \"{e}\""));
+        assert!(gap(&got, want) < 1e-12, "{what}: got W⁻¹ = {}, expected {}", rows(&got), rows(want));
+    }
+
+    #[test]
+    fn by_hand_at_three_attitudes() {
+        inverse_is(
+            0.0,
+            0.0,
+            &Matrix3::identity(),
+            "W⁻¹(φ = 0, θ = 0): level, each rate is its own body rate",
+        );
+        // θ̇ = cos φ q − sin φ r and ψ̇ = (sin φ q + cos φ r) / cos θ at φ = 90°: θ̇ = −r, ψ̇ = q.
+        inverse_is(
+            FRAC_PI_2,
+            0.0,
+            &Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0),
+            "W⁻¹(φ = 90°, θ = 0): rolled a quarter turn, θ̇ = −r and ψ̇ = q",
+        );
+        // tan 45° = 1 and 1 / cos 45° = √2: φ̇ = p + r, ψ̇ = √2 r.
+        inverse_is(
+            0.0,
+            FRAC_PI_4,
+            &Matrix3::new(1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, SQRT_2),
+            "W⁻¹(φ = 0, θ = 45°): φ̇ = p + tan θ r, ψ̇ = r / cos θ",
+        );
+    }
+
+    #[test]
+    fn undoes_w_at_a_general_attitude() {
+        for (phi, theta) in [(0.4, -0.3), (-2.0, 1.2), (3.0, -1.5)] {
+            let w = euler_rate_matrix(phi, theta).unwrap();
+            let wi = euler_rate_matrix_inverse(phi, theta).unwrap_or_else(|e| {
+                panic!("W⁻¹(φ = {phi}, θ = {theta}): expected a matrix, got the error \"{e}\"")
+            });
+            let rate = Vector3::new(0.3, -0.2, 0.5);
+            let back = wi * (w * rate);
+            assert!(
+                (back - rate).abs().max() < 1e-12,
+                "W⁻¹(φ = {phi}, θ = {theta}) applied to W (0.3, −0.2, 0.5): got the Euler rates {:?}, expected (0.3, −0.2, 0.5) back (W⁻¹ W = I; W is not a rotation, its inverse is not Wᵀ)",
+                back.as_slice()
+            );
+        }
+    }
+
+    #[test]
+    fn singular_at_ninety_degrees_of_pitch_and_non_finite_angles() {
+        for theta in [FRAC_PI_2, -FRAC_PI_2] {
+            let got = euler_rate_matrix_inverse(0.3, theta);
+            assert!(
+                matches!(got, Err(RotationError::SingularRates { .. })),
+                "W⁻¹(φ = 0.3, θ = {}°): cos θ = 0, expected Err(RotationError::SingularRates), got {}",
+                theta.to_degrees(),
+                match &got {
+                    Ok(m) => format!("the matrix {}", rows(m)),
+                    Err(e) => format!("the error \"{e}\""),
+                }
+            );
+        }
+        for (phi, theta) in [(f64::NAN, 0.1), (0.1, f64::INFINITY)] {
+            let got = euler_rate_matrix_inverse(phi, theta);
+            assert!(
+                matches!(got, Err(RotationError::NotFinite { .. })),
+                "W⁻¹(φ = {phi}, θ = {theta}): expected Err(RotationError::NotFinite), got {got:?}"
+            );
+        }
+    }
+}
+
 mod euler_to_quaternion {
     use super::{gap, rows};
     use crate::close;
