@@ -198,6 +198,17 @@ pub struct TraceFormula {
 
 impl TraceFormula {
     /// The formula applied to `m`; `Err` when `m` is not a rotation.
+    ///
+    /// **Task** `trace_formula` (`scripts/task.sh start trace_formula`). Apply the report's
+    /// textbook inverse to the rotation matrix `m` and return its four quantities: the trace
+    /// tr R; cos a = (tr R − 1)/2, clamped to [−1, 1] (rounding can push it just outside, and
+    /// acos of that is NaN); the angle a = acos(cos a) [rad], in [0, π]; and the unit axis
+    /// (R32 − R23, R13 − R31, R21 − R12) / (2 sin a) (row, column counted from 1). Edge case:
+    /// where |2 sin a| ≤ 1e-6, at a = 0 and at a = π alike, the formula divides by (nearly) zero,
+    /// so return `axis: None` rather than a quotient of rounding errors. A matrix that is not a
+    /// rotation is an error: `require_rotation(m)?` first (`RotationError::NotOrthonormal`,
+    /// `RotationError::Reflection`, `RotationError::NotFinite`). The trace-formula lines of §1.2
+    /// and §1.3 are made with it. Checked by `tests/tasks/rotation.rs` and that pinned answer.
     pub fn of(m: &Matrix3<f64>) -> Result<Self, RotationError> {
         require_rotation(m)?;
         let trace = m.trace();

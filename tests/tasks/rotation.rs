@@ -235,6 +235,78 @@ mod quaternion_axis_angle {
     }
 }
 
+mod trace_formula {
+    use crate::close;
+    use nalgebra::Matrix3;
+    use std::f64::consts::{FRAC_PI_2, PI};
+    use uas::rotation::{RotationError, TraceFormula};
+
+    #[track_caller]
+    fn formula(m: &Matrix3<f64>, what: &str) -> TraceFormula {
+        TraceFormula::of(m)
+            .unwrap_or_else(|e| panic!("{what}: expected the formula's answer, got the error \"{e}\""))
+    }
+
+    #[track_caller]
+    fn axis_is(t: &TraceFormula, want: [f64; 3], what: &str) {
+        let Some(axis) = t.axis else { panic!("{what}: got no axis, expected {want:?}") };
+        for (i, name) in ["x", "y", "z"].iter().enumerate() {
+            close(axis[i], want[i], 1e-12, &format!("{what}: the axis's {name}"));
+        }
+    }
+
+    #[test]
+    fn a_quarter_turn_about_z_and_a_third_of_a_turn_about_the_diagonal() {
+        let quarter = Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+        let t = formula(&quarter, "Rz(90°)");
+        close(t.trace, 1.0, 1e-15, "Rz(90°): tr R");
+        close(t.cos_angle, 0.0, 1e-15, "Rz(90°): cos a = (tr R − 1)/2");
+        close(t.angle, FRAC_PI_2, 1e-15, "Rz(90°): the angle a [rad]");
+        axis_is(&t, [0.0, 0.0, 1.0], "Rz(90°): (R32 − R23, R13 − R31, R21 − R12) / (2 sin a)");
+        // x → y → z → x: 120° about (1, 1, 1)/√3; the skew part is (1, 1, 1), 2 sin 120° = √3.
+        let third = Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0);
+        let t = formula(&third, "the matrix taking x to y, y to z, z to x");
+        close(t.cos_angle, -0.5, 1e-15, "x → y → z → x: cos a = (tr R − 1)/2 with tr R = 0");
+        close(t.angle, 2.0 * PI / 3.0, 1e-15, "x → y → z → x: the angle a [rad], 120°");
+        let n = 1.0 / 3f64.sqrt();
+        axis_is(&t, [n, n, n], "x → y → z → x: the axis, (1, 1, 1)/√3");
+    }
+
+    #[test]
+    fn no_axis_at_the_identity_nor_at_a_half_turn() {
+        let t = formula(&Matrix3::identity(), "the identity");
+        close(t.angle, 0.0, 0.0, "the identity: the angle a");
+        assert!(t.axis.is_none(), "the identity: 2 sin a = 0, expected no axis, got {:?}", t.axis);
+        let half = Matrix3::new(1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0);
+        let t = formula(&half, "a half turn about x, diag(1, −1, −1)");
+        close(t.cos_angle, -1.0, 0.0, "a half turn about x: cos a = (tr R − 1)/2 with tr R = −1");
+        close(t.angle, PI, 1e-15, "a half turn about x: the angle a [rad]");
+        assert!(
+            t.axis.is_none(),
+            "a half turn about x: R − Rᵀ = 0 and 2 sin a = 0, expected no axis (the formula fails there), got {:?}",
+            t.axis
+        );
+        // Rounding above 3 in the trace: (tr R − 1)/2 just over 1 must clamp to 1, not give acos = NaN.
+        let t = formula(&(Matrix3::identity() * (1.0 + 1e-9)), "the identity times 1 + 1e-9 (rounding)");
+        close(t.cos_angle, 1.0, 0.0, "the identity times 1 + 1e-9: cos a clamped to [−1, 1]");
+        close(t.angle, 0.0, 0.0, "the identity times 1 + 1e-9: the angle a");
+    }
+
+    #[test]
+    fn a_matrix_that_is_not_a_rotation_is_an_error() {
+        let got = TraceFormula::of(&(Matrix3::identity() * 2.0));
+        assert!(
+            matches!(got, Err(RotationError::NotOrthonormal { .. })),
+            "2 I: not orthonormal, expected Err(RotationError::NotOrthonormal), got {got:?}"
+        );
+        let got = TraceFormula::of(&Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0));
+        assert!(
+            matches!(got, Err(RotationError::Reflection { .. })),
+            "diag(1, 1, −1): a reflection, expected Err(RotationError::Reflection), got {got:?}"
+        );
+    }
+}
+
 mod shortest_arc {
     use crate::close;
     use nalgebra::Vector3;
