@@ -127,6 +127,19 @@ impl Quat<f64> {
 /// take the largest, which is at least 1/4, and get the other three from off-diagonal sums and
 /// differences divided by it. Never divides by a small number, so trace −1 (half turns) is fine.
 /// The result is canonical (w ≥ 0).
+///
+/// **Task** `matrix_to_quaternion` (`scripts/task.sh start matrix_to_quaternion`). Return the
+/// unit quaternion q = w + x i + y j + z k whose matrix (`Quat::to_matrix`) is the rotation
+/// matrix `m` (taken to be a rotation: no check, no errors), with w ≥ 0 (q and −q are one
+/// rotation; `canonical()` picks it). The diagonal gives the four squares, 4w² = 1 + tr R,
+/// 4x² = 1 + R11 − R22 − R33, 4y² = 1 − R11 + R22 − R33, 4z² = 1 − R11 − R22 + R33, and the
+/// off-diagonal entries their products: 4wx = R32 − R23, 4wy = R13 − R31, 4wz = R21 − R12,
+/// 4xy = R21 + R12, 4xz = R13 + R31, 4yz = R32 + R23 (rows and columns counted from 1; `m[(2,
+/// 1)]` is R32). Take the square root of the largest square, which is at least 1/4, and divide
+/// the three products by it. Edge case: at a half turn (tr R = −1) w = 0, and the route through
+/// w alone divides by zero; the largest square never does. Normalise before `canonical()`, so
+/// that rounding leaves a unit quaternion. The quaternions of §1.5 and the robust axis–angle
+/// lines of §1.3 are made with it. Checked by `tests/tasks/rotation.rs` and those pinned answers.
 pub fn quat_from_matrix_unchecked(m: &Matrix3<f64>) -> Quat<f64> {
     let r = |i: usize, j: usize| m[(i, j)];
     let trace = r(0, 0) + r(1, 1) + r(2, 2);

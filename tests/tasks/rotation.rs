@@ -307,6 +307,92 @@ mod trace_formula {
     }
 }
 
+mod matrix_to_quaternion {
+    use crate::close;
+    use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+    use std::f64::consts::FRAC_1_SQRT_2;
+    use uas::rotation::quaternion::quat_from_matrix_unchecked;
+
+    #[track_caller]
+    fn quaternion_is(m: &Matrix3<f64>, want: [f64; 4], tol: f64, what: &str) {
+        let q = quat_from_matrix_unchecked(m);
+        for (i, (got, name)) in [q.w, q.x, q.y, q.z].into_iter().zip(["w", "x", "y", "z"]).enumerate() {
+            close(got, want[i], tol, &format!("{what}: the quaternion's {name}"));
+        }
+    }
+
+    #[test]
+    fn the_identity_and_quarter_turns() {
+        quaternion_is(&Matrix3::identity(), [1.0, 0.0, 0.0, 0.0], 1e-15, "the identity");
+        let h = FRAC_1_SQRT_2;
+        quaternion_is(
+            &Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0),
+            [h, 0.0, 0.0, h],
+            1e-15,
+            "Rz(90°), taking +x to +y: (cos 45°, 0, 0, sin 45°)",
+        );
+        quaternion_is(
+            &Matrix3::new(0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 1.0),
+            [h, 0.0, 0.0, -h],
+            1e-15,
+            "Rz(−90°) (or 270°): (cos 45°, 0, 0, −sin 45°), the sign with w ≥ 0",
+        );
+    }
+
+    #[test]
+    fn half_turns_where_w_is_zero() {
+        quaternion_is(
+            &Matrix3::new(1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0),
+            [0.0, 1.0, 0.0, 0.0],
+            1e-15,
+            "the half turn about x, diag(1, −1, −1) (tr R = −1)",
+        );
+        quaternion_is(
+            &Matrix3::new(-1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0),
+            [0.0, 0.0, 1.0, 0.0],
+            1e-15,
+            "the half turn about y, diag(−1, 1, −1)",
+        );
+        quaternion_is(
+            &Matrix3::new(-1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0),
+            [0.0, 0.0, 0.0, 1.0],
+            1e-15,
+            "the half turn about z, diag(−1, −1, 1)",
+        );
+        // R = 2 n nᵀ − I with n = (1, 1, 0)/√2: x and y swapped, z reversed.
+        let h = FRAC_1_SQRT_2;
+        quaternion_is(
+            &Matrix3::new(0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, -1.0),
+            [0.0, h, h, 0.0],
+            1e-15,
+            "the half turn about (1, 1, 0)/√2",
+        );
+    }
+
+    #[test]
+    fn back_from_the_matrix_of_a_quaternion() {
+        // Matrices made by nalgebra from known unit quaternions (w ≥ 0), each square the largest once.
+        for q in [[0.9, 0.3, -0.2, 0.1], [0.2, 0.9, 0.3, -0.1], [0.1, -0.3, 0.9, 0.2], [0.3, 0.1, -0.2, -0.9]]
+        {
+            let unit = UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]));
+            let m = unit.to_rotation_matrix().into_inner();
+            let want = [unit.w, unit.i, unit.j, unit.k];
+            quaternion_is(&m, want, 1e-12, &format!("the matrix of the unit quaternion {want:.3?}"));
+        }
+        // Near a half turn: 179.9999° about (1, 2, 3)/√14.
+        let axis = nalgebra::Unit::new_normalize(Vector3::new(1.0, 2.0, 3.0));
+        let unit = UnitQuaternion::from_axis_angle(&axis, std::f64::consts::PI - 1e-6);
+        let want = [unit.w, unit.i, unit.j, unit.k];
+        let q = quat_from_matrix_unchecked(&unit.to_rotation_matrix().into_inner());
+        let got = [q.w, q.x, q.y, q.z];
+        let worst = got.iter().zip(want).map(|(g, w)| (g - w).abs()).fold(0.0, f64::max);
+        assert!(
+            worst < 1e-12,
+            "179.9999° about (1, 2, 3)/√14: got q = {got:?}, expected {want:?}, a difference of {worst:e} (near a half turn w is small: divide by the largest square's root, not by w's)"
+        );
+    }
+}
+
 mod shortest_arc {
     use crate::close;
     use nalgebra::Vector3;
