@@ -151,6 +151,29 @@ fn largest(values: impl Iterator<Item = (f64, f64)>) -> (f64, f64) {
     values.fold((0.0, 0.0), |best, (t, e)| if e > best.0 { (e, t) } else { best })
 }
 
+/// The planned path's own smallest clearance from the walls, sampled every millisecond.
+///
+/// **Task** `sampled_clearance` (`scripts/task.sh start sampled_clearance`). `trajectory` is
+/// the planned path (its position at t [s] is `trajectory.point(0, t)` [m], over
+/// `trajectory.duration()`, (t0, t1) [s]); `walls` the maze, whose `walls.clearance(&p).gap`
+/// [m] is the gap from a vehicle centred at p to the nearest wall (the vehicle's radius taken
+/// off: below 0 it touches). Sample the path at every whole millisecond inside [t0, t1]: t = k /
+/// 1000 s for every whole k from ⌈1000 t0⌉ to ⌊1000 t1⌋, both included (k counted as a whole
+/// number, t computed from it: adding 0.001 again and again drifts). Return `Some((gap, t))`:
+/// the smallest gap [m] and the first sample [s] where it occurs (a later sample wins only with
+/// a strictly smaller gap); `None` when no whole millisecond lies in [t0, t1]. No errors. Checked
+/// by `tests/tasks/simulation.rs` and each trajectory's "its own smallest clearance" in the
+/// answer of §6.4.
+pub fn planned_clearance(walls: &Walls, trajectory: &PiecewiseTrajectory) -> Option<(f64, f64)> {
+    let (t0, t1) = trajectory.duration();
+    let planned = ((t0 * 1000.0).ceil() as i64..=(t1 * 1000.0).floor() as i64).map(|ms| {
+        let t = ms as f64 / 1000.0;
+        (walls.clearance(&Vector3::from(trajectory.point(0, t))).gap, t)
+    });
+    planned
+        .fold(None, |best: Option<(f64, f64)>, c| if best.is_none_or(|b| c.0 < b.0) { Some(c) } else { best })
+}
+
 // ANCHOR: aggressive_maze
 /// Exercise 6.4: tracks each trajectory of `mission` and flies its plain route, in its maze.
 pub fn aggressive_maze(
@@ -179,16 +202,8 @@ pub fn aggressive_maze(
             settings,
             &mut [],
         )?;
-        let (t0, t1) = trajectory.duration();
-        let planned = ((t0 * 1000.0).ceil() as i64..=(t1 * 1000.0).floor() as i64).map(|ms| {
-            let t = ms as f64 / 1000.0;
-            (walls.clearance(&Vector3::from(trajectory.point(0, t))).gap, t)
-        });
-        let planned_clearance =
-            planned.fold(
-                None,
-                |best: Option<(f64, f64)>, c| if best.is_none_or(|b| c.0 < b.0) { Some(c) } else { best },
-            );
+        let (_, t1) = trajectory.duration();
+        let planned_clearance = planned_clearance(&walls, trajectory);
         let error = largest(
             positions(&flight)
                 .into_iter()

@@ -211,16 +211,40 @@ fn largest_survived(
         failed,
         failure,
     };
-    if trial(s.largest_step)?.is_none() {
-        return Ok(result(Some(s.largest_step), None, None));
+    let (survived, failed, failure) = bisect_steps(s.smallest_step, s.largest_step, s.bisections, trial)?;
+    Ok(result(survived, failed, failure))
+}
+
+/// The largest step survived, bracketed by bisection in log scale.
+///
+/// **Task** `step_bisection` (`scripts/task.sh start step_bisection`). `trial(size)` flies one
+/// step of `size` [m] and returns its verdict: `Ok(None)` survived, `Ok(Some(why))` failed
+/// (why: how its run ended), `Err` the simulator could not fly it (return that error at once,
+/// with `?`). Sizes run from `smallest` to `largest` [m] (0 < smallest ≤ largest). Return
+/// `(survived, failed, failure)`: fly `largest` first, and if it survives return
+/// `(Some(largest), None, None)`; then `smallest`, and if it fails return `(None,
+/// Some(smallest), its why)`. Else the answer lies between: keep lo (survived) = smallest and
+/// hi (failed) = largest, and `bisections` times fly the middle in log scale, mid = √(lo · hi)
+/// (the steps span three decades: the arithmetic middle would spend every trial near the top),
+/// setting lo = mid when it survives and hi = mid when it fails. Return `(Some(lo), Some(hi),
+/// the why of the flight that failed at hi)`. A flight takes seconds: fly each size once, and no
+/// more than 2 + `bisections` flights. Checked by `tests/tasks/simulation.rs` and the "largest
+/// survived" and "smallest failed" columns of the answer of §6.3.
+pub fn bisect_steps<E>(
+    smallest: f64,
+    largest: f64,
+    bisections: u32,
+    mut trial: impl FnMut(f64) -> Result<Option<String>, E>,
+) -> Result<(Option<f64>, Option<f64>, Option<String>), E> {
+    let mut failure = trial(largest)?;
+    if failure.is_none() {
+        return Ok((Some(largest), None, None));
     }
-    let mut failure = trial(s.smallest_step)?;
-    if failure.is_some() {
-        return Ok(result(None, Some(s.smallest_step), failure));
+    if let Some(why) = trial(smallest)? {
+        return Ok((None, Some(smallest), Some(why)));
     }
-    let (mut lo, mut hi) = (s.smallest_step, s.largest_step);
-    failure = trial(hi)?;
-    for _ in 0..s.bisections {
+    let (mut lo, mut hi) = (smallest, largest);
+    for _ in 0..bisections {
         let mid = (lo * hi).sqrt();
         match trial(mid)? {
             None => lo = mid,
@@ -230,7 +254,7 @@ fn largest_survived(
             }
         }
     }
-    Ok(result(Some(lo), Some(hi), failure))
+    Ok((Some(lo), Some(hi), failure))
 }
 
 // ANCHOR: cascade_steps

@@ -183,3 +183,174 @@ mod step_survived {
         );
     }
 }
+
+mod sampled_clearance {
+    use crate::close;
+    use uas::mission::aggressive::planned_clearance;
+    use uas::trajectory::PiecewiseTrajectory;
+    use uas::world::{Wall, Walls};
+
+    /// One wall, the box x ∈ [2, 3], y ∈ [−1, 1], z ∈ [0, 2], and a vehicle of radius 0.1 m.
+    fn walls() -> Walls {
+        Walls {
+            walls: vec![Wall { name: "the box".into(), min: [2.0, -1.0, 0.0], max: [3.0, 1.0, 2.0] }],
+            vehicle_radius: 0.1,
+        }
+    }
+
+    /// One straight segment from `a` to `b` [m] over [t0, t1] [s].
+    fn line(t0: f64, t1: f64, a: [f64; 3], b: [f64; 3]) -> PiecewiseTrajectory {
+        PiecewiseTrajectory {
+            knots: vec![t0, t1],
+            degree: 1,
+            coefficients: vec![[0, 1, 2].map(|k| vec![a[k], b[k] - a[k]])],
+        }
+    }
+
+    #[test]
+    fn the_smallest_gap_and_when() {
+        let got = planned_clearance(&walls(), &line(0.0, 1.0, [0.0, 0.0, 1.0], [1.5, 0.0, 1.0]));
+        let (gap, t) = got.expect("a path over [0, 1] s has samples: expected Some((gap, t)), got None");
+        close(
+            gap,
+            0.4,
+            1e-12,
+            "x from 0 to 1.5 m towards the wall at x = 2 m, radius 0.1 m: the smallest gap [m]",
+        );
+        close(t, 1.0, 0.0, "the gap is smallest at the path's end: t [s]");
+    }
+
+    #[test]
+    fn on_equal_gaps_the_first_sample_wins() {
+        let got = planned_clearance(&walls(), &line(0.0, 1.0, [1.5, -0.5, 1.0], [1.5, 0.5, 1.0]));
+        let (gap, t) = got.expect("a path over [0, 1] s has samples: expected Some((gap, t)), got None");
+        close(gap, 0.4, 1e-12, "a path along the wall, 0.5 m from it: the gap [m]");
+        close(
+            t,
+            0.0,
+            0.0,
+            "the same gap all along: the first sample, t = 0 s (a later one needs a strictly smaller gap)",
+        );
+    }
+
+    #[test]
+    fn only_whole_milliseconds_inside_the_duration_are_sampled() {
+        // Over [0.4, 2.6] ms the path approaches the wall all along, so its last sample is nearest.
+        let (t0, t1) = (0.0004, 0.0026);
+        let got = planned_clearance(&walls(), &line(t0, t1, [0.0, 0.0, 1.0], [1.5, 0.0, 1.0]));
+        let (gap, t) =
+            got.expect("[0.4, 2.6] ms holds the samples 1 and 2 ms: expected Some((gap, t)), got None");
+        close(
+            t,
+            0.002,
+            0.0,
+            "over [0.4, 2.6] ms the samples are t = 1 and 2 ms (not t0 + 1 ms, nor t1): the nearest is t = 0.002 s",
+        );
+        let x = 1.5 * (0.002 - t0) / (t1 - t0);
+        close(gap, 2.0 - x - 0.1, 1e-12, "the gap at t = 2 ms [m]");
+        assert_eq!(
+            planned_clearance(&walls(), &line(0.0002, 0.0008, [0.0, 0.0, 1.0], [1.5, 0.0, 1.0])),
+            None,
+            "over [0.2, 0.8] ms no whole millisecond: expected None"
+        );
+    }
+
+    #[test]
+    fn the_times_are_counted_not_summed() {
+        let got = planned_clearance(&walls(), &line(0.0, 3.0, [0.0, 0.0, 1.0], [1.5, 0.0, 1.0]));
+        let (_, t) = got.expect("a path over [0, 3] s has samples: expected Some((gap, t)), got None");
+        assert!(
+            t == 3.0,
+            "over [0, 3] s the gap is smallest at the last sample, t = 3000 / 1000 = 3 s exactly: got t = {t:?} s \
+             (0.001 added 3000 times is not 3: count the milliseconds k and divide)"
+        );
+    }
+}
+
+mod step_bisection {
+    use crate::close;
+    use uas::mission::cascade_steps::bisect_steps;
+
+    /// A pretend flight: steps up to `limit` m survive, larger ones fail; every size flown is kept.
+    fn bisect(smallest: f64, largest: f64, bisections: u32, limit: f64) -> (Vec<f64>, BracketFound) {
+        let mut flown = Vec::new();
+        let found = bisect_steps(smallest, largest, bisections, |size: f64| -> Result<Option<String>, ()> {
+            flown.push(size);
+            Ok((size > limit).then(|| format!("failed at {size}")))
+        })
+        .expect("the pretend flights never return Err: expected Ok");
+        (flown, found)
+    }
+
+    type BracketFound = (Option<f64>, Option<f64>, Option<String>);
+
+    #[test]
+    fn the_middle_is_taken_in_log_scale() {
+        // From 1 to 16 m with 2 bisections, survived up to 3 m: √(1·16) = 4 fails, √(1·4) = 2 survives.
+        let (flown, (survived, failed, why)) = bisect(1.0, 16.0, 2, 3.0);
+        close(
+            survived.expect("survived: expected Some(2), got None"),
+            2.0,
+            1e-12,
+            "steps of 1 to 16 m, 2 bisections, steps up to 3 m survive: √(1 · 16) = 4 fails, √(1 · 4) = 2 survives; largest survived [m]",
+        );
+        close(
+            failed.expect("failed: expected Some(4), got None"),
+            4.0,
+            1e-12,
+            "the same: smallest failed [m]",
+        );
+        assert_eq!(
+            why.as_deref(),
+            Some("failed at 4"),
+            "the failure reported is the why of the flight that failed at the smallest failed step (4 m), not the first (16 m)"
+        );
+        assert_eq!(
+            flown.len(),
+            4,
+            "sizes flown {flown:?}: expected 4 flights (largest, smallest, then one per bisection)"
+        );
+    }
+
+    #[test]
+    fn the_ends_are_tried_first() {
+        let (flown, found) = bisect(0.1, 100.0, 12, 1000.0);
+        assert_eq!(found, (Some(100.0), None, None), "every step survives: (Some(largest), None, None)");
+        assert_eq!(
+            flown,
+            vec![100.0],
+            "the largest survives: nothing else need be flown, expected [100], flown {flown:?}"
+        );
+        let (_, found) = bisect(0.1, 100.0, 12, 0.05);
+        assert_eq!(
+            found,
+            (None, Some(0.1), Some("failed at 0.1".to_string())),
+            "even the smallest step (0.1 m) fails: (None, Some(smallest), its why)"
+        );
+    }
+
+    #[test]
+    fn without_bisections_the_ends_are_the_bracket() {
+        let (_, found) = bisect(1.0, 16.0, 0, 3.0);
+        assert_eq!(
+            found,
+            (Some(1.0), Some(16.0), Some("failed at 16".to_string())),
+            "0 bisections: smallest survived, largest failed, and the largest's why"
+        );
+    }
+
+    #[test]
+    fn an_error_of_a_flight_is_returned() {
+        let got = bisect_steps(
+            1.0,
+            16.0,
+            3,
+            |size: f64| if size < 10.0 { Err(size) } else { Ok(Some("failed".into())) },
+        );
+        assert_eq!(
+            got,
+            Err(1.0),
+            "the flight of the smallest step (1 m) returns Err(1): expected it returned as it is"
+        );
+    }
+}
