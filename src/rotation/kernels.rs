@@ -89,6 +89,15 @@ pub fn rotate_sandwich_sparse<T: Real>(q: &Quat<T>, v: &Vec3<T>) -> Vec3<T> {
 
 // ANCHOR: rotate_two_cross
 /// v' = v + w t + u × t with u = (x, y, z) and t = 2 u × v: the same rotation, two cross products.
+///
+/// **Task** `rotate_two_cross` (`scripts/task.sh start rotate_two_cross`). Return the vector `v`
+/// rotated by the unit quaternion `q` = w + u, u = (x, y, z): the vector part of q ⊗ (0, v) ⊗ q*,
+/// without multiplying quaternions. Expanded for a unit q it is v' = v + 2w (u × v) + 2 u × (u ×
+/// v); with t = 2 (u × v) that is v' = v + w t + u × t. Use `cross` for the two cross products,
+/// scale u × v by 2 with `T::constant(2.0)` (one multiplication per component), and only `+`
+/// and `*` of `T` otherwise: §1.6 counts the operations of your version, 18 multiplications and
+/// 12 additions when written this way. No errors (q is taken to be unit; for q = 1 it returns
+/// v). Checked by `tests/tasks/rotation.rs` and the pinned answer of §1.6.
 pub fn rotate_two_cross<T: Real>(q: &Quat<T>, v: &Vec3<T>) -> Vec3<T> {
     let u = [q.x, q.y, q.z];
     let c = cross(&u, v);

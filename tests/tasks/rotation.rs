@@ -463,6 +463,72 @@ mod shortest_arc {
     }
 }
 
+mod rotate_two_cross {
+    use crate::close;
+    use std::f64::consts::FRAC_1_SQRT_2;
+    use uas::rotation::Quat;
+    use uas::rotation::kernels::{rotate_sandwich, rotate_two_cross};
+    use uas::rotation::scalar::{Counted, count_ops};
+
+    #[track_caller]
+    fn rotated(q: &Quat<f64>, v: [f64; 3], want: [f64; 3], what: &str) {
+        let got = rotate_two_cross(q, &v);
+        for (i, name) in ["x", "y", "z"].iter().enumerate() {
+            close(got[i], want[i], 1e-12, &format!("{what}: the rotated vector's {name}"));
+        }
+    }
+
+    #[test]
+    fn a_quarter_turn_about_z_by_hand() {
+        let q = Quat { w: FRAC_1_SQRT_2, x: 0.0, y: 0.0, z: FRAC_1_SQRT_2 };
+        rotated(
+            &q,
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            "90° about z, q = (cos 45°, 0, 0, sin 45°), v = +x: +y",
+        );
+        rotated(&q, [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], "90° about z, v = +y: −x");
+        rotated(&q, [0.0, 0.0, 2.0], [0.0, 0.0, 2.0], "90° about z, v = (0, 0, 2) along the axis: unchanged");
+        rotated(&Quat::IDENTITY, [1.0, 2.0, 3.0], [1.0, 2.0, 3.0], "q = 1, v = (1, 2, 3): unchanged");
+    }
+
+    #[test]
+    fn the_same_as_the_sandwich() {
+        // 120° about (1, −1, 1)/√3 (the quaternion §1.6 counts with), and a general unit one.
+        let n = (0.9f64 * 0.9 + 0.3 * 0.3 + 0.2 * 0.2 + 0.1 * 0.1).sqrt();
+        for q in [
+            Quat { w: 0.5, x: 0.5, y: -0.5, z: 0.5 },
+            Quat { w: 0.9 / n, x: 0.3 / n, y: -0.2 / n, z: 0.1 / n },
+        ] {
+            let v = [1.0, 2.0, 3.0];
+            let want = rotate_sandwich(&q, &v);
+            rotated(
+                &q,
+                v,
+                want,
+                &format!("q = {:?}, v = (1, 2, 3): the vector part of q ⊗ (0, v) ⊗ q*", q.components()),
+            );
+        }
+    }
+
+    #[test]
+    fn eighteen_multiplications_and_twelve_additions() {
+        let c = Counted;
+        let q = Quat { w: c(0.5), x: c(0.5), y: c(-0.5), z: c(0.5) };
+        let (_, ops) = count_ops(|| rotate_two_cross(&q, &[c(1.0), c(2.0), c(3.0)]));
+        let got = (ops.multiplications, ops.additions, ops.negations, ops.divisions, ops.square_roots);
+        assert!(
+            got == (18, 12, 0, 0, 0),
+            "operations of one call (what §1.6 counts): got {} multiplications, {} additions, {} negations, {} divisions, {} square roots, expected 18, 12, 0, 0, 0 (two cross products at 6M + 3A, t = 2 (u × v) and w t at 3M each, six additions)",
+            got.0,
+            got.1,
+            got.2,
+            got.3,
+            got.4
+        );
+    }
+}
+
 mod quaternion_to_matrix {
     use super::{gap, rows};
     use nalgebra::{Matrix3, Quaternion, UnitQuaternion};
