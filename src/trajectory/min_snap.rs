@@ -231,6 +231,18 @@ pub struct PiecewiseTrajectory {
 
 impl PiecewiseTrajectory {
     /// The segment holding t (the last one holds its right end) and τ there.
+    ///
+    /// **Task** `segment_lookup` (`scripts/task.sh start segment_lookup`). `self.knots` are the
+    /// segment ends t_0 < t_1 < … < t_m [s] (at least two; segment s runs from t_s to t_(s+1)), and
+    /// `t` [s] a time. Return `(s, τ)`: the segment that holds t, the last s with t_s ≤ t, and the
+    /// normalised time τ = (t − t_s) / (t_(s+1) − t_s) on it, 0 at its start and 1 at its end. A
+    /// knot inside the range starts the next segment (t = t_1 is segment 1 at τ = 0, not segment 0
+    /// at τ = 1), but the last segment also holds its right end: t = t_m is segment m − 1 at
+    /// τ = 1, there is no segment m. Outside the range the nearest end segment is stretched: before
+    /// t_0 it is segment 0 with τ < 0, after t_m segment m − 1 with τ > 1. No errors. Every point
+    /// the trajectory gives goes through it, and so does each corridor of the problem (the QP puts
+    /// the corridor's box on the segment and τ you return). Checked by `tests/tasks/trajectory.rs`
+    /// and the pinned answers of §6.4 and §7.3.
     pub fn locate(&self, t: f64) -> (usize, f64) {
         let m = self.knots.len() - 1;
         let s = (0..m).rev().find(|&s| t >= self.knots[s]).unwrap_or(0);

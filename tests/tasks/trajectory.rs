@@ -386,6 +386,50 @@ mod flat_body_axes {
     }
 }
 
+mod segment_lookup {
+    use crate::close;
+    use uas::trajectory::PiecewiseTrajectory;
+
+    /// A trajectory with these segment ends (its coefficients play no part).
+    fn knots(k: &[f64]) -> PiecewiseTrajectory {
+        PiecewiseTrajectory { knots: k.to_vec(), degree: 1, coefficients: Vec::new() }
+    }
+
+    #[track_caller]
+    fn at(k: &[f64], t: f64, segment: usize, tau: f64, what: &str) {
+        let (s, got_tau) = knots(k).locate(t);
+        assert_eq!(s, segment, "{what}: knots {k:?}, t = {t} s: expected segment {segment}, got {s}");
+        close(got_tau, tau, 1e-12, &format!("{what}: knots {k:?}, t = {t} s, segment {segment}: τ"));
+    }
+
+    #[test]
+    fn inside_a_segment_tau_is_the_share_of_it_gone_by() {
+        at(&[0.0, 1.0, 3.0], 0.5, 0, 0.5, "halfway through the first segment");
+        at(&[0.0, 1.0, 3.0], 2.0, 1, 0.5, "halfway through the second segment, 2 s long");
+        at(&[2.0, 2.5, 4.5, 5.0], 3.5, 1, 0.5, "τ counts from the segment's own start, over its own length");
+        at(&[2.0, 2.5, 4.5, 5.0], 4.75, 2, 0.5, "the third of three segments");
+    }
+
+    #[test]
+    fn a_knot_starts_the_next_segment_but_the_last_end_stays_in_the_last() {
+        at(&[0.0, 1.0, 3.0], 0.0, 0, 0.0, "the start");
+        at(
+            &[0.0, 1.0, 3.0],
+            1.0,
+            1,
+            0.0,
+            "the knot between the segments starts the second (τ = 0), not the first at τ = 1",
+        );
+        at(&[0.0, 1.0, 3.0], 3.0, 1, 1.0, "the very end: the last segment at τ = 1 (there is no segment 2)");
+    }
+
+    #[test]
+    fn outside_the_range_the_end_segments_are_stretched() {
+        at(&[0.0, 1.0, 3.0], -1.0, 0, -1.0, "1 s before the start: segment 0, τ below 0");
+        at(&[0.0, 1.0, 3.0], 4.0, 1, 1.5, "1 s after the end: the last segment, τ above 1");
+    }
+}
+
 mod box_distance {
     use crate::close;
     use uas::trajectory::min_snap_report::outside;
