@@ -41,6 +41,18 @@ impl FirmwareMap {
 
     /// The PWM that gives a total `thrust` [N]: the positive root of a p² + b p = T / rotors;
     /// `None` outside 0 ..= full thrust.
+    ///
+    /// **Task** `pwm_for_thrust` (`scripts/task.sh start pwm_for_thrust`). `thrust` [N] is the
+    /// total the aircraft needs, shared equally by its `self.rotors` rotors, each of which gives
+    /// `self.a` p² + `self.b` p [N] at the duty p = PWM / [`PWM_FULL`] (a ≥ 0, b > 0: the map rises
+    /// from 0 at p = 0 to [`FirmwareMap::full_thrust`] at p = 1). Return `Some(PWM)`, the PWM in
+    /// 0 ..= `PWM_FULL` that gives that thrust: the root p ≥ 0 of a p² + b p = thrust / rotors,
+    /// times `PWM_FULL`; and `None` when the thrust is below 0 or above full thrust (no PWM gives
+    /// it). Write the root as p = 2 T / (b + √(b² + 4 a T)), with T the thrust per rotor: the
+    /// same number as the school formula (−b + √(b² + 4 a T)) / (2 a), but without subtracting two
+    /// nearly equal numbers when T is small (the school form keeps only about half the digits
+    /// there), and without dividing by a = 0 (a map without the p² term is then T / b). Checked by
+    /// `tests/tasks/hardware.rs` and the PWM of "Bitcraze map, inverted" in the answer of §7.2.
     pub fn pwm_for(&self, thrust: f64) -> Option<f64> {
         if !(0.0..=self.full_thrust()).contains(&thrust) {
             return None;

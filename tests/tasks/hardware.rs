@@ -224,6 +224,76 @@ mod hover_window {
     }
 }
 
+mod pwm_for_thrust {
+    use crate::close;
+    use uas::hardware::{FirmwareMap, PWM_FULL};
+
+    const BITCRAZE: FirmwareMap = FirmwareMap { a: 0.091492681, b: 0.067673604, rotors: 4 };
+
+    #[test]
+    fn the_root_of_the_quadratic_per_rotor() {
+        // 4 rotors of 0.5 p² + 0.5 p: 1.5 N is 0.375 N each, p² + p − 0.75 = 0, p = 0.5.
+        let map = FirmwareMap { a: 0.5, b: 0.5, rotors: 4 };
+        let got = map.pwm_for(1.5).expect("1.5 N is within the map's 0 to 4 N: expected Some(PWM), got None");
+        close(
+            got,
+            0.5 * PWM_FULL,
+            1e-9,
+            "4 rotors of 0.5 p² + 0.5 p [N], 1.5 N in all (0.375 N each): PWM at p = 0.5",
+        );
+        let got = map.pwm_for(4.0).expect("4 N is the map's full thrust: expected Some(PWM_FULL), got None");
+        close(got, PWM_FULL, 1e-9, "the same map at its full thrust, 4 N: PWM_FULL");
+        let got = map.pwm_for(0.0).expect("0 N is within the map: expected Some(0), got None");
+        close(got, 0.0, 0.0, "no thrust: PWM 0");
+    }
+
+    #[test]
+    fn it_inverts_the_bitcraze_map() {
+        for pwm in [1000.0, 30000.0, 44132.0, 65000.0] {
+            let thrust = BITCRAZE.thrust(pwm);
+            let got = BITCRAZE.pwm_for(thrust).expect("a thrust the map gives: expected Some(PWM), got None");
+            close(got, pwm, 1e-6, &format!("Bitcraze's map gives {thrust:.6} N at PWM {pwm}: the PWM back"));
+        }
+    }
+
+    #[test]
+    fn no_pwm_outside_the_maps_range() {
+        assert_eq!(
+            BITCRAZE.pwm_for(-0.1),
+            None,
+            "a negative thrust (−0.1 N): no PWM gives it, expected None"
+        );
+        let above = BITCRAZE.full_thrust() * 1.01;
+        assert_eq!(BITCRAZE.pwm_for(above), None, "1 % above full thrust: no PWM gives it, expected None");
+    }
+
+    #[test]
+    fn a_map_without_its_square_term() {
+        let linear = FirmwareMap { a: 0.0, b: 0.2, rotors: 4 };
+        let got = linear.pwm_for(0.4).expect("0.4 N is within the linear map: expected Some(PWM), got None");
+        close(
+            got,
+            0.5 * PWM_FULL,
+            1e-9,
+            "a map without its p² term (a = 0), 0.2 p per rotor, 0.4 N in all: p = 0.5, not a division by a = 0",
+        );
+    }
+
+    #[test]
+    fn a_tiny_thrust_keeps_its_digits() {
+        // 1 nN per rotor: p = (T / b)(1 − a T / b²) to 16 digits.
+        let (a, b, t) = (BITCRAZE.a, BITCRAZE.b, 1e-9);
+        let want = t / b * (1.0 - a * t / (b * b)) * PWM_FULL;
+        let got = BITCRAZE.pwm_for(4.0 * t).expect("4 nN is within the map: expected Some(PWM), got None");
+        assert!(
+            ((got - want) / want).abs() < 1e-12,
+            "4 nN on Bitcraze's map: PWM {got:e}, expected {want:e} to 12 digits (relative error {:e}): \
+             −b + √(b² + 4aT) subtracts two nearly equal numbers, write the root as 2T / (b + √(b² + 4aT))",
+            ((got - want) / want).abs()
+        );
+    }
+}
+
 mod polar_decomposition {
     use nalgebra::{Matrix3, Rotation3, Vector3};
     use uas::hardware::mocap::polar_decomposition;
