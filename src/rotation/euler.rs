@@ -268,7 +268,18 @@ fn perpendicular(a: Axis) -> Vector3<f64> {
 
 /// The angle about the unit `axis` that turns `from` towards `to` (both projected on the plane
 /// perpendicular to it), in (−π, π].
-fn angle_about(axis: &Vector3<f64>, from: &Vector3<f64>, to: &Vector3<f64>) -> f64 {
+///
+/// **Task** `angle_about_axis` (`scripts/task.sh start angle_about_axis`). Return the signed
+/// angle [rad] of the turn about the unit vector `axis` that takes the direction of `from`
+/// onto that of `to`, counter-clockwise seen from the axis's tip positive (the right-hand
+/// rule), in [−π, π]. Only the parts of `from` and `to` perpendicular to the axis count: take
+/// them off first (f = from − (axis · from) axis, the same for `to`), since a component along
+/// the axis does not turn. Then the sine of the angle is along the axis in f × t and its cosine
+/// in f · t, both times |f| |t|: atan2 of the two gives the angle at every size, with no
+/// division and no acos. No errors: for a zero projection the angle is 0. The inverse of every
+/// Euler sequence reads α and γ with it, so your function shows in the recovered angles of §1.1
+/// to §1.3. Checked by `tests/tasks/rotation.rs` and those pinned answers.
+pub fn angle_about(axis: &Vector3<f64>, from: &Vector3<f64>, to: &Vector3<f64>) -> f64 {
     let f = from - axis * axis.dot(from);
     let t = to - axis * axis.dot(to);
     axis.dot(&f.cross(&t)).atan2(f.dot(&t))

@@ -137,6 +137,95 @@ mod elementary_rotation {
     }
 }
 
+mod angle_about_axis {
+    use crate::close;
+    use nalgebra::Vector3;
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+    use uas::rotation::euler::angle_about;
+
+    #[track_caller]
+    fn angle(axis: [f64; 3], from: [f64; 3], to: [f64; 3], want: f64, tol: f64, what: &str) {
+        let got = angle_about(&Vector3::from(axis), &Vector3::from(from), &Vector3::from(to));
+        close(got, want, tol, &format!("{what} [rad]"));
+    }
+
+    #[test]
+    fn quarter_turns_and_their_signs() {
+        angle(
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            FRAC_PI_2,
+            1e-15,
+            "about +z, from +x to +y: +90°",
+        );
+        angle(
+            [0.0, 0.0, 1.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 0.0, 0.0],
+            -FRAC_PI_2,
+            1e-15,
+            "about +z, from +y to +x: −90° (clockwise seen from +z)",
+        );
+        angle(
+            [0.0, 0.0, -1.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            -FRAC_PI_2,
+            1e-15,
+            "about −z, from +x to +y: −90°",
+        );
+        angle(
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            FRAC_PI_2,
+            1e-15,
+            "about +x, from +y to +z: +90°",
+        );
+        angle(
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 0.0],
+            [-1.0, -1.0, 0.0],
+            -3.0 * FRAC_PI_4,
+            1e-15,
+            "about +z, from +x to (−1, −1, 0): −135°",
+        );
+    }
+
+    #[test]
+    fn lengths_and_components_along_the_axis_do_not_count() {
+        angle(
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 0.0],
+            [3.0, 3.0, 0.0],
+            FRAC_PI_4,
+            1e-15,
+            "about +z, from +x to (3, 3, 0): +45°, whatever the length",
+        );
+        angle(
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 5.0],
+            [0.0, 2.0, -3.0],
+            FRAC_PI_2,
+            1e-15,
+            "about +z, from (1, 0, 5) to (0, 2, −3): +90°, the z parts do not turn",
+        );
+    }
+
+    #[test]
+    fn a_tiny_angle_is_accurate() {
+        angle(
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1e-9, 0.0],
+            1e-9,
+            1e-20,
+            "about +z, from +x to (1, 1e-9, 0): 1e-9 (acos of the cosine loses it; atan2 does not)",
+        );
+    }
+}
+
 mod quaternion_axis_angle {
     use crate::close;
     use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, PI};
