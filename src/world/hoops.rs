@@ -68,6 +68,34 @@ impl Hoop {
     }
 }
 
+impl Hoop {
+    /// The crossing of the hoop's plane between two control instants, if there is one.
+    ///
+    /// **Task** `plane_crossing` (`scripts/task.sh start plane_crossing`). `before` and `after`
+    /// are the aircraft's (d, ρ) at two successive control instants, as [`Hoop::clearance`] gives
+    /// them: d [m] the signed distance from the hoop's plane (positive on the side the normal
+    /// points to), ρ [m] the distance from the hoop's axis; `t` [s] is the time of the second
+    /// instant. The aircraft crossed the plane when d changed side between the two: below 0
+    /// before and not below 0 after, or the other way round (d = 0 counts as the positive side).
+    /// Take the path between the instants as straight: it meets the plane at the share s = d₀ /
+    /// (d₀ − d₁) of the way, where ρ = ρ₀ + s (ρ₁ − ρ₀). Return `Some(Crossing { time: t, radial:
+    /// that ρ, forward: whether d went from below 0 to not below 0 })` when it crossed within the
+    /// rim circle, ρ below the hoop's `radius` R; `None` when d kept its side or it crossed at
+    /// ρ ≥ R (outside the hoop: no crossing of it). No errors. Checked by
+    /// `tests/tasks/hardware.rs` and the hoops answer, whose verdict "through" or "not through"
+    /// each hoop is read from these crossings.
+    pub fn plane_crossing(&self, before: (f64, f64), after: (f64, f64), t: f64) -> Option<Crossing> {
+        let ((d0, rho0), (d1, rho1)) = (before, after);
+        if (d0 < 0.0) == (d1 < 0.0) {
+            return None;
+        }
+        // ρ where the straight line between the two instants meets the plane.
+        let s = d0 / (d0 - d1);
+        let radial = rho0 + s * (rho1 - rho0);
+        (radial < self.radius).then_some(Crossing { time: t, radial, forward: d0 < 0.0 })
+    }
+}
+
 /// A crossing of a hoop's plane.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Crossing {
@@ -135,15 +163,10 @@ impl Monitor<12> for HoopWatch<'_> {
             if record.smallest.is_none_or(|(gap, _, _)| c.gap < gap) {
                 record.smallest = Some((c.gap, t, position));
             }
-            if let Some((d0, rho0)) = self.last[i]
-                && (d0 < 0.0) != (c.along < 0.0)
+            if let Some(last) = self.last[i]
+                && let Some(crossing) = hoop.plane_crossing(last, (c.along, c.radial), t)
             {
-                // ρ where the straight line between the two instants meets the plane.
-                let s = d0 / (d0 - c.along);
-                let radial = rho0 + s * (c.radial - rho0);
-                if radial < hoop.radius {
-                    record.crossings.push(Crossing { time: t, radial, forward: d0 < 0.0 });
-                }
+                record.crossings.push(crossing);
             }
             self.last[i] = Some((c.along, c.radial));
             if c.gap < 0.0 && touched.is_none() {

@@ -495,6 +495,80 @@ mod hoop_gap {
     }
 }
 
+mod plane_crossing {
+    use crate::close;
+    use uas::world::{Crossing, Hoop};
+
+    /// A hoop of rim radius 0.3 m (its centre and normal play no part: (d, ρ) are given).
+    fn hoop() -> Hoop {
+        Hoop { name: "h".into(), centre: [0.0, 0.0, 1.0], normal: [1.0, 0.0, 0.0], radius: 0.3, tube: 0.02 }
+    }
+
+    #[track_caller]
+    fn crossed(before: (f64, f64), after: (f64, f64), what: &str) -> Crossing {
+        hoop().plane_crossing(before, after, 2.5).unwrap_or_else(|| {
+            panic!("{what}: (d, ρ) went from {before:?} to {after:?} m: expected a crossing, got None")
+        })
+    }
+
+    #[test]
+    fn a_crossing_is_timed_at_the_later_instant_with_rho_interpolated() {
+        let c = crossed((-0.1, 0.0), (0.3, 0.2), "d from −0.1 to 0.3 m, within the rim");
+        close(c.time, 2.5, 0.0, "the crossing's time: the later instant's t [s]");
+        close(
+            c.radial,
+            0.05,
+            1e-12,
+            "the plane is met a quarter of the way (s = 0.1 / 0.4): ρ = 0 + 0.25 · 0.2 [m]",
+        );
+        assert!(c.forward, "d from below 0 to above 0: forward, in the hoop's direction");
+        let c = crossed((0.2, 0.1), (-0.2, 0.3), "d from 0.2 to −0.2 m");
+        close(c.radial, 0.2, 1e-12, "met halfway: ρ = (0.1 + 0.3) / 2 [m]");
+        assert!(!c.forward, "d from above 0 to below 0: backward, against the normal");
+    }
+
+    #[test]
+    fn no_crossing_when_d_keeps_its_side() {
+        assert_eq!(
+            hoop().plane_crossing((-0.2, 0.0), (-0.1, 0.0), 2.5),
+            None,
+            "d from −0.2 to −0.1 m: still in front, None"
+        );
+        assert_eq!(
+            hoop().plane_crossing((0.1, 0.0), (0.3, 0.0), 2.5),
+            None,
+            "d from 0.1 to 0.3 m: still behind, None"
+        );
+    }
+
+    #[test]
+    fn d_of_zero_is_on_the_positive_side() {
+        let c = crossed((-0.1, 0.1), (0.0, 0.1), "d from −0.1 m to exactly 0");
+        assert!(c.forward, "d from −0.1 m to 0: a forward crossing (0 counts as the positive side)");
+        assert_eq!(
+            hoop().plane_crossing((0.0, 0.1), (0.2, 0.1), 2.5),
+            None,
+            "d from 0 to 0.2 m: no crossing, 0 is on the positive side already"
+        );
+    }
+
+    #[test]
+    fn a_crossing_outside_the_rim_is_not_a_crossing_of_the_hoop() {
+        assert_eq!(
+            hoop().plane_crossing((-0.1, 0.2), (0.1, 0.6), 2.5),
+            None,
+            "d from −0.1 to 0.1 m with ρ from 0.2 to 0.6 m: the plane is met at ρ = 0.4 m, outside the 0.3 m rim: None"
+        );
+        let c = crossed((-0.1, 0.5), (0.1, 0.0), "ρ from 0.5 to 0 m, the plane met halfway at ρ = 0.25 m");
+        close(
+            c.radial,
+            0.25,
+            1e-12,
+            "outside the rim before, inside after: ρ where the plane is met [m], within 0.3 m",
+        );
+    }
+}
+
 mod wire_signs {
     use crate::close;
     use uas::hardware::wire::{
