@@ -143,6 +143,26 @@ impl Trace {
             .collect()
     }
 
+    /// The nodes taken from the frontier, layer by layer: the search tree as the trace draws it.
+    ///
+    /// **Task** `tree_layers` (`scripts/task.sh start tree_layers`). Each step of `self.steps` takes
+    /// one node (`node`) from the frontier, at its depth `layer` (edges from the start: 0 for the
+    /// start, one more than its parent's). Return one list per layer, from layer 0 to the deepest
+    /// layer any step has, both included: list k holds the nodes of the steps whose `layer` is k,
+    /// in the order they were taken. Every step counts, the goal's too (it is taken, though not
+    /// expanded), and a node taken twice is listed twice. A depth no step has gets an empty list,
+    /// so that the index of a list is its layer (a search tree leaves none: a node of depth k was
+    /// reached from one of depth k − 1); no steps at all, one empty list. Breadth-first search
+    /// takes the layers one after the other, depth-first search jumps between them: that is the
+    /// difference the two traces show. Checked by `tests/tasks/search.rs` and the layers of the
+    /// pinned breadth-first and depth-first traces.
+    pub fn layers(&self) -> Vec<Vec<usize>> {
+        let max = self.steps.iter().map(|s| s.layer).max().unwrap_or(0);
+        (0..=max)
+            .map(|layer| self.steps.iter().filter(|s| s.layer == layer).map(|s| s.node).collect())
+            .collect()
+    }
+
     /// After each step: the closed set as (node, parent) in the order it grew, and the terminal
     /// nodes, as the text lists them (one function, so the text and the JSON trace agree).
     ///
@@ -305,11 +325,9 @@ impl fmt::Display for Trace {
             }
         }
         if !self.priority() {
-            let max = self.steps.iter().map(|s| s.layer).max().unwrap_or(0);
             writeln!(f, "layers of the search tree (nodes taken from the {}):", self.container)?;
-            for layer in 0..=max {
-                let nodes: Vec<&str> =
-                    self.steps.iter().filter(|s| s.layer == layer).map(|s| name(s.node)).collect();
+            for (layer, nodes) in self.layers().iter().enumerate() {
+                let nodes: Vec<&str> = nodes.iter().map(|&n| name(n)).collect();
                 writeln!(f, "  {layer:>2}: {}", nodes.join(" "))?;
             }
         }

@@ -748,3 +748,84 @@ mod path_corners {
         );
     }
 }
+
+mod tree_layers {
+    use uas::search::engine::Step;
+    use uas::search::{Algorithm, SearchResult, Trace};
+
+    /// A trace whose steps take these (node, layer, goal) in this order; nothing else of it is read.
+    fn taken(steps: &[(usize, usize, bool)]) -> Trace {
+        let n = 8;
+        Trace {
+            algorithm: Algorithm::Bfs,
+            names: (0..n).map(|i| format!("s{i}")).collect(),
+            heuristic: vec![0.0; n],
+            start: 0,
+            goal: 7,
+            container: "queue",
+            value_name: "layer",
+            steps: steps
+                .iter()
+                .map(|&(node, layer, goal)| Step {
+                    node,
+                    parent: None,
+                    g: 0.0,
+                    layer,
+                    value: layer as f64,
+                    goal,
+                    successors: vec![],
+                    frontier: vec![],
+                })
+                .collect(),
+            result: SearchResult {
+                path: None,
+                cost: 0.0,
+                expanded: 0,
+                generated: 0,
+                reopened: 0,
+                max_frontier: 0,
+            },
+        }
+    }
+
+    #[test]
+    fn breadth_first_takes_the_layers_in_turn() {
+        let t =
+            taken(&[(0, 0, false), (1, 1, false), (2, 1, false), (3, 2, false), (5, 2, false), (7, 3, true)]);
+        same!(
+            t.layers(),
+            vec![vec![0], vec![1, 2], vec![3, 5], vec![7]],
+            "steps take s0 (layer 0), s1 s2 (layer 1), s3 s5 (layer 2), then the goal s7 (layer 3): the layers"
+        );
+    }
+
+    #[test]
+    fn depth_first_jumps_between_layers_and_each_keeps_its_order() {
+        let t = taken(&[
+            (0, 0, false),
+            (2, 1, false),
+            (4, 2, false),
+            (6, 3, false),
+            (1, 1, false),
+            (3, 2, false),
+            (7, 2, true),
+        ]);
+        same!(
+            t.layers(),
+            vec![vec![0], vec![2, 1], vec![4, 3, 7], vec![6]],
+            "a depth-first order s0 s2 s4 s6 s1 s3 s7 at layers 0 1 2 3 1 2 2: each layer lists its nodes in the order taken \
+             (not sorted), the goal s7 included"
+        );
+    }
+
+    #[test]
+    fn every_step_counts_and_the_index_is_the_layer() {
+        let t = taken(&[(0, 0, false), (1, 1, false), (1, 1, false), (3, 3, true)]);
+        same!(
+            t.layers(),
+            vec![vec![0], vec![1, 1], vec![], vec![3]],
+            "s1 taken twice at layer 1, nothing at layer 2, s3 at layer 3: s1 listed twice, and an empty list for layer 2"
+        );
+        same!(taken(&[]).layers(), vec![Vec::<usize>::new()], "no steps: one empty list (layer 0)");
+    }
+}
