@@ -34,6 +34,19 @@ pub const BANDWIDTH_FRACTION: f64 = std::f64::consts::FRAC_1_SQRT_2;
 impl TransferFunction {
     /// The reference-to-output loop of a PID with `gains` on ÿ = u − `drag` ẏ, its derivative on
     /// `derivative_of` (at hover: every angle loop with drag 0, the altitude loop with D/m).
+    ///
+    /// **Task** `pid_loop` (`scripts/task.sh start pid_loop`). Return the closed loop T(s) =
+    /// Y(s)/R(s) from the reference r to the output y of the plant ÿ = u − c ẏ (`drag` c [1/s]),
+    /// controlled by the PID with `gains` (K_p, K_i, K_d) on the error e = r − y: u = K_p e +
+    /// K_i ∫e + K_d ė when `derivative_of` is `DerivativeOf::Error`, and u = K_p e + K_i ∫e −
+    /// K_d ẏ when it is `DerivativeOf::Measurement` (the rate measured, the reference's rate
+    /// unseen). Take Laplace transforms from rest, multiply through by s to clear the integral
+    /// and solve for Y/R. Return the coefficients highest power first, every one kept even when
+    /// it is 0 (K_i = 0 included): the denominator D(s) a cubic with leading coefficient 1 (four
+    /// numbers), the numerator N(s) two numbers (measured rate) or three (error). No errors:
+    /// every gain and the drag are finite. The poles, zeros and bandwidths of the inner loop on
+    /// paper in §3.3, and the slow tail of the attitude steps, are read from it. Checked by
+    /// `tests/tasks/control.rs` and those pinned answers.
     pub fn pid_loop(gains: PidGains, drag: f64, derivative_of: DerivativeOf) -> Self {
         let PidGains { kp, ki, kd } = gains;
         let numerator = match derivative_of {

@@ -271,6 +271,68 @@ mod tilt_references {
     }
 }
 
+mod pid_loop {
+    use crate::close;
+    use nalgebra::Complex;
+    use uas::control::transfer::TransferFunction;
+    use uas::control::{DerivativeOf, PidGains};
+
+    #[track_caller]
+    fn coefficients(got: &[f64], want: &[f64], what: &str) {
+        assert!(
+            got.len() == want.len(),
+            "{what}: got {} coefficients {got:?}, expected {} ({want:?}, highest power first, zeros kept)",
+            got.len(),
+            want.len()
+        );
+        for (i, (g, w)) in got.iter().zip(want).enumerate() {
+            close(*g, *w, 1e-15, &format!("{what}: the coefficient of s^{}", want.len() - 1 - i));
+        }
+    }
+
+    #[test]
+    fn the_coefficients_by_hand() {
+        // (s³ + c s²) Y = U; U = (K_d s² + K_p s + K_i)(R − Y) on the error.
+        let gains = PidGains::new(2.0, 3.0, 4.0);
+        let t = TransferFunction::pid_loop(gains, 0.5, DerivativeOf::Error);
+        let what = "K_p = 2, K_i = 3, K_d = 4, drag c = 0.5, derivative on the error";
+        coefficients(
+            &t.denominator,
+            &[1.0, 4.5, 2.0, 3.0],
+            &format!("{what}: D(s) = s³ + (K_d + c) s² + K_p s + K_i"),
+        );
+        coefficients(&t.numerator, &[4.0, 2.0, 3.0], &format!("{what}: N(s) = K_d s² + K_p s + K_i"));
+        let t = TransferFunction::pid_loop(gains, 0.5, DerivativeOf::Measurement);
+        let what = "the same, derivative on the measured rate (−K_d ẏ: the reference's rate unseen)";
+        coefficients(&t.denominator, &[1.0, 4.5, 2.0, 3.0], &format!("{what}: D(s), the same poles"));
+        coefficients(&t.numerator, &[2.0, 3.0], &format!("{what}: N(s) = K_p s + K_i"));
+    }
+
+    #[test]
+    fn zeros_are_kept_without_integral_or_drag() {
+        let t = TransferFunction::pid_loop(PidGains::new(5.0, 0.0, 1.0), 0.0, DerivativeOf::Measurement);
+        let what = "K_p = 5, K_i = 0, K_d = 1, no drag, derivative on the measured rate";
+        coefficients(&t.denominator, &[1.0, 1.0, 5.0, 0.0], &format!("{what}: D(s)"));
+        coefficients(&t.numerator, &[5.0, 0.0], &format!("{what}: N(s)"));
+    }
+
+    #[test]
+    fn with_an_integral_the_loop_follows_a_step_exactly() {
+        for (of, name) in [(DerivativeOf::Measurement, "measured rate"), (DerivativeOf::Error, "error")] {
+            let t = TransferFunction::pid_loop(PidGains::new(1.5, 0.1, 0.8), 0.02, of);
+            let dc = t.at(Complex::new(0.0, 0.0));
+            close(
+                dc.re,
+                1.0,
+                1e-12,
+                &format!(
+                    "K_p = 1.5, K_i = 0.1, K_d = 0.8, drag 0.02, derivative on the {name}: T(0) (K_i > 0: no steady-state error)"
+                ),
+            );
+        }
+    }
+}
+
 mod error_oscillation {
     use crate::close;
     use uas::control::ziegler_nichols::error_oscillation;
