@@ -256,7 +256,24 @@ pub fn polar_decomposition(a: &Matrix3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
     (r, s)
 }
 
-fn affine_fit(pairs: &Pairs) -> Result<AffineFit, FitError> {
+/// The full calibration of one sample: mocap = A map + t by least squares, A split as R S.
+///
+/// **Task** `affine_calibration` (`scripts/task.sh start affine_calibration`). Each pair of
+/// `pairs` is (map, mocap): where a point is on the maze map [map units] and where the motion
+/// capture saw it [m]. Fit mocap ≈ A map + t one mocap axis k at a time: the design matrix has a
+/// row [1, map_x, map_y, map_z] per pair, y holds the pairs' mocap coordinate k, and
+/// [`least_squares`] gives (t_k, A_k0, A_k1, A_k2), so that row k of A holds axis k's three
+/// slopes. Return an [`AffineFit`]: `matrix` A and `translation` t; `rotation` R and `stretch`
+/// (the diagonal of S) from [`polar_decomposition`] of A; `rotation_angle`, the angle of R,
+/// acos((tr R − 1) / 2) in degrees (the cosine held to [−1, 1] against rounding); `yaw`, the
+/// heading of R's x axis, atan2(R₁₀, R₀₀) in degrees (0-based indices, row first); and
+/// `rms_residual` [m], √(Σ r² / n) with the sum over the residuals r of all three axes' fits and
+/// n the number of pairs (the root-mean-square distance between fitted and measured points).
+/// Errors: the first `FitError` of `least_squares`, as it is (too few pairs, or map points that
+/// cannot separate the coefficients, such as all in one plane). Checked by
+/// `tests/tasks/hardware.rs` and each sample's "full fit" in the calibration answer, whose
+/// "rotation needed" verdict compares your rms with the per-axis fit's.
+pub fn affine_fit(pairs: &Pairs) -> Result<AffineFit, FitError> {
     let n = pairs.len();
     let design = nalgebra::DMatrix::from_fn(n, 4, |i, j| if j == 0 { 1.0 } else { pairs[i].0[j - 1] });
     let mut a = Matrix3::zeros();

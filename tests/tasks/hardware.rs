@@ -366,6 +366,99 @@ mod polar_decomposition {
     }
 }
 
+mod affine_calibration {
+    use crate::close;
+    use uas::hardware::FitError;
+    use uas::hardware::mocap::{Pairs, affine_fit};
+
+    /// Six map points, two on each axis either side of the origin: no three in a line, not all in a plane.
+    const MAP: [[f64; 3]; 6] = [
+        [1.0, 0.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [0.0, 0.0, -1.0],
+    ];
+
+    /// A = R_z(90°) diag(2, 3, 4), t = (1, −1, 0.5): mocap = A map + t exactly.
+    const A: [[f64; 3]; 3] = [[0.0, -3.0, 0.0], [2.0, 0.0, 0.0], [0.0, 0.0, 4.0]];
+    const T: [f64; 3] = [1.0, -1.0, 0.5];
+
+    fn exact() -> Pairs {
+        MAP.iter()
+            .map(|m| (*m, [0, 1, 2].map(|k| (0..3).map(|j| A[k][j] * m[j]).sum::<f64>() + T[k])))
+            .collect()
+    }
+
+    #[test]
+    fn an_exact_map_gives_back_its_matrix_and_translation() {
+        let fit = affine_fit(&exact()).expect("six points off one plane: expected Ok, got an error");
+        for k in 0..3 {
+            for j in 0..3 {
+                close(
+                    fit.matrix[k][j],
+                    A[k][j],
+                    1e-9,
+                    &format!(
+                        "mocap = A map + t with A = R_z(90°) diag(2, 3, 4): A[{k}][{j}] (row k: mocap axis k's slopes)"
+                    ),
+                );
+            }
+            close(fit.translation[k], T[k], 1e-9, &format!("t = (1, −1, 0.5): t[{k}] [m]"));
+        }
+        close(fit.rms_residual, 0.0, 1e-9, "an exact map: rms residual [m]");
+    }
+
+    #[test]
+    fn the_rotation_and_the_stretch_of_a() {
+        let fit = affine_fit(&exact()).expect("six points off one plane: expected Ok, got an error");
+        close(fit.rotation_angle, 90.0, 1e-9, "A = R_z(90°) diag(2, 3, 4): the angle of R [deg]");
+        close(fit.yaw, 90.0, 1e-9, "the heading of R's x axis, atan2(R₁₀, R₀₀) [deg]");
+        for (k, want) in [2.0, 3.0, 4.0].into_iter().enumerate() {
+            close(fit.stretch[k], want, 1e-9, &format!("the stretch S = diag(2, 3, 4): S[{k}][{k}]"));
+        }
+        close(fit.rotation[1][0], 1.0, 1e-9, "R = R_z(90°): R[1][0] (row 1, column 0)");
+    }
+
+    #[test]
+    fn the_rms_counts_every_axis_over_the_number_of_pairs() {
+        // 0.03 m added to mocap z of the two points on the map's x axis: the z fit moves t_z up by
+        // 0.01 and leaves residuals 0.02, 0.02 there and −0.01 at the four others.
+        let mut pairs = exact();
+        pairs[0].1[2] += 0.03;
+        pairs[1].1[2] += 0.03;
+        let fit = affine_fit(&pairs).expect("six points off one plane: expected Ok, got an error");
+        close(fit.translation[2], 0.51, 1e-9, "t_z after 0.03 m on two of six points [m]");
+        close(
+            fit.rms_residual,
+            (0.0012f64 / 6.0).sqrt(),
+            1e-12,
+            "rms = √(Σ r² / pairs) = √((2 · 0.02² + 4 · 0.01²) / 6) [m]: the squares of all three axes summed, over 6 pairs",
+        );
+    }
+
+    #[test]
+    fn points_in_one_plane_are_refused() {
+        let flat: Pairs = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [2.0, 1.0, 0.0],
+            [1.0, 2.0, 0.0],
+        ]
+        .iter()
+        .map(|m| (*m, *m))
+        .collect();
+        assert_eq!(
+            affine_fit(&flat).err(),
+            Some(FitError::RankDeficient),
+            "every map point at z = 0: the fit cannot separate the z slope from the offset, least_squares's RankDeficient"
+        );
+    }
+}
+
 mod distance_to_route {
     use crate::close;
     use nalgebra::Vector3;
