@@ -39,9 +39,32 @@ pub struct HoverLinearization {
 ///   at ω = 0; ∂τ/∂Ωi = 2Ω0 times column i of the torque rows of the mixing matrix.
 pub fn hover_matrices(v: &Vehicle) -> (f64, StateMatrix, InputMatrix) {
     let w0 = v.hover_speed();
-    let hover_thrust = 4.0 * v.thrust_coefficient * w0 * w0;
-    let mut a = StateMatrix::zeros();
+    let a = hover_state_matrix(v, w0);
     let mut b = InputMatrix::zeros();
+    for j in 0..4 {
+        b.set_column(j, &hover_input_column(v, w0, j));
+    }
+    (w0, a, b)
+}
+
+/// A at hover: what a small deviation of each state does to the 12 state derivatives.
+///
+/// **Task** `hover_a_matrix` (`scripts/task.sh start hover_a_matrix`). Return the 12 × 12
+/// matrix A = ∂ẋ/∂x of the Euler-form model at hover, the state in the order (x, y, z, vx, vy,
+/// vz, φ, θ, ψ, p, q, r), every rotor at the hover speed `hover_speed` Ω0 [rad/s] (the total
+/// thrust T0 = 4 k Ω0², k = `v.thrust_coefficient`, equal to the weight). Row i is the
+/// derivative of the i-th state's rate, column j the state it is taken with respect to. The
+/// position's rate is the velocity (an identity block), and the angles' rate is the body rate
+/// (W = I at zero angles, and the terms of W⁻¹'s derivative multiply ω = 0). The velocity's
+/// rate feels the linear drag, −D/m with D = diag(`v.linear_drag`) [kg/s] and m = `v.mass`
+/// [kg], and the tilt of the thrust: a pitch θ tips it towards +x, a roll φ towards −y, each by
+/// T0/m per radian (ψ tips nothing). The body rates' rate has no state terms at hover (the
+/// gyroscopic term is quadratic in ω). Every other entry is 0. No errors. The A matrix of §2.3
+/// and the linear model's runs are made with it. Checked by `tests/tasks/model.rs` and the
+/// pinned answers of §2.3.
+pub fn hover_state_matrix(v: &Vehicle, hover_speed: f64) -> StateMatrix {
+    let hover_thrust = 4.0 * v.thrust_coefficient * hover_speed * hover_speed;
+    let mut a = StateMatrix::zeros();
     for i in 0..3 {
         a[(i, 3 + i)] = 1.0;
         a[(3 + i, 3 + i)] = -v.linear_drag[i] / v.mass;
@@ -49,10 +72,7 @@ pub fn hover_matrices(v: &Vehicle) -> (f64, StateMatrix, InputMatrix) {
     }
     a[(3, 7)] = hover_thrust / v.mass; // ẍ from pitch θ
     a[(4, 6)] = -hover_thrust / v.mass; // ÿ from roll φ
-    for j in 0..4 {
-        b.set_column(j, &hover_input_column(v, w0, j));
-    }
-    (w0, a, b)
+    a
 }
 
 /// Column `rotor` of B at hover: what a small change of that rotor's speed does to the 12

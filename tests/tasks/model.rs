@@ -204,6 +204,73 @@ mod hover_b_column {
     }
 }
 
+mod hover_a_matrix {
+    use super::course;
+    use crate::close;
+    use uas::model::dynamics::EulerModel;
+    use uas::model::linear::hover_state_matrix;
+    use uas::sim::Dynamics;
+
+    const NAMES: [&str; 12] = ["x", "y", "z", "vx", "vy", "vz", "φ", "θ", "ψ", "p", "q", "r"];
+
+    #[test]
+    fn every_entry_by_hand() {
+        // T0 / m = 4 k Ω0² / m = g at the hover speed.
+        let mut v = course();
+        v.linear_drag = [0.2, 0.4, 0.8];
+        let w0 = v.hover_speed();
+        let a = hover_state_matrix(&v, w0);
+        let (m, g) = (v.mass, v.gravity);
+        for i in 0..12 {
+            for j in 0..12 {
+                let (want, why) = match (i, j) {
+                    (0..=2, _) if j == i + 3 => (1.0, "the position's rate is the velocity"),
+                    (6..=8, _) if j == i + 3 => (1.0, "the angles' rate is the body rate at hover (W = I)"),
+                    (3..=5, _) if j == i => (-v.linear_drag[i - 3] / m, "the linear drag, −D/m"),
+                    (3, 7) => (g, "a pitch θ tips the thrust towards +x: T0/m = g"),
+                    (4, 6) => (-g, "a roll φ tips the thrust towards −y: −T0/m = −g"),
+                    _ => (0.0, "no such term at hover"),
+                };
+                close(
+                    a[(i, j)],
+                    want,
+                    1e-12,
+                    &format!("D = diag(0.2, 0.4, 0.8) kg/s: ∂{}̇/∂{} ({why})", NAMES[i], NAMES[j]),
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn every_column_is_the_derivative_of_the_model() {
+        let mut v = course();
+        v.linear_drag = [0.2, 0.4, 0.8];
+        let w0 = v.hover_speed();
+        let model = EulerModel { vehicle: &v };
+        let u = uas::model::RotorSpeeds::repeat(w0);
+        let a = hover_state_matrix(&v, w0);
+        let h = 1e-6;
+        for j in 0..12 {
+            let mut up = uas::model::EulerState::zeros();
+            let mut down = up;
+            up[j] += h;
+            down[j] -= h;
+            let numeric = (model.derivative(0.0, &up, &u) - model.derivative(0.0, &down, &u)) / (2.0 * h);
+            for i in 0..12 {
+                close(
+                    a[(i, j)],
+                    numeric[i],
+                    1e-6 * numeric[i].abs().max(1.0),
+                    &format!(
+                        "∂{}̇/∂{}, against central differences of the Euler model at hover",
+                        NAMES[i], NAMES[j]
+                    ),
+                );
+            }
+        }
+    }
+}
+
 mod mixing_column {
     use crate::close;
     use nalgebra::Vector3;
