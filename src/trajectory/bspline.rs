@@ -191,6 +191,17 @@ impl BSpline {
     }
 
     /// The `order`-th derivative of P at u (order 0: the point itself).
+    ///
+    /// **Task** `bspline_point` (`scripts/task.sh start bspline_point`). The curve is the weighted
+    /// sum P(u) = Σ_k N_{k,p}(u) p_k of its control points `self.control_points` (p_0 … p_n, all
+    /// of one dimension, at least one), the weights the basis functions of degree p =
+    /// `self.degree` on `self.knots`; its `order`-th derivative is the same sum with the basis
+    /// functions' derivatives, [`basis_derivative`]`(knots, k, p, order, u)` (order 0: [`basis`]
+    /// itself). Return that sum, a vector of the control points' dimension: component i is
+    /// Σ_k N⁽ᵒʳᵈᵉʳ⁾_{k,p}(u) · p_k[i]. Every control point takes part, those whose basis function is
+    /// 0 at u included (they add nothing); u outside the valid range is not refused (the sum is
+    /// then no longer a weighted mean). No errors. Checked by `tests/tasks/trajectory.rs` and the
+    /// P(u) column of the answer of §5.2.
     pub fn eval_derivative(&self, order: usize, u: f64) -> Vec<f64> {
         let mut out = vec![0.0; self.control_points[0].len()];
         for (k, p) in self.control_points.iter().enumerate() {

@@ -83,6 +83,68 @@ mod bspline_basis {
     }
 }
 
+mod bspline_point {
+    use crate::close;
+    use uas::trajectory::BSpline;
+
+    fn spline(degree: usize, knots: &[f64], points: &[&[f64]]) -> BSpline {
+        BSpline { degree, knots: knots.to_vec(), control_points: points.iter().map(|p| p.to_vec()).collect() }
+    }
+
+    #[track_caller]
+    fn is(got: Vec<f64>, want: &[f64], what: &str) {
+        assert_eq!(
+            got.len(),
+            want.len(),
+            "{what}: expected a point of {} components (the control points'), got {got:?}",
+            want.len()
+        );
+        for (i, (g, w)) in got.iter().zip(want).enumerate() {
+            close(*g, *w, 1e-12, &format!("{what}: component {i}"));
+        }
+    }
+
+    #[test]
+    fn the_point_is_the_weighted_sum_of_the_control_points() {
+        let line = spline(1, &[0.0, 1.0, 2.0, 3.0], &[&[1.0, 1.0], &[2.0, 2.0]]);
+        is(
+            line.eval_derivative(0, 1.25),
+            &[1.25, 1.25],
+            "degree 1, knots 0 1 2 3, p0 = (1, 1), p1 = (2, 2): P(1.25) = 0.75 p0 + 0.25 p1",
+        );
+        let boxes = spline(0, &[0.0, 1.0, 2.0], &[&[1.0, 2.0, 3.0], &[4.0, 5.0, 6.0]]);
+        is(
+            boxes.eval_derivative(0, 1.5),
+            &[4.0, 5.0, 6.0],
+            "degree 0, knots 0 1 2: P(1.5) is p1 = (4, 5, 6), all three components",
+        );
+    }
+
+    #[test]
+    fn the_clamped_quadratic_is_its_bernstein_form() {
+        let arch = spline(2, &[0.0, 0.0, 0.0, 1.0, 1.0, 1.0], &[&[0.0], &[1.0], &[0.0]]);
+        is(
+            arch.eval_derivative(0, 0.5),
+            &[0.5],
+            "clamped quadratic, control points 0, 1, 0: P(0.5) = 2u(1 − u)",
+        );
+        is(arch.eval_derivative(0, 1.0), &[0.0], "the same at u = 1, the end of the valid range: P(1) = p2");
+    }
+
+    #[test]
+    fn a_derivative_sums_the_derivatives_of_the_basis() {
+        let ramp = spline(1, &[0.0, 1.0, 2.0, 3.0], &[&[1.0], &[3.0]]);
+        is(
+            ramp.eval_derivative(1, 1.25),
+            &[2.0],
+            "degree 1 from 1 to 3 over u in [1, 2]: P′(1.25) = 2, not P(1.25) = 1.5 (order 1: basis_derivative)",
+        );
+        let arch = spline(2, &[0.0, 0.0, 0.0, 1.0, 1.0, 1.0], &[&[0.0], &[1.0], &[0.0]]);
+        is(arch.eval_derivative(1, 0.25), &[1.0], "clamped quadratic 0, 1, 0: P′(0.25) = 2 − 4u");
+        is(arch.eval_derivative(2, 0.25), &[-4.0], "clamped quadratic 0, 1, 0: P″ = −4");
+    }
+}
+
 mod quintic_constraints {
     use crate::close;
     use uas::trajectory::polynomial::constraint_matrix;
