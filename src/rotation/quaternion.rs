@@ -25,6 +25,18 @@ impl Quat<f64> {
     }
 
     /// cos(a/2) + n sin(a/2): the rotation by `angle` about the unit vector `axis`.
+    ///
+    /// **Task** `axis_angle_quaternion` (`scripts/task.sh start axis_angle_quaternion`). Return
+    /// the unit quaternion of the rotation by `angle` a [rad] about the unit vector `axis` n
+    /// (counter-clockwise seen from its tip, any a, negative turning the other way): w = cos(a/2)
+    /// and (x, y, z) = n sin(a/2), the half angle, since the quaternion acts twice in q ⊗ (0, v)
+    /// ⊗ q*. So a full turn, a = 2π, gives −1: the same rotation as the identity, the other sign.
+    /// Edge cases: an axis that is not of unit length within `INPUT_TOLERANCE` is
+    /// `Err(RotationError::NotUnit)` (`require_unit("the rotation axis", axis)?`, which returns
+    /// it normalised: use that one), and a non-finite angle is `Err(RotationError::NotFinite)`
+    /// (`require_finite("the rotation angle", angle)?`). Every Euler-angle quaternion of §2.2.1
+    /// is a product of three of these, so your quaternion shows in that pinned answer. Checked
+    /// by `tests/tasks/rotation.rs` and that pinned answer.
     pub fn from_axis_angle(axis: &Vector3<f64>, angle: f64) -> Result<Self, RotationError> {
         let n = require_unit("the rotation axis", axis)?;
         let angle = require_finite("the rotation angle", angle)?;

@@ -823,6 +823,85 @@ mod euler_rate_inverse {
     }
 }
 
+mod axis_angle_quaternion {
+    use crate::close;
+    use nalgebra::Vector3;
+    use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, PI};
+    use uas::rotation::{Quat, RotationError};
+
+    #[track_caller]
+    fn quaternion_is(axis: [f64; 3], angle: f64, want: [f64; 4], what: &str) {
+        let q = Quat::from_axis_angle(&Vector3::from(axis), angle)
+            .unwrap_or_else(|e| panic!("{what}: expected a quaternion, got the error \"{e}\""));
+        for (i, (got, name)) in [q.w, q.x, q.y, q.z].into_iter().zip(["w", "x", "y", "z"]).enumerate() {
+            close(got, want[i], 1e-15, &format!("{what}: the quaternion's {name}"));
+        }
+    }
+
+    #[test]
+    fn the_half_angle_by_hand() {
+        let h = FRAC_1_SQRT_2;
+        quaternion_is(
+            [0.0, 0.0, 1.0],
+            FRAC_PI_2,
+            [h, 0.0, 0.0, h],
+            "90° about z: (cos 45°, 0, 0, sin 45°), the half angle",
+        );
+        quaternion_is(
+            [1.0, 0.0, 0.0],
+            -FRAC_PI_2,
+            [h, -h, 0.0, 0.0],
+            "−90° about x: (cos 45°, −sin 45°, 0, 0)",
+        );
+        quaternion_is(
+            [0.0, 1.0, 0.0],
+            PI,
+            [0.0, 0.0, 1.0, 0.0],
+            "180° about y: (0, 0, 1, 0), a half turn has w = 0",
+        );
+        quaternion_is(
+            [0.0, 0.0, 1.0],
+            2.0 * PI,
+            [-1.0, 0.0, 0.0, 0.0],
+            "a full turn about z: −1, the identity's other sign",
+        );
+    }
+
+    #[test]
+    fn a_general_axis() {
+        // 120° about (1, 1, 1)/√3: w = cos 60° = 1/2, each component sin 60° / √3 = 1/2.
+        let n = 1.0 / 3f64.sqrt();
+        quaternion_is(
+            [n, n, n],
+            2.0 * PI / 3.0,
+            [0.5, 0.5, 0.5, 0.5],
+            "120° about (1, 1, 1)/√3: (1/2, 1/2, 1/2, 1/2)",
+        );
+        // An axis typed to six decimals is accepted, and normalised: the quaternion stays unit.
+        let h = FRAC_1_SQRT_2;
+        quaternion_is(
+            [0.0, 0.0, 1.0 + 5e-7],
+            FRAC_PI_2,
+            [h, 0.0, 0.0, h],
+            "90° about (0, 0, 1.0000005), within the tolerance of a unit vector: the normalised axis",
+        );
+    }
+
+    #[test]
+    fn a_non_unit_axis_or_a_non_finite_angle_is_an_error() {
+        let got = Quat::from_axis_angle(&Vector3::new(0.0, 0.0, 2.0), 0.3);
+        assert!(
+            matches!(got, Err(RotationError::NotUnit { .. })),
+            "axis (0, 0, 2), length 2: expected Err(RotationError::NotUnit), got {got:?}"
+        );
+        let got = Quat::from_axis_angle(&Vector3::z(), f64::NAN);
+        assert!(
+            matches!(got, Err(RotationError::NotFinite { .. })),
+            "angle NaN: expected Err(RotationError::NotFinite), got {got:?}"
+        );
+    }
+}
+
 mod euler_to_quaternion {
     use super::{gap, rows};
     use crate::close;
