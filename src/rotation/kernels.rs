@@ -97,7 +97,8 @@ pub fn rotate_sandwich_sparse<T: Real>(q: &Quat<T>, v: &Vec3<T>) -> Vec3<T> {
 /// scale u × v by 2 with `T::constant(2.0)` (one multiplication per component), and only `+`
 /// and `*` of `T` otherwise: §1.6 counts the operations of your version, 18 multiplications and
 /// 12 additions when written this way. No errors (q is taken to be unit; for q = 1 it returns
-/// v). Checked by `tests/tasks/rotation.rs` and the pinned answer of §1.6.
+/// v). `Quat::rotate` calls it, so it also turns the vectors of §1.4. Checked by
+/// `tests/tasks/rotation.rs` and the pinned answers of §1.6 and §1.4.
 pub fn rotate_two_cross<T: Real>(q: &Quat<T>, v: &Vec3<T>) -> Vec3<T> {
     let u = [q.x, q.y, q.z];
     let c = cross(&u, v);
