@@ -207,6 +207,19 @@ pub fn min_snap_report(file: &MinSnapFile) -> Result<MinSnapReport, DataError> {
 /// λ_max / λ_min of the cost Hessian of one segment over the coefficients it weighs (i ≥ k):
 /// in the scaled basis (τ in [0, 1]) and in raw time over a segment of `length` seconds.
 /// `None` when λ_min is lost in rounding (below 1e-16 λ_max): the matrix is numerically singular.
+///
+/// **Task** `hessian_condition` (`scripts/task.sh start hessian_condition`). `degree` n is the
+/// polynomial degree of a segment, `k` the derivative minimised (4: snap) and `length` T [s] the
+/// segment's duration. The cost of one segment in scaled time is cᵀ H c with H =
+/// [`cost_matrix`]`(n, k)`, whose rows and columns i < k are zero (those coefficients are not
+/// weighed); take its block of the coefficients k ..= n, of size n + 1 − k. In raw time t = T τ
+/// the coefficients are a_i = c_i / T^i, so the same cost is aᵀ H_raw a with H_raw[i][j] =
+/// H[i][j] T^(i + j) / T^(2k − 1) (i, j the powers, from k to n). Return (the condition number
+/// of the scaled block, that of the raw block): each λ_max / λ_min of the symmetric matrix's
+/// eigenvalues (`symmetric_eigen`), or `None` when λ_min is not above 10⁻¹⁶ λ_max (lost in
+/// rounding: the matrix is singular in double precision). When `degree < k` no coefficient is
+/// weighed: `(None, None)`. No errors. Checked by `tests/tasks/trajectory.rs` and the condition
+/// numbers of the degree study in the answer of §7.3, which say why degree 20 fails.
 pub fn hessian_condition(degree: usize, k: usize, length: f64) -> (Option<f64>, Option<f64>) {
     if degree < k {
         return (None, None); // no coefficient is weighed: nothing to condition

@@ -492,6 +492,82 @@ mod segment_lookup {
     }
 }
 
+mod hessian_condition {
+    use crate::close;
+    use uas::trajectory::hessian_condition;
+
+    #[track_caller]
+    fn some(c: Option<f64>, what: &str) -> f64 {
+        c.unwrap_or_else(|| {
+            panic!("{what}: a well-conditioned matrix, expected Some(λ_max / λ_min), got None")
+        })
+    }
+
+    #[test]
+    fn one_coefficient_weighed_is_perfectly_conditioned() {
+        let (scaled, raw) = hessian_condition(4, 4, 6.0);
+        close(
+            some(scaled, "degree 4, k = 4"),
+            1.0,
+            1e-12,
+            "degree 4, snap: only a₄ is weighed, a 1 × 1 block: condition number (scaled)",
+        );
+        close(
+            some(raw, "degree 4, k = 4, raw"),
+            1.0,
+            1e-12,
+            "the same in raw time: a 1 × 1 block has condition number 1",
+        );
+    }
+
+    #[test]
+    fn the_block_of_the_weighed_coefficients() {
+        // Velocity cost of a quadratic: the block for i, j in {1, 2} is [[1, 1], [1, 4/3]].
+        let (scaled, _) = hessian_condition(2, 1, 1.0);
+        let want = (7.0 + 37f64.sqrt()) / (7.0 - 37f64.sqrt());
+        close(
+            some(scaled, "degree 2, k = 1"),
+            want,
+            1e-9,
+            "degree 2, k = 1: the block [[1, 1], [1, 4/3]] of the coefficients 1 and 2, eigenvalues (7 ± √37) / 6: λ_max / λ_min",
+        );
+    }
+
+    #[test]
+    fn raw_time_scales_each_coefficient_by_its_power_of_t() {
+        // Over T = 2 s: H_raw[i][j] = H[i][j] 2^(i + j) / 2 = [[2, 4], [4, 32/3]].
+        let (scaled, raw) = hessian_condition(2, 1, 2.0);
+        let want = (38.0 + 1252f64.sqrt()) / (38.0 - 1252f64.sqrt());
+        close(
+            some(raw, "degree 2, k = 1, T = 2 s, raw"),
+            want,
+            1e-9,
+            "degree 2, k = 1 over T = 2 s: raw block [[2, 4], [4, 32/3]], eigenvalues (38 ± √1252) / 6: λ_max / λ_min",
+        );
+        let unscaled = (7.0 + 37f64.sqrt()) / (7.0 - 37f64.sqrt());
+        close(
+            some(scaled, "degree 2, k = 1, T = 2 s"),
+            unscaled,
+            1e-9,
+            "the scaled block does not depend on T",
+        );
+    }
+
+    #[test]
+    fn singular_and_empty_blocks_are_none() {
+        assert_eq!(
+            hessian_condition(20, 4, 6.0),
+            (None, None),
+            "degree 20, snap, over 6 s: λ_min below 1e-16 λ_max in both bases, expected (None, None)"
+        );
+        assert_eq!(
+            hessian_condition(3, 4, 1.0),
+            (None, None),
+            "degree 3 < k = 4: nothing is weighed, expected (None, None)"
+        );
+    }
+}
+
 mod box_distance {
     use crate::close;
     use uas::trajectory::min_snap_report::outside;
