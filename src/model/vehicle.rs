@@ -264,6 +264,17 @@ impl Vehicle {
     /// The rotor speeds that give thrust T and torque τ: Ω² = M⁻¹ [T, τ], each clamped to
     /// [0, max²] (a rotor cannot push down, nor spin faster than its limit); the clamp is
     /// reported, since the vehicle then gets less than it asked for.
+    ///
+    /// **Task** `rotor_allocation` (`scripts/task.sh start rotor_allocation`). Return the rotor
+    /// speeds Ω_i [rad/s] that give the total thrust `thrust` T [N] and the body torque `torque`
+    /// τ [N m]: the squares Ω² = M⁻¹ (T, τx, τy, τz), with M⁻¹ = `self.allocation_matrix()`
+    /// (the inverse of the mixing matrix), in `wanted_squares` as they come [rad²/s²]. A rotor
+    /// cannot push down, nor spin faster than `self.max_rotor_speed` (`None`: no limit), so clamp
+    /// each square to [0, max²] before its square root, and set `clamped[i]` where the clamp
+    /// changed it (the vehicle then gets less than it asked for). No errors: a demand no rotor
+    /// speeds can meet is clamped, not refused. The hover hold of every airframe, and every
+    /// controller of the control chapter, turns its demand into rotor speeds with it. Checked by
+    /// `tests/tasks/model.rs` and the pinned answer of the airframes.
     pub fn allocate(&self, thrust: f64, torque: &Vector3<f64>) -> Allocation {
         let wanted = self.allocation * Vector4::new(thrust, torque.x, torque.y, torque.z);
         let max_square = self.max_rotor_speed.map_or(f64::INFINITY, |w| w * w);

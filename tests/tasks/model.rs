@@ -271,6 +271,87 @@ mod hover_a_matrix {
     }
 }
 
+mod rotor_allocation {
+    use super::course;
+    use crate::close;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn the_weight_and_no_torque_is_hover() {
+        let v = course();
+        let a = v.allocate(v.mass * v.gravity, &Vector3::zeros());
+        let w0 = v.hover_speed();
+        for i in 0..4 {
+            close(
+                a.rotor_speeds[i],
+                w0,
+                1e-9,
+                &format!("T = m g, τ = 0: rotor {} at the hover speed Ω0 [rad/s]", i + 1),
+            );
+            close(
+                a.wanted_squares[i],
+                w0 * w0,
+                1e-6,
+                &format!("T = m g, τ = 0: rotor {}'s wanted Ω² [rad²/s²]", i + 1),
+            );
+            assert!(
+                !a.clamped[i],
+                "T = m g, τ = 0: rotor {} reported clamped, but Ω0² is within [0, max²]",
+                i + 1
+            );
+        }
+    }
+
+    #[test]
+    fn the_rotor_speeds_give_back_the_thrust_and_torque() {
+        let v = course();
+        let (thrust, torque) = (1.2 * v.mass * v.gravity, Vector3::new(0.01, -0.02, 0.003));
+        let (back, tau) = v.thrust_and_torque(&v.allocate(thrust, &torque).rotor_speeds);
+        let what = "T = 1.2 m g, τ = (0.01, −0.02, 0.003) N m, through the mixing matrix again";
+        close(back, thrust, 1e-9 * thrust, &format!("{what}: T [N]"));
+        for (i, name) in ["τx", "τy", "τz"].iter().enumerate() {
+            close(tau[i], torque[i], 1e-12, &format!("{what}: {name} [N m]"));
+        }
+    }
+
+    #[test]
+    fn squares_below_zero_or_above_the_limit_are_clamped() {
+        let mut v = course();
+        // No thrust and a roll torque: some rotors would need Ω² < 0.
+        let a = v.allocate(0.0, &Vector3::new(0.05, 0.0, 0.0));
+        for i in 0..4 {
+            let wanted = a.wanted_squares[i];
+            let (speed, clamped) = if wanted < 0.0 { (0.0, true) } else { (wanted.sqrt(), false) };
+            let what =
+                format!("T = 0, τ = (0.05, 0, 0) N m: rotor {} with wanted Ω² = {wanted:.1} rad²/s²", i + 1);
+            close(a.rotor_speeds[i], speed, 1e-9, &format!("{what}: its speed [rad/s] (0 below zero)"));
+            assert!(a.clamped[i] == clamped, "{what}: clamped {}, expected {clamped}", a.clamped[i]);
+        }
+        assert!(
+            a.clamped.iter().any(|&c| c),
+            "T = 0, τ = (0.05, 0, 0) N m: expected some rotor clamped at 0"
+        );
+        // A limit of 20 rad/s (hover needs about 11) and ten times the weight: every rotor at its limit.
+        v.max_rotor_speed = Some(20.0);
+        let a = v.allocate(10.0 * v.mass * v.gravity, &Vector3::zeros());
+        for i in 0..4 {
+            let what = format!("T = 10 m g, τ = 0, at most 20 rad/s: rotor {}", i + 1);
+            close(
+                a.rotor_speeds[i],
+                20.0,
+                1e-12,
+                &format!("{what}: its speed [rad/s], clamped to the maximum"),
+            );
+            assert!(a.clamped[i], "{what}: expected clamped, got not clamped");
+            assert!(
+                a.wanted_squares[i] > 400.0,
+                "{what}: wanted Ω² must be the square before the clamp, got {}",
+                a.wanted_squares[i]
+            );
+        }
+    }
+}
+
 mod mixing_column {
     use crate::close;
     use nalgebra::Vector3;
