@@ -225,11 +225,11 @@ fn largest_survived(
 /// `(Some(largest), None, None)`; then `smallest`, and if it fails return `(None,
 /// Some(smallest), its why)`. Else the answer lies between: keep lo (survived) = smallest and
 /// hi (failed) = largest, and `bisections` times fly the middle in log scale, mid = √(lo · hi)
-/// (the steps span three decades: the arithmetic middle would spend every trial near the top),
+/// (the sizes may span decades: the arithmetic middle would spend every trial near the top),
 /// setting lo = mid when it survives and hi = mid when it fails. Return `(Some(lo), Some(hi),
 /// the why of the flight that failed at hi)`. A flight takes seconds: fly each size once, and no
 /// more than 2 + `bisections` flights. Checked by `tests/tasks/simulation.rs` and the "largest
-/// survived" and "smallest failed" columns of the answer of §6.3.
+/// survived" and "smallest failed" columns of the answer's saturation study (§6.2).
 pub fn bisect_steps<E>(
     smallest: f64,
     largest: f64,
