@@ -3,10 +3,13 @@
 # version of the function the book names:
 #   scripts/answer.sh dijkstra_trace     build and run `cargo run --example dijkstra_trace`, compare
 #                                        its output with snapshots/dijkstra_trace.snap
+#   scripts/answer.sh dijkstra_trace --show   the same, and each differing line's pinned line too
 #   scripts/answer.sh --list             the exercises that have a pinned answer
-# The first thing it prints on a wrong answer is the numbered lines that differ (pinned, then
-# printed). It never writes a snapshot: the pinned answers are the reference, and
-# `git checkout -- src/` (or `git stash`) brings the library's own version back.
+# The first thing it prints on a wrong answer is the numbered lines that differ, as printed, each
+# with where it first differs (after which words); the pinned lines only with --show, so that a
+# student hears what is wrong before reading the answer. It never writes a snapshot: the pinned
+# answers are the reference, and `git checkout -- src/` (or `git stash`) brings the library's
+# own version back.
 #   UAS_ANSWER_EXAMPLES=DIR scripts/answer.sh NAME
 #                                        runs DIR/NAME, built beforehand, instead of building:
 #                                        scripts/transcripts.py checks the stub proof's copy
@@ -22,9 +25,15 @@ exercises() {
   done
 }
 
+show=0
+case "${2:-}" in
+  --show) show=1 ;;
+  "") ;;
+  *) echo "usage: scripts/answer.sh EXERCISE [--show]" >&2; exit 2 ;;
+esac
 name="${1:-}"
 if [ -z "$name" ] || [ "$name" = "--list" ] || [ "$name" = "-h" ] || [ "$name" = "--help" ]; then
-  [ -z "$name" ] && echo "usage: scripts/answer.sh EXERCISE   (the name the book gives, as in cargo run --example EXERCISE)"
+  [ -z "$name" ] && echo "usage: scripts/answer.sh EXERCISE [--show]   (the name the book gives, as in cargo run --example EXERCISE; --show: the pinned lines too)"
   echo "exercises with a pinned answer:"
   exercises | paste -sd' ' | fold -s -w 96 | sed 's/^/  /'
   [ -z "$name" ] && exit 2
@@ -77,7 +86,7 @@ fi
 # when the program then stopped (a replaced function's incomplete result can stop the figure
 # after the answer is printed), so what differs is the first thing read.
 differs=0
-awk -v limit=12 -f "$ROOT/scripts/answer_diff.awk" "$pinned" "$printed" > "$printed.diff" || differs=1
+awk -v limit=12 -v show="$show" -f "$ROOT/scripts/answer_diff.awk" "$pinned" "$printed" > "$printed.diff" || differs=1
 # (A program that stopped before printing anything has no answer to compare.)
 shown=0
 if [ "$differs" -eq 1 ] && { [ "$status" -eq 0 ] || [ -s "$printed" ]; }; then
@@ -109,7 +118,11 @@ if [ "$status" -eq 0 ] && [ "$differs" -eq 0 ]; then
   exit 0
 fi
 if [ "$shown" -eq 1 ]; then
-  echo "The pinned lines are the reference answer. To go back to the library's own version of the"
+  if [ "$show" -eq 1 ]; then
+    echo "The pinned lines are the reference answer. To go back to the library's own version of the"
+  else
+    echo "scripts/answer.sh $name --show prints the pinned line above each of yours. To go back to the library's own version of the"
+  fi
   echo "function you replaced: git checkout -- src/ (or git stash). This command never changes a snapshot."
 fi
 exit 1
