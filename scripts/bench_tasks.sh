@@ -31,11 +31,13 @@ EOF
 echo "bench_tasks: warming the build (the named checks and the examples) …" >&2
 cargo test --quiet --no-run --test tasks 2> /dev/null
 cargo build --quiet --examples 2> /dev/null
+# … and as task.sh builds them (our crate unoptimised): one untimed check does it.
+scripts/task.sh check "$(cut -f1 <<< "${tasks[0]}")" > /dev/null 2>&1 || true
 
 out="$ROOT/target/bench-tasks.txt"
 {
   echo "save → verdict of scripts/task.sh check, warm build ($(nproc) cores, $(date -u +%Y-%m-%d))"
-  printf '%-28s %-34s %8s  %s\n' "task" "shows in" "seconds" "verdict"
+  printf '%-28s %-62s %8s  %s\n' "task" "shows in" "seconds" "verdict"
 } > "$out"
 worst=0
 for row in "${tasks[@]}"; do
@@ -47,7 +49,7 @@ for row in "${tasks[@]}"; do
   t1=$(date +%s.%N)
   seconds=$(python3 -c "print(f'{$t1 - $t0:.1f}')")
   case "$verdict_text" in "✔ $name: solved"*) verdict=solved ;; *) verdict="NOT solved: $verdict_text" ;; esac
-  printf '%-28s %-34s %8s  %s\n' "$name" "${shows//,/, }" "$seconds" "$verdict" >> "$out"
+  printf '%-28s %-62s %8s  %s\n' "$name" "${shows//,/, }" "$seconds" "$verdict" >> "$out"
   worst=$(python3 -c "print(max($worst, $seconds))")
 done
 echo "slowest: $worst s" >> "$out"
