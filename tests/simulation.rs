@@ -45,14 +45,22 @@ fn cascade_steps_answer_is_pinned() {
 fn the_tuned_loops_behave_as_designed() {
     let small = {
         let dir = scratch_dir("small_steps");
-        let text = bundled("cascade_steps.toml").replacen("position_step = 5.0", "position_step = 0.5", 1).replacen("bisections = 12", "bisections = 1", 1);
+        let text = bundled("cascade_steps.toml")
+            .replacen("position_step = 5.0", "position_step = 0.5", 1)
+            .replacen("bisections = 12", "bisections = 1", 1);
         std::fs::write(dir.join("steps.toml"), text).unwrap();
-        cascade_steps(&vehicle(), &cascade(), &CascadeStepProblem::load(dir.join("steps.toml")).unwrap()).unwrap()
+        cascade_steps(&vehicle(), &cascade(), &CascadeStepProblem::load(dir.join("steps.toml")).unwrap())
+            .unwrap()
     };
     let c = &small.cascade;
     for s in steps().steps.iter().chain(&small.steps) {
         let m = s.metrics.metrics.unwrap_or_else(|| panic!("{}: no metrics", s.name));
-        assert!(m.overshoot < 0.5, "{}: overshoot {} %, expected none (critically damped)", s.name, m.overshoot);
+        assert!(
+            m.overshoot < 0.5,
+            "{}: overshoot {} %, expected none (critically damped)",
+            s.name,
+            m.overshoot
+        );
         assert!(s.run.completed(), "{}: {:?}", s.name, s.run.outcome);
     }
     for s in small.steps.iter() {
@@ -62,8 +70,13 @@ fn the_tuned_loops_behave_as_designed() {
             _ => c.horizontal.kp,
         };
         let designed = 3.358 / kp.sqrt();
-        let rise = s.metrics.metrics.and_then(|m| m.rise_time).unwrap_or_else(|| panic!("{} never rises", s.name));
-        assert!((rise / designed - 1.0).abs() < 0.10, "{}: rise time {rise} s, designed {designed} s", s.name);
+        let rise =
+            s.metrics.metrics.and_then(|m| m.rise_time).unwrap_or_else(|| panic!("{} never rises", s.name));
+        assert!(
+            (rise / designed - 1.0).abs() < 0.10,
+            "{}: rise time {rise} s, designed {designed} s",
+            s.name
+        );
     }
 }
 
@@ -75,11 +88,16 @@ fn saturation_keeps_large_steps_stable() {
     let study = steps();
     let largest = study.problem.saturation.largest_step;
     let find = |axis: &str, saturated: bool| {
-        study.saturation.iter().find(|s| s.axis == axis && s.saturated == saturated).unwrap_or_else(|| panic!("no {axis} row"))
+        study
+            .saturation
+            .iter()
+            .find(|s| s.axis == axis && s.saturated == saturated)
+            .unwrap_or_else(|| panic!("no {axis} row"))
     };
     assert_eq!(find("x", true).survived, Some(largest), "saturated x: {:?}", find("x", true));
     let open = find("x", false);
-    let (survived, failed) = (open.survived.expect("survives small steps"), open.failed.expect("fails a large step"));
+    let (survived, failed) =
+        (open.survived.expect("survives small steps"), open.failed.expect("fails a large step"));
     assert!(survived > study.problem.position_step && failed < 2.0 * study.problem.position_step, "{open:?}");
     assert!(failed / survived < 1.01, "the bisection brackets the limit closely: {open:?}");
     assert!(open.failure.as_deref().is_some_and(|f| f.contains("89°")), "it tips over: {open:?}");
@@ -115,7 +133,10 @@ fn judged_a_clean_flight(f: &MazeFlight) {
     assert!(s.contact.is_none() && s.completed, "{:?} {:?}", s.contact, f.flight.run.outcome);
     let (gap, _, _) = s.smallest_clearance.unwrap();
     let half_corridor = f.problem.map.cell_size / 2.0 - f.problem.vehicle_radius;
-    assert!(gap > 0.0 && gap <= half_corridor + 1e-9, "clearance {gap} m, at most {half_corridor} m in a corridor");
+    assert!(
+        gap > 0.0 && gap <= half_corridor + 1e-9,
+        "clearance {gap} m, at most {half_corridor} m in a corridor"
+    );
     assert!(s.largest_deviation.0 < half_corridor, "deviation {:?}", s.largest_deviation);
     // Logged reference = the waypoint the route held then: the first logged x* is waypoint 1's.
     let log = &f.flight.run.log;
@@ -148,9 +169,14 @@ fn a_wall_is_a_crash_or_a_spring() {
     let crash = fly_into_the_wall("model = \"crash\"");
     let contact = crash.flight.contact.clone().expect("it hits the wall");
     assert_eq!(contact.wall, "wall cell (3, 0)");
-    assert!((contact.position[0] - (2.5 - 0.25)).abs() < 0.05, "sphere meets the face at x = 2.5 m: {contact:?}");
+    assert!(
+        (contact.position[0] - (2.5 - 0.25)).abs() < 0.05,
+        "sphere meets the face at x = 2.5 m: {contact:?}"
+    );
     match &crash.flight.run.outcome {
-        uas::sim::Outcome::Stopped { reason: uas::sim::StopReason::Contact { obstacle, .. }, .. } => assert_eq!(obstacle, "wall cell (3, 0)"),
+        uas::sim::Outcome::Stopped { reason: uas::sim::StopReason::Contact { obstacle, .. }, .. } => {
+            assert_eq!(obstacle, "wall cell (3, 0)")
+        }
         other => panic!("expected a stop at the contact, got {other:?}"),
     }
     assert!(crash.to_string().contains("contact with a wall: at t = "));
@@ -158,7 +184,11 @@ fn a_wall_is_a_crash_or_a_spring() {
     let spring = fly_into_the_wall("model = \"spring-damper\"\nstiffness = 100.0");
     assert!(spring.flight.run.completed(), "{:?}", spring.flight.run.outcome);
     assert_eq!(spring.flight.contact.as_ref().map(|c| c.wall.as_str()), Some("wall cell (3, 0)"));
-    assert_eq!(spring.flight.contact.as_ref().map(|c| c.time), Some(contact.time), "same flight until the contact");
+    assert_eq!(
+        spring.flight.contact.as_ref().map(|c| c.time),
+        Some(contact.time),
+        "same flight until the contact"
+    );
     let x = spring.flight.run.log.channel("x").unwrap();
     let deepest = x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     assert!(deepest > 2.25 && deepest < 2.5, "pressed into the wall but not through: {deepest}");
@@ -173,7 +203,10 @@ fn bundled(name: &str) -> String {
 #[test]
 fn nonsense_missions_are_refused() {
     let dir = scratch_dir("mission_mazes");
-    let mission = bundled("maze_flight.toml").replace("maze = \"maze-route.txt\"", &format!("maze = {:?}", uas::cli::bundled_data("maze-route.txt")));
+    let mission = bundled("maze_flight.toml").replace(
+        "maze = \"maze-route.txt\"",
+        &format!("maze = {:?}", uas::cli::bundled_data("maze-route.txt")),
+    );
     for (from, to, expect) in [
         ("tolerance = 0.1", "tolerance = 0.0", &["field `route.tolerance`", "above 0"][..]),
         ("cell_size = 1.0", "cell_size = -1.0", &["field `map.cell_size`"]),
@@ -181,25 +214,71 @@ fn nonsense_missions_are_refused() {
         ("model = \"crash\"", "model = \"rubber\"", &["field `walls.model`", "unknown variant"]),
         ("model = \"crash\"", "model = \"spring-damper\"\nstiffness = -3.0", &["field `walls.stiffness`"]),
         // Issue 30: a crash wall's stiffness was dropped unread, and 1e12 N/m was called a length.
-        ("model = \"crash\"", "model = \"crash\"\nstiffness = 100.0", &["field `walls`", "`stiffness` is given, but model = \"crash\""]),
+        (
+            "model = \"crash\"",
+            "model = \"crash\"\nstiffness = 100.0",
+            &["field `walls`", "`stiffness` is given, but model = \"crash\""],
+        ),
         ("model = \"crash\"", "model = \"spring-damper\"", &["field `walls`", "needs `stiffness`"]),
-        ("model = \"crash\"", "model = \"spring-damper\"\nstiffness = 1e12", &["field `walls.stiffness`", "at most 1e6 N/m", "found 1e12"]),
-        ("[0.0, 0.0, 1.0], [7.0, 0.0, 1.0]", "[0.0, 0.0, 1e9], [7.0, 0.0, 1.0]", &["field `route.waypoints`", "within"]),
+        (
+            "model = \"crash\"",
+            "model = \"spring-damper\"\nstiffness = 1e12",
+            &["field `walls.stiffness`", "at most 1e6 N/m", "found 1e12"],
+        ),
+        (
+            "[0.0, 0.0, 1.0], [7.0, 0.0, 1.0]",
+            "[0.0, 0.0, 1e9], [7.0, 0.0, 1.0]",
+            &["field `route.waypoints`", "within"],
+        ),
         ("horizon = 45.0", "horizon = 1e9", &["field `loop.control_period`", "at most"]),
     ] {
         assert!(mission.contains(from), "the bundled mission has {from:?}");
-        assert_bad_input_with("maze_flight", "--data", "mission.toml", &mission.replacen(from, to, 1), expect);
+        assert_bad_input_with(
+            "maze_flight",
+            "--data",
+            "mission.toml",
+            &mission.replacen(from, to, 1),
+            expect,
+        );
     }
-    let missing = mission.replace(&format!("maze = {:?}", uas::cli::bundled_data("maze-route.txt")), "maze = \"no-such-maze.txt\"");
-    assert_bad_input_with("maze_flight", "--data", "mission.toml", &missing, &["no-such-maze.txt", "expected a maze file"]);
+    let missing = mission.replace(
+        &format!("maze = {:?}", uas::cli::bundled_data("maze-route.txt")),
+        "maze = \"no-such-maze.txt\"",
+    );
+    assert_bad_input_with(
+        "maze_flight",
+        "--data",
+        "mission.toml",
+        &missing,
+        &["no-such-maze.txt", "expected a maze file"],
+    );
     // A planned route needs a reachable goal.
     std::fs::write(dir.join("closed.txt"), "S#G\n").unwrap();
-    let closed = bundled("maze_flight_3d.toml").replace("maze = \"maze-3d.txt\"", &format!("maze = {:?}", dir.join("closed.txt")));
-    assert_bad_input_with("maze_flight_3d", "--data", "mission.toml", &closed, &["field `route.plan`", "cannot be reached"]);
+    let closed = bundled("maze_flight_3d.toml")
+        .replace("maze = \"maze-3d.txt\"", &format!("maze = {:?}", dir.join("closed.txt")));
+    assert_bad_input_with(
+        "maze_flight_3d",
+        "--data",
+        "mission.toml",
+        &closed,
+        &["field `route.plan`", "cannot be reached"],
+    );
     let unknown = closed.replace("plan = \"astar\"", "plan = \"dijkstra\"");
-    assert_bad_input_with("maze_flight_3d", "--data", "mission.toml", &unknown, &["field `route.plan`", "expected \"astar\""]);
+    assert_bad_input_with(
+        "maze_flight_3d",
+        "--data",
+        "mission.toml",
+        &unknown,
+        &["field `route.plan`", "expected \"astar\""],
+    );
     let gains = bundled("maze-cascade.toml").replacen("kp = 2.56", "kp = -2.56", 1);
-    assert_bad_input_with("maze_flight", "--controller", "gains.toml", &gains, &["field `horizontal.kp`", "at least 0"]);
+    assert_bad_input_with(
+        "maze_flight",
+        "--controller",
+        "gains.toml",
+        &gains,
+        &["field `horizontal.kp`", "at least 0"],
+    );
 }
 
 /// Bad step files.
@@ -229,8 +308,16 @@ fn the_demand_needs_the_transposed_rotation() {
         let (_, run) = study.heading.iter().find(|(r, _)| *r == rotation).expect("both rotations flown");
         run.log.row(run.log.len() - 1)[0]
     };
-    assert!((end_x(HeadingRotation::Transposed) - step).abs() < 0.02 * step, "{}", end_x(HeadingRotation::Transposed));
-    assert!(end_x(HeadingRotation::AsGiven) < -10.0 * step, "runs away the wrong way: {}", end_x(HeadingRotation::AsGiven));
+    assert!(
+        (end_x(HeadingRotation::Transposed) - step).abs() < 0.02 * step,
+        "{}",
+        end_x(HeadingRotation::Transposed)
+    );
+    assert!(
+        end_x(HeadingRotation::AsGiven) < -10.0 * step,
+        "runs away the wrong way: {}",
+        end_x(HeadingRotation::AsGiven)
+    );
 }
 
 fn aggressive() -> &'static AggressiveStudy {
@@ -255,12 +342,20 @@ fn aggressive_maze_answer_is_pinned() {
 fn aggressive_flights_crash_or_arrive_as_planned() {
     let f = &aggressive().flights;
     let [report, ours, route] = [&f[0], &f[1], &f[2]];
-    assert!(report.planned_clearance.unwrap().0 < 0.0 && report.flight.contact.is_some(), "{:?}", report.flight.contact);
+    assert!(
+        report.planned_clearance.unwrap().0 < 0.0 && report.flight.contact.is_some(),
+        "{:?}",
+        report.flight.contact
+    );
     assert!(ours.planned_clearance.unwrap().0 > 0.0, "{:?}", ours.planned_clearance);
     assert!(ours.flight.contact.is_none(), "{:?}", ours.flight.contact);
     let arrival = ours.arrival.expect("arrives");
     assert!(arrival < 5.0, "under 5 s: {arrival}");
-    assert!(ours.largest_error.0 < 0.5 * (0.5 - aggressive().problem.vehicle_radius) + 0.1, "tracks within the corridor: {:?}", ours.largest_error);
+    assert!(
+        ours.largest_error.0 < 0.5 * (0.5 - aggressive().problem.vehicle_radius) + 0.1,
+        "tracks within the corridor: {:?}",
+        ours.largest_error
+    );
     assert!(route.flight.contact.is_none() && route.arrival.expect("arrives") > 2.0 * arrival);
 }
 
@@ -277,7 +372,16 @@ fn without_feed_forward_the_trajectory_is_not_followed() {
     };
     let v = vehicle();
     let settings = study.problem.flight.settings();
-    let run = uas::mission::fly_mission(&v, &mut cascade().controller(&v), Some((&study.walls, study.problem.walls)), &reference, uas::mission::flight::hovering_at([0.0, 0.0, 1.0]), settings, &mut []).unwrap();
+    let run = uas::mission::fly_mission(
+        &v,
+        &mut cascade().controller(&v),
+        Some((&study.walls, study.problem.walls)),
+        &reference,
+        uas::mission::flight::hovering_at([0.0, 0.0, 1.0]),
+        settings,
+        &mut [],
+    )
+    .unwrap();
     let lag = run.largest_error();
     assert!(lag > 4.0 * study.flights[1].largest_error.0, "the cascade alone lags {lag} m");
 }
