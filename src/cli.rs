@@ -97,7 +97,7 @@ impl FlightArgs {
         if !(self.segment >= 0.5 && self.segment <= 60.0) {
             return Err(format!(
                 "expected --segment from 0.5 to 60 s, found {}",
-                crate::fixed::significant(self.segment)
+                crate::data::shown(self.segment)
             ));
         }
         Ok(())

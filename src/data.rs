@@ -301,14 +301,16 @@ fn walk_value(value: &Spanned<DeValue>, offset: usize, path: &mut Vec<String>) -
     }
 }
 
-/// A number as an error message shows it: short (1e300, not three hundred digits).
+/// A number as an error message shows it, as a data file writes it: six significant digits at
+/// most, plain from 1e-4 to below 1e6, else scientific (`1e300`, not three hundred digits;
+/// `1.3e-5`, not `1.3000000000000001e-5` for the sum 3e-6 + 1e-5).
 pub fn shown(value: f64) -> String {
-    let a = value.abs();
-    if a.is_finite() && (a >= 1e6 || (a != 0.0 && a < 1e-4)) {
-        format!("{value:e}")
-    } else {
-        format!("{value}")
+    if value == 0.0 || !value.is_finite() {
+        return format!("{value}");
     }
+    let rounded: f64 = format!("{value:.5e}").parse().unwrap_or(value);
+    let a = rounded.abs();
+    if !(1e-4..1e6).contains(&a) { format!("{rounded:e}") } else { format!("{rounded}") }
 }
 
 /// The largest magnitude a number in a data file may have. Nothing the exercises model comes
@@ -452,6 +454,25 @@ mod tests {
             .to_string();
         assert!(e.starts_with("d.toml:4"), "{e}");
         assert!(e.contains("duplicate key `spin`: it is given twice in its table; keep one"), "{e}");
+    }
+
+    #[test]
+    fn shown_writes_a_number_as_a_file_would() {
+        for (x, text) in [
+            (6e-6, "6e-6"),
+            (3e-6 + 1e-5, "1.3e-5"),
+            (1e12, "1e12"),
+            (1e6, "1e6"),
+            (1e300, "1e300"),
+            (100.5, "100.5"),
+            (0.001, "0.001"),
+            (0.225, "0.225"),
+            (-2.5e-15, "-2.5e-15"),
+            (123456.7, "123457"),
+            (0.0, "0"),
+        ] {
+            assert_eq!(shown(x), text, "{x:e}");
+        }
     }
 
     /// Issue 30, class 5: a name holding the word NaN was refused as "the answer is not a finite

@@ -60,27 +60,6 @@ impl fmt::Display for Readable {
     }
 }
 
-/// A number in a message as a data file writes it: at most six significant digits, plain from
-/// 1e-3 to below 1e6, else scientific (`6e-6`, `1e12`, `100.5`, not `0.0000060000000000000004`
-/// or `1000000000000`). For messages only; answers keep their fixed decimals.
-pub fn significant(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return format!("{x}");
-    }
-    let s = format!("{x:.5e}");
-    let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
-    let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
-    let exponent: i32 = exponent.parse().unwrap_or(0);
-    if (-3..6).contains(&exponent) {
-        let plain = format!("{:.*}", (5 - exponent).max(0) as usize, x);
-        let plain =
-            if plain.contains('.') { plain.trim_end_matches('0').trim_end_matches('.') } else { &plain };
-        plain.to_string()
-    } else {
-        format!("{mantissa}e{exponent}")
-    }
-}
-
 /// `< 1e-7`: the smallest power of ten above a non-negative difference (`0` when exactly 0).
 /// Differences at the level of integration error are shown as bounds, not digits.
 pub fn bound(v: f64) -> String {
@@ -148,24 +127,6 @@ pub mod shown {
 
 #[cfg(test)]
 mod tests {
-    #[test]
-    fn significant_writes_a_number_as_a_file_would() {
-        for (x, shown) in [
-            (6e-6, "6e-6"),
-            (3e-6 + 3e-6, "6e-6"),
-            (1e12, "1e12"),
-            (1e6, "1e6"),
-            (100.5, "100.5"),
-            (0.001, "0.001"),
-            (0.225, "0.225"),
-            (-2.5e-15, "-2.5e-15"),
-            (123456.7, "123457"),
-            (0.0, "0"),
-        ] {
-            assert_eq!(super::significant(x), shown, "{x:e}");
-        }
-    }
-
     use super::*;
 
     #[test]

@@ -74,7 +74,7 @@ pub fn setpoint_rate_problem(rate: f64) -> Option<String> {
     (!(rate > lowest && rate <= 500.0)).then(|| {
         format!(
             "expected --rate above {lowest} Hz (the firmware levels the aircraft when its last setpoint is older than {FIRMWARE_SETPOINT_TIMEOUT} s) and at most 500 Hz (its attitude rate), found {}",
-            crate::fixed::significant(rate)
+            crate::data::shown(rate)
         )
     })
 }

@@ -14,8 +14,8 @@ use super::cascade::CascadeSpec;
 use super::flight::{MissionRun, fly_mission, hovering_at};
 use super::route::{MAX_WAYPOINTS, Route, RouteProgress, RouteReference};
 use crate::control::spec::LoopSpec;
-use crate::data::{DataError, DataFile, coordinates, count, positive, require_finite};
-use crate::fixed::{fixed, significant};
+use crate::data::{DataError, DataFile, coordinates, count, positive, require_finite, shown};
+use crate::fixed::fixed;
 use crate::model::Vehicle;
 use crate::search::Grid;
 use crate::search::maze::{Planner, corners, endpoints, run_planner};
@@ -132,8 +132,8 @@ pub(crate) fn load_world(
                 format!(
                     "expected a wall stiffness above 0 and at most {} N/m (stiffer springs need a finer integrator \
                      step than the flights take; the report's is 100 N/m), found {}",
-                    significant(MAX_WALL_STIFFNESS),
-                    significant(stiffness)
+                    shown(MAX_WALL_STIFFNESS),
+                    shown(stiffness)
                 ),
             ));
         }

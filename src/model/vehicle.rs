@@ -14,8 +14,7 @@ use std::path::Path;
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
-use crate::data::{DataError, DataFile, require_finite};
-use crate::fixed::significant;
+use crate::data::{DataError, DataFile, require_finite, shown};
 
 /// Which way a rotor turns, seen from above.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
@@ -408,8 +407,8 @@ fn check(v: &VehicleFile, file: &DataFile) -> Result<(), DataError> {
                      (each principal moment is at most the sum of the other two); check the order [J_x, J_y, J_z] and \
                      the unit (kg m²), or, to fly it anyway as the course's vehicle does, set \
                      accept_impossible_inertia = true",
-                    significant(j),
-                    significant(sum)
+                    shown(j),
+                    shown(sum)
                 ),
             ));
         }
@@ -420,7 +419,7 @@ fn check(v: &VehicleFile, file: &DataFile) -> Result<(), DataError> {
             format!(
                 "expected an arm length in m of at least {MIN_ARM_LENGTH} (centre of mass to a rotor's axis), found {}: \
                  is it in another unit?",
-                significant(v.arm_length)
+                shown(v.arm_length)
             ),
         ));
     }
