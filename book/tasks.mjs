@@ -17,6 +17,7 @@
 //   node tasks.mjs < [context, book] JSON on stdin  > book JSON on stdout
 import fs from 'node:fs';
 import { pathToFileURL } from 'node:url';
+import { eachChapter } from './values.mjs';
 
 if (process.argv[2] === 'supports') process.exit(0);
 
@@ -123,15 +124,6 @@ export function blankPage(content) {
   }
   out.push(block.join(''));
   return out.join('');
-}
-
-function eachChapter(items, f) {
-  for (const item of items) {
-    if (item && typeof item === 'object' && item.Chapter) {
-      f(item.Chapter);
-      eachChapter(item.Chapter.sub_items || [], f);
-    }
-  }
 }
 
 if (process.argv[1] && import.meta.url === pathToFileURL(process.argv[1]).href) {

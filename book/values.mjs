@@ -198,7 +198,8 @@ export function substitute(content, dir, where, errors) {
   }));
 }
 
-function eachChapter(items, f) {
+// Calls f on every chapter of an mdBook book's items, sub-chapters included (tasks.mjs uses it too).
+export function eachChapter(items, f) {
   for (const item of items) {
     if (item && typeof item === 'object' && item.Chapter) {
       f(item.Chapter);
