@@ -223,7 +223,7 @@ fn a_minimal_step_file_runs() {
 
 #[test]
 fn nonsense_gains_and_loops_are_refused() {
-    let cases: [(&str, &str, &[&str]); 9] = [
+    let cases: [(&str, &str, &[&str]); 10] = [
         (
             "kp = 1.5\nki = 0.1\nkd = 0.8\n\n[altitude]",
             "kp = -1.5\nki = 0.1\nkd = 0.8\n\n[altitude]",
@@ -256,6 +256,8 @@ fn nonsense_gains_and_loops_are_refused() {
         ),
         ("horizon = 2.0", "horizon = 1e9", &["field `loop.control_period`", "controller updates"]),
         ("roll = 10.0", "roll = 90.0", &["field `step[0].roll`", "within ±45"]),
+        // Issue 30, class 4: a step of 1e-15 measured rounding (an overshoot of 19.5 % of nothing).
+        ("roll = 10.0", "roll = 1e-15", &["field `step[0].roll`", "at least 1e-6 °", "found 1e-15"]),
         ("name = \"roll\"", "name = \"\"", &["field `step[0].name`", "empty"]),
     ];
     for (from, to, expect) in cases {
@@ -284,7 +286,8 @@ fn nonsense_searches_are_refused() {
     let first_search = base.find("[[search]]").unwrap();
     let head = &base[..first_search];
     let search = "[[search]]\nname = \"roll\"\nloop = \"roll\"\nstep = 10.0\nlowest_gain = 0.1\nhighest_gain = 100.0\nhorizon = 20.0\n";
-    let cases: [(&str, &str, &[&str]); 4] = [
+    let cases: [(&str, &str, &[&str]); 5] = [
+        ("step = 10.0", "step = 1e-12", &["field `search[0].step`", "at least 1e-6 in the step's unit"]),
         (
             "highest_gain = 100.0",
             "highest_gain = 0.01",
@@ -403,7 +406,8 @@ fn nonsense_position_steps_are_refused() {
     let base = std::fs::read_to_string(uas::cli::bundled_data("position_step.toml")).unwrap();
     let head = &base[..base.find("[dropped]").unwrap()];
     let tail = "[dropped]\nfree_fall = 0.5\n\n[[step]]\nname = \"x\"\nx = 2.0\n";
-    let cases: [(&str, &str, &[&str]); 4] = [
+    let cases: [(&str, &str, &[&str]); 5] = [
+        ("x = 2.0", "x = -1e-9", &["field `step[0].x`", "at least 1e-6 m", "found -1e-9"]),
         ("free_fall = 0.5", "free_fall = -0.5", &["field `dropped.free_fall`", "from 0 s"]),
         ("free_fall = 0.5", "free_fall = 1e6", &["field `dropped.free_fall`", "below the horizon"]),
         ("x = 2.0", "x = 0.0", &["field `step[0]`", "x or y not 0"]),

@@ -291,6 +291,27 @@ fn bad_thrust_logs_are_refused_with_their_line() {
         ),
         (with_row(format!("  [{}, {}, 19.0],", row[0], row[1])), second + 1, "full thrust"),
         (with_row(format!("  [{}, {}],", row[0], row[1])), second + 1, "expected 3 numbers"),
+        // Issue 30, class 5: a mass of 1e-12 kg was blamed on the samples, with no file; one of
+        // 100 kg on the first row.
+        (good.replacen("mass = 0.0355", "mass = 1e-12", 1), line_of("mass ="), "field `vehicle.mass`"),
+        (good.replacen("mass = 0.0355", "mass = 100.0", 1), line_of("mass ="), "check the mass is in kg"),
+        // Every row at the first row's PWM and acceleration: nothing for a quadratic to fit.
+        (
+            lines
+                .iter()
+                .enumerate()
+                .map(|(i, l)| {
+                    if l.starts_with("  [") && i > second - 1 {
+                        let c = cells(i);
+                        format!("  [{}, {}, {}],\n", c[0], first[1], first[2])
+                    } else {
+                        format!("{l}\n")
+                    }
+                })
+                .collect(),
+            line_of("rows = ["),
+            "found 1 PWM values and 1 thrusts",
+        ),
     ];
     for (text, line, expected) in cases {
         let file = uas::data::DataFile::from_text("bad.toml", text);

@@ -715,3 +715,49 @@ fn every_example_refuses_a_file_as_its_figure_folder() {
     }
     assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n\n"));
 }
+
+/// Issue 30, class 5: a loop setting the closed-loop runner refuses (a log step longer than the
+/// horizon, an integrator step that makes 10¹⁰ steps) was refused by the runner, in a message with
+/// no file, line or field. Every example whose file has a `[loop]` now refuses both where they are
+/// read: `FILE:LINE: field \`loop.NAME\``.
+#[test]
+fn every_loop_setting_the_runner_refuses_names_its_line() {
+    let mut failures = Vec::new();
+    let mut tried = 0;
+    for (example, data) in EXAMPLES {
+        let Some((flag, file)) = data else { continue };
+        let original = std::fs::read_to_string(bundled_data(file)).unwrap();
+        if !original.lines().any(|l| l.trim() == "[loop]") {
+            continue;
+        }
+        let binary = common::example_binary(example);
+        let dir = common::scratch_dir(&format!("loop_settings_{example}"));
+        with_mazes(&dir);
+        let figures = dir.join("figures");
+        for (key, value) in [("log_step", "1e6"), ("integrator_step", "1e-9")] {
+            let Some(line) = original.lines().position(|l| l.starts_with(&format!("{key} ="))) else {
+                failures.push(format!("{example}: its file has a [loop] without `{key}`"));
+                continue;
+            };
+            tried += 1;
+            let text: Vec<String> = original
+                .lines()
+                .enumerate()
+                .map(|(i, l)| if i == line { format!("{key} = {value}") } else { l.to_string() })
+                .collect();
+            let path = dir.join(format!("{key}.toml"));
+            std::fs::write(&path, text.join("\n") + "\n").unwrap();
+            let args = ["--figures", figures.to_str().unwrap(), flag, path.to_str().unwrap()];
+            let expect = format!("{key}.toml:{}: field `loop.{key}`", line + 1);
+            match run_bounded(&binary, &args) {
+                None => failures.push(format!("{example} {key} = {value}: no answer within {TIME_BOUND:?}")),
+                Some((code, _, err)) if code != Some(2) || !err.contains(&expect) => failures.push(format!(
+                    "{example} {key} = {value}: exit {code:?}, expected `{expect}` in:\n{err}"
+                )),
+                Some(_) => {}
+            }
+        }
+    }
+    assert!(tried >= 10, "only {tried} loop settings tried: has [loop] moved?");
+    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n\n"));
+}

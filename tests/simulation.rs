@@ -199,6 +199,32 @@ fn bundled(name: &str) -> String {
     std::fs::read_to_string(uas::cli::bundled_data(name)).unwrap()
 }
 
+/// Issue 30, class 6: a trajectory that ends after the loop's horizon (or starts after it) was
+/// flown as a hover to the horizon and reported "arrival: never"; it is refused at `loop.horizon`.
+#[test]
+fn a_trajectory_past_the_horizon_is_refused() {
+    let data = uas::cli::bundled_data("aggressive_maze.toml");
+    let folder = data.parent().unwrap();
+    let mut mission = bundled("aggressive_maze.toml").replace("horizon = 15.0", "horizon = 4.0");
+    for name in ["maze-route.txt", "min_snap.toml", "aggressive_maze_corridors.toml"] {
+        let quoted = format!("{name:?}");
+        assert!(mission.contains(&quoted), "the bundled mission names {name}");
+        mission = mission.replace(&quoted, &format!("{:?}", folder.join(name)));
+    }
+    let line = mission.lines().position(|l| l.starts_with("horizon = 4.0")).unwrap() + 1;
+    assert_bad_input_with(
+        "aggressive_maze",
+        "--data",
+        "mission.toml",
+        &mission,
+        &[
+            &format!("mission.toml:{line}: field `loop.horizon`"),
+            "found 4 s while 'corridors in this maze'",
+            "runs from 0 s to 4.4 s",
+        ],
+    );
+}
+
 /// Bad mission files: one clear message with file, line and field, exit code 2.
 #[test]
 fn nonsense_missions_are_refused() {
@@ -290,6 +316,13 @@ fn nonsense_cascade_steps_are_refused() {
         ("smallest_step = 0.1", "smallest_step = 500.0", &["field `saturation.smallest_step`"]),
         ("position_step = 5.0", "position_step = inf", &["field `position_step`"]),
         ("tilt_step_deg = 10.0", "tilt_step_deg = 90.0", &["field `tilt_step_deg`", "at most 45"]),
+        // Issue 30, class 4: a 1e-15 m step was flown and its rounding reported as metrics.
+        ("position_step = 5.0", "position_step = 1e-15", &["field `position_step`", "at least 1e-6 m"]),
+        (
+            "smallest_step = 0.1",
+            "smallest_step = 1e-15",
+            &["field `saturation.smallest_step`", "found 1e-15"],
+        ),
     ] {
         assert!(steps.contains(from), "the bundled steps have {from:?}");
         assert_bad_input_with("cascade_steps", "--data", "steps.toml", &steps.replacen(from, to, 1), expect);

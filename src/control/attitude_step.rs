@@ -13,7 +13,7 @@ use super::flight::{ModelKind, fly, step_reference};
 use super::metrics::{StepMetrics, step_metrics};
 use super::poles::{ContinuousLoop, Poles, closed_loop_poles};
 use super::slow_tail::{SlowTail, TailPrediction, write_slow_tails};
-use super::spec::{LoopSpec, PidSpec, attitude_settings};
+use super::spec::{LoopSpec, PidSpec, attitude_settings, resolvable_step};
 use crate::data::{DataError, DataFile, check_names, require_finite};
 use crate::fixed::{bound, fixed};
 use crate::model::{EulerState, Vehicle};
@@ -101,6 +101,7 @@ impl AttitudeStepProblem {
                         file.error(&field, format!("expected a reference within ±{limit}, found {value}"))
                     );
                 }
+                resolvable_step(file, &field, value, if name == "z" { "m" } else { "°" })?;
             }
             if s.reference() == SVector::<f64, 4>::zeros() {
                 return Err(file.error(

@@ -16,7 +16,7 @@ use super::inner_loop::{InnerLoop, inner_loops, write_inner_loops};
 use super::metrics::step_metrics;
 use super::pid::DerivativeOf;
 use super::position::PositionController;
-use super::spec::{LoopSpec, PidSpec, attitude_settings};
+use super::spec::{LoopSpec, PidSpec, attitude_settings, resolvable_step};
 use crate::data::{DataError, DataFile, check_names, require_finite};
 use crate::fixed::fixed;
 use crate::model::{EulerState, RotorSpeeds, Vehicle};
@@ -109,6 +109,7 @@ impl PositionStepProblem {
                         format!("expected a reference within ±{MAX_POSITION_STEP} m, found {value}"),
                     ));
                 }
+                resolvable_step(file, &field, value, "m")?;
             }
             if s.x == 0.0 && s.y == 0.0 {
                 return Err(file.error(&format!("step[{i}]"), "expected a step: x or y not 0"));

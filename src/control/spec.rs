@@ -6,8 +6,9 @@ use serde::{Deserialize, Serialize};
 
 use super::attitude::AttitudeSettings;
 use super::pid::{DerivativeOf, PidGains, PidSettings};
-use crate::data::{DataError, DataFile, require_finite};
-use crate::sim::{Integrator, LoopSettings};
+use crate::data::{DataError, DataFile, require_finite, shown};
+use crate::sim::horizon::MAX_SAMPLES;
+use crate::sim::{Integrator, LoopSettings, SimulationError, check_settings};
 
 // ANCHOR: pid_spec
 /// A PID as a data file gives it: `kp`, `ki`, `kd`, and optionally `derivative_of`
@@ -81,6 +82,27 @@ impl PidSpec {
         }
         Ok(())
     }
+}
+
+/// The smallest step a study flies, in the step's own unit (m, or ° for an angle): below it the
+/// simulation's rounding, not the step, decides the metrics (issue 30, class 4: a step of 1e-15 m
+/// measured an overshoot of 19.5 %, and a Ziegler–Nichols verdict flipped with the step's size).
+pub const MIN_STEP: f64 = 1e-6;
+
+/// A step of a reference is 0 (that channel is not stepped) or at least [`MIN_STEP`] in size.
+pub fn resolvable_step(file: &DataFile, field: &str, value: f64, unit: &str) -> Result<(), DataError> {
+    if value != 0.0 && value.abs() < MIN_STEP {
+        return Err(file.error(
+            field,
+            format!(
+                "expected 0 or a step whose size is at least {} {unit}, found {}: a smaller step is below what \
+                 the simulation resolves, so its rounding, not the step, would decide the metrics",
+                crate::data::shown(MIN_STEP),
+                crate::data::shown(value)
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn at_least_zero(file: &DataFile, field: &str, value: f64, what: &str) -> Result<f64, DataError> {
@@ -178,6 +200,34 @@ impl LoopSpec {
                 format!("expected at most {MAX_LOGGED:e} logged samples per run; make the log step larger"),
             ));
         }
-        Ok(())
+        self.check_with_runner(file, "loop.horizon", self.horizon)
+    }
+
+    /// What the closed-loop runner itself would refuse, refused here with the field it is about
+    /// (issue 30, class 5: the runner's messages named no file or line). `horizon` is the run's
+    /// horizon, `horizon_field` where it is set (a study may fly a horizon of its own).
+    pub fn check_with_runner(
+        &self,
+        file: &DataFile,
+        horizon_field: &str,
+        horizon: f64,
+    ) -> Result<(), DataError> {
+        let settings = LoopSettings { horizon, ..self.settings() };
+        check_settings(&settings).map(|_| ()).map_err(|e| {
+            let field = match e {
+                SimulationError::BadHorizon(_) => horizon_field,
+                SimulationError::BadControlPeriod { .. } => "loop.control_period",
+                SimulationError::BadSampleStep(_) => "loop.log_step",
+                SimulationError::TooManySteps { limit, .. } if limit == MAX_SAMPLES => "loop.log_step",
+                _ => "loop.integrator_step",
+            };
+            file.error(
+                field,
+                format!(
+                    "expected settings the simulator can run with a horizon of {} s; {e}",
+                    shown(horizon)
+                ),
+            )
+        })
     }
 }

@@ -13,7 +13,7 @@ use super::attitude_step::{ChannelMetrics, METRICS_HEADER, write_metrics_row, wr
 use super::flight::ModelKind;
 use super::metrics::step_metrics;
 use super::pid::PidGains;
-use super::spec::{LoopSpec, PidSpec, attitude_settings};
+use super::spec::{LoopSpec, PidSpec, attitude_settings, resolvable_step};
 use super::ziegler_nichols::{
     LoopUnderTest, TunedLoop, UltimateGain, classic_rule, fly_with, report_rule, ultimate_gain,
 };
@@ -116,6 +116,12 @@ impl TuningProblem {
         };
         for (i, s) in self.search.iter().enumerate() {
             positive(&format!("search[{i}].step"), s.step, "a step size")?;
+            resolvable_step(
+                file,
+                &format!("search[{i}].step"),
+                s.step,
+                "in the step's unit (° for roll, m else)",
+            )?;
             positive(&format!("search[{i}].lowest_gain"), s.lowest_gain, "a gain")?;
             positive(&format!("search[{i}].highest_gain"), s.highest_gain, "a gain")?;
             if s.highest_gain <= s.lowest_gain {
@@ -136,6 +142,12 @@ impl TuningProblem {
         }
         for (i, r) in self.report.iter().enumerate() {
             positive(&format!("report[{i}].step"), r.step, "a step size")?;
+            resolvable_step(
+                file,
+                &format!("report[{i}].step"),
+                r.step,
+                "in the step's unit (° for roll, m else)",
+            )?;
             positive(&format!("report[{i}].ultimate_gain"), r.ultimate_gain, "a gain")?;
             positive(&format!("report[{i}].ultimate_period"), r.ultimate_period, "a period in s")?;
             horizon(&format!("report[{i}].horizon"), r.horizon)?;

@@ -143,6 +143,24 @@ impl ThrustPwmProblem {
             <[Vec<f64>; 3]>::try_from(self.log.columns(file, "log", &["time", "pwm", "acc_z"], 4)?)
                 .expect("three columns asked for");
         let full = self.firmware.full_thrust();
+        // Issue 30, class 5: a mass of 1e-12 kg was blamed on the samples ("do not vary enough"),
+        // one of 100 kg on the log's first row. An aircraft this firmware map flies hovers on a
+        // share of its full thrust: its weight says whether the mass (or gravity) is in its unit.
+        let weight = m * g;
+        if !(MIN_HOVER_SHARE * full..=full).contains(&weight) {
+            return Err(file.error(
+                "vehicle.mass",
+                format!(
+                    "expected a weight m g the firmware map can hold up, from {} % of its full thrust {} N to all of it, \
+                     found m g = {} N (mass {} kg, gravity {} m/s²): check the mass is in kg",
+                    MIN_HOVER_SHARE * 100.0,
+                    fixed(full, 4),
+                    crate::data::shown(weight),
+                    crate::data::shown(m),
+                    crate::data::shown(g)
+                ),
+            ));
+        }
         let mut thrust = Vec::with_capacity(acc.len());
         for (i, (&p, &a)) in pwm.iter().zip(&acc).enumerate() {
             let field = format!("log.rows[{i}]");
@@ -162,9 +180,31 @@ impl ThrustPwmProblem {
             }
             thrust.push(t);
         }
+        // The quadratic fit has three coefficients: a log at one or two PWM values cannot tell them
+        // apart (the fit's RankDeficient, which names no file), so it is refused here.
+        let distinct = |v: &[f64]| {
+            let mut v = v.to_vec();
+            v.sort_by(f64::total_cmp);
+            v.dedup();
+            v.len()
+        };
+        let (pwms, thrusts) = (distinct(&pwm), distinct(&thrust));
+        if pwms.min(thrusts) < 3 {
+            return Err(file.error(
+                "log.rows",
+                format!(
+                    "expected a log that sweeps the PWM: a quadratic fit needs at least 3 different PWM values and \
+                     thrusts, found {pwms} PWM values and {thrusts} thrusts"
+                ),
+            ));
+        }
         Ok(ThrustSamples { time, pwm, thrust })
     }
 }
+
+/// The least share of the firmware map's full thrust an aircraft's weight may be: a log of an
+/// aircraft hovering on less is a mass in the wrong unit, not a flight.
+pub const MIN_HOVER_SHARE: f64 = 0.001;
 
 /// A standard normal sample (Box–Muller) from the crate's generator.
 fn gaussian(rng: &mut SplitMix) -> f64 {

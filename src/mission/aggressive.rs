@@ -16,7 +16,7 @@ use super::maze_flight::load_world;
 use super::route::{MAX_WAYPOINTS, Route, RouteProgress, RouteReference};
 use super::tracking::Tracker;
 use crate::control::spec::LoopSpec;
-use crate::data::{DataError, DataFile, MAX_RUNS, check_names, coordinates, count, positive};
+use crate::data::{DataError, DataFile, MAX_RUNS, check_names, coordinates, count, positive, shown};
 use crate::fixed::fixed;
 use crate::model::Vehicle;
 use crate::search::Grid;
@@ -100,6 +100,22 @@ impl AggressiveProblem {
         for t in &problem.trajectory {
             let snap = MinSnapFile::load(folder.join(&t.file))?;
             let (trajectory, _) = snap.solve()?;
+            // Issue 30, class 6: a plan past the horizon was flown as a hover with "arrival: never".
+            let end = trajectory.knots.last().copied().unwrap_or(0.0);
+            if end > problem.flight.horizon {
+                return Err(file.error(
+                    "loop.horizon",
+                    format!(
+                        "expected a horizon that holds every trajectory, found {} s while '{}' ({}) runs from {} s to {} s; \
+                         make loop.horizon longer or the plan's knots earlier",
+                        shown(problem.flight.horizon),
+                        t.name,
+                        t.file.display(),
+                        shown(trajectory.knots[0]),
+                        shown(end)
+                    ),
+                ));
+            }
             trajectories.push((snap.title.clone(), trajectory));
         }
         Ok(LoadedAggressive { problem, grid, trajectories })

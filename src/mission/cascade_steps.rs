@@ -19,7 +19,7 @@ use super::flight::{fly_mission, hovering_at};
 use crate::control::attitude_step::{ChannelMetrics, METRICS_HEADER, write_metrics_row, write_outcome};
 use crate::control::flight::{ModelKind, fly, step_reference};
 use crate::control::metrics::{SETTLING_BAND, step_metrics};
-use crate::control::spec::LoopSpec;
+use crate::control::spec::{LoopSpec, resolvable_step};
 use crate::control::{AttitudeController, HeadingRotation};
 use crate::data::{DataError, DataFile, require_finite};
 use crate::fixed::fixed;
@@ -75,17 +75,22 @@ impl CascadeStepProblem {
             }
         };
         within("tilt_step_deg", p.tilt_step_deg, 0.0, 45.0, "°")?;
+        resolvable_step(&file, "tilt_step_deg", p.tilt_step_deg, "°")?;
         within("heading_step", p.heading_step, 0.0, 100.0, "m")?;
+        resolvable_step(&file, "heading_step", p.heading_step, "m")?;
         require_finite(&file, "heading_deg", p.heading_deg)?;
         if p.heading_deg.abs() > 180.0 {
             return Err(file
                 .error("heading_deg", format!("expected a heading within ±180°, found {}", p.heading_deg)));
         }
         within("position_step", p.position_step, 0.0, 100.0, "m")?;
+        resolvable_step(&file, "position_step", p.position_step, "m")?;
         let s = &p.saturation;
         within("saturation.largest_step", s.largest_step, 0.0, 1000.0, "m")?;
         within("saturation.smallest_step", s.smallest_step, 0.0, s.largest_step, "m")?;
+        resolvable_step(&file, "saturation.smallest_step", s.smallest_step, "m")?;
         within("saturation.horizon", s.horizon, p.flight.control_period, 600.0, "s")?;
+        p.flight.check_with_runner(&file, "saturation.horizon", s.horizon)?;
         crate::data::count(&file, "saturation.bisections", s.bisections, 1..=30, "bisection steps")?;
         Ok(p)
     }

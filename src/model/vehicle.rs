@@ -379,10 +379,12 @@ fn check(v: &VehicleFile, file: &DataFile) -> Result<(), DataError> {
     positive("gravity", v.gravity, "a gravitational acceleration in m/s²")?;
     positive("thrust_coefficient", v.thrust_coefficient, "a thrust coefficient k in N s²")?;
     positive("arm_length", v.arm_length, "an arm length in m")?;
-    non_negative(
+    // The rotors' drag is a quadrotor's only yaw torque: with b = 0 the mixing matrix is singular,
+    // which would be reported as a fault of the rotor layout.
+    positive(
         "drag_torque_coefficient",
         v.drag_torque_coefficient,
-        "a drag torque coefficient b in N m s²",
+        "a drag torque coefficient b in N m s² (the rotors' drag is the only yaw torque a quadrotor has)",
     )?;
     for (i, &d) in v.linear_drag.iter().enumerate() {
         non_negative(&format!("linear_drag[{i}]"), d, "a drag coefficient in N s/m")?;

@@ -183,37 +183,16 @@ where
     C: Controller<N, M, R>,
     Ref: Reference<R>,
 {
-    let LoopSettings { horizon, control_period, integrator, log_every } = settings;
-    if !(horizon.is_finite() && horizon > 0.0) {
-        return Err(SimulationError::BadHorizon(horizon));
-    }
-    if !(control_period.is_finite() && control_period > 0.0 && control_period <= horizon * (1.0 + 1e-12)) {
-        return Err(SimulationError::BadControlPeriod { period: control_period, horizon });
-    }
-    let log_every = log_every.max(1);
-    check_horizon(horizon, control_period * log_every as f64)?;
-    let updates = (horizon / control_period * (1.0 - 1e-12)).ceil();
-    if updates > MAX_STEPS {
-        return Err(SimulationError::TooManySteps { steps: updates, limit: MAX_STEPS });
-    }
+    let updates = check_settings(&settings)?;
     dynamics.check(&x0).map_err(SimulationError::BadInitialState)?;
-    match integrator {
+    match settings.integrator {
         Integrator::Rk4 { step } => {
-            if !(step.is_finite() && step > 0.0) {
-                return Err(SimulationError::BadStep { step, sample_step: control_period });
-            }
-            if (control_period / step).ceil() * updates > MAX_STEPS {
-                return Err(SimulationError::TooManySteps { steps: horizon / step, limit: MAX_STEPS });
-            }
             let mut stepper = Rk4::new(step);
-            Ok(drive(dynamics, controller, reference, x0, settings, updates as u64, &mut stepper, monitors))
+            Ok(drive(dynamics, controller, reference, x0, settings, updates, &mut stepper, monitors))
         }
         Integrator::Dopri5 { rtol, atol } => {
-            if !(rtol.is_finite() && atol.is_finite() && rtol > 0.0 && atol > 0.0) {
-                return Err(SimulationError::BadTolerance { rtol, atol });
-            }
             let mut stepper = Dopri5::new(rtol, atol);
-            Ok(drive(dynamics, controller, reference, x0, settings, updates as u64, &mut stepper, monitors))
+            Ok(drive(dynamics, controller, reference, x0, settings, updates, &mut stepper, monitors))
         }
     }
 }
@@ -287,3 +266,37 @@ where
     ClosedLoopRun { log, outcome, stats: stepper.stats(), control_updates: k }
 }
 // ANCHOR_END: run_closed_loop
+
+/// Checks `settings` as [`run_closed_loop`] needs them, and returns the number of controller
+/// updates the run takes. Data readers call it too, so that a setting the runner would refuse is
+/// refused where it is read, with its file and line.
+pub fn check_settings(settings: &LoopSettings) -> Result<u64, SimulationError> {
+    let LoopSettings { horizon, control_period, integrator, log_every } = *settings;
+    if !(horizon.is_finite() && horizon > 0.0) {
+        return Err(SimulationError::BadHorizon(horizon));
+    }
+    if !(control_period.is_finite() && control_period > 0.0 && control_period <= horizon * (1.0 + 1e-12)) {
+        return Err(SimulationError::BadControlPeriod { period: control_period, horizon });
+    }
+    check_horizon(horizon, control_period * log_every.max(1) as f64)?;
+    let updates = (horizon / control_period * (1.0 - 1e-12)).ceil();
+    if updates > MAX_STEPS {
+        return Err(SimulationError::TooManySteps { steps: updates, limit: MAX_STEPS });
+    }
+    match integrator {
+        Integrator::Rk4 { step } => {
+            if !(step.is_finite() && step > 0.0) {
+                return Err(SimulationError::BadStep { step, sample_step: control_period });
+            }
+            if (control_period / step).ceil() * updates > MAX_STEPS {
+                return Err(SimulationError::TooManySteps { steps: horizon / step, limit: MAX_STEPS });
+            }
+        }
+        Integrator::Dopri5 { rtol, atol } => {
+            if !(rtol.is_finite() && atol.is_finite() && rtol > 0.0 && atol > 0.0) {
+                return Err(SimulationError::BadTolerance { rtol, atol });
+            }
+        }
+    }
+    Ok(updates as u64)
+}

@@ -19,7 +19,8 @@ pub mod log;
 pub mod stepper;
 
 pub use closed_loop::{
-    Bounds, ClosedLoopRun, Controller, LoopSettings, Monitor, Outcome, Reference, RunSummary, run_closed_loop, summarised,
+    Bounds, ClosedLoopRun, Controller, LoopSettings, Monitor, Outcome, Reference, RunSummary, check_settings,
+    run_closed_loop, summarised,
 };
 pub use dynamics::{DIVERGENCE_BOUND, Dynamics, StopReason, require_bounded};
 pub use horizon::{Integrated, SimulationError, integrate};

@@ -105,6 +105,15 @@ impl MinSnapFile {
             corridors,
         };
         count(&file, "degree", problem.degree, 1..=MAX_DEGREE, "(the polynomial degree)")?;
+        // Issue 30, class 5: minimise = 0 went to the solver, which failed and blamed `degree`.
+        count(
+            &file,
+            "minimise",
+            problem.minimise,
+            1..=MAX_DEGREE,
+            "(the derivative whose squared length is integrated: 1 velocity, 2 acceleration, 3 jerk, 4 snap; \
+             0 would weigh the position itself, so the answer would depend on where the origin is)",
+        )?;
         // minimise and continuity are bounded by the degree (check_problem: DegreeTooLow).
         count(&file, "knots", problem.knots.len(), 2..=MAX_SEGMENTS + 1, "knots")?;
         count(&file, "corridors.times", problem.corridors.len(), 0..=MAX_CORRIDORS, "corridors")?;
@@ -159,9 +168,13 @@ impl MinSnapFile {
                 "waypoint".into(),
                 format!("expected waypoint values that do not contradict each other; {e}"),
             ),
-            MinSnapError::Solver(_) => {
-                ("degree".into(), format!("expected a problem the solver can finish; {e}"))
-            }
+            MinSnapError::Solver(_) => (
+                "degree".into(),
+                format!(
+                    "expected a problem the solver can finish; {e} (a badly conditioned problem: \
+                 try a lower degree, or knots that make the segments closer in length)"
+                ),
+            ),
         };
         self.file.error(&field, message)
     }

@@ -23,6 +23,13 @@ fn vehicle_errors_name_line_and_field() {
         ("mass = 0.5 ", "mass = -0.5 ", "mass", "greater than 0"),
         ("inertia = [3e-6, 3e-6, 1e-5]", "inertia = [3e-6, 0.0, 1e-5]", "inertia[1]", "greater than 0"),
         ("arm_length = 0.225", "arm_length = nan", "arm_length", "finite"),
+        // Issue 30, class 5: b = 0 was blamed on the rotor layout (the mixing matrix is singular).
+        (
+            "drag_torque_coefficient = 0.001",
+            "drag_torque_coefficient = 0.0",
+            "drag_torque_coefficient",
+            "the only yaw torque",
+        ),
         (
             "linear_drag = [0.01, 0.01, 0.01]",
             "linear_drag = [0.01, -1.0, 0.01]",

@@ -284,6 +284,14 @@ fn min_snap_rejects_bad_data() {
     );
     bad("waypoint.toml", "time = 2.99", "time = 2.5", &["field `waypoint[1].time`", "not one of the knots"]);
     bad("degree.toml", "degree = 7 ", "degree = 3 ", &["field `degree`", "need degree"]);
+    // Issue 30, class 5: minimise = 0 reached the solver, whose failure blamed `degree`.
+    let l = line_of("minimise");
+    bad(
+        "minimise.toml",
+        "minimise = 4 ",
+        "minimise = 0 ",
+        &[&format!("minimise.toml:{l}: field `minimise`"), "expected 1 to", "where the origin is", "found 0"],
+    );
 }
 
 /// The benchmark's 10-segment problem solves and meets its corridors (so the timing is of a
