@@ -89,16 +89,18 @@ rust_tests() {
     targets+=(--example "$(basename "$f" .rs)")
   done
   cargo build --examples || return 1
+  # Every example is now built: its tests need not ask cargo again (UAS_EXAMPLES_BUILT, read by
+  # tests/common's example_binary), here only: the stub proof's copy builds its own.
   if [ "$class_edition" = 1 ]; then
     # Every test that fails must wait for a graded task still blank, or need the key's text.
     local log="$ROOT/target/class-edition-tests.log"
-    { env -u INSTA_FORCE_PASS CI=true INSTA_UPDATE=no INSTA_SNAPSHOT_REFERENCES_FILE="$refs" \
+    { env -u INSTA_FORCE_PASS CI=true INSTA_UPDATE=no INSTA_SNAPSHOT_REFERENCES_FILE="$refs" UAS_EXAMPLES_BUILT=1 \
         cargo test "${targets[@]}" --no-fail-fast 2>&1
       CI=true INSTA_UPDATE=no cargo test --doc --no-fail-fast 2>&1; } | tee "$log"
     python3 "$ROOT/scripts/class_edition.py" --triage "$log"
     return
   fi
-  env -u INSTA_FORCE_PASS CI=true INSTA_UPDATE=no INSTA_SNAPSHOT_REFERENCES_FILE="$refs" \
+  env -u INSTA_FORCE_PASS CI=true INSTA_UPDATE=no INSTA_SNAPSHOT_REFERENCES_FILE="$refs" UAS_EXAMPLES_BUILT=1 \
     cargo test "${targets[@]}" --no-fail-fast && \
   CI=true INSTA_UPDATE=no cargo test --doc
 }

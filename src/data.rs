@@ -266,21 +266,44 @@ impl DataFile {
     }
 }
 
+/// A folder in the system's temporary folder for one unit test, removed when dropped, even when
+/// the test fails (the unit tests left hundreds of folders in /tmp). Integration tests use
+/// tests/common's `scratch_dir` under the target folder instead.
+#[cfg(test)]
+pub(crate) struct Scratch(std::path::PathBuf);
+
+#[cfg(test)]
+impl Scratch {
+    /// A new empty folder named after the test and this process.
+    pub(crate) fn new(name: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!("uas-test-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Scratch(dir)
+    }
+
+    /// `name` inside the folder.
+    pub(crate) fn join(&self, name: &str) -> std::path::PathBuf {
+        self.0.join(name)
+    }
+}
+
+#[cfg(test)]
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn scratch(name: &str) -> std::path::PathBuf {
-        let dir = std::env::temp_dir().join(format!("uas-data-{}-{name}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        dir
-    }
 
     /// Issue 30, class 5: text that is not UTF-8 is named by line and byte (it said only
     /// "stream did not contain valid UTF-8"), and a duplicate key by its name (only "duplicate key").
     #[test]
     fn bad_encoding_and_duplicate_keys_say_where_and_which() {
-        let dir = scratch("encoding");
+        let dir = Scratch::new("data-encoding");
         let path = dir.join("latin1.toml");
         std::fs::write(&path, b"name = \"x\"\nmass = 0.5\ntitle = \"caf\xe9\"\n").unwrap();
         let e = DataFile::read(&path).unwrap_err().to_string();
@@ -295,7 +318,7 @@ mod tests {
 
     #[test]
     fn a_fifo_a_device_and_a_directory_are_refused_without_opening_them() {
-        let dir = scratch("fifo");
+        let dir = Scratch::new("data-fifo");
         let fifo = dir.join("data.toml");
         let _ = std::fs::remove_file(&fifo);
         assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
@@ -304,13 +327,14 @@ mod tests {
         assert!(e.contains("a FIFO") && e.contains("expected a TOML data file, a regular file"), "{e}");
         let e = DataFile::read("/dev/zero").unwrap_err().to_string();
         assert!(e.contains("a device"), "{e}");
-        let e = DataFile::read(&dir).unwrap_err().to_string();
+        let e = DataFile::read(&dir.0).unwrap_err().to_string();
         assert!(e.contains("a directory"), "{e}");
     }
 
     #[test]
     fn a_file_above_the_limit_is_refused_with_its_size() {
-        let path = scratch("large").join("big.toml");
+        let dir = Scratch::new("data-large");
+        let path = dir.join("big.toml");
         let f = std::fs::File::create(&path).unwrap();
         f.set_len(MAX_FILE_BYTES + 1).unwrap(); // sparse: no disk used
         let e = DataFile::read(&path).unwrap_err().to_string();

@@ -334,8 +334,7 @@ mod tests {
         // One file per call: the tests run in parallel in one process.
         static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
         let n = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let dir = std::env::temp_dir().join(format!("uas-flight-plan-{}-{n}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = crate::data::Scratch::new(&format!("flight-plan-{n}"));
         let path = dir.join("plan.toml");
         std::fs::write(&path, text).unwrap();
         FlightPlanProblem::load(&path)

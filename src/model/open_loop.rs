@@ -521,8 +521,7 @@ mod tests {
         let small = table.get_mut("small_input").and_then(|t| t.as_table_mut()).unwrap();
         let too_slow = -2.0 * vehicle.hover_speed();
         small.insert("delta_rotor_speeds".into(), toml::Value::try_from([0.0, too_slow, 0.0, 0.0]).unwrap());
-        let dir = std::env::temp_dir().join("uas-small-input-negative");
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = crate::data::Scratch::new("small-input-negative");
         let file = dir.join("open_loop.toml");
         std::fs::write(&file, toml::to_string(&table).unwrap()).unwrap();
         let e = OpenLoopSpec::load_for(&file, &vehicle).unwrap_err().to_string();

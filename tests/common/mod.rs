@@ -148,13 +148,23 @@ pub fn run_example(name: &str, args: &[&str]) -> Output {
 }
 
 /// The path of an example's binary, built with cargo's own lock so parallel tests are safe.
+/// Built once per test process (a build with nothing to do still waits for cargo's lock, and the
+/// tests ask for binaries hundreds of times), and not at all when `UAS_EXAMPLES_BUILT` is set:
+/// scripts/check.sh sets it right after it built every example.
 pub fn example_binary(name: &str) -> PathBuf {
-    let status = Command::new(env!("CARGO"))
-        .args(["build", "--quiet", "--example", name])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .status()
-        .expect("cargo runs");
-    assert!(status.success(), "building example {name} failed");
+    static BUILT: std::sync::Mutex<std::collections::BTreeSet<String>> =
+        std::sync::Mutex::new(std::collections::BTreeSet::new());
+    let mut built = BUILT.lock().unwrap_or_else(|e| e.into_inner());
+    if std::env::var_os("UAS_EXAMPLES_BUILT").is_none() && !built.contains(name) {
+        let status = Command::new(env!("CARGO"))
+            .args(["build", "--quiet", "--example", name])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .status()
+            .expect("cargo runs");
+        assert!(status.success(), "building example {name} failed");
+        built.insert(name.to_string());
+    }
+    drop(built);
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
