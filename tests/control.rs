@@ -67,6 +67,46 @@ fn the_poles_are_the_loops_on_paper() {
     }
 }
 
+/// Issue 30, class 4: at K_p = 1e12 the poles were printed wrong (imaginary parts of 4.8e5 to
+/// 7.7e5 where the cubic on paper gives 1e6), the two models disagreeing. Poles the finite
+/// differences do not resolve to the table's last digit are now said to be so; at K_p = 1e6
+/// they are still printed, and still the paper's.
+#[test]
+fn poles_the_differences_cannot_resolve_are_not_printed() {
+    let mut problem = AttitudeStepProblem::bundled().unwrap();
+    problem.step.truncate(1);
+    problem.flight.horizon = 0.1;
+    for (kp, resolved) in [(1e6, true), (1e12, false)] {
+        problem.attitude.kp = kp;
+        let study = attitude_steps(&vehicle(), &problem).unwrap();
+        let text = study.to_string();
+        let a = problem.attitude;
+        for poles in &study.poles {
+            let said = format!("{} model: not resolved at these gains", poles.model);
+            assert_eq!(
+                text.contains(&said),
+                !resolved,
+                "K_p = {kp}: {said:?} expected {}:\n{text}",
+                !resolved
+            );
+            if resolved {
+                for p in cubic_roots(a.kd, a.kp, a.ki) {
+                    assert!(
+                        contains_pole(&poles.poles, &p, 1e-3),
+                        "K_p = {kp}, {} model lacks {p:?}",
+                        poles.model
+                    );
+                }
+            }
+        }
+        assert_eq!(
+            text.contains("999.9999i"),
+            resolved,
+            "K_p = {kp}: the table is printed only when resolved"
+        );
+    }
+}
+
 /// The slow tail is a near pole–zero cancellation: the slow pole lies within 5 % of the PI zero
 /// −K_i/K_p, so its term is a few % of the step, and what it leaves at the end of the run is the
 /// error the flown steps end with (within 3e-4 of the step: the sampling and the allocation).

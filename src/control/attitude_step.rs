@@ -11,13 +11,13 @@ use serde::{Deserialize, Serialize};
 use super::attitude::{AttitudeController, AttitudeSettings};
 use super::flight::{ModelKind, fly, step_reference};
 use super::metrics::{StepMetrics, step_metrics};
-use super::poles::{ContinuousLoop, Poles, closed_loop_poles};
+use super::poles::{ContinuousLoop, POLE_RESOLUTION, Poles, closed_loop_poles};
 use super::slow_tail::{SlowTail, TailPrediction, write_slow_tails};
 use super::spec::{LoopSpec, PidSpec, attitude_settings, resolvable_step};
 use crate::data::{DataError, DataFile, check_names, require_finite};
 use crate::fixed::{bound, fixed};
 use crate::model::{EulerState, Vehicle};
-use crate::sim::{ClosedLoopRun, Outcome, SimulationError};
+use crate::sim::{ClosedLoopRun, Eigenvalue, Outcome, SimulationError};
 
 /// One step as the data file gives it: the references, angles in degrees; missing ones are 0.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -435,27 +435,41 @@ impl fmt::Display for AttitudeStepStudy {
     }
 }
 
-/// The poles of each model's closed loop side by side, one per line.
+/// The poles of each model's closed loop side by side, one per line; poles the finite
+/// differences do not resolve to the table's last digit are said to be so, not printed.
 pub fn write_poles(f: &mut fmt::Formatter<'_>, poles: &[Poles]) -> fmt::Result {
     writeln!(f, "Poles of the closed loop at hover (continuous time: no sampling), 1/s:")?;
-    let header: Vec<String> = poles.iter().map(|p| format!("{:>22}", format!("{} model", p.model))).collect();
+    let unresolved: Vec<&Poles> = poles.iter().filter(|p| !(p.disagreement <= POLE_RESOLUTION)).collect();
+    if !unresolved.is_empty() {
+        for p in unresolved {
+            let largest = p.poles.iter().map(|e| e.re.hypot(e.im)).fold(0.0, f64::max);
+            writeln!(
+                f,
+                "  {} model: not resolved at these gains. The poles move by {} 1/s when the Jacobian's \
+                 difference steps are ten times longer, more than the {} 1/s the table's last digit needs; \
+                 the largest |λ| is {} 1/s.",
+                p.model,
+                crate::data::shown(p.disagreement),
+                crate::data::shown(POLE_RESOLUTION),
+                crate::data::shown(largest)
+            )?;
+        }
+        return Ok(());
+    }
+    let cell = |e: &Eigenvalue| {
+        format!("{} {} {}i", fixed(e.re, 4), if e.im < 0.0 { "-" } else { "+" }, fixed(e.im.abs(), 4))
+    };
+    // 22 columns, or more where a pole needs them, so that two columns never run together.
+    let width =
+        poles.iter().flat_map(|p| p.poles.iter().map(|e| cell(e).chars().count() + 2)).fold(22, usize::max);
+    let header: Vec<String> =
+        poles.iter().map(|p| format!("{:>width$}", format!("{} model", p.model))).collect();
     writeln!(f, "{}", header.join(""))?;
     let rows = poles.iter().map(|p| p.poles.len()).max().unwrap_or(0);
     for i in 0..rows {
         let cells: Vec<String> = poles
             .iter()
-            .map(|p| match p.poles.get(i) {
-                Some(e) => format!(
-                    "{:>22}",
-                    format!(
-                        "{} {} {}i",
-                        fixed(e.re, 4),
-                        if e.im < 0.0 { "-" } else { "+" },
-                        fixed(e.im.abs(), 4)
-                    )
-                ),
-                None => format!("{:>22}", ""),
-            })
+            .map(|p| format!("{:>width$}", p.poles.get(i).map(cell).unwrap_or_default()))
             .collect();
         writeln!(f, "{}", cells.join(""))?;
     }

@@ -14,7 +14,8 @@ use super::attitude::AttitudeSettings;
 use super::flight::ModelKind;
 use super::pid::PidSettings;
 use crate::model::{EulerModel, LinearModel, RotorSpeeds, Vehicle, thrust_direction_and_euler_rates};
-use crate::sim::{Dynamics, Eigenvalue, eigenvalues, linearize};
+use crate::sim::linearize::{eigenvalue_disagreement, jacobian_scaled};
+use crate::sim::{Dynamics, Eigenvalue, eigenvalues};
 
 /// 12 plant states and 6 integrals.
 const STATES: usize = 18;
@@ -117,17 +118,35 @@ pub struct Poles {
     pub with_position_loop: bool,
     /// Sorted by real part, largest first.
     pub poles: Vec<Eigenvalue>,
+    /// How far these poles move when the Jacobian's difference steps are ten times longer,
+    /// relative to max(1, |λ|) ([`eigenvalue_disagreement`]): the poles' numerical resolution.
+    #[serde(skip)]
+    pub disagreement: f64,
 }
+
+/// The largest [`Poles::disagreement`] [1/s] with which the poles are printed: half a unit of
+/// the table's fourth decimal. Beyond it (at K_p of about 1e7 and more) the differences, not the
+/// loop, decide the digits (issue 30, class 4: at K_p = 1e12 poles of 4.8e5i were printed where
+/// 1e6i is right).
+pub const POLE_RESOLUTION: f64 = 5e-5;
 
 // ANCHOR: closed_loop_poles
 /// The poles of the continuous closed loop at hover: the eigenvalues of ∂f/∂x. Without the
 /// position loop, the states it would close (x, y and their integrals) are left out.
 pub fn closed_loop_poles(closed_loop: &ContinuousLoop) -> Poles {
-    let a = linearize(closed_loop, 0.0, &SVector::zeros(), &SVector::<f64, 0>::zeros()).a;
     let with_position_loop = closed_loop.horizontal.is_some();
     let keep: Vec<usize> =
         (0..STATES).filter(|&i| with_position_loop || ![0, 1, 3, 4, 16, 17].contains(&i)).collect();
-    let reduced = DMatrix::from_fn(keep.len(), keep.len(), |i, j| a[(keep[i], keep[j])]);
-    Poles { model: closed_loop.model, with_position_loop, poles: eigenvalues(&reduced) }
+    let poles_at = |scale: f64| {
+        let a = jacobian_scaled(
+            |x| closed_loop.derivative(0.0, x, &SVector::<f64, 0>::zeros()),
+            &SVector::zeros(),
+            scale,
+        );
+        eigenvalues(&DMatrix::from_fn(keep.len(), keep.len(), |i, j| a[(keep[i], keep[j])]))
+    };
+    let poles = poles_at(1.0);
+    let disagreement = eigenvalue_disagreement(&poles, &poles_at(10.0));
+    Poles { model: closed_loop.model, with_position_loop, poles, disagreement }
 }
 // ANCHOR_END: closed_loop_poles

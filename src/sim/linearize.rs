@@ -37,9 +37,19 @@ pub fn jacobian<const N: usize, const P: usize>(
     g: impl Fn(&SVector<f64, N>) -> SVector<f64, P>,
     x0: &SVector<f64, N>,
 ) -> DMatrix<f64> {
+    jacobian_scaled(g, x0, 1.0)
+}
+
+/// As [`jacobian`], with every difference step `scale` times the usual one: two Jacobians at two
+/// step sizes tell how far the differences can be trusted (see [`eigenvalue_disagreement`]).
+pub fn jacobian_scaled<const N: usize, const P: usize>(
+    g: impl Fn(&SVector<f64, N>) -> SVector<f64, P>,
+    x0: &SVector<f64, N>,
+    scale: f64,
+) -> DMatrix<f64> {
     let mut j = DMatrix::zeros(P, N);
     for col in 0..N {
-        let h = step(x0[col]);
+        let h = scale * step(x0[col]);
         let (mut plus, mut minus) = (*x0, *x0);
         plus[col] += h;
         minus[col] -= h;
@@ -63,6 +73,26 @@ pub fn linearize<D: Dynamics<N, M>, const N: usize, const M: usize>(
     }
 }
 // ANCHOR_END: linearize
+
+/// How far two lists of eigenvalues of the same system (say from Jacobians at two difference
+/// steps) disagree: each of `a` is matched to the nearest unused one of `b`, and the largest
+/// distance in the complex plane is returned (infinite if the lists differ in length).
+pub fn eigenvalue_disagreement(a: &[Eigenvalue], b: &[Eigenvalue]) -> f64 {
+    if a.len() != b.len() {
+        return f64::INFINITY;
+    }
+    let mut used = vec![false; b.len()];
+    let mut worst: f64 = 0.0;
+    for p in a {
+        let distance = |q: &Eigenvalue| (p.re - q.re).hypot(p.im - q.im);
+        let nearest =
+            (0..b.len()).filter(|&j| !used[j]).min_by(|&i, &j| distance(&b[i]).total_cmp(&distance(&b[j])));
+        let Some(j) = nearest else { return f64::INFINITY };
+        used[j] = true;
+        worst = worst.max(distance(&b[j]));
+    }
+    worst
+}
 
 /// The eigenvalues of a square matrix (real Schur form), sorted by real part, largest first,
 /// then by imaginary part: the first one decides stability.
