@@ -813,3 +813,35 @@ fn onboard_vs_cascade_is_pinned() {
     // The cascade run is the firmware-in-the-loop flight pinned above, measured again.
     assert_eq!(cascade.flight.end_of_hold, firmware_flight(Tamper::NONE, None).end_of_hold);
 }
+
+/// Issue 30, class 5: map points all in one plane reached the fit, whose error ("the data
+/// cannot separate the coefficients") named no file or line; they are refused at their rows.
+#[test]
+fn map_points_in_one_plane_are_refused_at_their_rows() {
+    let good = std::fs::read_to_string(uas::cli::bundled_data("mocap_calibration.toml")).unwrap();
+    // Every map point moved to the layer z = 2: a plane.
+    let flat: String = good
+        .lines()
+        .map(|l| {
+            let cells: Vec<&str> = l
+                .trim()
+                .trim_start_matches('[')
+                .trim_end_matches(',')
+                .trim_end_matches(']')
+                .split(',')
+                .collect();
+            if l.starts_with("  [") && cells.len() == 6 {
+                format!("  [{}, {}, 2, {}],\n", cells[0].trim(), cells[1].trim(), cells[3..].join(",").trim())
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect();
+    assert_ne!(flat, good, "the bundled rows were found");
+    let path = common::scratch_dir("mocap_plane").join("plane.toml");
+    std::fs::write(&path, &flat).unwrap();
+    let e = MocapProblem::load(&path).err().expect("refused").to_string();
+    let line = good.lines().position(|l| l.starts_with("rows = [")).unwrap() + 1;
+    assert!(e.contains(&format!("plane.toml:{line}: field `sample[0].log.rows`")), "{e}");
+    assert!(e.contains("do not all lie in one plane"), "{e}");
+}

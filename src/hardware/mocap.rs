@@ -120,11 +120,27 @@ impl MocapProblem {
         for (i, s) in problem.sample.iter().enumerate() {
             // The full fit has four coefficients per axis: five pairs leave a residual.
             let cols = s.log.columns(&file, &format!("sample[{i}].log"), &COLUMNS, 5)?;
-            pairs.push(
-                (0..cols[0].len())
-                    .map(|r| ([cols[0][r], cols[1][r], cols[2][r]], [cols[3][r], cols[4][r], cols[5][r]]))
-                    .collect(),
-            );
+            let sample: Pairs = (0..cols[0].len())
+                .map(|r| ([cols[0][r], cols[1][r], cols[2][r]], [cols[3][r], cols[4][r], cols[5][r]]))
+                .collect();
+            // Issue 30, class 5: map points all in one plane reached the fit, whose error named no
+            // file; the fit's own test of its design matrix [1, map] is made here, at the rows.
+            let design =
+                nalgebra::DMatrix::from_fn(
+                    sample.len(),
+                    4,
+                    |r, j| if j == 0 { 1.0 } else { sample[r].0[j - 1] },
+                );
+            let sv = design.singular_values();
+            if !(sv.min() > 1e-12 * sv.max()) {
+                return Err(file.error(
+                    &format!("sample[{i}].log.rows"),
+                    "expected map points that do not all lie in one plane: the full fit (an offset and a 3 × 3 \
+                     matrix) cannot tell its coefficients apart from points in a plane, on a line or at one place; \
+                     add points off it",
+                ));
+            }
+            pairs.push(sample);
         }
         for (field, v) in [("route.hover", problem.route.hover), ("route.landing", problem.route.landing)] {
             require_finite(&file, field, v)?;
