@@ -235,6 +235,21 @@ fn a_failed_flight_never_passes_acceptance() {
     }
 }
 
+/// Issue 30, class 3: a hover 1e-15 m above the start passed, the aircraft never off the floor:
+/// the hover window must not reach it.
+#[test]
+fn a_hover_on_the_floor_is_refused() {
+    let text = std::fs::read_to_string(uas::cli::bundled_data("acceptance.toml")).unwrap();
+    let from = "height = 1.0 ";
+    assert!(text.contains(from));
+    let path = common::scratch_dir("floor_hover").join("acceptance.toml");
+    std::fs::write(&path, text.replacen(from, "height = 1e-15 ", 1)).unwrap();
+    let e = AcceptanceProblem::load(&path).err().expect("refused").to_string();
+    let line = text.lines().position(|l| l.starts_with(from)).unwrap() + 1;
+    assert!(e.contains(&format!("acceptance.toml:{line}: field `hover.height`")), "{e}");
+    assert!(e.contains("above the window's radius 0.1 m") && e.contains("found 1e-15 m"), "{e}");
+}
+
 /// The judges on logs made by hand: a hover that leaves the band too often fails, a step that
 /// overshoots by more than allowed fails, and the numbers say by how much.
 #[test]

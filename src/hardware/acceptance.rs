@@ -102,6 +102,18 @@ impl AcceptanceProblem {
                 );
             }
         }
+        // Issue 30, class 3: a hover 1e-15 m up passed with the aircraft still on the floor.
+        if h.height <= h.radius {
+            return Err(file.error(
+                "hover.height",
+                format!(
+                    "expected a hover height above the window's radius {} m, so that an aircraft that never \
+                     leaves the floor cannot pass, found {} m",
+                    crate::data::shown(h.radius),
+                    crate::data::shown(h.height)
+                ),
+            ));
+        }
         for (field, v) in [("step.x", problem.step.x), ("step.max_overshoot", problem.step.max_overshoot)] {
             require_finite(&file, field, v)?;
             if !(v > 0.0 && v <= 100.0) {
