@@ -60,9 +60,11 @@ impl fmt::Display for DataError {
 
 impl std::error::Error for DataError {}
 
-/// The largest data file read [bytes]: the bundled ones are a few kilobytes; a file this large
-/// is almost surely not the one meant.
-pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
+/// The largest data file read [bytes]: the bundled ones are a few kilobytes, and the longest
+/// log a reader takes (100 000 rows of six numbers, `hardware::log::MAX_ROWS`) about 3.5 MB. A
+/// file's whole text is parsed before its counts can be checked, so this bounds that work too
+/// (issue 30, class 2: at 16 MiB a log of 600 000 rows took 14 s and 620 MB to be refused).
+pub const MAX_FILE_BYTES: u64 = 4 * 1024 * 1024;
 
 fn too_large(bytes: u64, kind: &str) -> String {
     format!(
@@ -338,7 +340,7 @@ mod tests {
         let f = std::fs::File::create(&path).unwrap();
         f.set_len(MAX_FILE_BYTES + 1).unwrap(); // sparse: no disk used
         let e = DataFile::read(&path).unwrap_err().to_string();
-        assert!(e.contains("16777217 bytes") && e.contains("limit of 16 MiB"), "{e}");
+        assert!(e.contains("4194305 bytes") && e.contains("limit of 4 MiB"), "{e}");
         let missing = DataFile::read(path.with_file_name("missing.toml")).unwrap_err().to_string();
         assert!(missing.contains("cannot read the file"), "{missing}");
     }
