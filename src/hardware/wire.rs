@@ -127,6 +127,21 @@ pub struct FirmwareSetpoint {
 
 /// crtp_commander_rpyt.c's decode in its default modes: `thrust_locked` is the decoder's lock,
 /// which a packet with thrust 0 opens.
+///
+/// **Task** `firmware_decode` (`scripts/task.sh start firmware_decode`). `packet` is the legacy
+/// setpoint as it arrives by radio: `roll`, `pitch` [deg], `yaw` [deg/s] and `thrust` (PWM
+/// units, 0 ..= 65535); `thrust_locked` is whether the decoder's thrust lock is still closed.
+/// Return what the firmware's attitude controller is asked for, a [`FirmwareSetpoint`] in the
+/// firmware's own legacy convention, as crtp_commander_rpyt.c (firmware [`FIRMWARE_RELEASE`])
+/// decodes it in its default modes (roll and pitch ANGLE, yaw RATE): roll and pitch pass as they
+/// are (degrees, the pitch positive nose up), and the yaw rate is the packet's negated ("legacy
+/// rate input is inverted"), so that it is counter-clockwise positive. The thrust, as an f32 in
+/// PWM units, is 0 (motors off) while the lock is closed or below [`FIRMWARE_MIN_THRUST`], and
+/// otherwise the packet's capped at [`FIRMWARE_MAX_THRUST`]; the attitude is decoded whatever the
+/// thrust. No errors. Every attitude setpoint our cascade sends to the simulated firmware in the
+/// onboard comparison is decoded by it, so that flight (b) of its answer is yours, and so is the
+/// firmware in the loop of the `crazyflie` example's dry run. Checked by
+/// `tests/tasks/hardware.rs` and the onboard comparison's answer.
 pub fn firmware_decode(packet: &RpytPacket, thrust_locked: bool) -> FirmwareSetpoint {
     let raw = packet.thrust;
     let thrust =

@@ -89,7 +89,12 @@ pub fn simulate<M: Model<N>, const N: usize>(
         }
     }
     if model.angles_are_wrapped() {
-        unwrap_angles(&mut samples);
+        for axis in [0, 2] {
+            let raw: Vec<f64> = samples.iter().map(|s| s.euler[axis]).collect();
+            for (s, angle) in samples.iter_mut().zip(unwrap_angles(&raw)) {
+                s.euler[axis] = angle;
+            }
+        }
     }
     Ok(Run {
         model: model.name().to_string(),
@@ -104,23 +109,37 @@ pub fn simulate<M: Model<N>, const N: usize>(
 }
 // ANCHOR_END: simulate
 
-/// Makes roll and yaw continuous along the samples (adds whole turns where one sample to the
-/// next jumps by more than π). Needs samples closer than half a turn apart.
-fn unwrap_angles(samples: &mut [Sample]) {
-    for axis in [0, 2] {
-        let mut offset = 0.0;
-        for i in 1..samples.len() {
-            let previous = samples[i - 1].euler[axis];
-            let mut value = samples[i].euler[axis] + offset;
-            while value - previous > PI {
-                value -= 2.0 * PI;
-                offset -= 2.0 * PI;
-            }
-            while value - previous < -PI {
-                value += 2.0 * PI;
-                offset += 2.0 * PI;
-            }
-            samples[i].euler[axis] = value;
+/// One angle along a run made continuous: whole turns added where one sample to the next jumps
+/// by more than π. Needs samples closer than half a turn apart (the data file's sample steps).
+///
+/// **Task** `unwrap_angles` (`scripts/task.sh start unwrap_angles`). `angles` [rad] is one
+/// angle (roll or yaw) at successive samples, as read back from a rotation with atan2: each in
+/// (−π, π], so a steady spin jumps by about −2π each time it passes π. Return the angles made
+/// continuous, as many as given: the first as it is, and each next one moved by the whole
+/// number of turns 2πk (k may be any integer, negative too) that brings it within π of the
+/// value returned just before it; a step of exactly ±π stays as it is. So a spin of 16 turns
+/// reads 100 rad at its end, not the last turn's remainder. An empty list gives an empty list;
+/// no errors. Checked by `tests/tasks/model.rs` and the open-loop answer, whose quaternion-form
+/// roll and yaw columns are made continuous with it.
+pub fn unwrap_angles(angles: &[f64]) -> Vec<f64> {
+    let mut out: Vec<f64> = Vec::with_capacity(angles.len());
+    // The turns added so far: the next raw angle is most likely as many turns on.
+    let mut offset = 0.0;
+    for &raw in angles {
+        let Some(&previous) = out.last() else {
+            out.push(raw);
+            continue;
+        };
+        let mut value = raw + offset;
+        while value - previous > PI {
+            value -= 2.0 * PI;
+            offset -= 2.0 * PI;
         }
+        while value - previous < -PI {
+            value += 2.0 * PI;
+            offset += 2.0 * PI;
+        }
+        out.push(value);
     }
+    out
 }

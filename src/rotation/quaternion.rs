@@ -287,12 +287,27 @@ pub fn quaternion_between(
         if d > 0.0 {
             return Ok((Quat::IDENTITY, VectorPairCase::Parallel));
         }
-        let least = v.iamin();
-        let e = Vector3::from_fn(|i, _| if i == least { 1.0 } else { 0.0 });
-        let n = v.cross(&e).normalize();
+        let n = perpendicular_axis(&v);
         return Ok((Quat { w: 0.0, x: n.x, y: n.y, z: n.z }, VectorPairCase::Antiparallel));
     }
     Ok((Quat::new_normalised(1.0 + d, c.x, c.y, c.z)?, VectorPairCase::General))
+}
+
+/// A unit axis ⟂ v, for the half turn of an antiparallel pair: v × e normalised, with e the
+/// coordinate axis least aligned with v, so |v × e| ≥ √(2/3) |v| and never small.
+///
+/// **Task** `antiparallel_axis` (`scripts/task.sh start antiparallel_axis`). `v` is a nonzero
+/// direction (any length; [`quaternion_between`] passes a unit vector). Return the unit vector
+/// v × e / |v × e|, where e is the coordinate axis (e_x, e_y or e_z) of v's smallest component
+/// in size, |v_i|, not in value: a negative component is not small for being negative. On a
+/// tie take the first of them (x before y before z), as `v.iamin()` does: for v = +x that is
+/// e_y, and the axis is +z. No errors (v = 0 has no perpendicular of its own: a NaN vector).
+/// Checked by `tests/tasks/rotation.rs` and the pinned answer of §1.4, whose antiparallel
+/// pair turns about it.
+pub fn perpendicular_axis(v: &Vector3<f64>) -> Vector3<f64> {
+    let least = v.iamin();
+    let e = Vector3::from_fn(|i, _| if i == least { 1.0 } else { 0.0 });
+    v.cross(&e).normalize()
 }
 // ANCHOR_END: between
 

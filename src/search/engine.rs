@@ -24,7 +24,9 @@ use std::collections::{BinaryHeap, VecDeque};
 use super::SearchSpace;
 #[cfg(test)]
 use super::rules::quantise;
-pub use super::rules::{Candidate, NO_PARENT, Outcome, Seen, open_list_order, relax, stack_push, walk_back};
+pub use super::rules::{
+    Candidate, NO_PARENT, Outcome, Seen, is_stale, open_list_order, path_cost, relax, stack_push, walk_back,
+};
 
 /// Which successor a depth-first search takes first.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -313,7 +315,7 @@ where
     while let Some(e) = store.pop() {
         let u = e.node as usize;
         // Stale entries: already expanded, or superseded by a cheaper one.
-        if state[u] == CLOSED || (improve && e.g != best_g[u]) {
+        if is_stale(seen(&state, &best_g, u), e.g, improve) {
             continue;
         }
         state[u] = CLOSED;
@@ -334,8 +336,11 @@ where
             frontier: Vec::new(),
         });
         if u == goal {
-            result.path = Some(walk_back(&parent, u));
-            result.cost = e.g;
+            let path = walk_back(&parent, u);
+            // The cost is the sum of the path's edges, as `SearchResult::cost` says. A walk-back
+            // is always made of the space's edges; were it not, the goal's g stands (never NaN).
+            result.cost = path_cost(space, &path).unwrap_or(e.g);
+            result.path = Some(path);
             if let (Some(t), Some(s)) = (trace.as_mut(), step) {
                 t.push(Step { frontier: snapshot(&store, &state, &best_g, improve, &key_of), ..s });
             }
@@ -408,29 +413,21 @@ fn snapshot(
         parent: (e.parent != NO_PARENT).then_some(e.parent as usize),
         value,
     };
+    let live = |e: &Entry| !is_stale(seen(state, best_g, e.node as usize), e.g, improve);
     match store {
         Store::Stack(s) => {
-            let mut seen = std::collections::HashSet::new();
+            let mut listed = std::collections::HashSet::new();
             s.iter()
                 .rev()
-                .filter(|e| state[e.node as usize] != CLOSED && seen.insert(e.node))
+                .filter(|e| live(e) && listed.insert(e.node))
                 .map(|e| entry(e, e.depth as f64))
                 .collect()
         }
-        Store::Queue(q) => {
-            q.iter().filter(|e| state[e.node as usize] != CLOSED).map(|e| entry(e, e.depth as f64)).collect()
-        }
+        Store::Queue(q) => q.iter().filter(|e| live(e)).map(|e| entry(e, e.depth as f64)).collect(),
         Store::Heap(h) => {
-            let mut live: Vec<Ranked> = h
-                .iter()
-                .filter(|r| {
-                    let u = r.entry.node as usize;
-                    state[u] != CLOSED && (!improve || r.entry.g == best_g[u])
-                })
-                .copied()
-                .collect();
-            live.sort_by(|a, b| b.cmp(a));
-            live.iter().map(|r| entry(&r.entry, key_of(r.entry.g, r.entry.node as usize))).collect()
+            let mut ranked: Vec<Ranked> = h.iter().filter(|r| live(&r.entry)).copied().collect();
+            ranked.sort_by(|a, b| b.cmp(a));
+            ranked.iter().map(|r| entry(&r.entry, key_of(r.entry.g, r.entry.node as usize))).collect()
         }
     }
 }

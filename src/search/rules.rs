@@ -1,10 +1,12 @@
 //! The rules of one search step, each a small function a student writes (the tasks of the Path
 //! planning chapter): what happens to a successor (`relax`, `stack_push`), which open-list entry
-//! comes out first (`open_list_order`), and the path from the parents (`walk_back`). The loop
-//! that calls them is [`super::engine::search`].
+//! comes out first (`open_list_order`) and which is left over (`is_stale`), and the path from the
+//! parents (`walk_back`) and what it costs (`path_cost`). The loop that calls them is
+//! [`super::engine::search`].
 
 use std::cmp::Ordering;
 
+use super::SearchSpace;
 use super::engine::Order;
 
 /// What happened to one successor of an expanded node.
@@ -86,6 +88,28 @@ pub fn relax(seen: Seen, g: f64, improve: bool) -> Outcome {
     }
 }
 
+/// Whether an entry taken from the frontier (or listed in its snapshot) is left over: its node
+/// is expanded, or a cheaper entry has replaced it. A heap cannot take an entry out from the
+/// middle, so a replaced one stays in it until it comes out, and is skipped then.
+///
+/// **Task** `stale_entry` (`scripts/task.sh start stale_entry`). The entry's node stands as
+/// `seen` now; `g` is the path cost the entry was pushed with; `improve` is the frontier's rule
+/// (true for Dijkstra and A*, whose entries [`relax`] replaces). Return `true` when the entry is
+/// stale and must be skipped: the node is `Closed` (expanded already, by this entry or another),
+/// or, with `improve`, it is `Open` with a g other than the entry's (a cheaper way replaced this
+/// entry; compare the two exactly: the g the node has is the pushed g of the entry that
+/// replaced it). Otherwise `false`: the entry is live, and without `improve` (stack, queue,
+/// greedy) an entry of an open node always is. `Unseen` cannot come out of a frontier (a node
+/// is seen from its first push on): `false`. Checked by `tests/tasks/search.rs` and every pinned
+/// trace of the chapter, whose loop skips with it and whose open lists list only live entries.
+pub fn is_stale(seen: Seen, g: f64, improve: bool) -> bool {
+    match seen {
+        Seen::Closed { .. } => true,
+        Seen::Open { g: current } => improve && g != current,
+        Seen::Unseen => false,
+    }
+}
+
 /// What depth-first search does with the successors of the node it expands, in the order they go
 /// onto the stack.
 ///
@@ -135,6 +159,32 @@ pub fn walk_back(parent: &[u32], goal: usize) -> Vec<usize> {
     }
     path.reverse();
     path
+}
+
+/// What a path costs: the sum of its edge costs, whatever the search that found it ranked by.
+///
+/// **Task** `path_cost` (`scripts/task.sh start path_cost`). `path` lists nodes of `space`, from
+/// the start to the goal; each step u → v must be an edge: v is one of u's successors, as
+/// `space.successors(u, visit)` lists them with `visit(v, cost)`. Return `Some` of the sum of the
+/// costs of its edges, added from the start on (0 for a path of one node, the start that is the
+/// goal); if u lists v more than once, count the cheapest of those edges. `None` when a step is
+/// not an edge of the space, and for an empty list (no path). Checked by `tests/tasks/search.rs`
+/// and every pinned trace of the chapter: its cost line is this sum of the path it prints.
+pub fn path_cost<S: SearchSpace>(space: &S, path: &[usize]) -> Option<f64> {
+    if path.is_empty() {
+        return None;
+    }
+    let mut total = 0.0;
+    for pair in path.windows(2) {
+        let mut cheapest: Option<f64> = None;
+        space.successors(pair[0], |v, c| {
+            if v == pair[1] && cheapest.is_none_or(|best| c < best) {
+                cheapest = Some(c);
+            }
+        });
+        total += cheapest?;
+    }
+    Some(total)
 }
 
 /// An entry of a priority frontier as [`open_list_order`] compares them.

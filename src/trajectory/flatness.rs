@@ -115,6 +115,41 @@ pub fn body_axes(a: [f64; 3], yaw: f64, gravity: f64) -> Result<(f64, Matrix3<f6
     Ok((norm, Matrix3::from_columns(&[x_b, y_b, z_b])))
 }
 
+/// The Z-X-Y angles put back together twice: the round trip and the report's last step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rebuilds {
+    /// Angle [rad] between R_B and Rz(ψ) Rx(φ) Ry(θ): 0 up to rounding when the angles are R_B's.
+    pub round_trip: f64,
+    /// The report's rebuild Rz(ψ) Ry(θ) Rx(φ), the same three numbers in the Z-Y-X product.
+    pub zyx: Matrix3<f64>,
+    /// Angle [rad] between R_B and that rebuild.
+    pub zyx_error: f64,
+}
+
+/// The two rebuilds of R_B from its Z-X-Y angles (ψ, φ, θ), and how far each is from R_B.
+///
+/// **Task** `zyx_rebuild` (`scripts/task.sh start zyx_rebuild`). Given the body axes `r` = R_B
+/// and the Z-X-Y angles `zxy` = [ψ, φ, θ] [rad] (yaw about z, roll about x, pitch about y, in the
+/// order `EulerSequence::ZXY.angles` returns them), return `Rebuilds`: `round_trip`, the angle
+/// [rad] between R_B and Rz(ψ) Rx(φ) Ry(θ); `zyx`, the report's rebuild Rz(ψ) Ry(θ) Rx(φ) with
+/// the same three numbers; and `zyx_error`, the angle [rad] between R_B and `zyx`. An angle
+/// between two orientations is `crate::rotation::orientation_distance`; a product of elementary
+/// rotations is `EulerSequence::matrix`, whose angles go in the order of its axes. The two
+/// products agree only when φ or θ is 0 (Rx and Ry do not commute), which is the erratum of
+/// §5.3. Errors: the `RotationError` of a non-finite angle. Every case of §5.3 with an attitude
+/// prints your three results. Checked by `tests/tasks/trajectory.rs` and the pinned answer of §5.3.
+pub fn rebuilds(r: &Matrix3<f64>, zxy: [f64; 3]) -> Result<Rebuilds, RotationError> {
+    let [psi, phi, theta] = zxy;
+    let round_trip = EulerSequence::ZXY.matrix([psi, phi, theta])?;
+    // ZYX takes its angles in its axes' order: ψ about z, θ about y, φ about x.
+    let zyx = EulerSequence::ZYX.matrix([psi, theta, phi])?;
+    Ok(Rebuilds {
+        round_trip: orientation_distance(r, &round_trip),
+        zyx_error: orientation_distance(r, &zyx),
+        zyx,
+    })
+}
+
 // ANCHOR: entry
 /// Report §5.3: the attitude, thrust and Z-X-Y angles for acceleration `a` [m/s²] and yaw ψ
 /// [rad], for a vehicle of `mass` [kg] under `gravity` [m/s²].
@@ -125,9 +160,8 @@ pub fn flat_attitude(a: [f64; 3], yaw: f64, mass: f64, gravity: f64) -> Result<F
         (r.column(0).into(), r.column(1).into(), r.column(2).into());
     let x_c = Vector3::new(yaw.cos(), yaw.sin(), 0.0);
     let zxy = EulerSequence::ZXY.angles(&r)?;
-    let [psi, phi, theta] = zxy.angles;
-    let round_trip = EulerSequence::ZXY.matrix([psi, phi, theta])?;
-    let zyx = EulerSequence::ZYX.matrix([psi, theta, phi])?;
+    // The round trip and the report's Z-Y-X rebuild of the same angles: rebuilds.
+    let rebuilt = rebuilds(&r, zxy.angles)?;
     // The report: r21 = y_B2, r01 = y_B0, r20 = x_B2, "etc." (r11 = y_B1, r22 = z_B2 for ψ, θ).
     let named = [
         ("r21", "y_B2", y_b.z),
@@ -158,9 +192,9 @@ pub fn flat_attitude(a: [f64; 3], yaw: f64, mass: f64, gravity: f64) -> Result<F
         y_b: arr(&y_b),
         z_b: arr(&z_b),
         rotation: rows(&r),
-        zxy_round_trip: orientation_distance(&r, &round_trip),
-        zyx_rebuild: rows(&zyx),
-        zyx_rebuild_error: orientation_distance(&r, &zyx),
+        zxy_round_trip: rebuilt.round_trip,
+        zyx_rebuild: rows(&rebuilt.zyx),
+        zyx_rebuild_error: rebuilt.zyx_error,
         zxy,
         index_checks,
     })

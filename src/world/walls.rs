@@ -25,6 +25,25 @@ impl GridMap {
     pub fn centre(&self, cell: [usize; 3]) -> [f64; 3] {
         std::array::from_fn(|a| self.origin[a] + self.cell_size * cell[a] as f64)
     }
+
+    /// The box a wall cell fills [m]: its corners with the smallest and the largest coordinates.
+    ///
+    /// **Task** `wall_box` (`scripts/task.sh start wall_box`). Return `(min, max)` [m] of the
+    /// wall cell `cell` = (i, j, k) of a maze laid out by this map: the cell is a square of side
+    /// `cell_size` [m] in x and y, centred on `origin + cell_size · (i, j, k)` (so cell (0, 0, 0)
+    /// is centred on `origin`, not cornered there). In a `flat` maze (one layer) the wall stands
+    /// from the ground, z = 0, up to `wall_height` [m], whatever the origin's height; in a 3D maze
+    /// it is a cube, its layer's slab of one `cell_size` centred on the cell's height. No errors:
+    /// the map was checked when it was read. Every wall of §6.1's two mazes and of §6.4's is laid
+    /// out by it, so the walls of the figures, each clearance and the nearest wall named in the
+    /// answers are yours. Checked by `tests/tasks/simulation.rs` and the pinned answers of §6.1
+    /// and §6.4.
+    pub fn cell_box(&self, cell: [usize; 3], flat: bool) -> ([f64; 3], [f64; 3]) {
+        let c = self.centre(cell);
+        let h = self.cell_size / 2.0;
+        let (zmin, zmax) = if flat { (0.0, self.wall_height) } else { (c[2] - h, c[2] + h) };
+        ([c[0] - h, c[1] - h, zmin], [c[0] + h, c[1] + h, zmax])
+    }
 }
 
 /// An axis-aligned box the vehicle must not touch.
@@ -84,10 +103,9 @@ impl Walls {
                 continue;
             }
             let cell = grid.cell(index);
-            let c = map.centre(cell);
-            let (zmin, zmax) = if flat { (0.0, map.wall_height) } else { (c[2] - h, c[2] + h) };
+            let (min, max) = map.cell_box(cell, flat);
             let name = if flat { format!("wall cell ({}, {})", cell[0], cell[1]) } else { format!("wall cell ({}, {}, {})", cell[0], cell[1], cell[2]) };
-            walls.push(Wall { name, min: [c[0] - h, c[1] - h, zmin], max: [c[0] + h, c[1] + h, zmax] });
+            walls.push(Wall { name, min, max });
         }
         // The inside of the maze: from the first cell's outer face to the last cell's.
         let lo: [f64; 3] = std::array::from_fn(|a| map.origin[a] - h);

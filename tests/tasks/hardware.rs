@@ -664,14 +664,15 @@ mod plane_crossing {
 
 mod wire_signs {
     use crate::close;
-    use uas::hardware::wire::{
-        FirmwareSetpoint, RpytPacket, firmware_decode, firmware_velocity_loop_tilt, library_arguments,
-    };
+    use uas::hardware::wire::{FirmwareSetpoint, RpytPacket, firmware_velocity_loop_tilt, library_arguments};
 
     /// What the firmware's attitude controller is asked for when our code passes these arguments:
-    /// through the library's packet and the firmware's decode (the thrust lock open).
+    /// through the library's packet and the firmware's decode (the thrust lock open). The decode
+    /// is written here as crtp_commander_rpyt.c has it (roll and pitch as they are, the yaw rate
+    /// negated), so that these checks hold whatever the task `firmware_decode` is doing.
     fn at_the_firmware(roll: f64, pitch: f64, yaw_rate: f64, thrust: u16) -> FirmwareSetpoint {
-        firmware_decode(&RpytPacket::from_library(&library_arguments(roll, pitch, yaw_rate, thrust)), false)
+        let p = RpytPacket::from_library(&library_arguments(roll, pitch, yaw_rate, thrust));
+        FirmwareSetpoint { roll: p.roll, pitch: p.pitch, yaw_rate: -p.yaw, thrust: p.thrust as f32 }
     }
 
     #[test]
@@ -720,5 +721,189 @@ mod wire_signs {
         close(s.pitch as f64, 2.0, 1e-6, "(φ, θ, ψ̇) = (3°, −2°, −45°/s): the firmware's pitch −θ [deg]");
         close(s.yaw_rate as f64, -45.0, 1e-6, "(φ, θ, ψ̇) = (3°, −2°, −45°/s): yaw rate [deg/s]");
         close(s.thrust as f64, 41_000.0, 0.0, "thrust 41000: the thrust passes as it is");
+    }
+}
+
+mod firmware_decode {
+    use crate::close;
+    use uas::hardware::wire::{FirmwareSetpoint, RpytPacket, firmware_decode};
+
+    fn packet(roll: f32, pitch: f32, yaw: f32, thrust: u16) -> RpytPacket {
+        RpytPacket { roll, pitch, yaw, thrust }
+    }
+
+    #[track_caller]
+    fn thrust_is(thrust: u16, locked: bool, want: f32, what: &str) {
+        let got = firmware_decode(&packet(0.0, 0.0, 0.0, thrust), locked).thrust;
+        close(
+            got as f64,
+            want as f64,
+            0.0,
+            &format!("packet thrust {thrust}, {what}: the firmware's thrust [PWM]"),
+        );
+    }
+
+    #[test]
+    fn roll_and_pitch_pass_and_the_yaw_rate_is_inverted() {
+        let got = firmware_decode(&packet(3.0, -2.0, 45.0, 30_000), false);
+        let want = FirmwareSetpoint { roll: 3.0, pitch: -2.0, yaw_rate: -45.0, thrust: 30_000.0 };
+        let what = "packet (roll 3°, pitch −2°, yaw 45°/s, thrust 30000), lock open";
+        close(got.roll as f64, want.roll as f64, 0.0, &format!("{what}: attitude.roll [deg], as it is"));
+        close(got.pitch as f64, want.pitch as f64, 0.0, &format!("{what}: attitude.pitch [deg], as it is"));
+        close(
+            got.yaw_rate as f64,
+            want.yaw_rate as f64,
+            0.0,
+            &format!(
+                "{what}: attitudeRate.yaw [deg/s], the packet's negated (legacy rate input is inverted)"
+            ),
+        );
+        close(got.thrust as f64, want.thrust as f64, 0.0, &format!("{what}: thrust [PWM], as it is"));
+    }
+
+    #[test]
+    fn a_clockwise_packet_yaw_asks_for_a_counter_clockwise_turn() {
+        // The packet our wire sends for ψ̇ = +30°/s (counter-clockwise) carries −30.
+        let got = firmware_decode(&packet(0.0, 0.0, -30.0, 30_000), false);
+        close(
+            got.yaw_rate as f64,
+            30.0,
+            0.0,
+            "packet yaw −30°/s: attitudeRate.yaw [deg/s], +30 (counter-clockwise positive)",
+        );
+    }
+
+    #[test]
+    fn below_the_idle_thrust_the_motors_stay_off() {
+        thrust_is(0, false, 0.0, "lock open: motors off");
+        thrust_is(999, false, 0.0, "lock open, below MIN_THRUST 1000: motors off");
+        thrust_is(1_000, false, 1_000.0, "lock open, exactly MIN_THRUST 1000: it flies");
+    }
+
+    #[test]
+    fn above_the_cap_the_thrust_is_capped() {
+        thrust_is(60_000, false, 60_000.0, "lock open, exactly MAX_THRUST 60000");
+        thrust_is(60_001, false, 60_000.0, "lock open, above MAX_THRUST 60000: capped");
+        thrust_is(65_535, false, 60_000.0, "lock open, the largest u16: capped at MAX_THRUST 60000");
+    }
+
+    #[test]
+    fn a_closed_lock_keeps_the_motors_off_but_decodes_the_attitude() {
+        thrust_is(30_000, true, 0.0, "lock closed: motors off whatever the packet asks");
+        let got = firmware_decode(&packet(1.5, 2.5, 10.0, 30_000), true);
+        close(got.roll as f64, 1.5, 0.0, "lock closed, packet roll 1.5°: attitude.roll [deg], decoded still");
+        close(
+            got.pitch as f64,
+            2.5,
+            0.0,
+            "lock closed, packet pitch 2.5°: attitude.pitch [deg], decoded still",
+        );
+        close(
+            got.yaw_rate as f64,
+            -10.0,
+            0.0,
+            "lock closed, packet yaw 10°/s: attitudeRate.yaw [deg/s], decoded (negated) still",
+        );
+    }
+}
+
+mod firmware_pid {
+    use crate::close;
+    use uas::hardware::firmware::pid::{FirmwarePid, FirmwarePidGains};
+
+    fn pid(kp: f32, ki: f32, kd: f32, integration_limit: f32, dt: f32) -> FirmwarePid {
+        FirmwarePid::new(FirmwarePidGains { kp, ki, kd, integration_limit }, dt)
+    }
+
+    #[track_caller]
+    fn output_is(got: f32, want: f32, what: &str) {
+        close(got as f64, want as f64, 1e-5, &format!("{what}: the PID's output"));
+    }
+
+    #[test]
+    fn the_proportional_term_is_kp_times_the_error() {
+        let mut p = pid(2.0, 0.0, 0.0, 0.0, 0.5);
+        p.reset(1.0);
+        p.set_desired(3.0);
+        output_is(p.update(1.0, false), 4.0, "K_p = 2, desired 3, measured 1 (unchanged): 2 · (3 − 1)");
+    }
+
+    #[test]
+    fn the_integral_counts_this_sample_and_is_held_to_its_limit() {
+        let mut p = pid(0.0, 1.0, 0.0, 0.8, 0.5);
+        p.set_desired(1.0);
+        output_is(
+            p.update(0.0, false),
+            0.5,
+            "K_i = 1, dt = 0.5 s, error 1, first sample: the integral 1 · 0.5 is in it already",
+        );
+        output_is(
+            p.update(0.0, false),
+            0.8,
+            "K_i = 1, dt = 0.5 s, error 1, second sample: integral 1.0 held to its limit 0.8",
+        );
+        let mut free = pid(0.0, 1.0, 0.0, 0.0, 0.5);
+        free.set_desired(1.0);
+        for (k, want) in [(1, 0.5), (2, 1.0), (3, 1.5)] {
+            output_is(
+                free.update(0.0, false),
+                want,
+                &format!("K_i = 1, dt = 0.5 s, error 1, integration limit 0 (none), sample {k}"),
+            );
+        }
+    }
+
+    #[test]
+    fn the_derivative_is_of_the_measurement_not_of_the_error() {
+        let mut p = pid(0.0, 0.0, 1.0, 0.0, 0.5);
+        p.reset(1.0);
+        p.set_desired(5.0);
+        output_is(p.update(2.0, false), -2.0, "K_d = 1, dt = 0.5 s, measured 1 → 2: −(2 − 1) / 0.5");
+        p.set_desired(100.0);
+        output_is(
+            p.update(2.0, false),
+            0.0,
+            "K_d = 1, the desired value jumps 5 → 100, measured 2 again: no derivative kick",
+        );
+        let mut zero_dt = pid(1.0, 0.0, 1.0, 0.0, 0.0);
+        zero_dt.reset(2.0);
+        zero_dt.set_desired(3.0);
+        output_is(
+            zero_dt.update(2.0, false),
+            1.0,
+            "K_p = K_d = 1, dt = 0, measured 2 unchanged: the derivative 0/0 is NaN and counts 0, K_p · 1 remains",
+        );
+    }
+
+    #[test]
+    fn the_output_is_held_to_its_limit_and_zero_means_none() {
+        let mut p = pid(10.0, 0.0, 0.0, 0.0, 0.5);
+        p.set_output_limit(3.0);
+        p.set_desired(1.0);
+        output_is(p.update(0.0, false), 3.0, "K_p = 10, error 1, output limit 3: 10 held to 3");
+        output_is(p.update(2.0, false), -3.0, "K_p = 10, error −1, output limit 3: −10 held to −3");
+        p.set_output_limit(0.0);
+        output_is(p.update(2.0, false), -10.0, "K_p = 10, error −1, output limit 0 (none)");
+    }
+
+    #[test]
+    fn a_yaw_angle_wraps_its_error_and_its_change() {
+        // From 179° to −178°: the heading moved +3° across ±180°; the error −179 − (−178) = −1°.
+        let mut p = pid(1.0, 0.0, 0.5, 0.0, 0.5);
+        p.reset(179.0);
+        p.set_desired(-179.0);
+        output_is(
+            p.update(-178.0, true),
+            -4.0,
+            "yaw angle 179° → −178°, desired −179°, K_p = 1, K_d = 0.5, dt = 0.5 s: −1 + 0.5 · (−3 / 0.5)",
+        );
+        let mut plain = pid(1.0, 0.0, 0.5, 0.0, 0.5);
+        plain.reset(179.0);
+        plain.set_desired(-179.0);
+        output_is(
+            plain.update(-178.0, false),
+            356.0,
+            "the same numbers, not a yaw angle (nothing wrapped): −1 + 0.5 · (357 / 0.5)",
+        );
     }
 }

@@ -475,3 +475,69 @@ mod vertical_closed_form {
         close(c.psi, 4.5 * acc, 1e-12, "ψ(3 s) = τz / Izz · t²/2 [rad]");
     }
 }
+
+mod unwrap_angles {
+    use crate::close;
+    use std::f64::consts::PI;
+    use uas::model::simulate::unwrap_angles;
+
+    /// An angle as atan2 reads it back from a rotation: in (−π, π].
+    fn wrapped(a: f64) -> f64 {
+        a.sin().atan2(a.cos())
+    }
+
+    #[track_caller]
+    fn continuous(raw: &[f64], want: &[f64], what: &str) {
+        let got = unwrap_angles(raw);
+        assert!(
+            got.len() == want.len(),
+            "{what}: got {} angles for {} samples, expected one per sample",
+            got.len(),
+            raw.len()
+        );
+        for (k, (&g, &w)) in got.iter().zip(want).enumerate() {
+            close(g, w, 1e-12, &format!("{what}: the continuous angle at sample {k} [rad]"));
+        }
+    }
+
+    #[test]
+    fn a_steady_spin_keeps_counting_turns() {
+        for (rate, name) in [(1.0, "+1"), (-1.0, "−1"), (3.0, "+3")] {
+            let truth: Vec<f64> = (0..=10).map(|k| rate * k as f64).collect();
+            let raw: Vec<f64> = truth.iter().map(|&a| wrapped(a)).collect();
+            continuous(&raw, &truth, &format!("a spin of {name} rad per sample, read back in (−π, π]"));
+        }
+    }
+
+    #[test]
+    fn one_crossing_of_pi_either_way() {
+        continuous(
+            &[3.0, -3.0],
+            &[3.0, 2.0 * PI - 3.0],
+            "3 rad, then −3 rad read back: on past π, to 2π − 3",
+        );
+        continuous(
+            &[-3.0, 3.0],
+            &[-3.0, 3.0 - 2.0 * PI],
+            "−3 rad, then 3 rad read back: on past −π, to 3 − 2π",
+        );
+    }
+
+    #[test]
+    fn a_spin_that_comes_back() {
+        // 0, 2, 4, 2, 0 rad: 4 rad is read back as 4 − 2π, and the way back undoes the turn.
+        continuous(
+            &[0.0, 2.0, 4.0 - 2.0 * PI, 2.0, 0.0],
+            &[0.0, 2.0, 4.0, 2.0, 0.0],
+            "a turn to 4 rad and back",
+        );
+    }
+
+    #[test]
+    fn small_steps_and_the_first_sample_stay_as_they_are() {
+        continuous(&[0.1, -0.2, 0.3, 3.0], &[0.1, -0.2, 0.3, 3.0], "steps all below π: no turn added");
+        continuous(&[0.0, PI], &[0.0, PI], "a step of exactly π stays");
+        continuous(&[3.1], &[3.1], "one sample: the first angle as it is");
+        continuous(&[], &[], "no samples");
+    }
+}

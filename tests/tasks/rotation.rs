@@ -552,6 +552,59 @@ mod shortest_arc {
     }
 }
 
+mod antiparallel_axis {
+    use crate::close;
+    use nalgebra::Vector3;
+    use uas::rotation::quaternion::perpendicular_axis;
+
+    #[track_caller]
+    fn axis(v: Vector3<f64>, want: Vector3<f64>, what: &str) {
+        let got = perpendicular_axis(&v);
+        for (i, c) in ["x", "y", "z"].iter().enumerate() {
+            close(got[i], want[i], 1e-12, &format!("v = {:?}: the axis's {c} ({what})", v.as_slice()));
+        }
+    }
+
+    #[test]
+    fn on_the_coordinate_axes_the_first_tie_wins() {
+        axis(Vector3::x(), Vector3::z(), "y and z tie at 0, take e_y: x × y = +z");
+        axis(-Vector3::x(), -Vector3::z(), "e_y again: (−x) × y = −z");
+        axis(Vector3::y(), -Vector3::z(), "x and z tie, take e_x: y × x = −z");
+        axis(Vector3::z(), Vector3::y(), "x and y tie, take e_x: z × x = +y");
+    }
+
+    #[test]
+    fn the_smallest_component_in_size_not_in_value() {
+        // |0.28| is the smallest size; −0.768 is only the smallest value.
+        axis(
+            Vector3::new(0.576, -0.768, 0.28),
+            Vector3::new(-0.8, -0.6, 0.0),
+            "e = e_z: v × e_z = (v_y, −v_x, 0) = (−0.768, −0.576, 0), over its length 0.96",
+        );
+        axis(
+            Vector3::new(0.6, 0.8, 0.0),
+            Vector3::new(0.8, -0.6, 0.0),
+            "the data file's antiparallel pair: e = e_z, v × e_z = (0.8, −0.6, 0)",
+        );
+    }
+
+    #[test]
+    fn any_length_gives_a_unit_axis_perpendicular_to_v() {
+        axis(Vector3::new(0.0, 0.0, 2.0), Vector3::y(), "e = e_x: (0, 0, 2) × x = (0, 2, 0), normalised");
+        for v in [Vector3::new(3.0, -4.0, 12.0), Vector3::new(-1.0, 1.0, 1.0), Vector3::new(1e-3, 0.0, -1e-3)]
+        {
+            let n = perpendicular_axis(&v);
+            close(
+                n.norm(),
+                1.0,
+                1e-12,
+                &format!("v = {:?}: |axis| (it must be a unit vector)", v.as_slice()),
+            );
+            close(n.dot(&v), 0.0, 1e-12, &format!("v = {:?}: axis · v (the axis must be ⟂ v)", v.as_slice()));
+        }
+    }
+}
+
 mod rotate_two_cross {
     use crate::close;
     use std::f64::consts::FRAC_1_SQRT_2;

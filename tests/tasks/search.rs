@@ -160,6 +160,95 @@ mod relax {
     }
 }
 
+mod stale_entry {
+    use uas::search::engine::{Seen, is_stale};
+
+    #[track_caller]
+    fn expect(seen: Seen, g: f64, improve: bool, want: bool, what: &str) {
+        let got = is_stale(seen, g, improve);
+        let word = |b: bool| if b { "stale (skip it)" } else { "live (take it)" };
+        assert!(
+            got == want,
+            "{what}: is_stale({seen:?}, entry g = {g}, improve = {improve}) said {}, expected {}",
+            word(got),
+            word(want)
+        );
+    }
+
+    #[test]
+    fn an_entry_of_an_expanded_node_is_stale() {
+        expect(
+            Seen::Closed { g: 7.0 },
+            9.8,
+            true,
+            true,
+            "s6 was expanded with g = 7; its older entry with g = 9.8 comes out of the heap",
+        );
+        expect(
+            Seen::Closed { g: 7.0 },
+            7.0,
+            true,
+            true,
+            "s6 was expanded with g = 7 and another entry with g = 7 comes out: it is expanded already",
+        );
+        expect(
+            Seen::Closed { g: 2.0 },
+            2.0,
+            false,
+            true,
+            "breadth-first (improve = false): s6 is expanded, an entry of it comes out again",
+        );
+    }
+
+    #[test]
+    fn a_replaced_entry_is_stale_under_improve() {
+        expect(
+            Seen::Open { g: 7.0 },
+            9.8,
+            true,
+            true,
+            "Dijkstra: s6 was pushed with g = 9.8, then replaced by a way of g = 7; the entry with 9.8 is left over",
+        );
+        expect(
+            Seen::Open { g: 3.0 },
+            4.5,
+            true,
+            true,
+            "A*: s6 now has g = 3; its entry pushed with g = 4.5 is left over",
+        );
+    }
+
+    #[test]
+    fn the_entry_a_node_holds_is_live() {
+        expect(
+            Seen::Open { g: 7.0 },
+            7.0,
+            true,
+            false,
+            "Dijkstra: s6 waits with g = 7 and this is its entry with g = 7: expand it",
+        );
+        expect(Seen::Open { g: 0.0 }, 0.0, true, false, "the start's entry, g = 0: expand it");
+    }
+
+    #[test]
+    fn without_improve_an_open_node_is_live() {
+        expect(
+            Seen::Open { g: 5.0 },
+            9.8,
+            false,
+            false,
+            "a stack (improve = false): s6 is open with its newest g = 5; an entry with g = 9.8 is not left over",
+        );
+        expect(
+            Seen::Open { g: 3.0 },
+            3.0,
+            false,
+            false,
+            "breadth-first or greedy (improve = false): s6's one entry, g = 3",
+        );
+    }
+}
+
 mod stack_push {
     use uas::search::engine::{Seen, stack_push};
     use uas::search::{Order, Outcome};
@@ -254,6 +343,84 @@ mod walk_back {
     fn the_start_alone_when_it_is_the_goal() {
         let parent = [NO_PARENT, 0, 0];
         same!(walk_back(&parent, 0), [0], "the goal s0 is the start: the path is [s0] alone");
+    }
+}
+
+mod path_cost {
+    use crate::close;
+    use uas::search::SearchSpace;
+    use uas::search::engine::path_cost;
+
+    /// Four nodes, one-way edges (from, to, cost); 1 → 3 twice, the cheaper listed second, and
+    /// 3 → 1 twice, the cheaper listed first.
+    struct Roads;
+    const EDGES: [(usize, usize, f64); 9] = [
+        (0, 1, 1.5),
+        (1, 2, 2.25),
+        (2, 3, 0.5),
+        (0, 2, 4.0),
+        (2, 0, 4.0),
+        (1, 3, 7.0),
+        (1, 3, 6.0),
+        (3, 1, 2.0),
+        (3, 1, 5.0),
+    ];
+    impl SearchSpace for Roads {
+        fn node_count(&self) -> usize {
+            4
+        }
+        fn successors(&self, node: usize, mut visit: impl FnMut(usize, f64)) {
+            for &(u, v, c) in &EDGES {
+                if u == node {
+                    visit(v, c);
+                }
+            }
+        }
+        fn heuristic(&self, _node: usize) -> f64 {
+            0.0
+        }
+        fn name(&self, node: usize) -> String {
+            format!("s{node}")
+        }
+    }
+
+    #[track_caller]
+    fn costs(path: &[usize], want: f64, what: &str) {
+        match path_cost(&Roads, path) {
+            Some(got) => close(got, want, 1e-12, &format!("path {path:?}: its cost ({what})")),
+            None => panic!("path {path:?}: got None, expected the cost {want} ({what})"),
+        }
+    }
+
+    #[track_caller]
+    fn no_cost(path: &[usize], what: &str) {
+        let got = path_cost(&Roads, path);
+        assert!(got.is_none(), "path {path:?}: got {got:?}, expected None ({what})");
+    }
+
+    #[test]
+    fn the_edge_costs_add_up() {
+        costs(&[0, 1, 2, 3], 4.25, "1.5 + 2.25 + 0.5, three edges");
+        costs(&[0, 2, 3], 4.5, "4 + 0.5: fewer edges, dearer roads");
+        costs(&[0, 2, 0, 1], 9.5, "4 + 4 + 1.5: a road driven twice counts twice");
+    }
+
+    #[test]
+    fn one_node_costs_nothing_and_no_path_has_no_cost() {
+        costs(&[2], 0.0, "the start is the goal: no edge, cost 0");
+        no_cost(&[], "an empty list is no path");
+    }
+
+    #[test]
+    fn a_step_that_is_no_edge_has_no_cost() {
+        no_cost(&[0, 3], "s0 and s3 are not neighbours");
+        no_cost(&[0, 1, 2, 3, 2], "the roads are one-way here: 2 → 3 is an edge, 3 → 2 is not");
+    }
+
+    #[test]
+    fn the_cheapest_of_two_parallel_edges() {
+        costs(&[0, 1, 3], 7.5, "1.5 + 6: s1 lists s3 twice, at 7 and then at 6, and the cheaper counts");
+        costs(&[3, 1], 2.0, "s3 lists s1 twice, at 2 and then at 5: the cheaper counts, listed first or not");
     }
 }
 

@@ -60,6 +60,89 @@ mod waypoint_switch {
     }
 }
 
+mod wall_box {
+    use uas::world::GridMap;
+
+    #[track_caller]
+    fn box_is(map: GridMap, cell: [usize; 3], flat: bool, want: ([f64; 3], [f64; 3]), what: &str) {
+        let got = map.cell_box(cell, flat);
+        for (corner, g, w) in [("min", got.0, want.0), ("max", got.1, want.1)] {
+            for (axis, name) in ["x", "y", "z"].iter().enumerate() {
+                assert!(
+                    (g[axis] - w[axis]).abs() <= 1e-12,
+                    "{what}: {name} of the {corner} corner of cell {cell:?}: got {} m, expected {} m (boxes: got {got:?}, expected {want:?})",
+                    g[axis],
+                    w[axis]
+                );
+            }
+        }
+    }
+
+    const UNIT: GridMap = GridMap { cell_size: 1.0, origin: [0.0, 0.0, 1.0], wall_height: 2.0 };
+
+    #[test]
+    fn a_flat_wall_is_centred_on_its_cell_and_stands_on_the_ground() {
+        box_is(
+            UNIT,
+            [2, 3, 0],
+            true,
+            ([1.5, 2.5, 0.0], [2.5, 3.5, 2.0]),
+            "flat maze, 1 m cells, cell (0, 0) centred at (0, 0, 1), walls 2 m high from the ground: centre (2, 3), half a cell each side",
+        );
+        box_is(
+            UNIT,
+            [0, 0, 0],
+            true,
+            ([-0.5, -0.5, 0.0], [0.5, 0.5, 2.0]),
+            "cell (0, 0) is centred on the origin",
+        );
+    }
+
+    #[test]
+    fn the_origin_and_the_cell_size_scale_and_shift_it() {
+        let map = GridMap { cell_size: 2.0, origin: [1.0, -1.0, 0.5], wall_height: 3.0 };
+        box_is(
+            map,
+            [0, 2, 0],
+            true,
+            ([0.0, 2.0, 0.0], [2.0, 4.0, 3.0]),
+            "flat maze, 2 m cells, cell (0, 0) centred at (1, −1, 0.5), walls 3 m high: centre (1, 3), 1 m each side, z from the ground to 3 m",
+        );
+    }
+
+    #[test]
+    fn a_layer_of_a_three_dimensional_maze_is_a_slab_one_cell_high() {
+        let map = GridMap { cell_size: 1.0, origin: [0.0, 0.0, 0.5], wall_height: 1.0 };
+        box_is(
+            map,
+            [1, 2, 3],
+            false,
+            ([0.5, 1.5, 3.0], [1.5, 2.5, 4.0]),
+            "3D maze, 1 m cells, layer 0 centred at z = 0.5 m: layer 3 is the slab from 3 m to 4 m",
+        );
+        let tall = GridMap { wall_height: 7.0, ..map };
+        box_is(
+            tall,
+            [0, 0, 0],
+            false,
+            ([-0.5, -0.5, 0.0], [0.5, 0.5, 1.0]),
+            "3D maze: wall_height is not used, layer 0 is the slab from 0 to 1 m",
+        );
+    }
+
+    #[test]
+    fn a_cube_of_a_larger_maze_keeps_its_side() {
+        let map = GridMap { cell_size: 0.5, origin: [0.25, 0.25, 0.25], wall_height: 0.0 };
+        box_is(
+            map,
+            [4, 0, 1],
+            false,
+            ([2.0, 0.0, 0.5], [2.5, 0.5, 1.0]),
+            "3D maze of 0.5 m cells centred at (0.25, 0.25, 0.25) + 0.5 (i, j, k): a 0.5 m cube",
+        );
+    }
+}
+
 mod exact_tilts {
     use crate::close;
     use uas::mission::tracking::exact_tilts;

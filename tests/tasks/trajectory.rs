@@ -448,6 +448,120 @@ mod flat_body_axes {
     }
 }
 
+mod zyx_rebuild {
+    use crate::close;
+    use nalgebra::Matrix3;
+    use uas::trajectory::flatness::{Rebuilds, rebuilds};
+
+    #[track_caller]
+    fn rebuilt(r: &Matrix3<f64>, zxy: [f64; 3], what: &str) -> Rebuilds {
+        rebuilds(r, zxy).unwrap_or_else(|e| panic!("{what}: expected the rebuilds, got the error {e}"))
+    }
+
+    #[track_caller]
+    fn zyx_is(got: &Rebuilds, want: [[f64; 3]; 3], what: &str) {
+        for (i, row) in want.iter().enumerate() {
+            for (j, w) in row.iter().enumerate() {
+                close(
+                    got.zyx[(i, j)],
+                    *w,
+                    1e-12,
+                    &format!("{what}: entry ({i}, {j}) of the rebuild Rz(ψ) Ry(θ) Rx(φ)"),
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_yaw_alone_comes_back_unchanged() {
+        let (c, s) = (3f64.sqrt() / 2.0, 0.5);
+        let rz = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]];
+        let r = Matrix3::from_fn(|i, j| rz[i][j]);
+        let got = rebuilt(&r, [std::f64::consts::FRAC_PI_6, 0.0, 0.0], "R_B = Rz(30°), angles (30°, 0, 0)");
+        zyx_is(&got, rz, "R_B = Rz(30°), angles (30°, 0, 0)");
+        close(
+            got.round_trip,
+            0.0,
+            1e-9,
+            "R_B = Rz(30°): round trip angle [rad] between R_B and Rz(ψ) Rx(φ) Ry(θ)",
+        );
+        close(got.zyx_error, 0.0, 1e-9, "R_B = Rz(30°): angle [rad] between R_B and the Z-Y-X rebuild");
+    }
+
+    #[test]
+    fn a_roll_alone_turns_about_x_and_a_pitch_alone_about_y() {
+        let (c, s) = (0.4f64.cos(), 0.4f64.sin());
+        let rx = [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]];
+        let got =
+            rebuilt(&Matrix3::from_fn(|i, j| rx[i][j]), [0.0, 0.4, 0.0], "angles (ψ, φ, θ) = (0, 0.4, 0)");
+        zyx_is(&got, rx, "angles (ψ, φ, θ) = (0, 0.4, 0): the roll φ turns about x");
+        close(
+            got.zyx_error,
+            0.0,
+            1e-9,
+            "roll alone: angle [rad] between R_B = Rx(0.4) and the Z-Y-X rebuild",
+        );
+        let ry = [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]];
+        let got =
+            rebuilt(&Matrix3::from_fn(|i, j| ry[i][j]), [0.0, 0.0, 0.4], "angles (ψ, φ, θ) = (0, 0, 0.4)");
+        zyx_is(&got, ry, "angles (ψ, φ, θ) = (0, 0, 0.4): the pitch θ turns about y");
+        close(
+            got.zyx_error,
+            0.0,
+            1e-9,
+            "pitch alone: angle [rad] between R_B = Ry(0.4) and the Z-Y-X rebuild",
+        );
+    }
+
+    #[test]
+    fn a_roll_and_a_pitch_together_do_not_commute() {
+        // φ = θ = 90°: Rx Ry takes x to y, y to z, z to x; Ry Rx takes x to −z, y to x, z to −y.
+        let r = Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0);
+        let q = std::f64::consts::FRAC_PI_2;
+        let what = "R_B = Rx(90°) Ry(90°), angles (0, 90°, 90°)";
+        let got = rebuilt(&r, [0.0, q, q], what);
+        close(
+            got.round_trip,
+            0.0,
+            1e-9,
+            &format!("{what}: round trip angle [rad] (R_B is the Z-X-Y product)"),
+        );
+        zyx_is(&got, [[0.0, 1.0, 0.0], [0.0, 0.0, -1.0], [-1.0, 0.0, 0.0]], what);
+        close(
+            got.zyx_error,
+            2.0 * std::f64::consts::FRAC_PI_3,
+            1e-9,
+            &format!("{what}: angle [rad] between R_B and Ry(90°) Rx(90°), tr = 0 so 120°"),
+        );
+    }
+
+    #[test]
+    fn both_angles_are_measured_from_r_b() {
+        // Angles that are not R_B's: each rebuild is Rz(0.3), 0.3 rad from R_B = I.
+        let got = rebuilt(&Matrix3::identity(), [0.3, 0.0, 0.0], "R_B = I, angles (0.3, 0, 0)");
+        close(
+            got.round_trip,
+            0.3,
+            1e-9,
+            "R_B = I, angles (0.3, 0, 0): round trip angle [rad] between R_B and Rz(0.3)",
+        );
+        close(
+            got.zyx_error,
+            0.3,
+            1e-9,
+            "R_B = I, angles (0.3, 0, 0): angle [rad] between R_B and the rebuild Rz(0.3)",
+        );
+    }
+
+    #[test]
+    fn a_non_finite_angle_is_an_error() {
+        assert!(
+            rebuilds(&Matrix3::identity(), [0.0, f64::NAN, 0.0]).is_err(),
+            "angles (0, NaN, 0): expected the RotationError of a non-finite Euler angle, got rebuilds"
+        );
+    }
+}
+
 mod segment_lookup {
     use crate::close;
     use uas::trajectory::PiecewiseTrajectory;

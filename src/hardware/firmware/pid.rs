@@ -55,6 +55,20 @@ impl FirmwarePid {
 
     /// `pidUpdate(pid, measured, isYawAngle)`: the output for `measured`; a yaw angle's error and
     /// change are wrapped into ±180°.
+    ///
+    /// **Task** `firmware_pid` (`scripts/task.sh start firmware_pid`). One sample of the
+    /// firmware's PID object, as `pid.c` computes it in f32: `measured` is the measurement (in
+    /// the loop's unit: m, m/s, deg or deg/s), `self.desired` the setpoint, `self.dt` [s] the
+    /// period, `self.gains` the gains. The error is desired − measured; the derivative is of the
+    /// measurement, not of the error, −(measured − previous measurement) / dt, and counts 0 when it
+    /// is NaN; the integral advances by error · dt *before* it is used, and is then held to
+    /// ±`integration_limit` unless that is 0 (no limit). The output is K_p · error + K_d ·
+    /// derivative + K_i · integral, added in that order, then held to ±`output_limit` unless that
+    /// is 0. With `is_yaw_angle` the error and −(measured − previous) are each wrapped into
+    /// [−180°, 180°] (by ±360° once) before use. Store `measured` as the previous measurement for
+    /// the next sample. No errors. Every PID of the ported firmware (its position, velocity,
+    /// attitude and rate loops) is this one, so both flights of the onboard comparison are yours.
+    /// Checked by `tests/tasks/hardware.rs` and the onboard comparison's answer.
     pub fn update(&mut self, measured: f32, is_yaw_angle: bool) -> f32 {
         let wrap = |v: f32| {
             if !is_yaw_angle {
