@@ -88,6 +88,22 @@ fn airframes_answer_is_pinned() {
     }
 }
 
+/// Issue 30, class 4: a hover hold that never held (k = 1e3 N s²: the aircraft climbs to 5e10 m)
+/// printed its altitude as a result, "within 2 % of the step from t = (never) s"; it is a failure.
+#[test]
+fn a_hover_hold_that_never_holds_is_a_failure() {
+    let good = std::fs::read_to_string(uas::cli::bundled_data("crazyflie.toml")).unwrap();
+    let line = good.lines().find(|l| l.starts_with("thrust_coefficient =")).expect("k in the file");
+    let path = common::scratch_dir("hold_never_holds").join("airframe.toml");
+    std::fs::write(&path, good.replace(line, "thrust_coefficient = 1e3")).unwrap();
+    let text = fly_airframes(&[Vehicle::load(&path).unwrap()]).unwrap().to_string();
+    assert!(
+        text.contains("hover hold FAILED: z = ") && text.contains("it never stayed within 2 %"),
+        "{text}"
+    );
+    assert!(!text.contains("(never)"), "{text}");
+}
+
 // ---- vehicle and rotor conventions ----
 
 #[test]

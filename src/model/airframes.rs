@@ -140,6 +140,19 @@ impl fmt::Display for AirframeReport {
             }
             let run = &flight.run;
             match &run.outcome {
+                Outcome::Completed if settling_time(run).is_none() => {
+                    // Issue 30, class 4: a hold that never held printed z = 51222342194.273949 m
+                    // as a result, "within 2 % of the step from t = (never) s".
+                    let last = run.log.len() - 1;
+                    let z = run.log.row(last)[run.log.index("z").expect("logged channel")];
+                    writeln!(
+                        f,
+                        "  hover hold FAILED: z = {} m at t = {} s, {} m asked; it never stayed within 2 % of the step",
+                        crate::data::shown(z),
+                        fixed(run.log.times[last], 1),
+                        crate::data::shown(HOVER_REFERENCE[0])
+                    )?;
+                }
                 Outcome::Completed => {
                     let last = run.log.len() - 1;
                     let at = |c: &str| run.log.row(last)[run.log.index(c).expect("logged channel")];
