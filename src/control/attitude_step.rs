@@ -11,13 +11,14 @@ use serde::{Deserialize, Serialize};
 use super::attitude::{AttitudeController, AttitudeSettings};
 use super::flight::{ModelKind, fly, step_reference};
 use super::metrics::{StepMetrics, step_metrics};
+use super::metrics_table::{ChannelMetrics, METRICS_HEADER, scale_of, write_metrics_row, write_outcome};
 use super::poles::{ContinuousLoop, POLE_RESOLUTION, Poles, closed_loop_poles};
 use super::slow_tail::{SlowTail, TailPrediction, write_slow_tails};
 use super::spec::{LoopSpec, PidSpec, attitude_settings, resolvable_step};
 use crate::data::{DataError, DataFile, check_names, require_finite};
 use crate::fixed::{bound, fixed};
 use crate::model::{EulerState, Vehicle};
-use crate::sim::{ClosedLoopRun, Eigenvalue, Outcome, SimulationError};
+use crate::sim::{ClosedLoopRun, Eigenvalue, SimulationError};
 
 /// One step as the data file gives it: the references, angles in degrees; missing ones are 0.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -126,17 +127,6 @@ const CHANNELS: [(&str, &str, f64); 4] = [
     ("yaw ψ", "ψ", 180.0 / std::f64::consts::PI),
     ("altitude z", "z", 1.0),
 ];
-
-/// The metrics of one stepped channel of a run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ChannelMetrics {
-    /// Log channel ("φ", "θ", "ψ", "z").
-    pub channel: String,
-    /// The step's reference (SI: rad for angles, m for z).
-    pub reference: f64,
-    /// `None` when the run stopped before it had two samples.
-    pub metrics: Option<StepMetrics>,
-}
 
 /// One step on one model. Serialises without the run's log (its [`RunSummary`](crate::sim::RunSummary)):
 /// the answer the tables show; [`AttitudeStepStudy::responses`] has the samples.
@@ -320,55 +310,6 @@ fn tail_predictions(problem: &AttitudeStepProblem, tails: &[SlowTail]) -> Vec<Ta
             )
         })
         .collect()
-}
-
-/// Shows a channel's value in its table unit (degrees for angles).
-fn scale_of(channel: &str) -> (f64, &'static str) {
-    if matches!(channel, "φ" | "θ" | "ψ") { (CHANNELS[0].2, "°") } else { (1.0, "m") }
-}
-
-fn optional(value: Option<f64>, decimals: usize) -> String {
-    value.map(|v| fixed(v, decimals).to_string()).unwrap_or_else(|| "never".to_string())
-}
-
-/// One row of the metrics table.
-pub fn write_metrics_row(
-    f: &mut fmt::Formatter<'_>,
-    label: &str,
-    model: ModelKind,
-    c: &ChannelMetrics,
-) -> fmt::Result {
-    let (scale, unit) = scale_of(&c.channel);
-    let channel = format!("{} [{unit}]", c.channel);
-    match &c.metrics {
-        Some(m) => writeln!(
-            f,
-            "{label:<24} {model:<9} {channel:<7} {:>8} {:>9} {:>9} {:>8} {:>9} {:>10}",
-            optional(m.rise_time, 2),
-            fixed(m.overshoot, 1),
-            fixed(m.peak * scale, 3),
-            fixed(m.peak_time, 2),
-            optional(m.settling_time, 2),
-            fixed(m.steady_state_error * scale, 4),
-        ),
-        None => writeln!(f, "{label:<24} {model:<9} {channel:<7} (no samples)"),
-    }
-}
-
-/// The header of the step-metrics table the control chapter's answers share.
-pub const METRICS_HEADER: &str = "step                     model     channel  rise [s] overshoot      peak  peak at  settling   ss error\n                                                              [%]              [s]       [s]";
-
-/// Writes one line when `run` stopped early (when and why); nothing when it completed.
-pub fn write_outcome(
-    f: &mut fmt::Formatter<'_>,
-    label: &str,
-    model: ModelKind,
-    run: &ClosedLoopRun,
-) -> fmt::Result {
-    if let Outcome::Stopped { t, reason } = &run.outcome {
-        writeln!(f, "  {label} ({model}): stopped at t = {} s: {reason}", fixed(*t, 2))?;
-    }
-    Ok(())
 }
 
 impl fmt::Display for AttitudeStepStudy {

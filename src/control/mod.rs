@@ -7,6 +7,7 @@ pub mod attitude_step;
 pub mod flight;
 pub mod inner_loop;
 pub mod metrics;
+pub mod metrics_table;
 pub mod pid;
 pub mod poles;
 pub mod position;

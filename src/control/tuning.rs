@@ -9,7 +9,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::attitude::AttitudeSettings;
-use super::attitude_step::{ChannelMetrics, METRICS_HEADER, write_metrics_row, write_outcome};
+use super::metrics_table::{ChannelMetrics, METRICS_HEADER, write_metrics_row, write_outcome};
 use super::flight::ModelKind;
 use super::metrics::step_metrics;
 use super::pid::PidGains;
