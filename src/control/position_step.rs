@@ -10,10 +10,10 @@ use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 use super::attitude::AttitudeSettings;
-use super::metrics_table::{ChannelMetrics, METRICS_HEADER, write_metrics_row, write_outcome};
 use super::flight::{ModelKind, fly, step_reference};
 use super::inner_loop::{InnerLoop, inner_loops, write_inner_loops};
 use super::metrics::step_metrics;
+use super::metrics_table::{ChannelMetrics, METRICS_HEADER, write_metrics_row, write_outcome};
 use super::pid::DerivativeOf;
 use super::position::PositionController;
 use super::spec::{LoopSpec, PidSpec, attitude_settings, resolvable_step};

@@ -9,9 +9,9 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::attitude::AttitudeSettings;
-use super::metrics_table::{ChannelMetrics, METRICS_HEADER, write_metrics_row, write_outcome};
 use super::flight::ModelKind;
 use super::metrics::step_metrics;
+use super::metrics_table::{ChannelMetrics, METRICS_HEADER, write_metrics_row, write_outcome};
 use super::pid::PidGains;
 use super::spec::{LoopSpec, PidSpec, attitude_settings, resolvable_step};
 use super::ziegler_nichols::{

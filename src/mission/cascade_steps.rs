@@ -16,9 +16,9 @@ use serde::{Deserialize, Serialize};
 
 use super::cascade::CascadeSpec;
 use super::flight::{fly_mission, hovering_at};
-use crate::control::metrics_table::{ChannelMetrics, METRICS_HEADER, write_metrics_row, write_outcome};
 use crate::control::flight::{ModelKind, fly, step_reference};
 use crate::control::metrics::{SETTLING_BAND, step_metrics};
+use crate::control::metrics_table::{ChannelMetrics, METRICS_HEADER, write_metrics_row, write_outcome};
 use crate::control::spec::{LoopSpec, resolvable_step};
 use crate::control::{AttitudeController, HeadingRotation};
 use crate::data::{DataError, DataFile, require_finite};
