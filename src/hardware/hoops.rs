@@ -13,7 +13,8 @@ use std::path::{Path, PathBuf};
 use nalgebra::{SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::acceptance::{AcceptanceProblem, ReportCascade};
+use super::acceptance::AcceptanceProblem;
+use super::cascade::ReportCascade;
 use crate::control::spec::LoopSpec;
 use crate::data::{DataError, DataFile, check_names, coordinates, count, positive};
 use crate::fixed::fixed;

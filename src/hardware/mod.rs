@@ -4,6 +4,7 @@
 //! in `examples/crazyflie.rs`.
 
 pub mod acceptance;
+pub mod cascade;
 pub mod firmware;
 pub mod flight_plan;
 pub mod hoops;
@@ -17,9 +18,8 @@ pub mod thrust_map;
 pub mod thrust_pwm;
 pub mod wire;
 
-pub use acceptance::{
-    AcceptanceProblem, AcceptanceStudy, ReportCascade, acceptance_tests, judge_hover, judge_step,
-};
+pub use acceptance::{AcceptanceProblem, AcceptanceStudy, acceptance_tests, judge_hover, judge_step};
+pub use cascade::{ReportCascade, ReportGains};
 pub use flight_plan::{FlightPlan, FlightPlanProblem};
 pub use hoops::{HoopsProblem, HoopsStudy, LoadedHoops, hoops_flight};
 pub use mocap::{MocapProblem, MocapStudy, mocap_calibration};

@@ -6,7 +6,8 @@
 use nalgebra::SVector;
 use serde::Serialize;
 
-use super::acceptance::{AcceptanceProblem, ReportCascade};
+use super::acceptance::AcceptanceProblem;
+use super::cascade::ReportCascade;
 use super::flight_plan::{FlightPlan, Phase, PlanWatch};
 use super::setpoint::{AttitudeCommand, CrazyflieSetpoint, SetpointLimits, to_setpoint};
 use super::thrust_map::{FirmwareMap, PWM_FULL};
