@@ -4,6 +4,7 @@ mod common;
 use common::{assert_bad_input_with, pin_json, pin_text};
 
 use uas::control::attitude_step::AttitudeStepStudy;
+use uas::control::poles::POLE_RESOLUTION;
 use uas::control::position_step::PositionStepStudy;
 use uas::control::ziegler_nichols::{LoopUnderTest, TunedLoop, fly_with, oscillation};
 use uas::control::*;
@@ -25,7 +26,7 @@ fn attitude_study() -> &'static AttitudeStepStudy {
 /// Roots of the monic cubic s³ + a s² + b s + c, as the eigenvalues of its companion matrix.
 fn cubic_roots(a: f64, b: f64, c: f64) -> Vec<Eigenvalue> {
     let m = nalgebra::DMatrix::from_row_slice(3, 3, &[-a, -b, -c, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
-    uas::sim::eigenvalues(&m)
+    uas::sim::eigenvalues(&m).expect("a cubic's companion matrix converges")
 }
 
 fn contains_pole(poles: &[Eigenvalue], p: &Eigenvalue, tolerance: f64) -> bool {
@@ -104,6 +105,29 @@ fn poles_the_differences_cannot_resolve_are_not_printed() {
             resolved,
             "K_p = {kp}: the table is printed only when resolved"
         );
+    }
+}
+
+/// Issue 30, class 2: with a realistic inertia, [3e-3, 3e-3, 1e-2] kg m², attitude_step never
+/// finished: nalgebra's eigenvalue iteration has no bound, and looped on the Jacobian at ten times
+/// the difference step. The iteration is bounded now and a second step is tried; the poles are the
+/// cubic's on paper.
+#[test]
+fn poles_of_a_realistic_inertia_are_found() {
+    let good = std::fs::read_to_string(uas::cli::bundled_data("vehicle.toml")).unwrap();
+    let line = good.lines().find(|l| l.starts_with("inertia =")).expect("the inertia line");
+    let path = common::scratch_dir("realistic_inertia").join("vehicle.toml");
+    std::fs::write(&path, good.replace(line, "inertia = [3e-3, 3e-3, 1e-2]")).unwrap();
+    let mut problem = AttitudeStepProblem::bundled().unwrap();
+    problem.step.truncate(1);
+    problem.flight.horizon = 0.1;
+    let study = attitude_steps(&Vehicle::load(&path).unwrap(), &problem).unwrap();
+    let a = problem.attitude;
+    for poles in &study.poles {
+        assert!(poles.disagreement <= POLE_RESOLUTION, "{} model: {}", poles.model, poles.disagreement);
+        for p in cubic_roots(a.kd, a.kp, a.ki) {
+            assert!(contains_pole(&poles.poles, &p, 1e-4), "{} model lacks {p:?}", poles.model);
+        }
     }
 }
 

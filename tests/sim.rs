@@ -311,7 +311,7 @@ fn numerical_linearization_gives_the_analytic_hover_matrices() {
     }
     // Open loop at hover: eight eigenvalues at 0 (positions, angles, rates: integrators) and the
     // drag poles −D/m (four at 0 more: the horizontal velocities feel the tilt, not a force).
-    let eig = eigenvalues(&lin.a);
+    let eig = eigenvalues(&lin.a).expect("converges");
     assert_eq!(eig.len(), 12);
     let drag = -v.linear_drag[2] / v.mass;
     assert!(eig.iter().filter(|e| (e.re - drag).abs() < 1e-6 && e.im.abs() < 1e-6).count() >= 1);

@@ -383,11 +383,20 @@ pub fn write_poles(f: &mut fmt::Formatter<'_>, poles: &[Poles]) -> fmt::Result {
     let unresolved: Vec<&Poles> = poles.iter().filter(|p| !(p.disagreement <= POLE_RESOLUTION)).collect();
     if !unresolved.is_empty() {
         for p in unresolved {
+            if !p.disagreement.is_finite() {
+                writeln!(
+                    f,
+                    "  {} model: not resolved at these gains. The eigenvalue iteration on the Jacobian did not \
+                     converge, or did only at one difference step of three.",
+                    p.model
+                )?;
+                continue;
+            }
             let largest = p.poles.iter().map(|e| e.re.hypot(e.im)).fold(0.0, f64::max);
             writeln!(
                 f,
                 "  {} model: not resolved at these gains. The poles move by {} 1/s when the Jacobian's \
-                 difference steps are ten times longer, more than the {} 1/s the table's last digit needs; \
+                 difference steps change tenfold, more than the {} 1/s the table's last digit needs; \
                  the largest |λ| is {} 1/s.",
                 p.model,
                 crate::data::shown(p.disagreement),

@@ -118,8 +118,9 @@ pub struct Poles {
     pub with_position_loop: bool,
     /// Sorted by real part, largest first.
     pub poles: Vec<Eigenvalue>,
-    /// How far these poles move when the Jacobian's difference steps are ten times longer,
-    /// relative to max(1, |λ|) ([`eigenvalue_disagreement`]): the poles' numerical resolution.
+    /// How far these poles move [1/s] when the Jacobian's difference steps are ten times longer
+    /// (or, if that iteration does not converge, ten times shorter) ([`eigenvalue_disagreement`]):
+    /// the poles' numerical resolution; infinite when no second set converged.
     #[serde(skip)]
     pub disagreement: f64,
 }
@@ -145,8 +146,19 @@ pub fn closed_loop_poles(closed_loop: &ContinuousLoop) -> Poles {
         );
         eigenvalues(&DMatrix::from_fn(keep.len(), keep.len(), |i, j| a[(keep[i], keep[j])]))
     };
-    let poles = poles_at(1.0);
-    let disagreement = eigenvalue_disagreement(&poles, &poles_at(10.0));
+    // The second Jacobian at ten times the step, or, where its iteration does not converge
+    // (nalgebra's QR has no exceptional shifts), at a tenth of it. Poles whose iteration does not
+    // converge at all are as unresolved as poles that move.
+    let (poles, disagreement) = match poles_at(1.0) {
+        Some(p) => {
+            let d = [10.0, 0.1]
+                .into_iter()
+                .find_map(poles_at)
+                .map_or(f64::INFINITY, |q| eigenvalue_disagreement(&p, &q));
+            (p, d)
+        }
+        None => (Vec::new(), f64::INFINITY),
+    };
     Poles { model: closed_loop.model, with_position_loop, poles, disagreement }
 }
 // ANCHOR_END: closed_loop_poles

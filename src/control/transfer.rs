@@ -127,7 +127,8 @@ fn roots(coefficients: &[f64]) -> Vec<Eigenvalue> {
             0.0
         }
     });
-    eigenvalues(&companion)
+    // A companion matrix of a low-degree polynomial converges in a few sweeps.
+    eigenvalues(&companion).expect("the QR iteration converges on a companion matrix of degree ≤ 4")
 }
 
 #[cfg(test)]

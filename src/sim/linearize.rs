@@ -94,11 +94,18 @@ pub fn eigenvalue_disagreement(a: &[Eigenvalue], b: &[Eigenvalue]) -> f64 {
     worst
 }
 
+/// The most QR sweeps per row the eigenvalue iteration takes (LAPACK allows 30): nalgebra's own
+/// `complex_eigenvalues` iterates without end, and did on a badly scaled closed loop (issue 30,
+/// class 2: attitude_step with an inertia of [3e-3, 3e-3, 1e-2] never finished).
+pub const MAX_SWEEPS_PER_ROW: usize = 100;
+
 /// The eigenvalues of a square matrix (real Schur form), sorted by real part, largest first,
-/// then by imaginary part: the first one decides stability.
-pub fn eigenvalues(a: &DMatrix<f64>) -> Vec<Eigenvalue> {
+/// then by imaginary part: the first one decides stability. `None` when the QR iteration does
+/// not converge within [`MAX_SWEEPS_PER_ROW`] sweeps per row.
+pub fn eigenvalues(a: &DMatrix<f64>) -> Option<Vec<Eigenvalue>> {
+    let schur = nalgebra::Schur::try_new(a.clone(), f64::EPSILON, MAX_SWEEPS_PER_ROW * a.nrows().max(1))?;
     let mut values: Vec<Eigenvalue> =
-        a.complex_eigenvalues().iter().map(|c| Eigenvalue { re: c.re, im: c.im }).collect();
+        schur.complex_eigenvalues().iter().map(|c| Eigenvalue { re: c.re, im: c.im }).collect();
     values.sort_by(|p, q| q.re.total_cmp(&p.re).then(q.im.total_cmp(&p.im)));
-    values
+    Some(values)
 }
