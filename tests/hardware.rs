@@ -193,13 +193,14 @@ fn acceptance_answer_is_pinned() {
 fn a_failed_flight_never_passes_acceptance() {
     let vehicle = uas::model::Vehicle::bundled("crazyflie-with-markers.toml").unwrap();
     let text = std::fs::read_to_string(uas::cli::bundled_data("acceptance.toml")).unwrap();
-    let edited = |edit: &dyn Fn(&mut toml::Table)| {
+    let load_edited = |edit: &dyn Fn(&mut toml::Table)| {
         let mut table: toml::Table = text.parse().unwrap();
         edit(&mut table);
         let path = common::scratch_dir("failed_acceptance").join("acceptance.toml");
         std::fs::write(&path, toml::to_string(&table).unwrap()).unwrap();
-        AcceptanceProblem::load(&path).unwrap()
+        AcceptanceProblem::load(&path)
     };
+    let edited = |edit: &dyn Fn(&mut toml::Table)| load_edited(edit).unwrap();
     let gains = |v: f64| {
         move |t: &mut toml::Table| {
             let g = t.get_mut("gains").unwrap().as_table_mut().unwrap();
@@ -217,9 +218,12 @@ fn a_failed_flight_never_passes_acceptance() {
     let cases: Vec<(&str, AcceptanceProblem, f64)> = vec![
         ("zero gains", edited(&gains(0.0)), vehicle.mass),
         ("gains 1000", edited(&gains(1000.0)), vehicle.mass),
-        ("a 1 s control period", edited(&slow), vehicle.mass),
         ("a mass of 1e-15 kg", edited(&|_| {}), 1e-15),
     ];
+    // A 1 s control period logs a sample a second: too few for the judges, refused where it is read
+    // (it stopped on gimbal lock and passed, before).
+    let e = load_edited(&slow).err().expect("a 1 s log step is refused").to_string();
+    assert!(e.contains("field `loop.log_step`") && e.contains("a coarse log hides an overshoot"), "{e}");
     for (name, problem, mass) in cases {
         let mut v = vehicle.clone();
         v.mass = mass;
@@ -248,6 +252,25 @@ fn a_hover_on_the_floor_is_refused() {
     let line = text.lines().position(|l| l.starts_with(from)).unwrap() + 1;
     assert!(e.contains(&format!("acceptance.toml:{line}: field `hover.height`")), "{e}");
     assert!(e.contains("above the window's radius 0.1 m") && e.contains("found 1e-15 m"), "{e}");
+}
+
+/// Issue 30, class 3: a log step of 10 s passed both tests ("rise time 0.00 s"), and a step of
+/// 1e-9 m passed the overshoot test; both are refused where they are read.
+#[test]
+fn a_coarse_log_or_a_step_smaller_than_its_overshoot_is_refused() {
+    let text = std::fs::read_to_string(uas::cli::bundled_data("acceptance.toml")).unwrap();
+    let line = |prefix: &str| text.lines().position(|l| l.starts_with(prefix)).unwrap() + 1;
+    for (from, to, field, expect) in [
+        ("log_step = 0.01", "log_step = 10.0", "loop.log_step", "at most 0.1 s"),
+        ("x = 1.0 ", "x = 1e-9 ", "step.x", "larger than the overshoot it may have (0.3 m)"),
+    ] {
+        assert!(text.contains(from), "{from}");
+        let path = common::scratch_dir("coarse_acceptance").join("acceptance.toml");
+        std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
+        let e = AcceptanceProblem::load(&path).err().expect("refused").to_string();
+        assert!(e.contains(&format!("acceptance.toml:{}: field `{field}`", line(from))), "{e}");
+        assert!(e.contains(expect), "{e}");
+    }
 }
 
 /// The judges on logs made by hand: a hover that leaves the band too often fails, a step that
@@ -859,4 +882,44 @@ fn map_points_in_one_plane_are_refused_at_their_rows() {
     let line = good.lines().position(|l| l.starts_with("rows = [")).unwrap() + 1;
     assert!(e.contains(&format!("plane.toml:{line}: field `sample[0].log.rows`")), "{e}");
     assert!(e.contains("do not all lie in one plane"), "{e}");
+}
+
+/// Issue 30, class 6: a horizon shorter than the plan flew no hoop and said only "not through";
+/// it is refused at `loop.horizon`, as aggressive_maze does.
+#[test]
+fn a_hoops_plan_past_the_horizon_is_refused() {
+    let data = uas::cli::bundled_data("hoops.toml");
+    let folder = data.parent().unwrap();
+    let mut text = std::fs::read_to_string(&data).unwrap();
+    for name in ["min_snap_hoops.toml", "acceptance.toml"] {
+        let quoted = format!("{name:?}");
+        assert!(text.contains(&quoted), "hoops.toml names {name}");
+        text = text.replace(&quoted, &format!("{:?}", folder.join(name)));
+    }
+    let from = text.lines().find(|l| l.starts_with("horizon =")).expect("a horizon").to_string();
+    let line = text.lines().position(|l| l == from).unwrap() + 1;
+    let path = common::scratch_dir("hoops_short_horizon").join("hoops.toml");
+    std::fs::write(&path, text.replace(&from, "horizon = 10.0")).unwrap();
+    let e = HoopsProblem::load(&path).err().expect("refused").to_string();
+    assert!(e.contains(&format!("hoops.toml:{line}: field `loop.horizon`")), "{e}");
+    assert!(e.contains("found 10 s while the trajectory of") && e.contains("to 29.5 s"), "{e}");
+}
+
+/// Issue 30, class 6: the calibration's maze was read from examples/data/ whatever folder its
+/// file was in, so a maze edited beside a copy was silently ignored; it is read beside the file.
+#[test]
+fn the_calibration_reads_the_maze_beside_its_file() {
+    let dir = common::scratch_dir("mocap_own_maze");
+    let text = std::fs::read_to_string(uas::cli::bundled_data("mocap_calibration.toml")).unwrap();
+    std::fs::write(dir.join("mocap_calibration.toml"), &text).unwrap();
+    // No maze beside the copy: the error names the field and the file it looked for.
+    let e = MocapProblem::load(dir.join("mocap_calibration.toml")).err().expect("no maze here").to_string();
+    let line = text.lines().position(|l| l.starts_with("maze =")).unwrap() + 1;
+    assert!(e.contains(&format!("mocap_calibration.toml:{line}: field `route.maze`")), "{e}");
+    assert!(e.contains(&dir.join("maze-3d.txt").display().to_string()), "{e}");
+    // A maze of its own beside it is the one read.
+    std::fs::write(dir.join("maze-3d.txt"), "S.G\n").unwrap();
+    let (_, _, grid) = MocapProblem::load(dir.join("mocap_calibration.toml")).unwrap();
+    let bundled = uas::search::Grid::load(uas::cli::bundled_data("maze-3d.txt")).unwrap();
+    assert_ne!(grid.walls.len(), bundled.walls.len(), "the copy's own maze (3 cells), not the bundled one");
 }

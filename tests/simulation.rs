@@ -211,6 +211,16 @@ fn a_trajectory_past_the_horizon_is_refused() {
         assert!(mission.contains(&quoted), "the bundled mission names {name}");
         mission = mission.replace(&quoted, &format!("{:?}", folder.join(name)));
     }
+    // Issue 30, class 3: an arrival tolerance of 100 m "arrived" every flight at t = 0, one that
+    // then crashed among them.
+    let restored = mission.replace("horizon = 4.0", "horizon = 15.0");
+    assert_bad_input_with(
+        "aggressive_maze",
+        "--data",
+        "mission.toml",
+        &restored.replacen("arrival_tolerance = 0.1 ", "arrival_tolerance = 100.0 ", 1),
+        &["field `arrival_tolerance`", "below half the route's shortest leg"],
+    );
     let line = mission.lines().position(|l| l.starts_with("horizon = 4.0")).unwrap() + 1;
     assert_bad_input_with(
         "aggressive_maze",
@@ -235,6 +245,8 @@ fn nonsense_missions_are_refused() {
     );
     for (from, to, expect) in [
         ("tolerance = 0.1", "tolerance = 0.0", &["field `route.tolerance`", "above 0"][..]),
+        // Issue 30, class 3: with 100 m the flight "arrived" at 0.11 s and then crashed.
+        ("tolerance = 0.1", "tolerance = 100.0", &["field `route.tolerance`", "below half the route's shortest leg"]),
         ("cell_size = 1.0", "cell_size = -1.0", &["field `map.cell_size`"]),
         ("vehicle_radius = 0.25", "vehicle_radius = nan", &["field `vehicle_radius`"]),
         ("model = \"crash\"", "model = \"rubber\"", &["field `walls.model`", "unknown variant"]),

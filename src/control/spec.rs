@@ -203,6 +203,26 @@ impl LoopSpec {
         self.check_with_runner(file, "loop.horizon", self.horizon)
     }
 
+    /// A planned trajectory from `knots[0]` to its last knot [s] must end within the horizon, or
+    /// the flight is judged before the plan is over (issue 30, class 6: such a plan hovered and
+    /// reported "arrival: never", or flew no hoop). `what` names the plan in the message.
+    pub fn check_plan_fits(&self, file: &DataFile, what: &str, knots: &[f64]) -> Result<(), DataError> {
+        let (start, end) = (knots.first().copied().unwrap_or(0.0), knots.last().copied().unwrap_or(0.0));
+        if end > self.horizon {
+            return Err(file.error(
+                "loop.horizon",
+                format!(
+                    "expected a horizon that holds every trajectory, found {} s while {what} runs from {} s to {} s; \
+                     make loop.horizon longer or the plan's knots earlier",
+                    shown(self.horizon),
+                    shown(start),
+                    shown(end)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// What the closed-loop runner itself would refuse, refused here with the field it is about
     /// (issue 30, class 5: the runner's messages named no file or line). `horizon` is the run's
     /// horizon, `horizon_field` where it is set (a study may fly a horizon of its own).

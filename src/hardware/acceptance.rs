@@ -99,6 +99,21 @@ impl AcceptanceProblem {
                 ),
             ));
         }
+        // Issue 30, class 3: with log_step = 10 s both tests passed ("rise time 0.00 s"): a judge
+        // needs samples. A hundred in the hover's hold, and as many over the flight.
+        let log_step = problem.flight.log_step;
+        let coarsest = (h.hold / 100.0).min(problem.flight.horizon / 100.0);
+        if log_step > coarsest * (1.0 + 1e-9) {
+            return Err(file.error(
+                "loop.log_step",
+                format!(
+                    "expected a log step of at most {} s (a hundredth of the hover's hold and of the horizon), \
+                     found {} s: the judges read the logged samples, and a coarse log hides an overshoot",
+                    crate::data::shown(coarsest),
+                    crate::data::shown(log_step)
+                ),
+            ));
+        }
         for (field, v) in [("step.x", problem.step.x), ("step.max_overshoot", problem.step.max_overshoot)] {
             require_finite(&file, field, v)?;
             if !(v > 0.0 && v <= 100.0) {
@@ -106,6 +121,18 @@ impl AcceptanceProblem {
                     file.error(field, format!("expected a value above 0 and at most 100 m, found {v}"))
                 );
             }
+        }
+        // A step no larger than the overshoot allowed cannot fail (x = 1e-9 m passed).
+        if problem.step.x <= problem.step.max_overshoot {
+            return Err(file.error(
+                "step.x",
+                format!(
+                    "expected a step larger than the overshoot it may have ({} m), found {} m: a smaller one \
+                     passes whatever the aircraft does",
+                    crate::data::shown(problem.step.max_overshoot),
+                    crate::data::shown(problem.step.x)
+                ),
+            ));
         }
         Ok(problem)
     }

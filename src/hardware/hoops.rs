@@ -151,6 +151,8 @@ impl HoopsProblem {
             let at = snap_file.locate(&e);
             file.error("degree", format!("the trajectory has no solution at degree {}: {at}", problem.degree))
         })?;
+        let what = format!("the trajectory of {}", problem.trajectory.display());
+        problem.flight.check_plan_fits(&file, &what, &trajectory.knots)?;
         let gains = AcceptanceProblem::load(folder.join(&problem.gains))?;
         Ok(LoadedHoops { problem, hoops, hoop_times, gains, snap, trajectory })
     }

@@ -104,7 +104,7 @@ impl MocapProblem {
 
     /// Reads and checks a calibration file and the maze it names.
     pub fn load(path: impl AsRef<Path>) -> Result<(Self, Vec<Pairs>, Grid), DataError> {
-        let file = DataFile::read(path)?;
+        let file = DataFile::read(path.as_ref())?;
         let problem: Self = file.parse()?;
         if problem.sample.is_empty() {
             return Err(file.error("sample", "expected at least one [[sample]]"));
@@ -148,14 +148,17 @@ impl MocapProblem {
                 return Err(file.error(field, format!("expected from 0 to 10 m, found {v}")));
             }
         }
+        // Issue 30, class 6: the maze was read from examples/data/ whatever folder this file is in,
+        // so a maze edited beside a copied file was silently ignored. It is named relative to this
+        // file, as every other file a data file names.
         let name = &problem.route.maze;
-        if name.is_empty() || name.contains(['/', '\\']) {
-            return Err(file.error(
-                "route.maze",
-                format!("expected the name of a maze file in examples/data/, found {name:?}"),
-            ));
+        if name.trim().is_empty() {
+            return Err(
+                file.error("route.maze", "expected the maze file's name (relative to this file), found \"\"")
+            );
         }
-        let grid = Grid::load(crate::cli::bundled_data(name))?;
+        let folder = path.as_ref().parent().unwrap_or(Path::new("."));
+        let grid = Grid::load(folder.join(name)).map_err(|e| file.error("route.maze", e.to_string()))?;
         Ok((problem, pairs, grid))
     }
 }

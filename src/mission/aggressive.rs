@@ -13,10 +13,10 @@ use serde::{Deserialize, Serialize};
 use super::cascade::CascadeSpec;
 use super::flight::{MissionRun, fly_mission, hovering_at};
 use super::maze_flight::load_world;
-use super::route::{MAX_WAYPOINTS, Route, RouteProgress, RouteReference};
+use super::route::{MAX_WAYPOINTS, Route, RouteProgress, RouteReference, check_tolerance};
 use super::tracking::Tracker;
 use crate::control::spec::LoopSpec;
-use crate::data::{DataError, DataFile, MAX_RUNS, check_names, coordinates, count, positive, shown};
+use crate::data::{DataError, DataFile, MAX_RUNS, check_names, coordinates, count, positive};
 use crate::fixed::fixed;
 use crate::model::Vehicle;
 use crate::search::Grid;
@@ -92,6 +92,9 @@ impl AggressiveProblem {
         positive(&file, "route.tolerance", problem.route.tolerance)?;
         coordinates(&file, "route.waypoints", &problem.route.waypoints)?;
         count(&file, "route.waypoints", problem.route.waypoints.len(), 2..=MAX_WAYPOINTS, "waypoints")?;
+        check_tolerance(&file, "route.tolerance", problem.route.tolerance, &problem.route.waypoints)?;
+        let route_ends = [problem.route.waypoints[0], *problem.route.waypoints.last().expect("two or more")];
+        check_tolerance(&file, "arrival_tolerance", problem.arrival_tolerance, &route_ends)?;
         count(&file, "trajectory", problem.trajectory.len(), 1..=MAX_RUNS, "[[trajectory]] tables")?;
         check_names(&file, "trajectory", problem.trajectory.iter().map(|t| t.name.as_str()))?;
         let grid = load_world(&file, &problem.maze, &problem.map, problem.vehicle_radius, &problem.walls)?;
@@ -100,22 +103,11 @@ impl AggressiveProblem {
         for t in &problem.trajectory {
             let snap = MinSnapFile::load(folder.join(&t.file))?;
             let (trajectory, _) = snap.solve()?;
-            // Issue 30, class 6: a plan past the horizon was flown as a hover with "arrival: never".
-            let end = trajectory.knots.last().copied().unwrap_or(0.0);
-            if end > problem.flight.horizon {
-                return Err(file.error(
-                    "loop.horizon",
-                    format!(
-                        "expected a horizon that holds every trajectory, found {} s while '{}' ({}) runs from {} s to {} s; \
-                         make loop.horizon longer or the plan's knots earlier",
-                        shown(problem.flight.horizon),
-                        t.name,
-                        t.file.display(),
-                        shown(trajectory.knots[0]),
-                        shown(end)
-                    ),
-                ));
-            }
+            let what = format!("'{}' ({})", t.name, t.file.display());
+            problem.flight.check_plan_fits(&file, &what, &trajectory.knots)?;
+            let (t0, t1) = trajectory.duration();
+            let ends = [trajectory.point(0, t0), trajectory.point(0, t1)];
+            check_tolerance(&file, "arrival_tolerance", problem.arrival_tolerance, &ends)?;
             trajectories.push((snap.title.clone(), trajectory));
         }
         Ok(LoadedAggressive { problem, grid, trajectories })

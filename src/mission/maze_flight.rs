@@ -106,6 +106,7 @@ impl MazeFlightProblem {
             }
             _ => return Err(file.error("route", "expected either `waypoints` or `plan = \"astar\"`")),
         };
+        super::route::check_tolerance(&file, "route.tolerance", problem.route.tolerance, &waypoints)?;
         let maze_path = problem.maze.clone();
         Ok(LoadedMazeFlight { problem, grid, maze_path, waypoints })
     }

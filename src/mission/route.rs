@@ -15,6 +15,35 @@ use crate::sim::{Monitor, Reference, StopReason};
 /// The most waypoints a route read from a data file may have.
 pub const MAX_WAYPOINTS: usize = 1000;
 
+/// A tolerance [m] for passing or reaching the points of a route (`points` in order) must be
+/// below half its shortest leg of non-zero length: a larger one lets the switch pass a waypoint
+/// before the vehicle gets there, and an arrival be judged at the start (issue 30, class 3: with a
+/// tolerance of 100 m every flight "arrived" at t = 0, one of them before it crashed).
+pub fn check_tolerance(
+    file: &crate::data::DataFile,
+    field: &str,
+    tolerance: f64,
+    points: &[[f64; 3]],
+) -> Result<(), crate::data::DataError> {
+    let shortest = points
+        .windows(2)
+        .map(|w| (Vector3::from(w[1]) - Vector3::from(w[0])).norm())
+        .filter(|&d| d > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    if shortest.is_finite() && tolerance >= shortest / 2.0 {
+        return Err(file.error(
+            field,
+            format!(
+                "expected a tolerance below half the route's shortest leg ({} m), found {} m: a larger one passes \
+                 a point before the vehicle reaches it",
+                crate::data::shown(shortest / 2.0),
+                crate::data::shown(tolerance)
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Waypoints [m] in order, a tolerance, and how far the vehicle has come.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Route {
@@ -54,20 +83,8 @@ impl Route {
 
     /// The distance from `p` to the route's polyline [m]: how far off the route it is.
     pub fn deviation(&self, p: &Vector3<f64>) -> f64 {
-        let w: Vec<Vector3<f64>> = self.waypoints.iter().map(|w| Vector3::from(*w)).collect();
-        if w.len() == 1 {
-            return (p - w[0]).norm();
-        }
-        w.windows(2).map(|s| segment_distance(p, &s[0], &s[1])).fold(f64::INFINITY, f64::min)
+        crate::world::distance_to_route(p, &self.waypoints)
     }
-}
-
-/// The distance from `p` to the segment from `a` to `b`.
-pub fn segment_distance(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
-    let d = b - a;
-    let length2 = d.norm_squared();
-    let s = if length2 > 0.0 { ((p - a).dot(&d) / length2).clamp(0.0, 1.0) } else { 0.0 };
-    (p - (a + d * s)).norm()
 }
 
 /// Reads the current waypoint as the reference (x*, y*, z*, ψ* = 0).

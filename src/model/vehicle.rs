@@ -427,6 +427,22 @@ fn check(v: &VehicleFile, file: &DataFile) -> Result<(), DataError> {
     }
     if let Some(w) = v.max_rotor_speed {
         positive("max_rotor_speed", w, "a rotor speed limit in rad/s")?;
+        // Issue 30, class 4: a vehicle its rotors cannot hold up was flown and fell for kilometres
+        // ("completed"); with four rotors at the limit it must at least hover.
+        let (full, weight) = (4.0 * v.thrust_coefficient * w * w, v.mass * v.gravity);
+        if full <= weight {
+            return Err(file.error(
+                "mass",
+                format!(
+                    "expected a vehicle its rotors can hold up: at max_rotor_speed = {} rad/s the four give {} N, \
+                     no more than its weight m g = {} N; check the mass (kg), thrust_coefficient (N s²) and \
+                     max_rotor_speed (rad/s)",
+                    shown(w),
+                    shown(full),
+                    shown(weight)
+                ),
+            ));
+        }
     }
     if let Some(d) = &v.quadratic_drag {
         non_negative("quadratic_drag.air_density", d.air_density, "an air density in kg/m³")?;

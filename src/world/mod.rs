@@ -8,11 +8,14 @@
 //!   the spring-damper wall as a force added to the vehicle's dynamics.
 //! - [`hoops`]: the Hardware chapter's hoops (§7.3): the clearance to a ring's rim, and a
 //!   monitor that records each hoop's smallest gap and the flight's passes through it.
+//! - [`route`]: the distance from a point to a route of straight legs.
 
 pub mod contact;
 pub mod hoops;
+pub mod route;
 pub mod walls;
 
 pub use contact::{ClearanceWatch, Contact, SpringDamperWalls, WallModel};
 pub use hoops::{Crossing, Hoop, HoopClearance, HoopRecord, HoopWatch};
+pub use route::distance_to_route;
 pub use walls::{Clearance, GridMap, Wall, Walls};

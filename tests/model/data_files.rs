@@ -265,3 +265,15 @@ fn open_loop_run_names_are_unique_and_not_empty() {
         &["open_loop.toml:", "name`", "used once"],
     );
 }
+
+/// Issue 30, class 4: a Crazyflie of 27 kg (grams typed as kilograms) was flown and fell for
+/// kilometres, reported as completed; a vehicle its rotors cannot hold up is refused at its mass.
+#[test]
+fn a_vehicle_its_rotors_cannot_hold_up_is_refused() {
+    let good = bundled_text("crazyflie.toml");
+    let line = good.lines().find(|l| l.starts_with("mass =")).expect("the mass line");
+    let path = write_scratch("vehicle_too_heavy", "crazyflie.toml", &good.replacen(line, "mass = 27.0", 1));
+    let e = Vehicle::load(&path).unwrap_err();
+    assert_eq!(e.field.as_deref(), Some("mass"), "{e}");
+    assert!(e.message.contains("its rotors can hold up") && e.message.contains("m g = 264.87 N"), "{e}");
+}

@@ -462,7 +462,7 @@ mod affine_calibration {
 mod distance_to_route {
     use crate::close;
     use nalgebra::Vector3;
-    use uas::hardware::onboard::distance_to_route;
+    use uas::world::distance_to_route;
 
     const L: [[f64; 3]; 3] = [[0.0, 0.0, 1.0], [2.0, 0.0, 1.0], [2.0, 2.0, 1.0]];
 
