@@ -235,6 +235,9 @@ fn the_ultimate_gain_is_marginal() {
             UltimateGain::DecaysAtEveryGain { .. } => {
                 panic!("{}: no search of the bundled file should decay everywhere", s.spec.name)
             }
+            UltimateGain::HorizonTooShort { horizon, .. } => {
+                panic!("{}: the bundled horizon of {horizon} s holds the oscillation", s.spec.name)
+            }
         }
     }
 }
@@ -342,6 +345,29 @@ fn nonsense_gains_and_loops_are_refused() {
         &broken_steps("roll = 10.0", "roll = 0.0"),
         &["field `step[0]`", "at least one of"],
     );
+}
+
+/// Issue 30, class 3: with a horizon of a few periods the verdict flipped with the horizon, and
+/// T_u came out as about horizon / 3 (x at 40 s: T_u = 13.06 s, where 30.46 s is right). A
+/// horizon that holds fewer than MIN_PERIODS periods of T_u is said to be too short, not a result.
+#[test]
+fn a_search_whose_horizon_holds_few_periods_is_not_a_result() {
+    let base = std::fs::read_to_string(uas::cli::bundled_data("ziegler_nichols.toml")).unwrap();
+    let head = &base[..base.find("[[search]]").unwrap()];
+    let search = "[[search]]\nname = \"x\"\nloop = \"x\"\nstep = 2.0\nlowest_gain = 0.0001\nhighest_gain = 1.0\nhorizon = 40.0\n";
+    let path = common::scratch_dir("zn_short_horizon").join("tuning.toml");
+    std::fs::write(&path, format!("{head}{search}")).unwrap();
+    let study = ziegler_nichols_tuning(&vehicle(), &TuningProblem::load(&path).unwrap()).unwrap();
+    let text = study.to_string();
+    assert!(
+        matches!(
+            study.searches[0].found,
+            uas::control::ziegler_nichols::UltimateGain::HorizonTooShort { .. }
+        ),
+        "{text}"
+    );
+    assert!(text.contains("not resolved: near K_p = ") && text.contains("holds only 3.1 periods"), "{text}");
+    assert!(study.searches[0].flights.is_empty(), "no gains are made from an unresolved search");
 }
 
 #[test]

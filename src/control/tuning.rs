@@ -324,6 +324,21 @@ impl fmt::Display for TuningStudy {
                 UltimateGain::DecaysAtEveryGain { highest, .. } => {
                     format!("no K_u: still decays at K_p = {highest}")
                 }
+                UltimateGain::HorizonTooShort { gain, period, horizon } => match period {
+                    Some(t) => format!(
+                        "not resolved: near K_p = {}, {} s holds only {} periods of {} s; lengthen the horizon to {} periods",
+                        crate::data::shown(*gain),
+                        crate::data::shown(*horizon),
+                        fixed(horizon / t, 1),
+                        fixed(*t, 2),
+                        super::ziegler_nichols::MIN_PERIODS
+                    ),
+                    None => format!(
+                        "not resolved: near K_p = {}, no period could be measured in {} s; lengthen the horizon",
+                        crate::data::shown(*gain),
+                        crate::data::shown(*horizon)
+                    ),
+                },
             };
             writeln!(f, "{:<14} {:<5} {range:<21} {result}", s.spec.name, s.spec.tuned.channel())?;
         }

@@ -155,6 +155,9 @@ fn grows(run: &ClosedLoopRun, channel: &str) -> (bool, Option<Oscillation>) {
     (o.is_some_and(|o| o.ratio_per_cycle >= 1.0), o)
 }
 
+/// The fewest periods of T_u a search's horizon must hold for its K_u, T_u to be a result.
+pub const MIN_PERIODS: f64 = 5.0;
+
 /// Bisection steps on log K_p: the bracket shrinks to (hi/lo)^(1/2^16).
 pub const BISECTION_STEPS: usize = 16;
 
@@ -176,6 +179,17 @@ pub enum UltimateGain {
         lowest: f64,
         /// The oscillation measured at it, if any.
         oscillation: Option<Oscillation>,
+    },
+    /// The bisection closed on a gain, but the horizon holds fewer than [`MIN_PERIODS`] periods
+    /// of the oscillation there (or none was measured): too few to tell growth from decay, so the
+    /// pair is not a result (issue 30, class 3: with short horizons T_u came out as horizon / 3).
+    HorizonTooShort {
+        /// Where the bisection closed [the loop's K_p unit].
+        gain: f64,
+        /// The period measured at the bracket's high end [s], if any.
+        period: Option<f64>,
+        /// The runs' horizon [s].
+        horizon: f64,
     },
     /// The response decays at the highest gain tried: no gain of the range is marginal.
     DecaysAtEveryGain {
@@ -217,8 +231,13 @@ pub fn ultimate_gain(
             lo = mid;
         }
     }
-    let period = at_high.map(|o| o.period).unwrap_or(f64::NAN);
-    Ok(UltimateGain::Found { gain: (lo * hi).sqrt(), period, bracket: (lo, hi) })
+    let (gain, horizon) = ((lo * hi).sqrt(), test.settings.horizon);
+    match at_high.map(|o| o.period) {
+        Some(period) if horizon >= MIN_PERIODS * period => {
+            Ok(UltimateGain::Found { gain, period, bracket: (lo, hi) })
+        }
+        period => Ok(UltimateGain::HorizonTooShort { gain, period, horizon }),
+    }
 }
 // ANCHOR_END: ultimate_gain
 
