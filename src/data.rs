@@ -60,6 +60,40 @@ impl fmt::Display for DataError {
 
 impl std::error::Error for DataError {}
 
+/// serde's messages name Rust's types ("invalid type: floating point `0.012`, expected u32"): a
+/// reader of a data file is owed the kind of number meant (issue 30, class 5).
+fn plain_types(message: &str) -> String {
+    const TYPES: [(&str, &str); 12] = [
+        ("expected usize", "expected a whole number of at least 0"),
+        ("expected u64", "expected a whole number of at least 0"),
+        ("expected u32", "expected a whole number of at least 0"),
+        ("expected u16", "expected a whole number of at least 0"),
+        ("expected u8", "expected a whole number of at least 0"),
+        ("expected isize", "expected a whole number"),
+        ("expected i64", "expected a whole number"),
+        ("expected i32", "expected a whole number"),
+        ("expected i16", "expected a whole number"),
+        ("expected i8", "expected a whole number"),
+        ("expected f64", "expected a number"),
+        ("expected f32", "expected a number"),
+    ];
+    let mut out = message.to_string();
+    for (rust, plain) in TYPES {
+        // Whole words only: "expected u8" must not match inside "expected u82".
+        let mut from = 0;
+        while let Some(i) = out[from..].find(rust).map(|i| i + from) {
+            let end = i + rust.len();
+            if out[end..].chars().next().is_some_and(|c| c.is_ascii_alphanumeric()) {
+                from = end;
+                continue;
+            }
+            out.replace_range(i..end, plain);
+            from = i + plain.len();
+        }
+    }
+    out
+}
+
 /// The largest data file read [bytes]: the bundled ones are a few kilobytes, and the longest
 /// log a reader takes (100 000 rows of six numbers, `hardware::log::MAX_ROWS`) about 3.5 MB. A
 /// file's whole text is parsed before its counts can be checked, so this bounds that work too
@@ -199,6 +233,7 @@ impl DataFile {
                     message: format!("{message} at the top level of the file"),
                 };
             }
+            let message = plain_types(&message);
             // toml says only "duplicate key": name it, from the text its span covers.
             let message = match &span {
                 Some(s) if message == "duplicate key" => {
@@ -316,6 +351,30 @@ mod tests {
             .to_string();
         assert!(e.starts_with("d.toml:4"), "{e}");
         assert!(e.contains("duplicate key `spin`: it is given twice in its table; keep one"), "{e}");
+    }
+
+    /// Issue 30, class 5: "expected u32" and "expected usize" named Rust's types.
+    #[test]
+    fn a_wrong_kind_of_number_is_named_in_plain_words() {
+        #[derive(serde::Deserialize, Debug)]
+        #[allow(dead_code)]
+        struct Counts {
+            bisections: u32,
+            degree: usize,
+        }
+        let e =
+            DataFile::from_text("c.toml", "bisections = 0.012\ndegree = 3\n").parse::<Counts>().unwrap_err();
+        assert!(
+            e.message.contains("expected a whole number of at least 0") && !e.message.contains("u32"),
+            "{e}"
+        );
+        let e = DataFile::from_text("c.toml", "bisections = 2\ndegree = -3\n").parse::<Counts>().unwrap_err();
+        assert!(
+            e.message.contains("expected a whole number of at least 0") && !e.message.contains("usize"),
+            "{e}"
+        );
+        assert_eq!(e.line, Some(2), "{e}");
+        assert_eq!(plain_types("expected u82, expected f64"), "expected u82, expected a number");
     }
 
     #[test]
