@@ -28,7 +28,7 @@ struct Args {
     vehicle: PathBuf,
     /// Also write every run's sampled response of its stepped channel, with its metrics, as JSON
     /// (what the python-control cross-check measures again).
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", value_parser = cli::output_file)]
     responses: Option<PathBuf>,
     #[command(flatten)]
     output: cli::FigureArgs,

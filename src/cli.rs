@@ -49,6 +49,36 @@ fn figure_folder(value: &str) -> Result<PathBuf, String> {
     Ok(path)
 }
 
+/// An output file's path checked before any work (`value_parser = cli::output_file`): not a
+/// folder, not a device, in a folder that exists, and writable. `--responses` pointing at a
+/// folder or at /dev/full failed only after the whole answer was printed (issue 30, class 5).
+pub fn output_file(value: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(value);
+    if let Ok(meta) = std::fs::metadata(&path) {
+        if meta.is_dir() {
+            return Err(format!("{value} is a folder: expected the name of a file to write"));
+        }
+        if !meta.is_file() {
+            return Err(format!(
+                "{value} is not a regular file (a device or a pipe?): expected a file to write"
+            ));
+        }
+    }
+    let folder = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if !folder.is_dir() {
+        return Err(format!(
+            "the folder {} does not exist: make it first, or write elsewhere",
+            folder.display()
+        ));
+    }
+    std::fs::OpenOptions::new()
+        .append(true)
+        .create(true)
+        .open(&path)
+        .map_err(|e| format!("cannot write {value} ({e})"))?;
+    Ok(path)
+}
+
 /// The arguments every mission of the Simulation chapter shares: the cascade's gains and the
 /// vehicle (the maze simulator's), flattened like [`FigureArgs`].
 #[derive(Debug, Clone, clap::Args)]

@@ -517,3 +517,24 @@ fn nonsense_position_steps_are_refused() {
         &["field `attitude.derivative_of`", "unknown variant"],
     );
 }
+
+/// Issue 30, class 5: `--responses` at a folder or a device failed only after the whole answer
+/// was printed; it is refused before any work, exit code 2, nothing on stdout.
+#[test]
+fn an_unwritable_responses_file_is_refused_first() {
+    let dir = common::scratch_dir("responses_unwritable");
+    for (target, expect) in [
+        (dir.to_str().unwrap().to_string(), "is a folder"),
+        ("/dev/full".to_string(), "is not a regular file"),
+        (dir.join("missing").join("runs.json").to_str().unwrap().to_string(), "does not exist"),
+    ] {
+        let out = common::run_example(
+            "attitude_step",
+            &["--responses", &target, "--figures", dir.to_str().unwrap()],
+        );
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{target}: {stderr}");
+        assert!(out.stdout.is_empty(), "{target}: the answer was printed before the refusal");
+        assert!(stderr.contains(expect), "{target}: {stderr}");
+    }
+}
