@@ -60,6 +60,10 @@ struct RawEdge {
     note: Option<String>,
 }
 
+/// How sure an edge's cost is, as the course graph's header defines the words (informative only:
+/// no search reads it).
+pub const EDGE_STATUSES: [&str; 4] = ["certain", "inferred", "assumed", "probable"];
+
 /// The largest graph a file may describe: every search prints each step of its trace, so a
 /// bigger map gives no readable answer. With each cost at most
 /// [`MAX_DATA_MAGNITUDE`](crate::data::MAX_DATA_MAGNITUDE), no path cost can overflow.
@@ -125,6 +129,17 @@ impl Graph {
         let mut seen: HashMap<(usize, usize), usize> = HashMap::new();
         for (i, e) in raw.edge.iter().enumerate() {
             let field = format!("edge[{i}]");
+            // Issue 30, class 6: any word was taken; the file's header defines these four.
+            if let Some(status) = &e.status {
+                if !EDGE_STATUSES.contains(&status.as_str()) {
+                    return Err(file.error(
+                        &format!("{field}.status"),
+                        format!(
+                            "expected one of {EDGE_STATUSES:?} (see the file's header), found {status:?}"
+                        ),
+                    ));
+                }
+            }
             if e.between.len() != 2 {
                 return Err(file.error(
                     &format!("{field}.between"),

@@ -54,6 +54,24 @@ fn missing_heuristic_is_reported() {
     assert_eq!((e.line, e.field.as_deref()), (Some(5), Some("heuristic.a")), "{e}");
 }
 
+/// Issue 30, class 6: an edge's `status` took any word ("guess"); the header defines four.
+#[test]
+fn an_unknown_edge_status_is_reported() {
+    let e = bad(&GOOD.replacen("cost = 1.0\n", "cost = 1.0\nstatus = \"guess\"\n", 1));
+    assert_eq!((e.line, e.field.as_deref()), (Some(11), Some("edge[0].status")), "{e}");
+    assert!(
+        e.message.contains("expected one of [\"certain\"") && e.message.contains("found \"guess\""),
+        "{e}"
+    );
+    assert!(
+        Graph::from_file(&DataFile::from_text(
+            "ok.toml",
+            GOOD.replacen("cost = 1.0\n", "cost = 1.0\nstatus = \"assumed\"\n", 1)
+        ))
+        .is_ok()
+    );
+}
+
 #[test]
 fn misspelled_key_and_self_loop_are_reported() {
     let e = bad(&GOOD.replace("goal =", "gaol ="));
