@@ -81,6 +81,48 @@ pub fn ensure_parent(path: &Path) -> Result<(), PlotError> {
     }
 }
 
+/// The most points one curve of a figure draws: far more than a figure's width in pixels, so no
+/// drawn figure changes, while a run of 100 000 samples no longer writes an SVG of megabytes
+/// (issue 30, class 2: attitude_step with a 1000 s horizon wrote 9.5 MB).
+pub const MAX_CURVE_POINTS: usize = 5000;
+
+/// A time series thinned to at most [`MAX_CURVE_POINTS`]: cut into equal runs of samples, each
+/// run keeps its lowest and its highest point, in time order, so spikes and the envelope stay.
+/// A series that fits is returned whole.
+pub fn thin_time_series(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    if points.len() <= MAX_CURVE_POINTS {
+        return points.to_vec();
+    }
+    let run = points.len().div_ceil(MAX_CURVE_POINTS / 2);
+    let mut out = Vec::with_capacity(MAX_CURVE_POINTS + 2);
+    for chunk in points.chunks(run) {
+        let lowest =
+            chunk.iter().enumerate().min_by(|a, b| a.1.1.total_cmp(&b.1.1)).map(|(i, _)| i).unwrap_or(0);
+        let highest =
+            chunk.iter().enumerate().max_by(|a, b| a.1.1.total_cmp(&b.1.1)).map(|(i, _)| i).unwrap_or(0);
+        let (first, second) = (lowest.min(highest), lowest.max(highest));
+        out.push(chunk[first]);
+        if second != first {
+            out.push(chunk[second]);
+        }
+    }
+    out
+}
+
+/// A path in the plane thinned to at most [`MAX_CURVE_POINTS`] by keeping every k-th point, and
+/// the last; a path that fits is returned whole.
+pub fn thin_path(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    if points.len() <= MAX_CURVE_POINTS {
+        return points.to_vec();
+    }
+    let step = points.len().div_ceil(MAX_CURVE_POINTS - 1);
+    let mut out: Vec<(f64, f64)> = points.iter().step_by(step).copied().collect();
+    if let Some(&last) = points.last() {
+        out.push(last);
+    }
+    out
+}
+
 /// Lower and upper bound of some values with a little margin, never an empty range.
 pub fn padded_range(values: impl IntoIterator<Item = f64>, margin: f64) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -136,4 +178,25 @@ pub fn tick_label(value: f64, lo: f64, hi: f64) -> String {
     let step = ((hi - lo).abs() / 10.0).max(1e-12);
     let decimals = (-step.log10().floor()).clamp(0.0, 9.0) as usize;
     crate::fixed::fixed(value, decimals).to_string()
+}
+
+#[cfg(test)]
+mod thinning_tests {
+    use super::*;
+
+    #[test]
+    fn a_long_series_is_thinned_to_its_envelope_and_a_short_one_kept() {
+        let short: Vec<(f64, f64)> = (0..100).map(|i| (i as f64, (i % 7) as f64)).collect();
+        assert_eq!(thin_time_series(&short), short);
+        assert_eq!(thin_path(&short), short);
+        let mut long: Vec<(f64, f64)> = (0..100_000).map(|i| (i as f64, 0.0)).collect();
+        long[54_321].1 = 9.0; // one spike
+        long[77_777].1 = -3.0;
+        let thin = thin_time_series(&long);
+        assert!(thin.len() <= MAX_CURVE_POINTS, "{}", thin.len());
+        assert!(thin.contains(&(54_321.0, 9.0)) && thin.contains(&(77_777.0, -3.0)), "the spikes are kept");
+        assert!(thin.windows(2).all(|w| w[0].0 < w[1].0), "in time order");
+        let path = thin_path(&long);
+        assert!(path.len() <= MAX_CURVE_POINTS && path.last() == long.last(), "{}", path.len());
+    }
 }

@@ -119,15 +119,16 @@ impl TimeSeriesFigure {
             for series in &panel.series {
                 let c = colour(series.colour.unwrap_or(index));
                 index += 1;
+                let points = super::thin_time_series(&series.points);
                 if series.dotted {
                     chart
-                        .draw_series(series.points.iter().map(|&p| Circle::new(p, 2, c.filled())))
+                        .draw_series(points.iter().map(|&p| Circle::new(p, 2, c.filled())))
                         .map_err(|e| err(&e))?
                         .label(&series.label)
                         .legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
                 } else {
                     chart
-                        .draw_series(LineSeries::new(series.points.iter().copied(), c.stroke_width(2)))
+                        .draw_series(LineSeries::new(points.iter().copied(), c.stroke_width(2)))
                         .map_err(|e| err(&e))?
                         .label(&series.label)
                         .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], c.stroke_width(2)));

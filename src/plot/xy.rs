@@ -108,8 +108,8 @@ impl XyFigure {
         }
         for (i, series) in self.series.iter().enumerate() {
             let c = colour(series.colour.unwrap_or(i));
-            let inside =
-                series.points.iter().copied().filter(|&(x, y)| x >= x0 && x <= x1 && y >= y0 && y <= y1);
+            let points = super::thin_path(&series.points);
+            let inside = points.iter().copied().filter(|&(x, y)| x >= x0 && x <= x1 && y >= y0 && y <= y1);
             if series.dotted {
                 chart
                     .draw_series(inside.map(|p| Circle::new(p, 3, c.filled())))
