@@ -91,6 +91,26 @@ impl MinSnapFile {
                 corridors.push(Corridor { time, lower, upper });
             }
         }
+        // Issue 30, class 6: a waypoint with only a time, or a second one at a time already
+        // given, was taken silently.
+        for (i, w) in layout.waypoint.iter().enumerate() {
+            if [w.position, w.velocity, w.acceleration, w.jerk].iter().all(Option::is_none) {
+                return Err(file.error(
+                    &format!("waypoint[{i}]"),
+                    "expected at least one of position, velocity, acceleration, jerk: a waypoint with only a time pins nothing",
+                ));
+            }
+            if let Some(j) = layout.waypoint[..i].iter().position(|earlier| earlier.time == w.time) {
+                return Err(file.error(
+                    &format!("waypoint[{i}].time"),
+                    format!(
+                        "expected one waypoint per time, found t = {} s again (waypoint {} has it): merge the two",
+                        crate::data::shown(w.time),
+                        j + 1
+                    ),
+                ));
+            }
+        }
         let waypoints = layout
             .waypoint
             .iter()
@@ -188,4 +208,35 @@ impl MinSnapFile {
 /// `x`, `y`, `z` for axis 0, 1, 2.
 pub fn axis_name(axis: usize) -> &'static str {
     AXES[axis]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 30, class 6: a waypoint with only a time, and a second waypoint at a time already
+    /// given, were taken silently; each is refused at its line.
+    #[test]
+    fn a_waypoint_that_pins_nothing_or_repeats_a_time_is_refused() {
+        let good = std::fs::read_to_string(crate::cli::bundled_data("min_snap.toml")).unwrap();
+        let second = "time = 2.99\nvelocity = [0.0, 0.0, 0.0]\nacceleration = [0.0, 0.0, 0.0]\n";
+        assert!(good.contains(second), "the bundled second waypoint");
+        let line = |text: &str, prefix: &str| text.lines().position(|l| l.starts_with(prefix)).unwrap() + 1;
+        let dir = crate::data::Scratch::new("waypoints-pin-nothing");
+        let path = dir.join("plan.toml");
+        let only_time = good.replace(second, "time = 2.99\n");
+        std::fs::write(&path, &only_time).unwrap();
+        let e = MinSnapFile::load(&path).err().expect("refused");
+        assert_eq!(
+            (e.field.as_deref(), e.line),
+            (Some("waypoint[1]"), Some(line(&only_time, "time = 2.99") - 1)),
+            "{e}"
+        );
+        assert!(e.message.contains("pins nothing"), "{e}");
+        let again = good.replace(second, &second.replace("time = 2.99", "time = 0.0"));
+        std::fs::write(&path, &again).unwrap();
+        let e = MinSnapFile::load(&path).err().expect("refused");
+        assert_eq!(e.field.as_deref(), Some("waypoint[1].time"), "{e}");
+        assert!(e.message.contains("found t = 0 s again (waypoint 1 has it)"), "{e}");
+    }
 }
