@@ -1,8 +1,9 @@
-//! Report §7.3: the hoop trajectory at the report's degree 20 and at a sensible degree, with the
-//! conditioning of the cost and what each solution looks like.
+//! Report §7.3: the hoop trajectory at every degree from 7 to the report's 20, with the
+//! conditioning of the old monomial and of the solved Legendre formulation and what each
+//! solution looks like.
 //!
 //! ```text
-//! cargo run --example min_snap_hoops                        # degree 20 against degree 7
+//! cargo run --example min_snap_hoops                        # degrees 7 to 20
 //! cargo run --example min_snap_hoops -- --compare 7 --compare 9
 //! ```
 
@@ -21,8 +22,9 @@ struct Args {
     /// Waypoints and corridors, in the layout of min_snap's data file.
     #[arg(long, value_name = "FILE", default_value_os_t = cli::bundled_data("min_snap_hoops.toml"))]
     data: PathBuf,
-    /// Degrees to compare with the file's own (repeat the flag for more).
-    #[arg(long, value_name = "DEGREE", default_values_t = [7, 9, 12], value_parser = degree)]
+    /// Degrees to compare with the file's own (repeat the flag for more); they are studied in
+    /// increasing order, each once.
+    #[arg(long, value_name = "DEGREE", default_values_t = 7..=20, value_parser = degree)]
     compare: Vec<usize>,
     #[command(flatten)]
     output: cli::FigureArgs,
@@ -44,12 +46,18 @@ fn main() -> ExitCode {
         let file = MinSnapFile::load(&args.data)?;
         let mut degrees = vec![file.problem.degree];
         degrees.extend(&args.compare);
+        degrees.sort_unstable();
+        degrees.dedup();
         let study = degree_study(&file, &degrees);
         cli::print_answer(&study)?;
         // ANCHOR_END: main
 
+        // The lowest and the highest degree that solved (all of them would hide each other).
+        let mut drawn: Vec<&(usize, uas::trajectory::PiecewiseTrajectory)> =
+            study.trajectories.iter().take(1).chain(study.trajectories.iter().skip(1).last()).collect();
+        drawn.dedup_by_key(|(d, _)| *d);
         let paths: Vec<(String, &uas::trajectory::PiecewiseTrajectory)> =
-            study.trajectories.iter().map(|(d, t)| (format!("degree {d}"), t)).collect();
+            drawn.iter().map(|(d, t)| (format!("degree {d}"), t)).collect();
         let figure = path_figure(&study.title, &file.problem, &paths);
         let out = args.output.figures.join("min_snap_hoops.svg");
         figure.write_svg(&out)?;

@@ -1,7 +1,7 @@
 //! Exercise 7.3: aggressively through four hoops. The trajectory is the Trajectories chapter's
 //! §7.3 problem (`examples/data/min_snap_hoops.toml`: the report's knots, waypoints and
-//! corridors about assumed hoop positions), solved at a degree that works (the report's 20 is
-//! numerically singular, see that chapter). It is flown on the simulated Crazyflie with the §7.2
+//! corridors about assumed hoop positions), solved at the file's degree (9, the lowest with a
+//! trajectory; that chapter compares 7 to 20). It is flown on the simulated Crazyflie with the §7.2
 //! gains, twice: with its position as the reference (the report's Simulink model), and with its
 //! velocity and acceleration fed forward. A [`HoopWatch`] keeps each hoop's smallest rim gap and
 //! the passes through it; touching a rim ends the flight.

@@ -2,9 +2,12 @@
 //! as one quadratic programme with clarabel.
 //!
 //! Segment s runs over [t_s, t_{s+1}], length T_s, with x(t) = Σ c_i τ^i and τ = (t − t_s)/T_s
-//! in [0, 1] (time scaling: every unknown is a position in metres, whatever T_s, so degree 7–9
-//! stays well conditioned). The cost is Σ_s ∫ ‖x^(k)(t)‖² dt = Σ_s T_s^(1−2k) ∫₀¹ ‖d^k x/dτ^k‖² dτ,
-//! k = 4 for snap. Constraints: waypoint values (position and any derivatives) at knots,
+//! in [0, 1] (time scaling: every unknown is a position in metres, whatever T_s). The cost is
+//! Σ_s ∫ ‖x^(k)(t)‖² dt = Σ_s T_s^(1−2k) ∫₀¹ ‖d^k x/dτ^k‖² dτ, k = 4 for snap. Time scaling alone
+//! leaves the monomial cost block Hilbert-like (singular in double precision from degree 15), so
+//! the QP's unknowns are not the c_i but the coefficients of the basis of
+//! [`min_snap_basis`](super::min_snap_basis), in which each segment's cost block is the identity;
+//! the answer is converted back to the c_i ([`Basis`], [`kkt_condition`]). Constraints: waypoint values (position and any derivatives) at knots,
 //! continuity of derivatives 0..=`continuity` at inner knots, and for each corridor
 //! lower ≤ x(t_c) ≤ upper per axis, at its time t_c only.
 
@@ -12,11 +15,14 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use serde::Serialize;
 
+use super::min_snap_basis::{basis_row, cost_diagonal, to_monomial};
+
 /// Three axes, x y z.
 pub const AXES: [&str; 3] = ["x", "y", "z"];
 
-/// The highest polynomial degree a data file may ask for: the report's 20 is already beyond what
-/// double precision solves (the hoops page shows it), and a degree of 100000 ran with no end.
+/// The highest polynomial degree a data file may ask for: the report's 20 solves in the Legendre
+/// basis (the hoops page shows 7 to 20), the monomial coefficients handed back lose the cost
+/// beyond it (ibid.), and a degree of 100000 ran with no end.
 pub const MAX_DEGREE: usize = 30;
 /// The most segments (knots less one) a data file may ask for.
 pub const MAX_SEGMENTS: usize = 100;
@@ -197,10 +203,11 @@ fn derivative_row(n: usize, r: usize, tau: f64) -> Vec<f64> {
 /// (k = 4: snap): the cost ∫₀¹ (p⁽ᵏ⁾(τ))² dτ of p(τ) = Σ c_i τ^i equals cᵀ H c. The k-th
 /// derivative of τ^i is falling(i, k) τ^(i − k) (and 0 for i < k), so H is symmetric, its rows
 /// and columns below k are 0, and every other entry is an integral of a power of τ. Use
-/// [`falling`]. No errors: k ≤ n is checked by the caller. The QP of every minimum-snap solve is
-/// built from it (one block per segment and axis, scaled by the segment's duration), so your
-/// matrix decides every trajectory of §6.4 and §7.3 and the costs they print. Checked by
-/// `tests/tasks/trajectory.rs` and the pinned answers of §6.4 and §7.3.
+/// [`falling`]. No errors: k ≤ n is checked by the caller. Every cost the answers of §6.4 and
+/// §7.3 compute from monomial coefficients is cᵀ H c with it (one block per segment and axis,
+/// scaled by the segment's duration), and §7.3's condition numbers of the monomial formulation
+/// are those of your matrix (the QP itself is solved in a basis whose cost block is the
+/// identity). Checked by `tests/tasks/trajectory.rs` and the pinned answers of §6.4 and §7.3.
 pub fn cost_matrix(degree: usize, k: usize) -> Vec<Vec<f64>> {
     (0..=degree)
         .map(|i| {
@@ -305,6 +312,10 @@ pub struct SolveInfo {
     pub equalities: usize,
     /// Inequality constraints (corridor bounds).
     pub inequalities: usize,
+    /// Σ_s ∫ ‖x^(k)‖² dt of the solution, in the basis it was solved in (Σ T_s^(1−2k) Σ u_i²):
+    /// at a high degree more accurate than [`PiecewiseTrajectory::cost`] of its monomial
+    /// coefficients (the degree study prints both).
+    pub objective: f64,
 }
 
 /// Checks a problem's data before any solve; errors name the knot, corridor or waypoint.
@@ -409,20 +420,55 @@ struct Qp {
     variables: usize,
 }
 
+/// The polynomial basis of each segment's unknowns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Basis {
+    /// x(τ) = Σ c_i τ^i: the coefficients [`PiecewiseTrajectory`] keeps. Its cost block is
+    /// Hilbert-like ([`cost_matrix`]): singular in double precision by degree 20.
+    Monomial,
+    /// The basis of [`min_snap_basis`](super::min_snap_basis): the k-th derivative in orthonormal
+    /// shifted Legendre polynomials, so each segment's cost block is the identity. What
+    /// [`min_snap`] solves.
+    Legendre,
+}
+
+impl Basis {
+    /// d^r/dτ^r of the basis functions of degree n at τ.
+    fn row(self, n: usize, k: usize, r: usize, tau: f64) -> Vec<f64> {
+        match self {
+            Basis::Monomial => derivative_row(n, r, tau),
+            Basis::Legendre => basis_row(n, k, r, tau),
+        }
+    }
+
+    /// One segment's cost block in scaled time.
+    fn cost(self, n: usize, k: usize) -> Vec<Vec<f64>> {
+        match self {
+            Basis::Monomial => cost_matrix(n, k),
+            Basis::Legendre => {
+                let d = cost_diagonal(n, k);
+                (0..=n).map(|i| (0..=n).map(|j| if i == j { d[i] } else { 0.0 }).collect()).collect()
+            }
+        }
+    }
+}
+
 // ANCHOR: build
-fn build_qp(p: &MinSnapProblem, corridors: &[Corridor]) -> Qp {
+fn build_qp(p: &MinSnapProblem, corridors: &[Corridor], basis: Basis) -> Qp {
     let n = p.degree;
+    let k = p.minimise;
     let m = p.knots.len() - 1;
     let width = n + 1;
     let var = |axis: usize, s: usize, i: usize| (axis * m + s) * width + i;
     let length = |s: usize| p.knots[s + 1] - p.knots[s];
-    let h = cost_matrix(n, p.minimise);
+    let h = basis.cost(n, k);
     let mut pt = Vec::new();
     for axis in 0..3 {
         for s in 0..m {
             let w = 2.0 * length(s).powi(1 - 2 * p.minimise as i32);
             for i in 0..width {
                 for j in i..width {
+                    // h[i][j] = 0 drops out in csc (the Legendre block is diagonal).
                     pt.push((var(axis, s, i), var(axis, s, j), w * h[i][j]));
                 }
             }
@@ -436,7 +482,7 @@ fn build_qp(p: &MinSnapProblem, corridors: &[Corridor]) -> Qp {
         let (s, tau) = if knot == m { (m - 1, 1.0) } else { (knot, 0.0) };
         for (d, value) in w.fixed.iter().enumerate() {
             let Some(value) = value else { continue };
-            let row = derivative_row(n, d, tau);
+            let row = basis.row(n, k, d, tau);
             for axis in 0..3 {
                 let entries = (0..width).map(|i| (var(axis, s, i), row[i])).collect();
                 eq.push((entries, value[axis] * length(s).powi(d as i32)));
@@ -448,7 +494,7 @@ fn build_qp(p: &MinSnapProblem, corridors: &[Corridor]) -> Qp {
     for s in 1..m {
         for d in 0..=p.continuity {
             let ratio = (length(s - 1) / length(s)).powi(d as i32);
-            let (end, start) = (derivative_row(n, d, 1.0), derivative_row(n, d, 0.0));
+            let (end, start) = (basis.row(n, k, d, 1.0), basis.row(n, k, d, 0.0));
             for axis in 0..3 {
                 let mut entries: Vec<(usize, f64)> =
                     (0..width).map(|i| (var(axis, s - 1, i), end[i])).collect();
@@ -461,7 +507,7 @@ fn build_qp(p: &MinSnapProblem, corridors: &[Corridor]) -> Qp {
     let traj = PiecewiseTrajectory { knots: p.knots.clone(), degree: n, coefficients: Vec::new() };
     for c in corridors {
         let (s, tau) = traj.locate(c.time);
-        let row = derivative_row(n, 0, tau);
+        let row = basis.row(n, k, 0, tau);
         for axis in 0..3 {
             let entries: Vec<(usize, f64)> = (0..width).map(|i| (var(axis, s, i), row[i])).collect();
             if c.lower[axis] == c.upper[axis] {
@@ -491,30 +537,59 @@ fn build_qp(p: &MinSnapProblem, corridors: &[Corridor]) -> Qp {
 }
 // ANCHOR_END: build
 
+/// clarabel's duality-gap (absolute and relative) and feasibility tolerances. Its default, 1e-8,
+/// left the cost of the §7.3 hoops at degree 9 4e-5 above the exact optimum (a rational KKT
+/// solve: 23525.285582112); the Legendre basis is conditioned well enough for 1e-12, which
+/// meets it to 1e-8 in two or three more iterations.
+pub const SOLVER_TOL: f64 = 1e-12;
+
 fn run(p: &MinSnapProblem, corridors: &[Corridor]) -> (SolverStatus, Vec<f64>, SolveInfo) {
-    let qp = build_qp(p, corridors);
+    let qp = build_qp(p, corridors, Basis::Legendre);
     let q = vec![0.0; qp.variables];
     let cones = [SupportedConeT::ZeroConeT(qp.equalities), SupportedConeT::NonnegativeConeT(qp.inequalities)];
-    let settings = DefaultSettings { verbose: false, ..DefaultSettings::default() };
-    let info = |status: SolverStatus, iterations| SolveInfo {
+    let settings = DefaultSettings {
+        verbose: false,
+        tol_gap_abs: SOLVER_TOL,
+        tol_gap_rel: SOLVER_TOL,
+        tol_feas: SOLVER_TOL,
+        ..DefaultSettings::default()
+    };
+    let info = |status: SolverStatus, iterations, objective| SolveInfo {
         status: format!("{status:?}"),
         iterations,
         variables: qp.variables,
         equalities: qp.equalities,
         inequalities: qp.inequalities,
+        objective,
     };
     match DefaultSolver::new(&qp.p, &q, &qp.a, &qp.b, &cones, settings) {
         Ok(mut solver) => {
             solver.solve();
             let status = solver.solution.status;
-            (status, solver.solution.x.clone(), info(status, solver.solution.iterations))
+            let x = solver.solution.x.clone();
+            // ½ uᵀ P u with P = 2 H: the cost itself, recomputed from u (not the solver's obj_val).
+            let objective = objective(&qp.p, &x);
+            (status, x, info(status, solver.solution.iterations, objective))
         }
         Err(e) => {
-            let mut i = info(SolverStatus::Unsolved, 0);
+            let mut i = info(SolverStatus::Unsolved, 0, f64::NAN);
             i.status = format!("setup failed ({e})");
             (SolverStatus::Unsolved, Vec::new(), i)
         }
     }
+}
+
+/// ½ xᵀ P x for P given by its upper triangle.
+fn objective(p: &CscMatrix<f64>, x: &[f64]) -> f64 {
+    let mut total = 0.0;
+    for c in 0..p.n {
+        for e in p.colptr[c]..p.colptr[c + 1] {
+            let r = p.rowval[e];
+            let w = if r == c { 0.5 } else { 1.0 };
+            total += w * p.nzval[e] * x[r] * x[c];
+        }
+    }
+    total
 }
 
 fn infeasible(status: SolverStatus) -> bool {
@@ -542,9 +617,135 @@ pub fn min_snap(p: &MinSnapProblem) -> Result<(PiecewiseTrajectory, SolveInfo), 
     }
     let m = p.knots.len() - 1;
     let width = p.degree + 1;
+    // Back to the monomial coefficients c = M u (min_snap_basis: the conversion costs at most a
+    // few 1e-12 m of position at degree 20; tests/trajectory/min_snap.rs measures it).
+    let convert = to_monomial(p.degree, p.minimise);
     let coefficients = (0..m)
-        .map(|s| [0, 1, 2].map(|axis| x[(axis * m + s) * width..(axis * m + s + 1) * width].to_vec()))
+        .map(|s| {
+            [0, 1, 2].map(|axis| {
+                let u = &x[(axis * m + s) * width..(axis * m + s + 1) * width];
+                convert.iter().map(|row| row.iter().zip(u).map(|(a, b)| a * b).sum()).collect()
+            })
+        })
         .collect();
     Ok((PiecewiseTrajectory { knots: p.knots.clone(), degree: p.degree, coefficients }, info))
 }
 // ANCHOR_END: entry
+
+/// [`kkt_condition`] takes problems of at most half this many unknowns per axis (its KKT matrix
+/// has fewer rows than twice the unknowns): the §7.3 hoops at degree 20 have 126, in 172 rows.
+pub const KKT_CONDITION_MAX: usize = 600;
+
+/// The condition number of what a solver factorises for the equality part of the QP (waypoints
+/// and continuity, no corridor), in `basis`: the KKT matrix [P Aᵀ; A 0] of one axis (x),
+/// after the symmetric diagonal equilibration an interior-point solver applies first (Ruiz:
+/// every row and column scaled to largest entry 1), as σ_max / σ_min of its singular values.
+/// `None` when σ_min is below 1e-16 σ_max: singular in double precision (the SVD cannot tell a
+/// larger condition number from an infinite one). Requires a problem that passes
+/// [`check_problem`]. NaN (not computed) when an axis has more than half
+/// [`KKT_CONDITION_MAX`] unknowns: the dense SVD grows with the cube of the size.
+pub fn kkt_condition(p: &MinSnapProblem, basis: Basis) -> Option<f64> {
+    use nalgebra::DMatrix;
+    let size = (p.knots.len() - 1) * (p.degree + 1); // axis x: the first block of unknowns
+    if 2 * size > KKT_CONDITION_MAX {
+        return Some(f64::NAN);
+    }
+    let qp = build_qp(p, &[], basis);
+    let dense = |a: &CscMatrix<f64>| {
+        let mut d = DMatrix::zeros(a.m, a.n);
+        for c in 0..a.n {
+            for e in a.colptr[c]..a.colptr[c + 1] {
+                d[(a.rowval[e], c)] += a.nzval[e];
+            }
+        }
+        d
+    };
+    let (pd, ad) = (dense(&qp.p), dense(&qp.a));
+    let rows: Vec<usize> = (0..qp.equalities).filter(|&r| (0..size).any(|c| ad[(r, c)] != 0.0)).collect();
+    let total = size + rows.len();
+    let mut kkt = DMatrix::zeros(total, total);
+    for i in 0..size {
+        for j in 0..size {
+            // P holds the upper triangle.
+            kkt[(i, j)] = if i <= j { pd[(i, j)] } else { pd[(j, i)] };
+        }
+    }
+    for (r, &row) in rows.iter().enumerate() {
+        for c in 0..size {
+            kkt[(size + r, c)] = ad[(row, c)];
+            kkt[(c, size + r)] = ad[(row, c)];
+        }
+    }
+    for _ in 0..40 {
+        let scale: Vec<f64> = (0..total)
+            .map(|i| {
+                let big = kkt.row(i).iter().fold(0.0f64, |m: f64, v: &f64| m.max(v.abs()));
+                if big > 0.0 { 1.0 / big.sqrt() } else { 1.0 }
+            })
+            .collect();
+        for i in 0..total {
+            for j in 0..total {
+                kkt[(i, j)] *= scale[i] * scale[j];
+            }
+        }
+    }
+    let s = kkt.singular_values();
+    let (lo, hi) = (s.min(), s.max());
+    if lo > hi * 1e-16 { Some(hi / lo) } else { None }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hoops() -> MinSnapProblem {
+        crate::trajectory::MinSnapFile::load(crate::cli::bundled_data("min_snap_hoops.toml")).unwrap().problem
+    }
+
+    /// What handing the answer back in monomial coefficients costs: the largest difference between
+    /// the Legendre form the QP solved and the monomial form [`min_snap`] returns, per derivative
+    /// order (in t, over every segment, 201 points each), on the hoops at degrees 9 and 20; and
+    /// the cost cᵀHc of the monomial coefficients against the solved one.
+    #[test]
+    fn monomial_conversion_is_accurate_to_degree_20() {
+        for (degree, limits, cost_rel) in [(9, [1e-9, 1e-8, 1e-8], 1e-9), (20, [1e-6, 1e-6, 1e-5], 1.0)] {
+            let p = MinSnapProblem { degree, ..hoops() };
+            let (status, u, info) = run(&p, &p.corridors);
+            assert_eq!(status, SolverStatus::Solved);
+            let (traj, _) = min_snap(&p).unwrap();
+            let (m, w) = (p.knots.len() - 1, degree + 1);
+            let mut worst = [0.0f64; 3];
+            for s in 0..m {
+                let length = p.knots[s + 1] - p.knots[s];
+                for axis in 0..3 {
+                    let u = &u[(axis * m + s) * w..(axis * m + s + 1) * w];
+                    for (r, worst) in worst.iter_mut().enumerate() {
+                        for step in 0..=200 {
+                            let tau = step as f64 / 200.0;
+                            let native: f64 =
+                                basis_row(degree, p.minimise, r, tau).iter().zip(u).map(|(a, b)| a * b).sum();
+                            let t = p.knots[s] + tau * length;
+                            // eval at a knot takes the next segment: compare inside this one.
+                            let t = t.clamp(p.knots[s], p.knots[s + 1] - 1e-12 * length);
+                            let mono = traj.eval(axis, r, t) * length.powi(r as i32);
+                            *worst = worst.max((native - mono).abs() / length.powi(r as i32));
+                        }
+                    }
+                }
+            }
+            for r in 0..3 {
+                assert!(worst[r] < limits[r], "degree {degree}, derivative {r}: {:e}", worst[r]);
+            }
+            let monomial = traj.cost(p.minimise);
+            println!(
+                "degree {degree}: position, velocity, acceleration {:.1e} {:.1e} {:.1e}; cost {monomial} against {}",
+                worst[0], worst[1], worst[2], info.objective
+            );
+            assert!(
+                ((monomial - info.objective) / info.objective).abs() < cost_rel,
+                "degree {degree}: {monomial} against {}",
+                info.objective
+            );
+        }
+    }
+}

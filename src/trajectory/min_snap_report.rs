@@ -9,7 +9,8 @@ use serde::Serialize;
 
 use super::corridors::MinSnapFile;
 use super::min_snap::{
-    AXES, MinSnapProblem, PiecewiseTrajectory, SolveInfo, check_problem, cost_matrix, min_snap,
+    AXES, Basis, KKT_CONDITION_MAX, MinSnapError, MinSnapProblem, PiecewiseTrajectory, SolveInfo,
+    check_problem, cost_matrix, kkt_condition, min_snap,
 };
 use super::polynomial::derivative_symbol;
 use crate::data::DataError;
@@ -219,7 +220,8 @@ pub fn min_snap_report(file: &MinSnapFile) -> Result<MinSnapReport, DataError> {
 /// eigenvalues (`symmetric_eigen`), or `None` when λ_min is not above 10⁻¹⁶ λ_max (lost in
 /// rounding: the matrix is singular in double precision). When `degree < k` no coefficient is
 /// weighed: `(None, None)`. No errors. Checked by `tests/tasks/trajectory.rs` and the condition
-/// numbers of the degree study in the answer of §7.3, which say why degree 20 fails.
+/// numbers of the degree study in the answer of §7.3, which say why the monomial basis cannot be
+/// solved at degree 20 (the QP is solved in another basis since).
 pub fn hessian_condition(degree: usize, k: usize, length: f64) -> (Option<f64>, Option<f64>) {
     if degree < k {
         return (None, None); // no coefficient is weighed: nothing to condition
@@ -239,6 +241,15 @@ pub fn hessian_condition(degree: usize, k: usize, length: f64) -> (Option<f64>, 
     (cond(scaled), cond(raw))
 }
 
+/// A degree's cost is "flat to rounding" when it differs from the previous degree's by no more
+/// than this, relative: the solved costs of the hoops agree with an independent CasADi solve to
+/// 2e-12 relative at every degree 9 to 20 and with an exact rational solve of degree 9 to 4e-13
+/// (tests/casadi/test_min_snap_degrees.py), so a change below 1e-9 cannot be told from rounding
+/// and one above it is the problem's. The feasible sets are nested (a degree-n polynomial is one
+/// of degree n + 1), so the exact optimum never rises with the degree: a rise beyond this says
+/// the solve, not the problem, is off.
+pub const FLAT_TOL: f64 = 1e-9;
+
 /// One degree of the §7.3 comparison.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DegreeRow {
@@ -248,10 +259,18 @@ pub struct DegreeRow {
     pub free_coefficients: i64,
     /// The solver's status, or why there is no solution at this degree.
     pub status: String,
+    /// What the status means: "solved", "no trajectory" (clarabel proved that none meets the
+    /// constraints at this degree) or "solver failure" (it stopped without an answer or a proof).
+    pub outcome: String,
     /// λ_max/λ_min of the longest segment's cost Hessian, scaled basis (τ in [0, 1]); `None`: singular.
     pub condition_scaled: Option<f64>,
     /// The same in raw time; `None`: singular.
     pub condition_raw: Option<f64>,
+    /// The equality KKT matrix's condition number in the old monomial basis
+    /// ([`kkt_condition`]); `None`: singular in double precision.
+    pub condition_kkt_monomial: Option<f64>,
+    /// The same in the Legendre basis the QP is solved in.
+    pub condition_kkt_solved: Option<f64>,
     /// The solution, if the solver found one.
     pub solution: Option<DegreeSolution>,
     /// Why the problem cannot take this degree at all (below the cost's derivative or the
@@ -265,8 +284,15 @@ pub struct DegreeRow {
 pub struct DegreeSolution {
     /// The solver's iterations.
     pub iterations: u32,
-    /// Σ ∫ ‖x^(k)‖² dt.
+    /// Σ ∫ ‖x^(k)‖² dt in the basis solved ([`SolveInfo::objective`]).
     pub cost: f64,
+    /// The same from the monomial coefficients handed back ([`PiecewiseTrajectory::cost`]):
+    /// cᵀ H c with H Hilbert-like and c large at a high degree, so it loses digits there.
+    pub cost_monomial: f64,
+    /// The change of `cost` from the previous degree (degree − 1) of the study, if it solved.
+    pub change: Option<f64>,
+    /// "falls", "flat to rounding" (|change| ≤ [`FLAT_TOL`] cost) or "rises beyond rounding".
+    pub trend: Option<String>,
     /// Largest distance outside a corridor at its own time [m].
     pub corridor_violation: f64,
     /// Largest jump of a derivative that should be continuous, at an inner knot.
@@ -286,7 +312,8 @@ pub struct DegreeStudy {
     pub longest_segment: f64,
     /// One row per degree.
     pub rows: Vec<DegreeRow>,
-    /// (degree a, degree b, max over a dense scan of ‖x_a(t) − x_b(t)‖) for solved pairs.
+    /// (degree a, degree b, max over a dense scan of ‖x_a(t) − x_b(t)‖) for consecutive solved
+    /// degrees of the study.
     pub path_difference: Vec<(usize, usize, f64)>,
     /// The solved trajectories with their degrees.
     pub trajectories: Vec<(usize, PiecewiseTrajectory)>,
@@ -315,7 +342,7 @@ fn continuity_jump(p: &MinSnapProblem, t: &PiecewiseTrajectory) -> f64 {
 /// (infeasible, or the solver fails) is a row that says why, not an error.
 pub fn degree_study(file: &MinSnapFile, degrees: &[usize]) -> DegreeStudy {
     let longest = file.problem.knots.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
-    let mut rows = Vec::new();
+    let mut rows: Vec<DegreeRow> = Vec::new();
     let mut trajectories = Vec::new();
     for &degree in degrees {
         let p = MinSnapProblem { degree, ..file.problem.clone() };
@@ -324,6 +351,11 @@ pub fn degree_study(file: &MinSnapFile, degrees: &[usize]) -> DegreeStudy {
         let checked = check_problem(&p);
         let (condition_scaled, condition_raw) =
             if checked.is_ok() { hessian_condition(degree, p.minimise, longest) } else { (None, None) };
+        let (condition_kkt_monomial, condition_kkt_solved) = if checked.is_ok() {
+            (kkt_condition(&p, Basis::Monomial), kkt_condition(&p, Basis::Legendre))
+        } else {
+            (None, None)
+        };
         let m = p.knots.len() as i64 - 1;
         let pinned: i64 = p.waypoints.iter().map(|w| w.fixed.iter().flatten().count() as i64).sum();
         let free_coefficients = (degree as i64 + 1) * m - pinned - (m - 1) * (p.continuity as i64 + 1);
@@ -331,8 +363,11 @@ pub fn degree_study(file: &MinSnapFile, degrees: &[usize]) -> DegreeStudy {
             degree,
             free_coefficients,
             status: String::new(),
+            outcome: String::new(),
             condition_scaled,
             condition_raw,
+            condition_kkt_monomial,
+            condition_kkt_solved,
             solution: None,
             refused: checked.as_ref().err().map(|e| e.to_string()),
         };
@@ -343,32 +378,58 @@ pub fn degree_study(file: &MinSnapFile, degrees: &[usize]) -> DegreeStudy {
                     .iter()
                     .map(|c| outside(&traj.point(0, c.time), &c.lower, &c.upper))
                     .fold(0.0, f64::max);
+                let previous = rows
+                    .iter()
+                    .find(|r| r.degree + 1 == degree)
+                    .and_then(|r| r.solution.as_ref())
+                    .map(|s| s.cost);
+                let change = previous.map(|c| info.objective - c);
+                let trend = change.map(|d| {
+                    if d.abs() <= FLAT_TOL * info.objective {
+                        "flat to rounding".to_string()
+                    } else if d < 0.0 {
+                        "falls".to_string()
+                    } else {
+                        "rises beyond rounding".to_string()
+                    }
+                });
                 row.status = info.status.clone();
+                row.outcome = "solved".into();
                 row.solution = Some(DegreeSolution {
                     iterations: info.iterations,
-                    cost: traj.cost(p.minimise),
+                    cost: info.objective,
+                    cost_monomial: traj.cost(p.minimise),
+                    change,
+                    trend,
                     corridor_violation: violation,
                     continuity_jump: continuity_jump(&p, &traj),
                     peaks: peaks(&traj),
                 });
                 trajectories.push((degree, traj));
             }
-            Err(e) => row.status = format!("no solution: {e}"),
+            Err(e) => {
+                row.outcome = match e {
+                    MinSnapError::InfeasibleCorridor { .. } | MinSnapError::InfeasibleWaypoints { .. } => {
+                        "no trajectory".into()
+                    }
+                    _ => "solver failure".into(),
+                };
+                row.status = format!("no solution: {e}");
+            }
         }
         rows.push(row);
     }
     let mut path_difference = Vec::new();
-    for (i, (da, a)) in trajectories.iter().enumerate() {
-        for (db, b) in &trajectories[i + 1..] {
-            let (start, end) = a.duration();
-            let d = scan(start, end)
-                .map(|t| {
-                    let (p, q) = (a.point(0, t), b.point(0, t));
-                    norm([p[0] - q[0], p[1] - q[1], p[2] - q[2]])
-                })
-                .fold(0.0, f64::max);
-            path_difference.push((*da, *db, d));
-        }
+    for pair in trajectories.windows(2) {
+        let ((da, a), (db, b)) = (&pair[0], &pair[1]);
+        let (start, end) = a.duration();
+        let d = scan(start, end)
+            .map(|t| {
+                let (p, q) = (a.point(0, t), b.point(0, t));
+                norm([p[0] - q[0], p[1] - q[1], p[2] - q[2]])
+            })
+            .fold(0.0, f64::max);
+        path_difference.push((*da, *db, d));
     }
     DegreeStudy {
         title: file.title.clone(),
@@ -383,13 +444,6 @@ pub fn degree_study(file: &MinSnapFile, degrees: &[usize]) -> DegreeStudy {
 
 fn p3(p: &[f64; 3]) -> String {
     format!("({}, {}, {})", fixed(p[0], 4), fixed(p[1], 4), fixed(p[2], 4))
-}
-
-fn cond_text(c: Option<f64>) -> String {
-    match c {
-        Some(v) => format!("{v:.2e}"),
-        None => "> 1e16 (singular in double precision)".into(),
-    }
 }
 
 const DERIVATIVE_NAMES: [&str; 5] = ["position", "velocity", "acceleration", "jerk", "snap"];
@@ -485,57 +539,132 @@ fn write_peak(f: &mut fmt::Formatter<'_>, pk: &Peak) -> fmt::Result {
     )
 }
 
+/// A relative error as its power of ten ("1e-7"; "< 1e-15" below that): the digits of a
+/// rounding error are themselves rounding, its size is not.
+fn decade(e: f64) -> String {
+    if !(e >= 1e-15) { "< 1e-15".into() } else { format!("1e{}", e.log10().round() as i32) }
+}
+
+fn cond_cell(c: Option<f64>) -> String {
+    match c {
+        None => "singular".into(),
+        Some(v) if v.is_nan() => "too large".into(),
+        Some(v) => format!("{v:.2e}"),
+    }
+}
+
 impl fmt::Display for DegreeStudy {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(f, "{}", self.title)?;
         writeln!(
             f,
-            "the same waypoints and corridors at each degree; longest segment {} s",
-            fixed(self.longest_segment, 2)
+            "the same waypoints and corridors at each degree; longest segment {} s; {} corridors",
+            fixed(self.longest_segment, 2),
+            self.corridors
         )?;
-        for row in &self.rows {
+        for row in self.rows.iter().filter(|r| r.refused.is_some()) {
             writeln!(f)?;
             writeln!(f, "degree {}", row.degree)?;
-            if let Some(why) = &row.refused {
-                writeln!(f, "  not a degree this problem takes: {why}")?;
+            writeln!(f, "  not a degree this problem takes: {}", row.refused.as_deref().unwrap_or(""))?;
+        }
+        let rows: Vec<&DegreeRow> = self.rows.iter().filter(|r| r.refused.is_none()).collect();
+        if rows.is_empty() {
+            return Ok(());
+        }
+        writeln!(f)?;
+        writeln!(f, "Conditioning: λ_max/λ_min of one segment's cost block (coefficients k..n, monomial")?;
+        writeln!(
+            f,
+            "basis, τ in [0, 1] and raw t in [0, {} s]), and σ_max/σ_min of the",
+            fixed(self.longest_segment, 2)
+        )?;
+        writeln!(
+            f,
+            "equilibrated KKT matrix of the waypoints and continuity (axis x) in the monomial basis"
+        )?;
+        writeln!(f, "and in the Legendre basis solved (its cost block is the identity, condition 1).")?;
+        writeln!(f, "\"singular\": below 1e-16, lost in double precision.")?;
+        if rows.iter().any(|r| r.condition_kkt_solved.is_some_and(f64::is_nan)) {
+            writeln!(f, "\"too large\": above {} unknowns per axis, not computed.", KKT_CONDITION_MAX / 2)?;
+        }
+        writeln!(
+            f,
+            "{:<10}{:>6}{:>12}{:>12}{:>14}{:>14}",
+            "", "free", "block τ", "block t", "KKT monomial", "KKT Legendre"
+        )?;
+        for r in &rows {
+            writeln!(
+                f,
+                "{:<10}{:>6}{:>12}{:>12}{:>14}{:>14}",
+                format!("degree {}", r.degree),
+                r.free_coefficients,
+                cond_cell(r.condition_scaled),
+                cond_cell(r.condition_raw),
+                cond_cell(r.condition_kkt_monomial),
+                cond_cell(r.condition_kkt_solved)
+            )?;
+        }
+        writeln!(f)?;
+        writeln!(
+            f,
+            "Solutions (clarabel, Legendre basis): cost Σ∫‖x⁽⁴⁾‖² dt as solved, its change from the"
+        )?;
+        writeln!(
+            f,
+            "degree below (flat: within {} of the cost), and how far the cost re-evaluated from the",
+            format_args!("{FLAT_TOL:.0e}")
+        )?;
+        writeln!(f, "monomial coefficients handed back is from it, relative (its power of ten: rounding)")?;
+        writeln!(
+            f,
+            "{:<10}{:>8}{:>5}{:>17}{:>13}  {:<17}{:>10}",
+            "", "status", "it", "cost", "change", "trend", "monomial"
+        )?;
+        for r in &rows {
+            let name = format!("degree {}", r.degree);
+            let Some(s) = &r.solution else {
+                writeln!(f, "{name:<10}  {}: {}", r.outcome, r.status.trim_start_matches("no solution: "))?;
                 continue;
-            }
+            };
             writeln!(
                 f,
-                "  coefficients per axis left free by waypoints and continuity: {} (corridors: {})",
-                row.free_coefficients, self.corridors
+                "{:<10}{:>8}{:>5}{:>17}{:>13}  {:<17}{:>10}",
+                name,
+                r.status,
+                s.iterations,
+                fixed(s.cost, 6).to_string(),
+                s.change.map_or("".into(), |c| fixed(c, 6).to_string()),
+                s.trend.as_deref().unwrap_or(""),
+                decade((s.cost_monomial - s.cost).abs() / s.cost)
             )?;
-            writeln!(f, "  condition number of one segment's cost Hessian (coefficients k..n):")?;
-            writeln!(f, "    scaled time τ in [0, 1]: {}", cond_text(row.condition_scaled))?;
+        }
+        writeln!(f)?;
+        writeln!(f, "Checks of each solution (from its monomial coefficients)")?;
+        writeln!(
+            f,
+            "{:<10}{:>15}{:>15}{:>13}{:>11}{:>13}{:>11}",
+            "", "corridor [m]", "knot jump", "max ‖v‖", "at [s]", "max ‖a‖", "at [s]"
+        )?;
+        for r in &rows {
+            let Some(s) = &r.solution else { continue };
             writeln!(
                 f,
-                "    raw time t in [0, {} s]: {}",
-                fixed(self.longest_segment, 2),
-                cond_text(row.condition_raw)
+                "{:<10}{:>15}{:>15}{:>13}{:>11}{:>13}{:>11}",
+                format!("degree {}", r.degree),
+                fixed(s.corridor_violation, 6).to_string(),
+                fixed(s.continuity_jump, 5).to_string(),
+                fixed(s.peaks[0].value, 4).to_string(),
+                fixed(s.peaks[0].time, 3).to_string(),
+                fixed(s.peaks[1].value, 4).to_string(),
+                fixed(s.peaks[1].time, 3).to_string()
             )?;
-            writeln!(f, "  clarabel: {}", row.status)?;
-            let Some(s) = &row.solution else { continue };
-            writeln!(f, "  iterations: {}", s.iterations)?;
-            writeln!(f, "  cost Σ∫‖x⁽⁴⁾‖² dt = {}", fixed(s.cost, 6))?;
-            writeln!(
-                f,
-                "  largest distance outside a corridor at its time: {} m",
-                fixed(s.corridor_violation, 6)
-            )?;
-            writeln!(
-                f,
-                "  largest jump of a continuous derivative at a knot: {}",
-                fixed(s.continuity_jump, 6)
-            )?;
-            for pk in &s.peaks[..2] {
-                write_peak(f, pk)?;
-            }
         }
         if !self.path_difference.is_empty() {
             writeln!(f)?;
+            writeln!(f, "Largest distance between the paths of consecutive solved degrees [m]")?;
         }
         for (a, b, d) in &self.path_difference {
-            writeln!(f, "largest distance between the degree-{a} and degree-{b} paths: {} m", fixed(*d, 4))?;
+            writeln!(f, "  degree {a} to degree {b}: {}", fixed(*d, 6))?;
         }
         Ok(())
     }

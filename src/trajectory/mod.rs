@@ -7,12 +7,14 @@
 //! - [`flatness`]: the attitude, thrust and Z-X-Y angles from acceleration and yaw (§5.3).
 //! - [`min_snap`]: piecewise polynomials through waypoints and timed corridors, minimising the
 //!   integral of a squared derivative, as a QP (§6.4, §7.3); [`corridors`] reads its data file,
-//!   [`min_snap_report`] checks a solution densely and compares degrees.
+//!   [`min_snap_basis`] is the well-conditioned basis it is solved in, [`min_snap_report`]
+//!   checks a solution densely and compares degrees.
 
 pub mod bspline;
 pub mod corridors;
 pub mod flatness;
 pub mod min_snap;
+pub mod min_snap_basis;
 pub mod min_snap_report;
 pub mod polynomial;
 

@@ -23,7 +23,8 @@ fn min_snap_answer_is_pinned() {
 
 #[test]
 fn hoops_study_is_pinned() {
-    let study = degree_study(&bundled("min_snap_hoops.toml"), &[20, 7, 9, 12]);
+    // What `cargo run --example min_snap_hoops` prints: the file's 20 and 7..=20, sorted.
+    let study = degree_study(&bundled("min_snap_hoops.toml"), &(7..=20).collect::<Vec<_>>());
     pin_text!("min_snap_hoops", study.to_string());
 }
 
