@@ -81,6 +81,21 @@ mod pid_update {
     }
 
     #[test]
+    fn the_filter_holds_a_constant_rate() {
+        let mut p = Pid::new(PidSettings {
+            derivative_filter: 0.1,
+            ..PidSettings::plain(PidGains::new(0.0, 0.0, 1.0))
+        });
+        close(p.update(0.0, 2.0, 0.1), -2.0, 1e-12, "filtered D term, first sample (rate 2): taken as it is");
+        close(
+            p.update(0.0, 2.0, 0.1),
+            -2.0,
+            1e-12,
+            "T_f = dt = 0.1 s, the rate 2 again: the filtered rate moves by half of (2 − 2) and stays 2",
+        );
+    }
+
+    #[test]
     fn the_output_is_clamped_and_stops_the_integral_winding_up() {
         let mut p = Pid::new(PidSettings {
             output_limit: Some(1.0),
@@ -107,6 +122,28 @@ mod pid_update {
         );
         assert!(!p.saturated(), "the clamp did not act, so saturated() must be false");
         close(p.integral(), -0.005, 1e-12, "unsaturated: the integral advances by e·dt");
+    }
+
+    #[test]
+    fn saturated_with_the_error_pulling_back_the_integral_advances() {
+        let mut p = Pid::new(PidSettings {
+            output_limit: Some(1.0),
+            ..PidSettings::plain(PidGains::new(1.0, 10.0, 0.0))
+        });
+        close(p.update(0.5, 0.0, 1.0), 0.5, 1e-12, "K_p = 1, e = 0.5, no integral yet: inside the limit");
+        close(
+            p.update(-0.1, 0.0, 0.1),
+            1.0,
+            1e-12,
+            "K_p·e + K_i·I = −0.1 + 10·0.5 = 4.9 with a limit of 1: the output must be clamped to 1",
+        );
+        assert!(p.saturated(), "the clamp acted, so saturated() must be true");
+        close(
+            p.integral(),
+            0.49,
+            1e-12,
+            "saturated, but e = −0.1 pulls against the unclamped output 4.9: the integral must advance by e·dt to 0.5 − 0.01",
+        );
     }
 }
 
@@ -152,6 +189,18 @@ mod step_metrics {
             m.settling_time,
             Some(4.0),
             "settling time: 2.95 at t = 3 is outside the 2 % band, so the response settles at t = 4"
+        );
+    }
+
+    #[test]
+    fn a_step_of_two_is_measured_in_fractions_of_the_step() {
+        let times = [0.0, 1.0, 2.0, 3.0];
+        let m = step_metrics(&times, &[0.0, 1.0, 2.4, 2.0], 2.0).expect("a valid response");
+        close(m.overshoot, 20.0, 1e-9, "a step from 0 to 2 peaking at 2.4: overshoot 0.4 / 2 = 20 %");
+        assert_eq!(
+            m.rise_time,
+            Some(1.0),
+            "a step from 0 to 2: 10 % is 0.2, first reached at t = 1 (y = 1), 90 % is 1.8, first at t = 2 (y = 2.4)"
         );
     }
 
@@ -402,6 +451,16 @@ mod error_oscillation {
         assert_eq!(
             o.peaks, 3,
             "e = 0 1 −1 −0.5 −1 2 0 4 0: the maximum at −0.5 is below 0 and does not count"
+        );
+    }
+
+    #[test]
+    fn maxima_at_zero_do_not_count() {
+        let t: Vec<f64> = (0..7).map(|k| k as f64).collect();
+        assert_eq!(
+            error_oscillation(&t, &[-1.0, 0.0, -1.0, 0.0, -1.0, 0.0, -1.0]),
+            None,
+            "e = −1 0 −1 0 −1 0 −1 (the response touching its reference three times): a maximum must be above 0, so None"
         );
     }
 
