@@ -267,8 +267,14 @@ impl PiecewiseTrajectory {
         let (s, tau) = self.locate(t);
         let length = self.knots[s + 1] - self.knots[s];
         let c = &self.coefficients[s][axis];
-        let row = derivative_row(self.degree, order, tau);
-        row.iter().zip(c).map(|(r, c)| r * c).sum::<f64>() / length.powi(order as i32)
+        // The terms of derivative_row · c in the same order and arithmetic, without its Vec: the
+        // degree study evaluates every solution every millisecond (issue 24's 15 s per task).
+        let mut sum = -0.0;
+        for (i, &ci) in c.iter().enumerate().take(self.degree + 1) {
+            let r = if i < order { 0.0 } else { falling(i, order) * tau.powi((i - order) as i32) };
+            sum += r * ci;
+        }
+        sum / length.powi(order as i32)
     }
 
     /// The `order`-th derivative at `t` [s] on all three axes (0: position [m]).
