@@ -31,7 +31,7 @@ EOF
 echo "bench_tasks: warming the build (the named checks and the examples) …" >&2
 cargo test --quiet --no-run --test tasks 2> /dev/null
 cargo build --quiet --examples 2> /dev/null
-# … and as task.sh builds them (our crate unoptimised): one untimed check does it.
+# … and as task.sh builds them (the dev profile): one untimed check does it.
 scripts/task.sh check "$(cut -f1 <<< "${tasks[0]}")" > /dev/null 2>&1 || true
 
 out="$ROOT/target/bench-tasks.txt"

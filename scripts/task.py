@@ -19,9 +19,10 @@ with their pinned answers (snapshots/EXERCISE.snap), line by line, as scripts/an
 difference names the line and the quantity, and shows the pinned value only with --show.
 
 `start` keeps the library's body in .tasks/NAME.rs (git-ignored) and `reset` puts it back, so a
-task can be started, tried and reset as often as wanted; nothing here writes a snapshot. Our
-crate is built unoptimised (opt-level 0, as scripts/answer.sh does): after an edit it rebuilds in
-seconds; the study programs and the checks give the same answers at every level.
+task can be started, tried and reset as often as wanted; nothing here writes a snapshot. The
+checks and the study programs are built with the dev profile as it stands (our crate at opt-level
+1), so both link one build of the library: after an edit it is rebuilt once, in a few seconds, and
+the studies run about five times faster than unoptimised (min_snap_hoops: 2 s against 11 s).
 """
 
 import hashlib
@@ -44,8 +45,6 @@ SAVED = ROOT / ".tasks"
 VERDICTS = ROOT / "target" / "tasks" / "verdicts.json"
 KEYS = ("name", "chapter", "page", "file", "function", "shows_in", "stub", "hint")
 TODO = "todo!("
-# The exercise that keeps the dev profile's optimisation (scripts/answer.sh says why).
-SLOW_UNOPTIMISED = {"ziegler_nichols"}
 # A chapter's library module, where it is not named as the chapter (README, Layout: `mission`
 # for the Simulation chapter, whose pages, tests and named checks say `simulation`).
 MODULE = {"simulation": "mission"}
@@ -192,7 +191,8 @@ def reset(name):
 # ---- check ----------------------------------------------------------------------------------
 
 def cargo(args, **kw):
-    env = dict(os.environ, CARGO_PROFILE_DEV_OPT_LEVEL="0", CARGO_TERM_COLOR="never")
+    env = dict(os.environ, CARGO_TERM_COLOR="never")
+    env.pop("CARGO_PROFILE_DEV_OPT_LEVEL", None)
     env.update(kw.pop("env", {}))
     return subprocess.run(["cargo", *args], cwd=ROOT, env=env, capture_output=True, text=True, **kw)
 
@@ -263,9 +263,8 @@ def short(check):
 
 
 def run_exercise(exercise, figures):
-    """(exit code, printed lines, message) of the study program, built as scripts/answer.sh builds it."""
-    opt = "1" if exercise in SLOW_UNOPTIMISED else "0"
-    r = cargo(["build", "--quiet", "--example", exercise], env={"CARGO_PROFILE_DEV_OPT_LEVEL": opt})
+    """(exit code, printed lines, message) of the study program, built like the named checks."""
+    r = cargo(["build", "--quiet", "--example", exercise])
     if r.returncode != 0:
         raise BuildFailed(first_compiler_error(r.stderr))
     target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
