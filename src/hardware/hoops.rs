@@ -197,9 +197,10 @@ pub struct HoopsStudy {
     pub flights: Vec<HoopFlight>,
 }
 
-/// The watch run over the trajectory's own points, every millisecond.
+/// The watch run over the trajectory's own points, every millisecond. The plan is at rest at
+/// each hoop's centre, within its rounding of the plane for milliseconds: the watch's resolution.
 fn planned_records(hoops: &[Hoop], vehicle_radius: f64, trajectory: &PiecewiseTrajectory) -> Vec<HoopRecord> {
-    let mut watch = HoopWatch::new(hoops, vehicle_radius);
+    let mut watch = HoopWatch::with_resolution(hoops, vehicle_radius, trajectory.rounding());
     let (t0, t1) = trajectory.duration();
     for ms in (t0 * 1000.0).ceil() as i64..=(t1 * 1000.0).floor() as i64 {
         let t = ms as f64 / 1000.0;

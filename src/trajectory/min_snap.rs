@@ -282,6 +282,17 @@ impl PiecewiseTrajectory {
         [0, 1, 2].map(|a| self.eval(a, order, t))
     }
 
+    /// The scale of the rounding a position of this trajectory carries [m]: (n + 1) ε times the
+    /// largest Σ_m |c_m| of a segment and axis. The sum Σ c_m τ^m cancels terms of that size,
+    /// and so did the conversion that made the c_m (min_snap_basis), so neither is finer than
+    /// this; measured on the §7.3 hoops, a point differs from the basis it was solved in by up to
+    /// 1.7e-12 m at degree 9 (scale 6e-11) and 4.1e-8 m at degree 20 (scale 3e-6). Whether a
+    /// planned point lies on a plane is known only to this (the hoop watch's resolution).
+    pub fn rounding(&self) -> f64 {
+        let largest = self.coefficients.iter().flatten().map(|c| c.iter().map(|x| x.abs()).sum::<f64>());
+        (self.degree as f64 + 1.0) * f64::EPSILON * largest.fold(0.0, f64::max)
+    }
+
     /// (first knot, last knot) [s].
     pub fn duration(&self) -> (f64, f64) {
         // first/last: a student's replacement may return no knots; the printing still runs.
@@ -623,8 +634,8 @@ pub fn min_snap(p: &MinSnapProblem) -> Result<(PiecewiseTrajectory, SolveInfo), 
     }
     let m = p.knots.len() - 1;
     let width = p.degree + 1;
-    // Back to the monomial coefficients c = M u (min_snap_basis: the conversion costs at most a
-    // few 1e-12 m of position at degree 20; tests/trajectory/min_snap.rs measures it).
+    // Back to the monomial coefficients c = M u (min_snap_basis: the conversion costs a few
+    // 1e-12 m of position at degree 9, 4e-8 m at degree 20; a unit test below measures it).
     let convert = to_monomial(p.degree, p.minimise);
     let coefficients = (0..m)
         .map(|s| {
@@ -742,6 +753,8 @@ mod tests {
             for r in 0..3 {
                 assert!(worst[r] < limits[r], "degree {degree}, derivative {r}: {:e}", worst[r]);
             }
+            // The rounding scale the hoop watch takes as its resolution covers what was measured.
+            assert!(worst[0] < traj.rounding(), "degree {degree}: {:e} against {:e}", worst[0], traj.rounding());
             let monomial = traj.cost(p.minimise);
             println!(
                 "degree {degree}: position, velocity, acceleration {:.1e} {:.1e} {:.1e}; cost {monomial} against {}",

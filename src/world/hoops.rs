@@ -136,8 +136,15 @@ pub struct HoopWatch<'a> {
     pub records: Vec<HoopRecord>,
     /// The first contact: the hoop's index, when [s] and where [m].
     pub contact: Option<(usize, f64, [f64; 3])>,
-    /// Each hoop's (d, ρ) at the last instant, to find the next crossing.
+    /// How close to a hoop's plane a point is taken to lie on it [m] (0: exactly on it only as
+    /// the side d ≥ 0). A planned trajectory at rest at a hoop's centre sits within its own
+    /// rounding of the plane for milliseconds (d grows like (t − t_k)³), where the sign of d is
+    /// noise: [`HoopWatch::with_resolution`].
+    pub resolution: f64,
+    /// Each hoop's (d, ρ) at the last instant off its plane, to find the next crossing.
     last: Vec<Option<(f64, f64)>>,
+    /// Each hoop's instant on its plane nearest to it since `last`: (|d|, when [s]).
+    on_plane: Vec<Option<(f64, f64)>>,
 }
 
 impl<'a> HoopWatch<'a> {
@@ -148,8 +155,19 @@ impl<'a> HoopWatch<'a> {
             vehicle_radius,
             records: vec![HoopRecord::default(); hoops.len()],
             contact: None,
+            resolution: 0.0,
             last: vec![None; hoops.len()],
+            on_plane: vec![None; hoops.len()],
         }
+    }
+
+    /// A watch for which a point less than `resolution` [m] from a hoop's plane lies on it: such
+    /// instants are on neither side, a crossing is a change of side from the last instant off
+    /// the plane to the next, and it is dated at the instant between them nearest to the plane
+    /// (for a plan at rest at a hoop's centre: that centre's knot). With 0, every instant has a
+    /// side, as in [`HoopWatch::new`].
+    pub fn with_resolution(hoops: &'a [Hoop], vehicle_radius: f64, resolution: f64) -> Self {
+        Self { resolution, ..Self::new(hoops, vehicle_radius) }
     }
 }
 
@@ -163,12 +181,19 @@ impl Monitor<12> for HoopWatch<'_> {
             if record.smallest.is_none_or(|(gap, _, _)| c.gap < gap) {
                 record.smallest = Some((c.gap, t, position));
             }
-            if let Some(last) = self.last[i]
-                && let Some(crossing) = hoop.plane_crossing(last, (c.along, c.radial), t)
-            {
-                record.crossings.push(crossing);
+            if c.along.abs() < self.resolution {
+                if self.on_plane[i].is_none_or(|(d, _)| c.along.abs() < d) {
+                    self.on_plane[i] = Some((c.along.abs(), t));
+                }
+            } else {
+                let when = self.on_plane[i].take().map_or(t, |(_, when)| when);
+                if let Some(last) = self.last[i]
+                    && let Some(crossing) = hoop.plane_crossing(last, (c.along, c.radial), when)
+                {
+                    record.crossings.push(crossing);
+                }
+                self.last[i] = Some((c.along, c.radial));
             }
-            self.last[i] = Some((c.along, c.radial));
             if c.gap < 0.0 && touched.is_none() {
                 touched = Some(i);
             }
@@ -225,5 +250,29 @@ mod tests {
             matches!(stop, Some(StopReason::Contact { ref obstacle, .. }) if obstacle == "the rim of h"),
             "{stop:?}"
         );
+    }
+    #[test]
+    fn sign_noise_within_the_resolution_is_no_crossing() {
+        let hoops = [hoop()];
+        // d (the plane is y = 2, normal +y): a plan coming to rest on the plane at t = 3, with
+        // rounding noise of ±1e-8 m about it, then leaving forward.
+        let d = [-1e-3, -1e-6, 2e-8, -3e-8, 1e-15, -2e-8, 1e-6, 1e-3];
+        let run = |resolution: f64| {
+            let mut watch = HoopWatch::with_resolution(&hoops, 0.05, resolution);
+            let mut state = SVector::<f64, 12>::zeros();
+            for (k, d) in d.iter().enumerate() {
+                state[0] = 1.1;
+                state[1] = 2.0 + d;
+                state[2] = 1.5;
+                assert!(watch.check(k as f64 - 1.0, &state).is_none());
+            }
+            watch.records[0].crossings.clone()
+        };
+        // Every sign change counts without a resolution: 5 crossings, 3 of them forward.
+        assert_eq!(run(0.0).len(), 5, "{:?}", run(0.0));
+        // With it, one forward crossing, dated at the instant nearest to the plane (t = 3).
+        let one = run(1e-7);
+        assert_eq!(one.len(), 1, "{one:?}");
+        assert!(one[0].forward && one[0].time == 3.0 && (one[0].radial - 0.1).abs() < 1e-12, "{one:?}");
     }
 }
