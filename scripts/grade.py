@@ -73,6 +73,9 @@ RUN_NPROC = 128                 # processes and threads of one run
 TREE_PARTS = ["Cargo.toml", "Cargo.lock", "rustfmt.toml", "src", "examples", "benches",
               "tests/tasks.rs", "tests/tasks"]
 STDOUT_CAP = 1 << 20
+# The grader builds our crate unoptimised, as scripts/answer.sh does, but for the exercise whose
+# ~200 closed loops take minutes so: it keeps the dev profile's opt-level 1, in a second build.
+SLOW_UNOPTIMISED = {"ziegler_nichols"}
 BUILD_STDOUT_CAP = 32 << 20
 LOG_CAP = 64 << 10             # what OUT/runs/ keeps of each run's output
 DEFAULT_LIMITS = {
@@ -205,7 +208,7 @@ class Grader:
     def build_steps(self, opt):
         argv = ["cargo", "build", "--frozen", "--offline", "--message-format=json", "--test", "tasks"]
         for e in self.examples:
-            if (e in self.task.SLOW_UNOPTIMISED) == (opt == "1"):
+            if (e in SLOW_UNOPTIMISED) == (opt == "1"):
                 argv += ["--example", e]
         return {"id": f"build-{opt}", "argv": argv, "seconds": self.limits["build_seconds"],
                 "memory_gb": self.limits["build_memory_gb"], "fsize": 4 << 30,
@@ -213,7 +216,7 @@ class Grader:
 
     def builds(self):
         steps = [self.build_steps("0")]
-        if any(e in self.task.SLOW_UNOPTIMISED for e in self.examples):
+        if any(e in SLOW_UNOPTIMISED for e in self.examples):
             steps.append(self.build_steps("1"))
         return steps
 
