@@ -60,6 +60,18 @@ impl fmt::Display for Readable {
     }
 }
 
+/// An input echoed in an answer (a tolerance, a height, a hold): `decimals` decimals when they
+/// show it exactly, else every digit it has (Rust's shortest round-trip form). A hover radius of
+/// 0.001 m printed at two decimals read "within 0.00 m", a test no flight can pass, told as if
+/// it were the bundled 0.10 m.
+pub fn echo(value: f64, decimals: usize) -> String {
+    if as_shown(value, decimals) == value || !value.is_finite() {
+        fixed(value, decimals).to_string()
+    } else {
+        format!("{value}")
+    }
+}
+
 /// `< 1e-7`: the smallest power of ten above a non-negative difference (`0` when exactly 0).
 /// Differences at the level of integration error are shown as bounds, not digits.
 pub fn bound(v: f64) -> String {
@@ -128,6 +140,16 @@ pub mod shown {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn echo_keeps_an_input_the_decimals_would_hide() {
+        assert_eq!(echo(0.1, 2), "0.10");
+        assert_eq!(echo(10.0, 1), "10.0");
+        assert_eq!(echo(0.001, 2), "0.001");
+        assert_eq!(echo(1e-9, 2), "0.000000001");
+        assert_eq!(echo(0.125, 2), "0.125");
+        assert_eq!(echo(-0.0, 2), "0.00");
+    }
 
     #[test]
     fn readable_keeps_the_digits_of_tiny_and_huge_values() {

@@ -15,7 +15,7 @@ use crate::control::pid::PidGains;
 use crate::control::spec::{LoopSpec, PidSpec};
 use crate::control::{StepMetrics, step_metrics};
 use crate::data::{DataError, DataFile, require_finite};
-use crate::fixed::fixed;
+use crate::fixed::{echo, fixed};
 use crate::model::{EulerState, Vehicle};
 use crate::sim::{ClosedLoopRun, Outcome, SimulationError};
 
@@ -312,7 +312,9 @@ pub fn acceptance_tests(
     // whatever its log looked like until then.
     let mut hover = hover;
     hover.passed &= hover_run.completed();
-    step.passed &= step_run.completed();
+    // The step is "from hover": flown from an exact hover state, it says nothing of an aircraft
+    // that cannot hold one (issue 30: it passed beside a failed hover).
+    step.passed &= step_run.completed() && hover.passed;
     Ok(AcceptanceStudy {
         vehicle: vehicle.name.clone(),
         mass: m,
@@ -375,9 +377,9 @@ impl fmt::Display for AcceptanceStudy {
         writeln!(
             f,
             "hover {} m above the start, every axis within {} m for {} s: {}",
-            fixed(p.hover.height, 2),
-            fixed(p.hover.radius, 2),
-            fixed(p.hover.hold, 1),
+            echo(p.hover.height, 2),
+            echo(p.hover.radius, 2),
+            echo(p.hover.hold, 1),
             verdict(h.passed)
         )?;
         if let Outcome::Stopped { t, reason } = &self.hover_run.outcome {
@@ -391,7 +393,7 @@ impl fmt::Display for AcceptanceStudy {
                 fixed(h.worst_axis_error, 4),
                 fixed(h.worst_distance, 4),
                 fixed(100.0 * h.share_outside, 1),
-                fixed(p.hover.radius, 2)
+                echo(p.hover.radius, 2)
             )?,
             None => writeln!(
                 f,
@@ -403,10 +405,13 @@ impl fmt::Display for AcceptanceStudy {
         writeln!(
             f,
             "step of {} m in x from hover, overshoot under {} m: {}",
-            fixed(p.step.x, 2),
-            fixed(p.step.max_overshoot, 2),
+            echo(p.step.x, 2),
+            echo(p.step.max_overshoot, 2),
             verdict(s.passed)
         )?;
+        if !h.passed {
+            writeln!(f, "  flown from an exact hover, but a step from hover cannot pass while the hover test fails")?;
+        }
         if let Outcome::Stopped { t, reason } = &self.step_run.outcome {
             writeln!(f, "  the flight stopped at t = {} s: {reason}", fixed(*t, 2))?;
         }
