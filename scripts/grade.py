@@ -172,6 +172,33 @@ def sync_tree(dst, edition):
     fresh.rename(dst)
 
 
+def seed_template(target):
+    """A new template target gets the dependencies the instructor's own build compiled (the check
+    command's `cargo test` has just built them): copied, not linked, so that nothing the sandbox
+    writes reaches the instructor's target. The sandbox sees the registry and the toolchain at the
+    instructor's paths and builds them with the same profile, so their fingerprints hold and only
+    our crate is compiled (a cold template: 128 s here, most of it nalgebra, clarabel and plotters
+    at opt-level 2). Our own crate's artifacts are left out: the edition's tree differs."""
+    source = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "debug"
+    if (target / "debug").exists() or not source.is_dir():
+        return
+    ours = {"uas", "uas_workbook"} | {
+        f.stem.replace("-", "_") for d in ("tests", "examples", "benches") for f in (ROOT / d).glob("*.rs")}
+
+    def crate(name):
+        stem = name.split(".")[0]
+        stem = stem[3:] if stem.startswith("lib") else stem
+        return re.sub(r"-[0-9a-f]{16}$", "", stem).replace("-", "_")
+
+    for sub in (".fingerprint", "build", "deps"):
+        if not (source / sub).is_dir():
+            continue
+        (target / "debug" / sub).mkdir(parents=True, exist_ok=True)
+        entries = [str(e) for e in (source / sub).iterdir() if crate(e.name) not in ours]
+        for i in range(0, len(entries), 500):
+            subprocess.run(["cp", "-a", "--", *entries[i:i + 500], str(target / "debug" / sub)], check=True)
+
+
 # ---- the build and the runs of one submission ------------------------------------------------
 
 class Grader:
@@ -229,6 +256,7 @@ class Grader:
         self.sync_registry()
         target = self.base / "target"
         target.mkdir(exist_ok=True)
+        seed_template(target)
         if target.stat().st_uid != NOBODY:
             subprocess.run(["chown", "-R", f"{NOBODY}:{NOBODY}", str(target)], check=True)
         steps = self.builds() + [{
