@@ -114,6 +114,26 @@ function expectBSpline(t, k) {
 
 const same = (a, b) => JSON.stringify(a) === JSON.stringify(b);
 
+// k steps in one call inside the page: Next clicked k times, or k ArrowRight keydowns on the
+// explorer (the event its handler reads, bubbling as a real one does, so a handler that let it
+// through to the book's own arrow keys would still leave the page). One Playwright action per
+// step took most of the browser check (search/astar.html alone 52 s, issue 29); the first step
+// of every explorer is still taken with real clicks and real key presses.
+function clickNext(root, k) {
+  return root.evaluate((r, n) => {
+    const next = r.querySelector('button[data-act=next]');
+    for (let i = 0; i < n; i++) next.click();
+  }, k);
+}
+
+function pressRight(root, k) {
+  return root.evaluate((r, n) => {
+    for (let i = 0; i < n; i++) {
+      r.dispatchEvent(new KeyboardEvent('keydown', { key: 'ArrowRight', bubbles: true, cancelable: true }));
+    }
+  }, k);
+}
+
 // Checks every explorer of one open page; `complain(text)` records a problem for the page.
 export async function checkExplorers(page, { file, snapshots, shotDir, noScript }, complain) {
   const scripts = await page.$$eval(SCRIPTS, (ss) => ss.map((s) => [s.dataset.snapshot, s.dataset.text]));
@@ -156,7 +176,8 @@ export async function checkExplorers(page, { file, snapshots, shotDir, noScript 
     const mid = Math.max(1, Math.floor(last / 2));
     for (const k of [...new Set([1, mid, last])]) {
       await root.locator('button[data-act=reset]').click();
-      for (let i = 0; i < k; i++) await root.locator('button[data-act=next]').click();
+      if (k === 1) await root.locator('button[data-act=next]').click();
+      else await clickNext(root, k);
       await check(k, `${k} clicks on Next`);
       if (k === mid) {
         await root.scrollIntoViewIfNeeded();
@@ -165,7 +186,8 @@ export async function checkExplorers(page, { file, snapshots, shotDir, noScript 
       await root.locator('button[data-act=reset]').click();
       await check(0, 'Reset');
       await root.focus();
-      for (let i = 0; i < k; i++) await page.keyboard.press('ArrowRight');
+      if (k === 1) await page.keyboard.press('ArrowRight');
+      else await pressRight(root, k);
       await check(k, `${k} presses of ArrowRight`);
       if (page.url() !== url) complain(`${name}: ArrowRight left the page for ${page.url()}`);
     }
@@ -181,7 +203,7 @@ export async function checkExplorers(page, { file, snapshots, shotDir, noScript 
       for (const k of [Math.max(1, Math.floor(last / 2)), last]) {
         await root.locator('button[data-act=reset]').click();
         await root.focus();
-        for (let i = 0; i < k; i++) await page.keyboard.press('ArrowRight');
+        await pressRight(root, k);
         await check(k, `case ${c}, ${k} presses of ArrowRight`);
       }
     }
