@@ -7,15 +7,8 @@ use std::process::ExitCode;
 /// Exit code of an example given bad input (the same code clap uses for a bad argument).
 pub const EXIT_BAD_INPUT: u8 = 2;
 
-/// The crate's root folder, so `cargo run --example X` finds its data from any directory.
-pub fn project_root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// A bundled exercise input: `examples/data/<name>`.
-pub fn bundled_data(name: &str) -> PathBuf {
-    project_root().join("examples").join("data").join(name)
-}
+// Where the bundled data is: the library's own (data.rs); the examples name it from here.
+pub use crate::data::{bundled_data, project_root};
 
 /// Where figures go unless `--figures DIR` says otherwise: `target/figures/`, so that running an
 /// example by hand, with data of your own, never puts a figure into the book beside an answer

@@ -31,6 +31,17 @@ pub use checks::{
 };
 use locate::{split_index, walk};
 
+/// The crate's root folder, so `cargo run --example X` finds its data from any directory.
+pub fn project_root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A bundled exercise input: `examples/data/<name>` (also `uas::cli::bundled_data`, as the
+/// examples name it).
+pub fn bundled_data(name: &str) -> PathBuf {
+    project_root().join("examples").join("data").join(name)
+}
+
 /// A data file that could not be used. Display gives one line: `file:line: field: expected …`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DataError {

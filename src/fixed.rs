@@ -60,6 +60,12 @@ impl fmt::Display for Readable {
     }
 }
 
+/// `[a, b, c]`: each value with `decimals` decimals (rotor speeds, a vector in a table's text).
+pub fn fixed_list(values: &[f64], decimals: usize) -> String {
+    let items: Vec<String> = values.iter().map(|x| fixed(*x, decimals).to_string()).collect();
+    format!("[{}]", items.join(", "))
+}
+
 /// An input echoed in an answer (a tolerance, a height, a hold): `decimals` decimals when they
 /// show it exactly, else every digit it has (Rust's shortest round-trip form). A hover radius of
 /// 0.001 m printed at two decimals read "within 0.00 m", a test no flight can pass, told as if

@@ -69,7 +69,7 @@ const MAX_ALTITUDE_STEP: f64 = 100.0;
 impl AttitudeStepProblem {
     /// The bundled `examples/data/attitude_step.toml`, read and checked.
     pub fn bundled() -> Result<Self, DataError> {
-        Self::load(crate::cli::bundled_data("attitude_step.toml"))
+        Self::load(crate::data::bundled_data("attitude_step.toml"))
     }
 
     /// Reads and checks a step file; `Err` names the file and line of the first bad value.

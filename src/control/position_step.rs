@@ -69,7 +69,7 @@ const MAX_POSITION_STEP: f64 = 100.0;
 impl PositionStepProblem {
     /// The bundled `examples/data/position_step.toml`, read and checked.
     pub fn bundled() -> Result<Self, DataError> {
-        Self::load(crate::cli::bundled_data("position_step.toml"))
+        Self::load(crate::data::bundled_data("position_step.toml"))
     }
 
     /// Reads and checks a step file; `Err` names the file and line of the first bad value.

@@ -83,7 +83,7 @@ pub struct TuningProblem {
 impl TuningProblem {
     /// The bundled `examples/data/ziegler_nichols.toml`, read and checked.
     pub fn bundled() -> Result<Self, DataError> {
-        Self::load(crate::cli::bundled_data("ziegler_nichols.toml"))
+        Self::load(crate::data::bundled_data("ziegler_nichols.toml"))
     }
 
     /// Reads and checks a tuning file; `Err` names the file and line of the first bad value.

@@ -115,7 +115,7 @@ impl FlightPlanProblem {
 
     /// The bundled `examples/data/flight_plan.toml`.
     pub fn bundled() -> Result<Self, DataError> {
-        Self::load(crate::cli::bundled_data("flight_plan.toml"))
+        Self::load(crate::data::bundled_data("flight_plan.toml"))
     }
 
     /// The refusal of a plan, pointing at the cage in the file.

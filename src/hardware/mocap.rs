@@ -99,7 +99,7 @@ pub type Pairs = Vec<([f64; 3], [f64; 3])>;
 impl MocapProblem {
     /// The bundled `examples/data/mocap_calibration.toml`.
     pub fn bundled() -> Result<(Self, Vec<Pairs>, Grid), DataError> {
-        Self::load(crate::cli::bundled_data("mocap_calibration.toml"))
+        Self::load(crate::data::bundled_data("mocap_calibration.toml"))
     }
 
     /// Reads and checks a calibration file and the maze it names.

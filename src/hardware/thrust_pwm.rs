@@ -89,7 +89,7 @@ pub struct ThrustSamples {
 impl ThrustPwmProblem {
     /// The bundled `examples/data/thrust_pwm.toml`.
     pub fn bundled() -> Result<(Self, ThrustSamples), DataError> {
-        Self::load(crate::cli::bundled_data("thrust_pwm.toml"))
+        Self::load(crate::data::bundled_data("thrust_pwm.toml"))
     }
 
     /// Reads and checks a thrust log file; `Err` names the file, line and field.

@@ -12,7 +12,6 @@ use serde::{Deserialize, Serialize};
 
 use super::cascade::CascadeSpec;
 use super::flight::{MissionRun, fly_mission, hovering_at};
-use super::maze_flight::load_world;
 use super::route::{MAX_WAYPOINTS, Route, RouteProgress, RouteReference, check_tolerance};
 use super::tracking::Tracker;
 use crate::control::spec::LoopSpec;
@@ -22,7 +21,7 @@ use crate::model::Vehicle;
 use crate::search::Grid;
 use crate::sim::{Monitor, Outcome, SimulationError};
 use crate::trajectory::{MinSnapFile, PiecewiseTrajectory};
-use crate::world::{GridMap, WallModel, Walls};
+use crate::world::{GridMap, WallModel, Walls, load_world};
 
 /// One trajectory to track: a minimum-snap file of the Trajectories chapter.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]

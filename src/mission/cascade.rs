@@ -38,7 +38,7 @@ pub struct CascadeSpec {
 impl CascadeSpec {
     /// The bundled `examples/data/maze-cascade.toml`.
     pub fn bundled() -> Result<Self, DataError> {
-        Self::load(crate::cli::bundled_data("maze-cascade.toml"))
+        Self::load(crate::data::bundled_data("maze-cascade.toml"))
     }
 
     /// Reads and checks a cascade file.

@@ -14,14 +14,13 @@ use super::cascade::CascadeSpec;
 use super::flight::{MissionRun, fly_mission, hovering_at};
 use super::route::{MAX_WAYPOINTS, Route, RouteProgress, RouteReference};
 use crate::control::spec::LoopSpec;
-use crate::data::{DataError, DataFile, coordinates, count, positive, require_finite, shown};
+use crate::data::{DataError, DataFile, coordinates, count, positive};
 use crate::fixed::fixed;
 use crate::model::Vehicle;
 use crate::search::Grid;
 use crate::search::maze::{Planner, corners, endpoints, run_planner};
 use crate::sim::{Monitor, SimulationError};
-use crate::world::contact::MAX_WALL_STIFFNESS;
-use crate::world::{GridMap, WallModel, Walls};
+use crate::world::{GridMap, WallModel, Walls, load_world};
 
 /// Where a route comes from: waypoints in metres, or a planner on the maze.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -110,37 +109,6 @@ impl MazeFlightProblem {
         let maze_path = problem.maze.clone();
         Ok(LoadedMazeFlight { problem, grid, maze_path, waypoints })
     }
-}
-
-/// Checks a mission file's world (map, radius; the wall model is checked as it is read) and reads its maze, named relative
-/// to the file's folder.
-pub(crate) fn load_world(
-    file: &DataFile,
-    maze: &Path,
-    map: &GridMap,
-    radius: f64,
-    walls: &WallModel,
-) -> Result<Grid, DataError> {
-    positive(file, "map.cell_size", map.cell_size)?;
-    positive(file, "map.wall_height", map.wall_height)?;
-    positive(file, "vehicle_radius", radius)?;
-    coordinates(file, "map.origin", &[map.origin])?;
-    if let WallModel::SpringDamper { stiffness } = *walls {
-        require_finite(file, "walls.stiffness", stiffness)?;
-        if !(stiffness > 0.0 && stiffness <= MAX_WALL_STIFFNESS) {
-            return Err(file.error(
-                "walls.stiffness",
-                format!(
-                    "expected a wall stiffness above 0 and at most {} N/m (stiffer springs need a finer integrator \
-                     step than the flights take; the report's is 100 N/m), found {}",
-                    shown(MAX_WALL_STIFFNESS),
-                    shown(stiffness)
-                ),
-            ));
-        }
-    }
-    let folder = file.path().parent().unwrap_or(Path::new("."));
-    Grid::load(folder.join(maze))
 }
 
 /// A maze flight and what it found.

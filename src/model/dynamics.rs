@@ -22,6 +22,11 @@ use crate::sim::{Dynamics, StopReason, require_bounded};
 
 /// The Euler form's state, 12 components [p, ṗ, Θ, ω]: m, m/s, rad (ZYX φ, θ, ψ), rad/s.
 pub type EulerState = SVector<f64, 12>;
+
+/// From rest at the origin, level: the Euler-form state the open-loop and hover runs start from.
+pub fn rest_euler() -> EulerState {
+    EulerState::zeros()
+}
 /// The quaternion form's state, 13 components [p, ṗ, q, ω]: m, m/s, scalar-first q, rad/s.
 pub type QuaternionState = SVector<f64, 13>;
 /// The input of both forms: the four rotor speeds Ω1..Ω4 [rad/s].

@@ -7,12 +7,12 @@ use nalgebra::Vector3;
 use serde::Serialize;
 
 use super::compare::{Difference, difference};
-use super::dynamics::{EulerModel, Sample};
+use super::dynamics::{EulerModel, Sample, rest_euler};
 use super::linear::{HoverLinearization, LinearModel};
-use super::open_loop::{OpenLoopSpec, rest_euler, speeds};
+use super::open_loop::OpenLoopSpec;
 use super::simulate::{Run, hold, simulate};
 use super::vehicle::Vehicle;
-use crate::fixed::fixed;
+use crate::fixed::{fixed, fixed_list};
 use crate::sim::SimulationError;
 
 /// Linear against nonlinear at the end of one run.
@@ -193,7 +193,7 @@ impl fmt::Display for HoverStudy {
                 f,
                 "Run \"{}\": Ω = {} rad/s for {} s",
                 c.name,
-                speeds(&c.rotor_speeds),
+                fixed_list(&c.rotor_speeds, 3),
                 fixed(c.horizon, 9)
             )?;
             writeln!(
@@ -223,7 +223,7 @@ impl fmt::Display for HoverStudy {
         writeln!(
             f,
             "Small input: Ω = Ω0 + {} rad/s for {} s",
-            speeds_fine(&s.delta_rotor_speeds),
+            fixed_list(&s.delta_rotor_speeds, 4),
             fixed(s.horizon, 3)
         )?;
         end_line(f, "nonlinear", &s.nonlinear_end)?;
@@ -240,7 +240,3 @@ impl fmt::Display for HoverStudy {
     }
 }
 
-fn speeds_fine(w: &[f64; 4]) -> String {
-    let items: Vec<String> = w.iter().map(|x| fixed(*x, 4).to_string()).collect();
-    format!("[{}]", items.join(", "))
-}

@@ -10,12 +10,12 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::compare::{Difference, difference};
-use super::dynamics::{EulerModel, EulerState, QuaternionModel, Sample};
+use super::dynamics::{EulerModel, QuaternionModel, Sample, rest_euler};
 use super::linear::LinearModel;
 use super::simulate::{Run, hold, simulate};
 use super::vehicle::Vehicle;
 use crate::data::{DataError, DataFile, check_names, require_finite};
-use crate::fixed::{bound, fixed};
+use crate::fixed::{bound, fixed, fixed_list};
 use crate::sim::{Integrator, Outcome, SimulationError};
 
 /// Dormand–Prince tolerances shared by every run.
@@ -71,7 +71,7 @@ pub struct OpenLoopSpec {
 impl OpenLoopSpec {
     /// The bundled `examples/data/open_loop.toml`, read and checked.
     pub fn bundled() -> Result<Self, DataError> {
-        Self::load(crate::cli::bundled_data("open_loop.toml"))
+        Self::load(crate::data::bundled_data("open_loop.toml"))
     }
 
     /// Reads and checks a run file; every mistake is reported with its line.
@@ -304,11 +304,6 @@ pub struct OpenLoopStudy {
     pub runs: Vec<RunResult>,
 }
 
-/// From rest at the origin, level: the Euler-form state.
-pub fn rest_euler() -> EulerState {
-    EulerState::zeros()
-}
-
 // ANCHOR: study
 impl OpenLoopStudy {
     /// Runs every open-loop case on each form; `Err` when a run's settings are invalid.
@@ -357,11 +352,6 @@ impl OpenLoopStudy {
     }
 }
 // ANCHOR_END: study
-
-pub(super) fn speeds(w: &[f64; 4]) -> String {
-    let items: Vec<String> = w.iter().map(|x| fixed(*x, 3).to_string()).collect();
-    format!("[{}]", items.join(", "))
-}
 
 fn outcome_text(run: &Run) -> String {
     match &run.outcome {
@@ -425,7 +415,7 @@ impl fmt::Display for OpenLoopStudy {
                 f,
                 "Run \"{}\": Ω = {} rad/s for {} s",
                 r.spec.name,
-                speeds(&r.spec.rotor_speeds),
+                fixed_list(&r.spec.rotor_speeds, 3),
                 fixed(r.spec.horizon, 9)
             )?;
             writeln!(
@@ -502,7 +492,7 @@ mod tests {
 
     /// The bundled run file with `small_input.sample_step` set to `step`, checked.
     fn with_small_input_step(step: f64) -> Result<OpenLoopSpec, DataError> {
-        let path = crate::cli::bundled_data("open_loop.toml");
+        let path = crate::data::bundled_data("open_loop.toml");
         let mut table: toml::Table = std::fs::read_to_string(&path).unwrap().parse().unwrap();
         let small = table.get_mut("small_input").and_then(|t| t.as_table_mut()).unwrap();
         small.insert("sample_step".into(), toml::Value::Float(step));
@@ -516,7 +506,7 @@ mod tests {
     #[test]
     fn small_input_rotor_speeds_are_not_negative() {
         let vehicle = Vehicle::bundled("vehicle.toml").unwrap();
-        let path = crate::cli::bundled_data("open_loop.toml");
+        let path = crate::data::bundled_data("open_loop.toml");
         let mut table: toml::Table = std::fs::read_to_string(&path).unwrap().parse().unwrap();
         let small = table.get_mut("small_input").and_then(|t| t.as_table_mut()).unwrap();
         let too_slow = -2.0 * vehicle.hover_speed();

@@ -161,12 +161,12 @@ pub struct Allocation {
 impl Vehicle {
     /// The bundled course vehicle (`examples/data/vehicle.toml`).
     pub fn course() -> Result<Self, DataError> {
-        Self::load(crate::cli::bundled_data("vehicle.toml"))
+        Self::load(crate::data::bundled_data("vehicle.toml"))
     }
 
     /// A bundled airframe by its file name in `examples/data/` (e.g. `crazyflie.toml`).
     pub fn bundled(file_name: &str) -> Result<Self, DataError> {
-        Self::load(crate::cli::bundled_data(file_name))
+        Self::load(crate::data::bundled_data(file_name))
     }
 
     /// Reads and checks a vehicle file; every mistake is reported with its line.

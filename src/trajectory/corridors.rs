@@ -218,7 +218,7 @@ mod tests {
     /// given, were taken silently; each is refused at its line.
     #[test]
     fn a_waypoint_that_pins_nothing_or_repeats_a_time_is_refused() {
-        let good = std::fs::read_to_string(crate::cli::bundled_data("min_snap.toml")).unwrap();
+        let good = std::fs::read_to_string(crate::data::bundled_data("min_snap.toml")).unwrap();
         let second = "time = 2.99\nvelocity = [0.0, 0.0, 0.0]\nacceleration = [0.0, 0.0, 0.0]\n";
         assert!(good.contains(second), "the bundled second waypoint");
         let line = |text: &str, prefix: &str| text.lines().position(|l| l.starts_with(prefix)).unwrap() + 1;

@@ -716,7 +716,7 @@ mod tests {
     use super::*;
 
     fn hoops() -> MinSnapProblem {
-        crate::trajectory::MinSnapFile::load(crate::cli::bundled_data("min_snap_hoops.toml")).unwrap().problem
+        crate::trajectory::MinSnapFile::load(crate::data::bundled_data("min_snap_hoops.toml")).unwrap().problem
     }
 
     /// What handing the answer back in monomial coefficients costs: the largest difference between

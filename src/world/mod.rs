@@ -3,7 +3,7 @@
 //! happens at contact (a crash that ends the run, or the report's spring-damper wall).
 //!
 //! - [`walls`]: the grid-to-metre map, wall boxes (cells, the maze's outer frame, the ground),
-//!   the distance from a point to the nearest one.
+//!   the distance from a point to the nearest one, and the reading of a mission file's world.
 //! - [`contact`]: a monitor that keeps the smallest clearance and ends a run at contact, and
 //!   the spring-damper wall as a force added to the vehicle's dynamics.
 //! - [`hoops`]: the Hardware chapter's hoops (§7.3): the clearance to a ring's rim, and a
@@ -19,3 +19,4 @@ pub use contact::{ClearanceWatch, Contact, SpringDamperWalls, WallModel};
 pub use hoops::{Crossing, Hoop, HoopClearance, HoopRecord, HoopWatch};
 pub use route::distance_to_route;
 pub use walls::{Clearance, GridMap, Wall, Walls};
+pub(crate) use walls::load_world;

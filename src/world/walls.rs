@@ -3,9 +3,13 @@
 //! from the ground up to `wall_height`. Outside the grid the maze's outer frame is a wall too,
 //! and the ground (z = 0) is always one, so a vehicle that leaves the maze or drops is caught.
 
+use std::path::Path;
+
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use super::contact::{MAX_WALL_STIFFNESS, WallModel};
+use crate::data::{DataError, DataFile, coordinates, positive, require_finite, shown};
 use crate::search::Grid;
 
 /// How grid cells map to metres, as a mission's data file states it.
@@ -140,6 +144,38 @@ impl Walls {
     pub fn cells(&self) -> impl Iterator<Item = &Wall> {
         self.walls.iter().filter(|w| w.name.starts_with("wall cell"))
     }
+}
+
+/// Checks a mission file's world (map, radius; the wall model is checked as it is read) and reads
+/// its maze, named relative to the file's folder: the Simulation chapter's maze flight and its
+/// aggressive flight read their worlds with it.
+pub(crate) fn load_world(
+    file: &DataFile,
+    maze: &Path,
+    map: &GridMap,
+    radius: f64,
+    walls: &WallModel,
+) -> Result<Grid, DataError> {
+    positive(file, "map.cell_size", map.cell_size)?;
+    positive(file, "map.wall_height", map.wall_height)?;
+    positive(file, "vehicle_radius", radius)?;
+    coordinates(file, "map.origin", &[map.origin])?;
+    if let WallModel::SpringDamper { stiffness } = *walls {
+        require_finite(file, "walls.stiffness", stiffness)?;
+        if !(stiffness > 0.0 && stiffness <= MAX_WALL_STIFFNESS) {
+            return Err(file.error(
+                "walls.stiffness",
+                format!(
+                    "expected a wall stiffness above 0 and at most {} N/m (stiffer springs need a finer integrator \
+                     step than the flights take; the report's is 100 N/m), found {}",
+                    shown(MAX_WALL_STIFFNESS),
+                    shown(stiffness)
+                ),
+            ));
+        }
+    }
+    let folder = file.path().parent().unwrap_or(Path::new("."));
+    Grid::load(folder.join(maze))
 }
 
 #[cfg(test)]

@@ -138,6 +138,6 @@ impl FirmwareGains {
 
     /// The bundled `examples/data/crazyflie_firmware.toml`.
     pub fn bundled() -> Result<Self, DataError> {
-        Self::load(crate::cli::bundled_data("crazyflie_firmware.toml"))
+        Self::load(crate::data::bundled_data("crazyflie_firmware.toml"))
     }
 }
