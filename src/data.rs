@@ -220,6 +220,26 @@ impl DataFile {
         &self.path
     }
 
+    /// Reads, with `load`, the file that this one names in `field` (`name`, relative to this
+    /// file's folder). A file that cannot be read at all (missing, unreadable, not a regular file)
+    /// is told at this file's line, which is where the name to fix is (issue 30, class 5: the
+    /// message named only the missing file); an error inside the named file stays at its own line.
+    pub fn load_named<T>(
+        &self,
+        field: &str,
+        name: &Path,
+        load: impl FnOnce(PathBuf) -> Result<T, DataError>,
+    ) -> Result<T, DataError> {
+        let path = self.path.parent().unwrap_or(Path::new(".")).join(name);
+        load(path.clone()).map_err(|e| {
+            if e.line.is_none() && e.field.is_none() && e.file == path {
+                self.error(field, format!("names {}: {}", path.display(), e.message))
+            } else {
+                e
+            }
+        })
+    }
+
     /// The file's whole text.
     pub fn text(&self) -> &str {
         &self.text
@@ -413,6 +433,16 @@ mod tests {
         assert!(e.contains("4194305 bytes") && e.contains("limit of 4 MiB"), "{e}");
         let missing = DataFile::read(path.with_file_name("missing.toml")).unwrap_err().to_string();
         assert!(missing.contains("cannot read the file"), "{missing}");
+    }
+
+    #[test]
+    fn a_named_file_that_cannot_be_read_is_told_at_the_naming_line() {
+        let file = DataFile::from_text("/tmp/uas-data-test/mission.toml", "title = \"t\"\nmaze = \"gone.txt\"\n");
+        let e = file.load_named("maze", Path::new("gone.txt"), DataFile::read).unwrap_err().to_string();
+        assert!(
+            e.starts_with("/tmp/uas-data-test/mission.toml:2: field `maze`: names /tmp/uas-data-test/gone.txt: cannot read"),
+            "{e}"
+        );
     }
 
     #[derive(serde::Deserialize, Debug)]

@@ -359,6 +359,49 @@ fn an_extra_item_in_a_fixed_length_array_is_never_dropped() {
     eprintln!("extra items: {tried} arrays in {:.1} s", t0.elapsed().as_secs_f64());
 }
 
+/// Issue 30, class 5: a data file that names another (a maze, a trajectory, gains) and names
+/// one that is missing is told at its own line and field, where the name to fix is; the message
+/// named only the missing file. Every reader of the table is tried on every quoted `.toml` or
+/// `.txt` name of its bundled file, so a new reader that names files inherits the check.
+#[test]
+fn a_missing_named_file_is_told_where_it_is_named() {
+    let mut failures = Vec::new();
+    let mut tried = 0;
+    for (name, file, reader, _) in readers() {
+        if file.ends_with(".txt") {
+            continue;
+        }
+        let dir = common::scratch_dir(&format!("named_file_{}", name.replace(' ', "_")));
+        with_mazes(&dir);
+        let original = std::fs::read_to_string(bundled_data(file)).unwrap();
+        let path = dir.join(file);
+        for (line_no, line) in original.lines().enumerate() {
+            let Some(value) = line.split('#').next().and_then(|code| code.split_once('=')).map(|(_, v)| v.trim()) else {
+                continue;
+            };
+            if !(value.starts_with('"') && (value.ends_with(".toml\"") || value.ends_with(".txt\""))) {
+                continue;
+            }
+            let edited: String = original
+                .lines()
+                .enumerate()
+                .map(|(i, l)| if i == line_no { l.replacen(value, "\"no-such-file.toml\"", 1) } else { l.to_string() } + "\n")
+                .collect();
+            std::fs::write(&path, edited).unwrap();
+            tried += 1;
+            let at = format!("{}:{}: field `", path.display(), line_no + 1);
+            match reader(&path) {
+                Err(e) if e.to_string().starts_with(&at) && e.to_string().contains("no-such-file.toml") => {}
+                Err(e) => failures.push(format!("{name}: {file}:{}: {e}", line_no + 1)),
+                Ok(_) => failures.push(format!("{name}: {file}:{}: a missing file was read", line_no + 1)),
+            }
+        }
+    }
+    assert!(tried >= 4, "only {tried} named files tried");
+    assert!(failures.is_empty(), "{} named files told elsewhere:\n{}", failures.len(), failures.join("\n"));
+    eprintln!("named files: {tried} names tried");
+}
+
 /// `key = [a, b(, c(, d))]` of numbers on one line: (where the value starts, where its `]` is,
 /// the last item), for the test above.
 fn regex_lite_array() -> impl Fn(&str) -> Option<(usize, usize, String)> {

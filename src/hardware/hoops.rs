@@ -93,8 +93,7 @@ impl HoopsProblem {
         positive(&file, "vehicle_radius", problem.vehicle_radius)?;
         count(&file, "hoop", problem.hoop.len(), 1..=MAX_HOOPS, "[[hoop]] tables")?;
         check_names(&file, "hoop", problem.hoop.iter().map(|h| h.name.as_str()))?;
-        let folder = path.as_ref().parent().unwrap_or(Path::new("."));
-        let snap_file = MinSnapFile::load(folder.join(&problem.trajectory))?;
+        let snap_file = file.load_named("trajectory", &problem.trajectory, MinSnapFile::load)?;
         count(&file, "degree", problem.degree, 1..=MAX_DEGREE, "(the polynomial degree)")?;
         let snap = MinSnapProblem { degree: problem.degree, ..snap_file.problem.clone() };
         // min_snap checks again, but its error would point at the trajectory file's own degree
@@ -153,7 +152,7 @@ impl HoopsProblem {
         })?;
         let what = format!("the trajectory of {}", problem.trajectory.display());
         problem.flight.check_plan_fits(&file, &what, &trajectory.knots)?;
-        let gains = AcceptanceProblem::load(folder.join(&problem.gains))?;
+        let gains = file.load_named("gains", &problem.gains, AcceptanceProblem::load)?;
         Ok(LoadedHoops { problem, hoops, hoop_times, gains, snap, trajectory })
     }
 }

@@ -97,10 +97,9 @@ impl AggressiveProblem {
         count(&file, "trajectory", problem.trajectory.len(), 1..=MAX_RUNS, "[[trajectory]] tables")?;
         check_names(&file, "trajectory", problem.trajectory.iter().map(|t| t.name.as_str()))?;
         let grid = load_world(&file, &problem.maze, &problem.map, problem.vehicle_radius, &problem.walls)?;
-        let folder = path.as_ref().parent().unwrap_or(Path::new("."));
         let mut trajectories = Vec::new();
-        for t in &problem.trajectory {
-            let snap = MinSnapFile::load(folder.join(&t.file))?;
+        for (i, t) in problem.trajectory.iter().enumerate() {
+            let snap = file.load_named(&format!("trajectory[{i}].file"), &t.file, MinSnapFile::load)?;
             let (trajectory, _) = snap.solve()?;
             let what = format!("'{}' ({})", t.name, t.file.display());
             problem.flight.check_plan_fits(&file, &what, &trajectory.knots)?;

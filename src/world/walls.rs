@@ -174,8 +174,7 @@ pub(crate) fn load_world(
             ));
         }
     }
-    let folder = file.path().parent().unwrap_or(Path::new("."));
-    Grid::load(folder.join(maze))
+    file.load_named("maze", maze, Grid::load)
 }
 
 #[cfg(test)]
