@@ -22,7 +22,6 @@ use std::cmp::Ordering;
 use std::collections::{BinaryHeap, VecDeque};
 
 use super::SearchSpace;
-#[cfg(test)]
 use super::rules::quantise;
 pub use super::rules::{
     Candidate, NO_PARENT, Outcome, Seen, is_stale, open_list_order, path_cost, relax, stack_push, walk_back,
@@ -192,6 +191,7 @@ fn seen(state: &[u8], best_g: &[f64], v: usize) -> Seen {
     }
 }
 
+/// An entry of a traced search's open list, ordered by the task's [`open_list_order`] itself.
 #[derive(Debug, Clone, Copy)]
 struct Ranked {
     key: f64,
@@ -222,18 +222,60 @@ impl Ord for Ranked {
     }
 }
 
+/// An entry of an untraced search's open list (the grid mazes, the benchmark): the order of
+/// [`open_list_order`], with the key and g put on its grid of 1e-9 once, when pushed, so that a
+/// comparison is of integers only. The entry holds no parent and no depth: the loop's `parent`
+/// array has the node's (set when pushed), and only a trace shows the depth.
+#[derive(Debug, Clone, Copy)]
+struct Keyed {
+    key: i64,
+    rounded_g: i64,
+    g: f64,
+    node: u32,
+}
+
+impl Keyed {
+    fn new(key: f64, g: f64, node: u32) -> Self {
+        Keyed { key: quantise(key), rounded_g: quantise(g), g, node }
+    }
+}
+
+impl PartialEq for Keyed {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl Eq for Keyed {}
+impl PartialOrd for Keyed {
+    #[inline]
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Keyed {
+    /// "Greater" pops first: the smaller key, then the larger g, then the lower node, as
+    /// [`open_list_order`] (a unit test below compares the two).
+    #[inline]
+    fn cmp(&self, other: &Self) -> Ordering {
+        (other.key, self.rounded_g, other.node).cmp(&(self.key, other.rounded_g, self.node))
+    }
+}
+
 enum Store {
     Stack(Vec<Entry>),
     Queue(VecDeque<Entry>),
     Heap(BinaryHeap<Ranked>),
+    Keyed(BinaryHeap<Keyed>),
 }
 
 impl Store {
+    /// The next entry. One from a [`Keyed`] open list has no parent and no depth (see there).
     fn pop(&mut self) -> Option<Entry> {
         match self {
             Store::Stack(s) => s.pop(),
             Store::Queue(q) => q.pop_front(),
             Store::Heap(h) => h.pop().map(|r| r.entry),
+            Store::Keyed(h) => h.pop().map(|k| Entry { node: k.node, parent: NO_PARENT, depth: 0, g: k.g }),
         }
     }
 }
@@ -291,16 +333,21 @@ where
             _ => 0.0,
         }
     };
+    // A traced search (the small maps of the book) calls `open_list_order` for every
+    // comparison; an untraced one (the grid mazes) rounds each entry's key and g once (see `Keyed`).
+    // Both take the entries in the same order.
     let mut store = match frontier {
         Frontier::Stack(_) => Store::Stack(Vec::new()),
         Frontier::Queue => Store::Queue(VecDeque::new()),
-        Frontier::Priority { .. } => Store::Heap(BinaryHeap::new()),
+        Frontier::Priority { .. } if trace.is_some() => Store::Heap(BinaryHeap::new()),
+        Frontier::Priority { .. } => Store::Keyed(BinaryHeap::new()),
     };
     let improve = matches!(frontier, Frontier::Priority { improve: true, .. });
     let push = |store: &mut Store, e: Entry| match store {
         Store::Stack(s) => s.push(e),
         Store::Queue(q) => q.push_back(e),
         Store::Heap(h) => h.push(Ranked { key: key_of(e.g, e.node as usize), entry: e }),
+        Store::Keyed(h) => h.push(Keyed::new(key_of(e.g, e.node as usize), e.g, e.node)),
     };
 
     let mut result =
@@ -320,11 +367,15 @@ where
         }
         state[u] = CLOSED;
         open_nodes -= 1;
-        parent[u] = e.parent;
         best_g[u] = e.g;
+        if let Frontier::Stack(_) = frontier {
+            // A stack's entry keeps its parent; the node learns it when it is taken. The other
+            // frontiers set it when they push.
+            parent[u] = e.parent;
+        }
         let mut step = trace.as_ref().map(|_| Step {
             node: u,
-            parent: (e.parent != NO_PARENT).then_some(e.parent as usize),
+            parent: (parent[u] != NO_PARENT).then_some(parent[u] as usize),
             g: e.g,
             layer: e.depth as usize,
             value: match frontier {
@@ -371,7 +422,6 @@ where
                 state[v] = OPEN;
                 best_g[v] = g;
                 if !matches!(frontier, Frontier::Stack(_)) {
-                    // A stack's entry keeps its parent; the node learns it when it is taken.
                     parent[v] = e.node;
                 }
                 if let Outcome::Reopened { .. } = outcome {
@@ -424,6 +474,7 @@ fn snapshot(
                 .collect()
         }
         Store::Queue(q) => q.iter().filter(|e| live(e)).map(|e| entry(e, e.depth as f64)).collect(),
+        Store::Keyed(_) => unreachable!("a traced search keeps a `Ranked` open list"),
         Store::Heap(h) => {
             let mut ranked: Vec<Ranked> = h.iter().filter(|r| live(&r.entry)).copied().collect();
             ranked.sort_by(|a, b| b.cmp(a));
@@ -434,7 +485,54 @@ fn snapshot(
 
 #[cfg(test)]
 mod tests {
-    use super::quantise;
+    use super::{Candidate, Frontier, Keyed, Order, open_list_order, quantise, search};
+    use crate::search::{Grid, GridSpace};
+
+    #[test]
+    fn keyed_entries_come_out_in_the_order_of_open_list_order() {
+        // On and around the grid of 1e-9, so that keys, g or both tie.
+        let values =
+            [0.0, 4e-10, 6e-10, 1e-9, 1.0, 1.1 + 2.2, 3.3, 3.3 + 4e-10, -2.0, 1e12, f64::INFINITY, f64::NAN];
+        let mut entries = Vec::new();
+        for key in values {
+            for g in values {
+                for node in [0, 1, 7] {
+                    entries.push((key, g, node));
+                }
+            }
+        }
+        for &(key_a, g_a, node_a) in &entries {
+            for &(key_b, g_b, node_b) in &entries {
+                let a = Candidate { node: node_a as usize, g: g_a, key: key_a };
+                let b = Candidate { node: node_b as usize, g: g_b, key: key_b };
+                // The greater `Keyed` entry is taken first.
+                let keyed = Keyed::new(key_b, g_b, node_b).cmp(&Keyed::new(key_a, g_a, node_a));
+                assert_eq!(keyed, open_list_order(&a, &b), "{a:?} against {b:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn traced_and_untraced_searches_find_the_same() {
+        let frontiers: [Frontier; 6] = [
+            Frontier::Stack(Order::Lowest),
+            Frontier::Stack(Order::Highest),
+            Frontier::Queue,
+            Frontier::dijkstra(),
+            Frontier::greedy(),
+            Frontier::astar(),
+        ];
+        for seed in 1..=20 {
+            let grid = Grid::random([14, 12, if seed % 2 == 0 { 1 } else { 3 }], 30, seed);
+            let goal = grid.walls.len() - 1;
+            let space = GridSpace { grid: &grid, goal };
+            for frontier in &frontiers {
+                let mut steps = Vec::new();
+                let traced = search(&space, 0, goal, frontier, Some(&mut steps));
+                assert_eq!(search(&space, 0, goal, frontier, None), traced, "seed {seed}, {frontier:?}");
+            }
+        }
+    }
 
     /// Doubles around `x`, `n` steps of one unit in the last place either way.
     fn around(x: f64, n: i64) -> impl Iterator<Item = f64> {

@@ -231,8 +231,12 @@ impl Grid {
     }
 
     /// The cell of an index (the inverse of [`Grid::index`]).
+    #[inline]
     pub fn cell(&self, i: usize) -> Cell {
-        [i % self.nx, (i / self.nx) % self.ny, i / (self.nx * self.ny)]
+        // The heuristic converts two cells at every push: i / nx and i % nx are one division,
+        // splitting the row into y and z a second, needed only beyond the first layer.
+        let row = i / self.nx;
+        if row < self.ny { [i % self.nx, row, 0] } else { [i % self.nx, row % self.ny, row / self.ny] }
     }
 
     /// Whether the cell is a wall.
@@ -297,7 +301,9 @@ impl Grid {
     #[inline]
     pub fn distance(&self, a: usize, b: usize) -> f64 {
         let (a, b) = (self.cell(a), self.cell(b));
-        let d = |k: usize| a[k] as f64 - b[k] as f64;
+        // One conversion of the signed difference: as exact as converting both coordinates,
+        // and cheaper (x86-64 converts unsigned integers to floating point in several steps).
+        let d = |k: usize| (a[k] as i64 - b[k] as i64) as f64;
         (d(0) * d(0) + d(1) * d(1) + d(2) * d(2)).sqrt()
     }
 }
