@@ -437,7 +437,8 @@ mod tests {
 
     #[test]
     fn a_named_file_that_cannot_be_read_is_told_at_the_naming_line() {
-        let file = DataFile::from_text("/tmp/uas-data-test/mission.toml", "title = \"t\"\nmaze = \"gone.txt\"\n");
+        let file =
+            DataFile::from_text("/tmp/uas-data-test/mission.toml", "title = \"t\"\nmaze = \"gone.txt\"\n");
         let e = file.load_named("maze", Path::new("gone.txt"), DataFile::read).unwrap_err().to_string();
         assert!(
             e.starts_with("/tmp/uas-data-test/mission.toml:2: field `maze`: names /tmp/uas-data-test/gone.txt: cannot read"),

@@ -220,9 +220,17 @@ fn a_failed_flight_never_passes_acceptance() {
         ("gains 1000", edited(&gains(1000.0)), vehicle.mass),
         ("a mass of 1e-15 kg", edited(&|_| {}), 1e-15),
         // The step is flown from an exact hover: it passed beside a hover that failed.
-        ("a hover radius of 1 mm", edited(&|t| {
-            t.get_mut("hover").unwrap().as_table_mut().unwrap().insert("radius".into(), toml::Value::Float(0.001));
-        }), vehicle.mass),
+        (
+            "a hover radius of 1 mm",
+            edited(&|t| {
+                t.get_mut("hover")
+                    .unwrap()
+                    .as_table_mut()
+                    .unwrap()
+                    .insert("radius".into(), toml::Value::Float(0.001));
+            }),
+            vehicle.mass,
+        ),
     ];
     // A 1 s control period logs a sample a second: too few for the judges, refused where it is read
     // (it stopped on gimbal lock and passed, before).
@@ -241,7 +249,10 @@ fn a_failed_flight_never_passes_acceptance() {
         );
         assert!(!text.contains("Stopped {"), "{name}: Rust debug text in the answer:\n{text}");
         if !study.hover.passed {
-            assert!(text.contains("cannot pass while the hover test fails"), "{name}: the reason is not said:\n{text}");
+            assert!(
+                text.contains("cannot pass while the hover test fails"),
+                "{name}: the reason is not said:\n{text}"
+            );
         }
     }
 }

@@ -110,7 +110,12 @@ fn a_hover_hold_that_never_holds_is_a_failure() {
 fn course_vehicle_is_report_8_2_1() {
     let v = vehicle();
     let constants = (v.mass, v.gravity, v.thrust_coefficient, v.arm_length, v.drag_torque_coefficient);
-    assert_report("(mass, gravity, k, L, b) of the course vehicle", constants, (0.5, 9.81, 0.01, 0.225, 0.001), "vehicle.toml");
+    assert_report(
+        "(mass, gravity, k, L, b) of the course vehicle",
+        constants,
+        (0.5, 9.81, 0.01, 0.225, 0.001),
+        "vehicle.toml",
+    );
     assert_report("the course vehicle's linear drag", v.linear_drag, [0.01; 3], "vehicle.toml");
     assert_report("the course vehicle's inertia", v.inertia, [3e-6, 3e-6, 1e-5], "vehicle.toml");
     // Izz > Ixx + Iyy: no rigid body has this inertia (the chapter says so).

@@ -376,7 +376,9 @@ fn a_missing_named_file_is_told_where_it_is_named() {
         let original = std::fs::read_to_string(bundled_data(file)).unwrap();
         let path = dir.join(file);
         for (line_no, line) in original.lines().enumerate() {
-            let Some(value) = line.split('#').next().and_then(|code| code.split_once('=')).map(|(_, v)| v.trim()) else {
+            let Some(value) =
+                line.split('#').next().and_then(|code| code.split_once('=')).map(|(_, v)| v.trim())
+            else {
                 continue;
             };
             if !(value.starts_with('"') && (value.ends_with(".toml\"") || value.ends_with(".txt\""))) {

@@ -7,7 +7,9 @@ mod common;
 use approx::assert_abs_diff_eq;
 use nalgebra::{SVector, Vector3};
 use uas::model::dynamics::{EULER_STATE_NAMES, ROTOR_NAMES};
-use uas::model::{EulerModel, EulerState, HoverGains, HoverHold, QuaternionModel, RotorSpeeds, Vehicle, hover_matrices};
+use uas::model::{
+    EulerModel, EulerState, HoverGains, HoverHold, QuaternionModel, RotorSpeeds, Vehicle, hover_matrices,
+};
 use uas::rotation::Quat;
 use uas::rotation::euler::zyx_angles;
 use uas::sim::*;
@@ -127,7 +129,8 @@ fn fly(vehicle: &Vehicle, ki: f64, integrator: Integrator) -> ClosedLoopRun {
     let gains = HoverGains { ki_z: ki, ..HoverGains::DEFAULT };
     let mut c = HoverHold { mass_estimate: 0.8 * vehicle.mass, ..HoverHold::new(vehicle, gains) };
     let s = LoopSettings { horizon: 8.0, control_period: 0.002, integrator, log_every: 5 };
-    run_closed_loop(&EulerModel { vehicle }, &mut c, &hover_reference, EulerState::zeros(), s, &mut []).unwrap()
+    run_closed_loop(&EulerModel { vehicle }, &mut c, &hover_reference, EulerState::zeros(), s, &mut [])
+        .unwrap()
 }
 
 #[test]
@@ -139,7 +142,11 @@ fn a_stateful_controller_flies_every_bundled_airframe() {
             assert!(with.completed(), "{file}: {:?}", with.outcome);
             let z = with.log.channel("z").unwrap();
             let psi = with.log.channel("ψ").unwrap();
-            assert!((z.last().unwrap() - 1.0).abs() < 2e-3, "{file} {integrator}: z ends at {}", z.last().unwrap());
+            assert!(
+                (z.last().unwrap() - 1.0).abs() < 2e-3,
+                "{file} {integrator}: z ends at {}",
+                z.last().unwrap()
+            );
             assert_abs_diff_eq!(*psi.last().unwrap(), 0.2, epsilon = 1e-6);
             assert!(with.log.channel("error z").unwrap().last().unwrap().abs() < 2e-3);
             assert_eq!(with.control_updates, 4000);
@@ -156,7 +163,8 @@ fn a_stateful_controller_flies_every_bundled_airframe() {
 fn the_log_names_its_channels() {
     let v = Vehicle::course().unwrap();
     let run = fly(&v, HoverGains::DEFAULT.ki_z, Integrator::Rk4 { step: 0.001 });
-    let mut expected: Vec<String> = EULER_STATE_NAMES.iter().chain(&ROTOR_NAMES).map(|s| s.to_string()).collect();
+    let mut expected: Vec<String> =
+        EULER_STATE_NAMES.iter().chain(&ROTOR_NAMES).map(|s| s.to_string()).collect();
     expected.extend(["reference z", "reference ψ", "error z", "error ψ"].map(String::from));
     assert_eq!(run.log.channels, expected);
     assert_eq!(run.log.len(), 801);
@@ -197,7 +205,10 @@ fn leaving_a_bound_stops_the_run() {
 struct Wall;
 impl Monitor<12> for Wall {
     fn check(&mut self, _t: f64, x: &EulerState) -> Option<StopReason> {
-        (x[0] >= 0.5).then(|| StopReason::Contact { obstacle: "the wall x = 0.5 m".into(), position: [x[0], x[1], x[2]] })
+        (x[0] >= 0.5).then(|| StopReason::Contact {
+            obstacle: "the wall x = 0.5 m".into(),
+            position: [x[0], x[1], x[2]],
+        })
     }
 }
 
@@ -221,9 +232,15 @@ fn contact_and_gimbal_lock_stop_the_run() {
     let mut x0 = EulerState::zeros();
     x0[3] = 1.0;
     let r = |_t: f64| SVector::<f64, 1>::zeros();
-    let run =
-        run_closed_loop(&EulerModel { vehicle: &v }, &mut Off, &r, x0, settings(2.0, 0.01, Integrator::Rk4 { step: 0.001 }), &mut [&mut Wall])
-            .unwrap();
+    let run = run_closed_loop(
+        &EulerModel { vehicle: &v },
+        &mut Off,
+        &r,
+        x0,
+        settings(2.0, 0.01, Integrator::Rk4 { step: 0.001 }),
+        &mut [&mut Wall],
+    )
+    .unwrap();
     let Outcome::Stopped { t, reason: StopReason::Contact { position, .. } } = &run.outcome else {
         panic!("expected contact, got {:?}", run.outcome)
     };
@@ -231,10 +248,20 @@ fn contact_and_gimbal_lock_stop_the_run() {
     // A pitch rate that takes θ past 89°: the Euler form stops there, as a result.
     let mut x0 = EulerState::zeros();
     x0[10] = 3.0;
-    let run =
-        run_closed_loop(&EulerModel { vehicle: &v }, &mut Off, &r, x0, settings(2.0, 0.01, Integrator::Rk4 { step: 0.001 }), &mut [])
-            .unwrap();
-    assert!(matches!(run.outcome, Outcome::Stopped { reason: StopReason::GimbalLock, .. }), "{:?}", run.outcome);
+    let run = run_closed_loop(
+        &EulerModel { vehicle: &v },
+        &mut Off,
+        &r,
+        x0,
+        settings(2.0, 0.01, Integrator::Rk4 { step: 0.001 }),
+        &mut [],
+    )
+    .unwrap();
+    assert!(
+        matches!(run.outcome, Outcome::Stopped { reason: StopReason::GimbalLock, .. }),
+        "{:?}",
+        run.outcome
+    );
 }
 
 #[test]
@@ -249,7 +276,8 @@ fn a_controller_output_that_is_not_finite_stops_the_run() {
         &mut [],
     )
     .unwrap();
-    let Outcome::Stopped { t, reason: StopReason::ControllerNotFinite { channel, value } } = &run.outcome else {
+    let Outcome::Stopped { t, reason: StopReason::ControllerNotFinite { channel, value } } = &run.outcome
+    else {
         panic!("{:?}", run.outcome)
     };
     assert_eq!((*t, channel.as_str()), (0.2, "u"));
@@ -279,12 +307,16 @@ fn a_diverging_closed_loop_stops_as_diverged() {
 fn bad_loop_settings_are_errors() {
     let d = Scalar { a: 0.0 };
     let x0 = SVector::<f64, 1>::new(1.0);
-    let run = |s: LoopSettings| run_closed_loop(&d, &mut Law { law: |_t, x| -x }, &zero_reference, x0, s, &mut []);
+    let run =
+        |s: LoopSettings| run_closed_loop(&d, &mut Law { law: |_t, x| -x }, &zero_reference, x0, s, &mut []);
     let rk4 = Integrator::Rk4 { step: 0.01 };
     assert_eq!(run(settings(0.0, 0.1, rk4)).unwrap_err(), SimulationError::BadHorizon(0.0));
     assert!(matches!(run(settings(1.0, 2.0, rk4)), Err(SimulationError::BadControlPeriod { .. })));
     assert!(matches!(run(settings(1.0, f64::NAN, rk4)), Err(SimulationError::BadControlPeriod { .. })));
-    assert!(matches!(run(settings(1.0, 0.1, Integrator::Rk4 { step: 0.0 })), Err(SimulationError::BadStep { .. })));
+    assert!(matches!(
+        run(settings(1.0, 0.1, Integrator::Rk4 { step: 0.0 })),
+        Err(SimulationError::BadStep { .. })
+    ));
     assert!(matches!(
         run(settings(1.0, 0.1, Integrator::Dopri5 { rtol: 0.0, atol: 1e-9 })),
         Err(SimulationError::BadTolerance { .. })
@@ -402,7 +434,12 @@ fn quadratic_drag_gives_the_terminal_speed() {
         &mut Off,
         &r,
         EulerState::zeros(),
-        LoopSettings { horizon: 60.0, control_period: 0.1, integrator: Integrator::Rk4 { step: 0.01 }, log_every: 10 },
+        LoopSettings {
+            horizon: 60.0,
+            control_period: 0.1,
+            integrator: Integrator::Rk4 { step: 0.01 },
+            log_every: 10,
+        },
         &mut [],
     )
     .unwrap();
@@ -429,13 +466,19 @@ fn the_quaternion_form_runs_closed_loop_too() {
     let v = Vehicle::course().unwrap();
     let r = |_t: f64| SVector::<f64, 1>::zeros();
     let x0 = QuaternionModel::state_from([0.0; 3], [0.0; 3]);
-    let s = LoopSettings { horizon: 0.01, control_period: 0.001, integrator: Integrator::Rk4 { step: 1e-5 }, log_every: 1 };
+    let s = LoopSettings {
+        horizon: 0.01,
+        control_period: 0.001,
+        integrator: Integrator::Rk4 { step: 1e-5 },
+        log_every: 1,
+    };
     let run = run_closed_loop(&QuaternionModel { vehicle: &v }, &mut Spin, &r, x0, s, &mut []).unwrap();
     assert!(run.completed());
     // ψ = ½ (τz / Izz) t² (16 rad), wrapped into (−π, π] by the tracked angle.
     let (_, tau) = v.thrust_and_torque(&[40.0, 0.0, 40.0, 0.0]);
     let psi = 0.5 * tau.z / v.inertia[2] * 0.01f64.powi(2);
-    let got = *run.log.channel("reference ψ").unwrap().last().unwrap() - *run.log.channel("error ψ").unwrap().last().unwrap();
+    let got = *run.log.channel("reference ψ").unwrap().last().unwrap()
+        - *run.log.channel("error ψ").unwrap().last().unwrap();
     assert_abs_diff_eq!(got, uas::rotation::wrap_angle(psi), epsilon = 1e-6);
 }
 
@@ -446,11 +489,26 @@ fn the_quaternion_form_runs_closed_loop_too() {
 fn reference_closed_loop_is_pinned() {
     let v = Vehicle::course().unwrap();
     let mut c = HoverHold::new(&v, HoverGains::DEFAULT);
-    let s = LoopSettings { horizon: 8.0, control_period: 0.002, integrator: Integrator::Rk4 { step: 0.001 }, log_every: 25 };
-    let run = run_closed_loop(&EulerModel { vehicle: &v }, &mut c, &hover_reference, EulerState::zeros(), s, &mut []).unwrap();
+    let s = LoopSettings {
+        horizon: 8.0,
+        control_period: 0.002,
+        integrator: Integrator::Rk4 { step: 0.001 },
+        log_every: 25,
+    };
+    let run = run_closed_loop(
+        &EulerModel { vehicle: &v },
+        &mut c,
+        &hover_reference,
+        EulerState::zeros(),
+        s,
+        &mut [],
+    )
+    .unwrap();
     assert!(run.completed());
     let column = |names: &[&str]| -> Vec<Vec<f64>> {
-        (0..run.log.len()).map(|i| names.iter().map(|n| run.log.row(i)[run.log.index(n).unwrap()]).collect()).collect()
+        (0..run.log.len())
+            .map(|i| names.iter().map(|n| run.log.row(i)[run.log.index(n).unwrap()]).collect())
+            .collect()
     };
     let pinned = serde_json::json!({
         "vehicle": "vehicle.toml",

@@ -246,7 +246,11 @@ fn nonsense_missions_are_refused() {
     for (from, to, expect) in [
         ("tolerance = 0.1", "tolerance = 0.0", &["field `route.tolerance`", "above 0"][..]),
         // Issue 30, class 3: with 100 m the flight "arrived" at 0.11 s and then crashed.
-        ("tolerance = 0.1", "tolerance = 100.0", &["field `route.tolerance`", "below half the route's shortest leg"]),
+        (
+            "tolerance = 0.1",
+            "tolerance = 100.0",
+            &["field `route.tolerance`", "below half the route's shortest leg"],
+        ),
         ("cell_size = 1.0", "cell_size = -1.0", &["field `map.cell_size`"]),
         ("vehicle_radius = 0.25", "vehicle_radius = nan", &["field `vehicle_radius`"]),
         ("model = \"crash\"", "model = \"rubber\"", &["field `walls.model`", "unknown variant"]),

@@ -410,7 +410,10 @@ impl fmt::Display for AcceptanceStudy {
             verdict(s.passed)
         )?;
         if !h.passed {
-            writeln!(f, "  flown from an exact hover, but a step from hover cannot pass while the hover test fails")?;
+            writeln!(
+                f,
+                "  flown from an exact hover, but a step from hover cannot pass while the hover test fails"
+            )?;
         }
         if let Outcome::Stopped { t, reason } = &self.step_run.outcome {
             writeln!(f, "  the flight stopped at t = {} s: {reason}", fixed(*t, 2))?;

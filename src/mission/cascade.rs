@@ -45,7 +45,12 @@ impl CascadeSpec {
     pub fn load(path: impl AsRef<std::path::Path>) -> Result<Self, DataError> {
         let file = DataFile::read(path)?;
         let spec: Self = file.parse()?;
-        for (table, pid) in [("horizontal", &spec.horizontal), ("vertical", &spec.vertical), ("tilt", &spec.tilt), ("yaw", &spec.yaw)] {
+        for (table, pid) in [
+            ("horizontal", &spec.horizontal),
+            ("vertical", &spec.vertical),
+            ("tilt", &spec.tilt),
+            ("yaw", &spec.yaw),
+        ] {
             pid.check(&file, table)?;
         }
         Ok(spec)
@@ -66,7 +71,12 @@ impl CascadeSpec {
     /// The inner loop: the tilt PD on roll and pitch, the yaw PD, and z's PID.
     pub fn attitude_settings(&self) -> AttitudeSettings {
         let tilt = self.tilt.settings();
-        AttitudeSettings { roll: tilt, pitch: tilt, yaw: self.yaw.settings(), altitude: self.vertical.settings() }
+        AttitudeSettings {
+            roll: tilt,
+            pitch: tilt,
+            yaw: self.yaw.settings(),
+            altitude: self.vertical.settings(),
+        }
     }
 
     // ANCHOR: controller

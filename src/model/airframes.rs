@@ -18,8 +18,12 @@ pub const HOVER_REFERENCE: [f64; 2] = [1.0, 0.2];
 
 /// How the hover hold is flown on every airframe: 10 s, controller at 500 Hz, RK4 at 1 ms,
 /// logged every 10 ms.
-pub const HOVER_SETTINGS: LoopSettings =
-    LoopSettings { horizon: 10.0, control_period: 0.002, integrator: Integrator::Rk4 { step: 0.001 }, log_every: 5 };
+pub const HOVER_SETTINGS: LoopSettings = LoopSettings {
+    horizon: 10.0,
+    control_period: 0.002,
+    integrator: Integrator::Rk4 { step: 0.001 },
+    log_every: 5,
+};
 
 /// One airframe and its flight.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -113,7 +117,12 @@ impl fmt::Display for AirframeReport {
                 sci(v.inertia[2]),
                 fixed(v.arm_length, 3)
             )?;
-            writeln!(f, "  k = {} N s², b = {} N m s²", sci(v.thrust_coefficient), sci(v.drag_torque_coefficient))?;
+            writeln!(
+                f,
+                "  k = {} N s², b = {} N m s²",
+                sci(v.thrust_coefficient),
+                sci(v.drag_torque_coefficient)
+            )?;
             write!(f, "  rotors:")?;
             for (i, r) in v.rotors.iter().enumerate() {
                 let p = v.rotor_position(i);
@@ -131,7 +140,12 @@ impl fmt::Display for AirframeReport {
             match v.max_rotor_speed {
                 Some(max) => {
                     let margin = 4.0 * v.thrust_coefficient * max * max / (v.mass * v.gravity);
-                    writeln!(f, "; limit {} rad/s: thrust up to {} × weight", fixed(max, 1), fixed(margin, 3))?
+                    writeln!(
+                        f,
+                        "; limit {} rad/s: thrust up to {} × weight",
+                        fixed(max, 1),
+                        fixed(margin, 3)
+                    )?
                 }
                 None => writeln!(f, "; no rotor speed limit")?,
             }

@@ -89,10 +89,22 @@ impl HoverStudy {
         let mut runs = Vec::new();
         for r in &spec.run {
             let input = hold(r.rotor_speeds);
-            let nonlinear =
-                simulate(&EulerModel { vehicle }, &input, rest_euler(), r.horizon, r.sample_step, spec.dopri5())?;
-            let linear =
-                simulate(&LinearModel::new(vehicle), &input, rest_euler(), r.horizon, r.sample_step, spec.dopri5())?;
+            let nonlinear = simulate(
+                &EulerModel { vehicle },
+                &input,
+                rest_euler(),
+                r.horizon,
+                r.sample_step,
+                spec.dopri5(),
+            )?;
+            let linear = simulate(
+                &LinearModel::new(vehicle),
+                &input,
+                rest_euler(),
+                r.horizon,
+                r.sample_step,
+                spec.dopri5(),
+            )?;
             let (thrust, torque) = vehicle.thrust_and_torque(&r.rotor_speeds);
             let d: Vec<f64> = r.rotor_speeds.iter().map(|w| w - w0).collect();
             let parts_at = nonlinear.samples.iter().zip(&linear.samples).find_map(|(n, l)| {
@@ -119,8 +131,16 @@ impl HoverStudy {
         let s = &spec.small_input;
         let speeds: [f64; 4] = std::array::from_fn(|i| w0 + s.delta_rotor_speeds[i]);
         let input = hold(speeds);
-        let nonlinear = simulate(&EulerModel { vehicle }, &input, rest_euler(), s.horizon, s.sample_step, spec.dopri5())?;
-        let linear = simulate(&LinearModel::new(vehicle), &input, rest_euler(), s.horizon, s.sample_step, spec.dopri5())?;
+        let nonlinear =
+            simulate(&EulerModel { vehicle }, &input, rest_euler(), s.horizon, s.sample_step, spec.dopri5())?;
+        let linear = simulate(
+            &LinearModel::new(vehicle),
+            &input,
+            rest_euler(),
+            s.horizon,
+            s.sample_step,
+            spec.dopri5(),
+        )?;
         let difference = difference(&nonlinear, &linear);
         let small_input = SmallInputResult {
             delta_rotor_speeds: s.delta_rotor_speeds,
@@ -239,4 +259,3 @@ impl fmt::Display for HoverStudy {
         Ok(())
     }
 }
-

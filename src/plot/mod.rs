@@ -3,15 +3,15 @@
 //! primitives every chapter composes (quantities over time, x–y, log–log); a chapter's own
 //! file (`model`, `search`) only composes them and its maps.
 
-mod loglog;
 pub mod control;
 pub mod explorer;
 pub mod hardware;
+mod loglog;
 pub mod model;
 pub mod search;
 pub mod simulation;
-pub mod trajectory;
 mod time_series;
+pub mod trajectory;
 mod xy;
 
 pub use loglog::{LogPanel, draw_loglog};

@@ -77,7 +77,8 @@ impl XyFigure {
         let root = root.titled(&self.title, ("sans-serif", 20)).map_err(|e| err(&e))?;
         let (chart_area, legend_area) = root.split_vertically(self.size.1 - 40);
         let corners = self.boxes.iter().flat_map(|b| [b.0, b.1]);
-        let xs = self.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)).chain(corners.clone().map(|p| p.0));
+        let xs =
+            self.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)).chain(corners.clone().map(|p| p.0));
         let ys = self.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)).chain(corners.map(|p| p.1));
         let (x0, x1) = self.x_range.unwrap_or_else(|| padded_range(xs, 0.0));
         let (y0, y1) = self.y_range.unwrap_or_else(|| padded_range(ys, 0.08));

@@ -716,7 +716,9 @@ mod tests {
     use super::*;
 
     fn hoops() -> MinSnapProblem {
-        crate::trajectory::MinSnapFile::load(crate::data::bundled_data("min_snap_hoops.toml")).unwrap().problem
+        crate::trajectory::MinSnapFile::load(crate::data::bundled_data("min_snap_hoops.toml"))
+            .unwrap()
+            .problem
     }
 
     /// What handing the answer back in monomial coefficients costs: the largest difference between
@@ -754,7 +756,12 @@ mod tests {
                 assert!(worst[r] < limits[r], "degree {degree}, derivative {r}: {:e}", worst[r]);
             }
             // The rounding scale the hoop watch takes as its resolution covers what was measured.
-            assert!(worst[0] < traj.rounding(), "degree {degree}: {:e} against {:e}", worst[0], traj.rounding());
+            assert!(
+                worst[0] < traj.rounding(),
+                "degree {degree}: {:e} against {:e}",
+                worst[0],
+                traj.rounding()
+            );
             let monomial = traj.cost(p.minimise);
             println!(
                 "degree {degree}: position, velocity, acceleration {:.1e} {:.1e} {:.1e}; cost {monomial} against {}",

@@ -18,5 +18,5 @@ pub mod walls;
 pub use contact::{ClearanceWatch, Contact, SpringDamperWalls, WallModel};
 pub use hoops::{Crossing, Hoop, HoopClearance, HoopRecord, HoopWatch};
 pub use route::distance_to_route;
-pub use walls::{Clearance, GridMap, Wall, Walls};
 pub(crate) use walls::load_world;
+pub use walls::{Clearance, GridMap, Wall, Walls};

@@ -108,7 +108,11 @@ impl Walls {
             }
             let cell = grid.cell(index);
             let (min, max) = map.cell_box(cell, flat);
-            let name = if flat { format!("wall cell ({}, {})", cell[0], cell[1]) } else { format!("wall cell ({}, {}, {})", cell[0], cell[1], cell[2]) };
+            let name = if flat {
+                format!("wall cell ({}, {})", cell[0], cell[1])
+            } else {
+                format!("wall cell ({}, {}, {})", cell[0], cell[1], cell[2])
+            };
             walls.push(Wall { name, min, max });
         }
         // The inside of the maze: from the first cell's outer face to the last cell's.
@@ -117,14 +121,38 @@ impl Walls {
         let top = if flat { map.wall_height } else { hi[2] };
         let (bottom, ceiling) = (0.0_f64.min(lo[2]), top + FRAME);
         let frame = |name: &str, min: [f64; 3], max: [f64; 3]| Wall { name: name.to_string(), min, max };
-        walls.push(frame("the maze's outer wall at x min", [lo[0] - FRAME, lo[1] - FRAME, bottom], [lo[0], hi[1] + FRAME, top]));
-        walls.push(frame("the maze's outer wall at x max", [hi[0], lo[1] - FRAME, bottom], [hi[0] + FRAME, hi[1] + FRAME, top]));
-        walls.push(frame("the maze's outer wall at y min", [lo[0] - FRAME, lo[1] - FRAME, bottom], [hi[0] + FRAME, lo[1], top]));
-        walls.push(frame("the maze's outer wall at y max", [lo[0] - FRAME, hi[1], bottom], [hi[0] + FRAME, hi[1] + FRAME, top]));
+        walls.push(frame(
+            "the maze's outer wall at x min",
+            [lo[0] - FRAME, lo[1] - FRAME, bottom],
+            [lo[0], hi[1] + FRAME, top],
+        ));
+        walls.push(frame(
+            "the maze's outer wall at x max",
+            [hi[0], lo[1] - FRAME, bottom],
+            [hi[0] + FRAME, hi[1] + FRAME, top],
+        ));
+        walls.push(frame(
+            "the maze's outer wall at y min",
+            [lo[0] - FRAME, lo[1] - FRAME, bottom],
+            [hi[0] + FRAME, lo[1], top],
+        ));
+        walls.push(frame(
+            "the maze's outer wall at y max",
+            [lo[0] - FRAME, hi[1], bottom],
+            [hi[0] + FRAME, hi[1] + FRAME, top],
+        ));
         if !flat {
-            walls.push(frame("the maze's ceiling", [lo[0] - FRAME, lo[1] - FRAME, hi[2]], [hi[0] + FRAME, hi[1] + FRAME, ceiling]));
+            walls.push(frame(
+                "the maze's ceiling",
+                [lo[0] - FRAME, lo[1] - FRAME, hi[2]],
+                [hi[0] + FRAME, hi[1] + FRAME, ceiling],
+            ));
         }
-        walls.push(frame("the ground", [lo[0] - FRAME, lo[1] - FRAME, bottom - FRAME], [hi[0] + FRAME, hi[1] + FRAME, bottom]));
+        walls.push(frame(
+            "the ground",
+            [lo[0] - FRAME, lo[1] - FRAME, bottom - FRAME],
+            [hi[0] + FRAME, hi[1] + FRAME, bottom],
+        ));
         Self { walls, vehicle_radius }
     }
 
@@ -192,7 +220,10 @@ mod tests {
     fn a_wall_cell_is_a_unit_box_around_its_centre() {
         // Rows top (y = 1) to bottom (y = 0): the wall is cell (1, 0).
         let walls = Walls::from_grid(&maze("..\n.#\n"), &MAP, 0.25);
-        assert_eq!(walls.walls[0], Wall { name: "wall cell (1, 0)".into(), min: [0.5, -0.5, 0.0], max: [1.5, 0.5, 2.0] });
+        assert_eq!(
+            walls.walls[0],
+            Wall { name: "wall cell (1, 0)".into(), min: [0.5, -0.5, 0.0], max: [1.5, 0.5, 2.0] }
+        );
         // From the centre of cell (0, 0) the wall's face is 0.5 m away, the sphere's 0.25 m.
         let c = walls.clearance(&Vector3::new(0.0, 0.0, 1.0));
         assert!((c.gap - 0.25).abs() < 1e-15, "{c:?}");
@@ -215,7 +246,10 @@ mod tests {
     fn a_three_dimensional_maze_has_cubes_and_a_ceiling() {
         let map = GridMap { cell_size: 2.0, origin: [0.0, 0.0, 1.0], wall_height: 0.0 };
         let walls = Walls::from_grid(&maze(".#\n..\n---\n..\n..\n"), &map, 0.1);
-        assert_eq!(walls.walls[0], Wall { name: "wall cell (1, 1, 0)".into(), min: [1.0, 1.0, 0.0], max: [3.0, 3.0, 2.0] });
+        assert_eq!(
+            walls.walls[0],
+            Wall { name: "wall cell (1, 1, 0)".into(), min: [1.0, 1.0, 0.0], max: [3.0, 3.0, 2.0] }
+        );
         let c = walls.clearance(&Vector3::new(0.0, 0.0, 3.8));
         assert_eq!(walls.walls[c.wall].name, "the maze's ceiling");
         assert!((c.gap - 0.1).abs() < 1e-12);
